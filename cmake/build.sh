@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# nfdrive's one entry point for users and CI:
+#   bash cmake/build.sh reproduce [nfdrive reproduce options]   install what is missing, build, reproduce
+#   bash cmake/build.sh test                                    install what is missing, build, run all tests
+# Works on a fresh Debian 12 machine as root (or with sudo). Idempotent: when every package is there it
+# installs nothing and prints nothing about packages.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+mode="${1:-}"
+[ $# -gt 0 ] && shift
+jobs="$(nproc 2>/dev/null || echo 2)"
+
+packages=(
+  build-essential cmake git pkg-config ccache
+  libeigen3-dev libceres-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
+  libfuzzylite-dev fuzzylite
+  python3-matplotlib python3-pandas jupyter-nbconvert python3-nbclient python3-ipykernel
+)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "nfdrive: installing missing Debian packages: ${missing[*]}"
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then sudo="sudo"; else
+      echo "nfdrive: error: packages missing (${missing[*]}) and not root, no sudo" >&2; exit 1
+    fi
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+configure_and_build() {  # dir, extra cmake args...
+  local dir="$1"; shift
+  cmake -S "$here" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >"$dir.configure.log" 2>&1 ||
+    { cat "$dir.configure.log"; echo "nfdrive: error: cmake configure failed ($dir)" >&2; exit 1; }
+}
+
+case "$mode" in
+  reproduce)
+    install_missing
+    mkdir -p "$here/build"
+    configure_and_build "$here/build/release" -DNFDRIVE_BUILD_TESTS=OFF -DNFDRIVE_BUILD_BENCHMARKS=OFF
+    cmake --build "$here/build/release" -j"$jobs" --target nfdrive
+    cd "$here"
+    exec "$here/build/release/experiments/nfdrive" reproduce --out "$here/results/paper" "$@"
+    ;;
+  test)
+    install_missing
+    mkdir -p "$here/build"
+    # 1. Release build: every test, the benchmarks are built (not run: performance lives in benchmarks).
+    configure_and_build "$here/build/release"
+    cmake --build "$here/build/release" -j"$jobs"
+    (cd "$here/build/release" && ctest --output-on-failure -j"$jobs" --timeout 600)
+    # 2. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+    configure_and_build "$here/build/asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNFDRIVE_SANITIZE=ON \
+      -DNFDRIVE_BUILD_BENCHMARKS=OFF -DNFDRIVE_NATIVE_ARCH=OFF
+    cmake --build "$here/build/asan" -j"$jobs"
+    (cd "$here/build/asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      NFDRIVE_UNDER_SANITIZER=1 ctest --output-on-failure -j"$jobs" --timeout 900)
+    ;;
+  *)
+    echo "usage: bash cmake/build.sh reproduce [nfdrive reproduce options] | test" >&2
+    exit 2
+    ;;
+esac

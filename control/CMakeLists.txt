@@ -1,0 +1,1 @@
+nf_add_module(NAME control DEPS nfdrive::core nfdrive::identification)

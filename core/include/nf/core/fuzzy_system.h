@@ -1,0 +1,137 @@
+// A zero-order Takagi-Sugeno fuzzy system on a grid of partitions (section 2 of the chapter).
+//
+// Rule l combines one set of each input: IF x_1 is A_1^(l) and ... and x_m is A_m^(l) THEN y = omega_l.
+// Every combination of sets is a rule, so there are prod_j n_j rules. Rules are numbered row-major with
+// the LAST input varying fastest: for inputs with n = (7, 11, 7) sets, rule l = (i1 * 11 + i2) * 7 + i3.
+// The conclusion vector is indexed the same way.
+//
+// Inference, eq. (5):   Y(x) = sum_l d_l(x) omega_l / sum_l d_l(x),
+// with the firing strength (eq. 27)   d_l(x) = T_j mu_{A_j^(l)}(x_j)   for the chosen t-norm T.
+//
+// Out-of-universe and underflow policy (never NaN or Inf for finite input):
+//  1. Every input is clamped to its partition's universe [lo, hi] before fuzzification. Each clamped
+//     coordinate is counted in EvaluationStats::clamped_inputs.
+//  2. Product t-norm: Y is invariant to scaling the memberships of any one input by a positive factor,
+//     so memberships of an input are computed relative to that input's largest one (in the log domain
+//     for Gaussians) whenever the plain values underflow. The result is exact, and counted in
+//     EvaluationStats::rescaled_inputs.
+//  3. Minimum / bounded-difference t-norms (and triangular sets, whose memberships are exactly 0 outside
+//     their support): if every firing strength is 0, Y is the conclusion of the rule whose product of
+//     memberships is largest (compared in the log domain), counted in EvaluationStats::empty_firing.
+//
+// With the product t-norm evaluation is separable: memberships are computed once per input, the
+// numerator is a tensor contraction of the conclusion array with the per-input membership vectors, and
+// sum_l d_l = prod_j sum_i mu_ji. Uniform Gaussian partitions use a recurrence needing 2 exp() per input.
+//
+// Thread safety: const member functions may be called concurrently.
+#ifndef NF_CORE_FUZZY_SYSTEM_H_
+#define NF_CORE_FUZZY_SYSTEM_H_
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nf/core/partition.h"
+#include "nf/core/t_norm.h"
+
+namespace nf {
+
+using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Counters of the special cases of the out-of-universe policy. Add-only; pass one to collect them.
+struct EvaluationStats {
+  std::int64_t evaluations = 0;
+  std::int64_t clamped_inputs = 0;   // input coordinates outside [lo, hi]
+  std::int64_t rescaled_inputs = 0;  // inputs whose memberships all underflowed (rescaled exactly)
+  std::int64_t empty_firing = 0;     // points where every firing strength was 0 (fallback rule used)
+  void Merge(const EvaluationStats& other);
+};
+
+// dY/d(parameter) at one input point.
+struct ModelGradient {
+  Eigen::VectorXd d_conclusions;  // dY/d omega_l = d_l / sum d (eq. 33 over eq. 32); size num_rules()
+  // Per input j, per set i: dY/d center, dY/d width, dY/d width_right (triangular), dY/d height.
+  std::vector<Eigen::VectorXd> d_centers;
+  std::vector<Eigen::VectorXd> d_widths;
+  std::vector<Eigen::VectorXd> d_widths_right;
+  std::vector<Eigen::VectorXd> d_heights;
+};
+
+class FuzzySystem {
+ public:
+  FuzzySystem() = default;
+  // All conclusions start at 0. Throws InputError if a partition is invalid, names repeat, there are
+  // no inputs, or the number of rules exceeds 2^26.
+  FuzzySystem(std::vector<Partition> inputs, std::string output_name, TNorm t_norm = TNorm::kProduct);
+
+  int num_inputs() const { return static_cast<int>(inputs_.size()); }
+  int num_rules() const { return static_cast<int>(conclusions_.size()); }
+  const std::vector<Partition>& inputs() const { return inputs_; }
+  const Partition& input(int j) const { return inputs_[j]; }
+  const std::string& output_name() const { return output_name_; }
+  void set_output_name(std::string name) { output_name_ = std::move(name); }
+  TNorm t_norm() const { return t_norm_; }
+  void set_t_norm(TNorm t_norm) { t_norm_ = t_norm; }
+  // Input names in order.
+  std::vector<std::string> input_names() const;
+
+  // Replaces input j's partition (same number of sets). Throws InputError if it is invalid.
+  void SetPartition(int j, Partition partition);
+
+  // omega, eq. (5); size num_rules(), indexed as documented above.
+  const Eigen::VectorXd& conclusions() const { return conclusions_; }
+  Eigen::VectorXd& mutable_conclusions() { return conclusions_; }
+  // Throws InputError if the size is wrong or a value is not finite.
+  void set_conclusions(const Eigen::VectorXd& conclusions);
+
+  // The set index of input j used by rule l, and the inverse mapping.
+  int RuleSetIndex(int rule, int j) const;
+  int RuleIndex(std::span<const int> set_indices) const;
+
+  // Y(x), eq. (5). x has num_inputs() values in input order. Requires x.size() == num_inputs().
+  double Evaluate(std::span<const double> x, EvaluationStats* stats = nullptr) const;
+  // Many points at once: one row of `x` per point (num_inputs() columns); writes y (size x.rows()).
+  void EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::Ref<Eigen::VectorXd> y,
+                     EvaluationStats* stats = nullptr) const;
+
+  // Firing strengths d_l(x), eq. (27), after clamping; size num_rules(). Without the rescaling of the
+  // policy above (so they may all be 0 far from every centre). Returns sum_l d_l.
+  double FiringStrengths(std::span<const double> x, Eigen::VectorXd* d) const;
+  // Normalised basis functions phi_l = d_l / sum d (the policy applies: they always sum to 1).
+  // Returns Y(x) = phi . omega.
+  double NormalizedBasis(std::span<const double> x, Eigen::VectorXd* phi, EvaluationStats* stats = nullptr) const;
+
+  // Y(x) and its derivatives with respect to every parameter. For the product t-norm derivatives are
+  // exact; for min and bounded difference they are the (almost everywhere valid) subgradients.
+  double EvaluateWithGradient(std::span<const double> x, ModelGradient* gradient,
+                              EvaluationStats* stats = nullptr) const;
+
+  // The reference implementation: loops over rules one by one with no separability tricks. For tests.
+  double EvaluateNaive(std::span<const double> x) const;
+
+  // Exact equality of every parameter (bit for bit) and of names.
+  bool operator==(const FuzzySystem& other) const;
+
+ private:
+  void RebuildCache();
+
+  std::vector<Partition> inputs_;
+  std::string output_name_ = "y";
+  TNorm t_norm_ = TNorm::kProduct;
+  Eigen::VectorXd conclusions_;
+  // Cached strides and per-input uniform-grid recurrence constants (implementation detail).
+  std::vector<int> strides_;
+  struct UniformGaussianCache {
+    bool enabled = false;
+    double b0 = 0.0, inv_c = 1.0, delta = 0.0;  // z = (x - b0) / c, delta = spacing / c
+    std::vector<double> q;                       // q_i = exp(-0.5 delta^2 (2i - 1))
+  };
+  std::vector<UniformGaussianCache> uniform_;
+};
+
+}  // namespace nf
+
+#endif  // NF_CORE_FUZZY_SYSTEM_H_

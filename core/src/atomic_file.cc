@@ -1,0 +1,66 @@
+#include "nf/core/atomic_file.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "nf/core/check.h"
+
+namespace nf {
+namespace {
+
+std::string TemporaryPathFor(const std::filesystem::path& path) {
+  std::filesystem::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  std::string pattern = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  std::vector<char> buf(pattern.begin(), pattern.end());
+  buf.push_back('\0');
+  int fd = ::mkstemp(buf.data());
+  NF_THROW_UNLESS(fd >= 0, "cannot create a temporary file in '" << dir.string()
+                               << "' to write '" << path.string() << "': " << std::strerror(errno));
+  ::close(fd);
+  return std::string(buf.data());
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  const std::string tmp = TemporaryPathFor(path);
+  try {
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      NF_THROW_UNLESS(out.good(), "cannot write '" << tmp << "': " << std::strerror(errno));
+      writer(out);
+      out.flush();
+      NF_THROW_UNLESS(out.good(), "error while writing '" << path << "': " << std::strerror(errno));
+    }
+    NF_THROW_UNLESS(std::rename(tmp.c_str(), path.c_str()) == 0,
+                    "cannot rename '" << tmp << "' to '" << path << "': " << std::strerror(errno));
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& contents) {
+  WriteFileAtomically(path, [&contents](std::ostream& out) { out << contents; });
+}
+
+std::string ReadFile(const std::string& path) {
+  std::error_code ec;
+  NF_THROW_UNLESS(std::filesystem::exists(path, ec), "file '" << path << "' does not exist");
+  NF_THROW_UNLESS(!std::filesystem::is_directory(path, ec), "'" << path << "' is a directory, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  NF_THROW_UNLESS(in.good(), "cannot read '" << path << "': " << std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace nf

@@ -1,0 +1,7 @@
+nf_add_module(NAME experiments DEPS nfdrive::core nfdrive::identification nfdrive::control CLI11::CLI11)
+if(NFDRIVE_HAVE_MPI)
+  target_link_libraries(nfdrive_experiments PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(nfdrive_experiments PUBLIC NFDRIVE_HAVE_MPI=1)
+endif()
+add_executable(nfdrive main/nfdrive_main.cc)
+target_link_libraries(nfdrive PRIVATE nfdrive::experiments nfdrive_flags)

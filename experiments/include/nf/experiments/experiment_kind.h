@@ -1,0 +1,51 @@
+// Experiment kinds: what `nfdrive run CONFIG` can do. A config names its kind (`kind: closed_loop`);
+// the runner (run.cc) reads the common keys, makes the run folder and hands the rest of the config to the
+// kind's function, which reads its own keys strictly, writes its data files and fills the metrics.
+//
+// The table of kinds is in experiment_kinds.cc: one explicit, alphabetically sorted {name, factory}
+// list. An unknown kind is an error that lists the valid names.
+#ifndef NF_EXPERIMENTS_EXPERIMENT_KIND_H_
+#define NF_EXPERIMENTS_EXPERIMENT_KIND_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "nf/core/yaml_reader.h"
+
+namespace nf {
+
+struct RunContext {
+  std::string config_file;          // the config as the user named it
+  std::filesystem::path out_dir;    // where the kind writes its files (a staging folder; the runner
+                                    // moves it into place only when the whole run succeeded)
+  std::uint64_t seed = 0;           // the run's seed (config `seed`, overridden by --seed)
+  bool quiet = false;               // no progress output
+  nlohmann::json metrics = nlohmann::json::object();  // the kind's measurements -> metrics.json
+  // Files the kind wrote, relative to out_dir (for the manifest).
+  std::vector<std::string> files;
+
+  // out_dir / name, recorded in `files`.
+  std::string Output(const std::string& name);
+};
+
+using ExperimentFunction = std::function<void(YamlReader* config, RunContext* context)>;
+
+struct ExperimentKind {
+  std::string name;
+  std::string description;  // one line
+  ExperimentFunction run;
+};
+
+// Sorted by name.
+const std::vector<ExperimentKind>& ExperimentKinds();
+// Throws InputError listing the valid names.
+const ExperimentKind& FindExperimentKind(const std::string& name, const std::string& where);
+
+}  // namespace nf
+
+#endif  // NF_EXPERIMENTS_EXPERIMENT_KIND_H_

@@ -1,0 +1,76 @@
+// Running one experiment config: `nfdrive run CONFIG`, and in-process from other commands and kinds.
+//
+// A run resolves the config (its `base:` chain and the --set overrides), makes a staging folder
+// `<out>.partial-XXXXXX` next to the destination, calls the kind, writes metrics.json (with the claims
+// evaluated), manifest.json and resolved_config.yaml, renders the figure, and only then renames the
+// staging folder to the destination. On any error the staging folder is removed and an existing
+// destination is left untouched. A destination that exists and is not an nfdrive run folder (no
+// manifest.json written by nfdrive) is never replaced: that is an error.
+#ifndef NF_EXPERIMENTS_RUN_H_
+#define NF_EXPERIMENTS_RUN_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "nf/experiments/experiment_kind.h"
+
+namespace nf {
+
+struct RunOptions {
+  // Destination folder; empty -> results/<config stem>.
+  std::filesystem::path out_dir;
+  // Overrides the config's `seed`.
+  std::optional<std::uint64_t> seed;
+  // `a.b=value` overrides, applied in order after the base chain (value parsed as a YAML scalar or flow
+  // collection, e.g. `--set learner.options={alpha: 0.8}`).
+  std::vector<std::string> sets;
+  bool quiet = false;
+  // Render the figure with Python after the run (the run still succeeds if no interpreter can).
+  bool render_figures = true;
+  // Extra kinds, searched before the built-in table (for tests and embedding programs).
+  std::vector<ExperimentKind> extra_kinds;
+};
+
+// What a finished run produced.
+struct RunResult {
+  std::filesystem::path out_dir;
+  nlohmann::json metrics;        // as written to metrics.json (including "claims")
+  bool figures_rendered = false;
+  std::string figure_message;    // why not, when not rendered
+  double seconds = 0.0;          // wall time of the run
+};
+
+// Reads a config file and resolves it: loads it, merges its `base:` chain underneath (maps merge
+// recursively, scalars and lists are replaced; `base` paths are relative to the file naming them) and
+// applies `sets`. Throws InputError (file:line for YAML errors, the override text for a bad --set).
+YAML::Node ResolveConfig(const std::string& config_path, const std::vector<std::string>& sets);
+// Applies one `a.b=value` override to `config` (creating maps along the path). Throws InputError.
+void ApplyOverride(const std::string& assignment, YAML::Node* config);
+
+// Runs one config into options.out_dir (see above). Throws InputError for bad input and
+// std::runtime_error for failures; the destination is then unchanged.
+RunResult RunExperiment(const std::string& config_path, const RunOptions& options);
+// RunExperiment for the CLI: prints a one-paragraph report unless options.quiet.
+void RunExperimentFile(const std::string& config_path, const RunOptions& options);
+
+// Runs another config's kind in-process into parent->out_dir / subdir (no figure, no atomic rename: the
+// parent's staging folder is already atomic) and returns that folder. A relative `config_path` is
+// resolved against the folder of the calling config (parent->config_file). The nested run writes its
+// metrics.json and resolved_config.yaml there too; parent->files gains its files under `subdir/`.
+std::filesystem::path RunNestedExperiment(const std::string& config_path, const std::string& subdir,
+                                          std::uint64_t seed, RunContext* parent);
+
+// Evaluates a config's `claims:` list against metrics: a JSON array of
+// {claim, metric, min?, max?, measured, holds} (holds false with measured null for a missing metric).
+nlohmann::json EvaluateClaims(const YAML::Node& claims, const nlohmann::json& metrics,
+                              const std::string& where);
+
+}  // namespace nf
+
+#endif  // NF_EXPERIMENTS_RUN_H_

@@ -1,0 +1,1 @@
+nf_add_module(NAME identification DEPS nfdrive::core Ceres::ceres NLopt::nlopt)

@@ -1,0 +1,1 @@
+nf_add_test_suite(NAME core DEPS nfdrive::core $<$<TARGET_EXISTS:Fuzzylite::fuzzylite>:Fuzzylite::fuzzylite>)

@@ -1,0 +1,1 @@
+nf_add_test_suite(NAME experiments DEPS nfdrive::experiments)
