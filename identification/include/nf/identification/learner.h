@@ -44,6 +44,9 @@ struct LearnerSummary {
   std::vector<double> cost_history;  // one entry per iteration
   double wall_time_seconds = 0.0;
   int num_parameters_tuned = 0;
+  // What `iterations` counts, plural ("epochs", "evaluations", "solver iterations"). Added by the
+  // identification engineer for BriefReport().
+  std::string iteration_unit = "iterations";
   // One line: "gd: CONVERGENCE, 50 epochs, cost 1.2e+04 -> 3.4e+02, 0.21 s".
   std::string BriefReport() const;
   std::string FullReport() const;

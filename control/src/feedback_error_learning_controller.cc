@@ -1,0 +1,174 @@
+#include "nf/control/feedback_error_learning_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "nf/core/check.h"
+#include "nf/core/options.h"
+
+namespace nf {
+
+const char* FelActivationToString(FelActivation activation) {
+  switch (activation) {
+    case FelActivation::kPrevious: return "previous";
+    case FelActivation::kCurrent: return "current";
+  }
+  return "previous";
+}
+
+bool StringToFelActivation(const std::string& name, FelActivation* activation) {
+  if (name == "previous") {
+    *activation = FelActivation::kPrevious;
+  } else if (name == "current") {
+    *activation = FelActivation::kCurrent;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool FeedbackErrorLearningController::Options::IsValid(std::string* error) const {
+  NF_OPTION_GT(p_gain, 0.0);
+  NF_OPTION_GT(omega_max_rpm, 0.0);
+  NF_OPTION_GT(max_abs_conclusion_rpm, 0.0);
+  NF_OPTION_GE(snapshot_period_steps, 1);
+  NF_OPTION_CHECK(!learning || compensation, "learning = true requires compensation = true");
+  NF_OPTION_CHECK(std::isfinite(p_gain) && std::isfinite(omega_max_rpm), "p_gain and omega_max_rpm must be finite");
+  return true;
+}
+
+FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& options, FuzzySystem model,
+                                                                 std::unique_ptr<Learner> learner)
+    : options_(options), initial_model_(std::move(model)), learner_(std::move(learner)) {
+  std::string error;
+  NF_THROW_UNLESS(options_.IsValid(&error), "FeedbackErrorLearningController: invalid options: " << error);
+  const std::vector<std::string> names = initial_model_.input_names();
+  static const char* const kSignals[3] = {"y_ref", "y", "v"};
+  bool permutation = names.size() == 3;
+  std::array<bool, 3> used{};
+  for (int j = 0; permutation && j < 3; ++j) {
+    const auto* it = std::find_if(std::begin(kSignals), std::end(kSignals),
+                                  [&](const char* s) { return names[j] == s; });
+    if (it == std::end(kSignals) || used[it - std::begin(kSignals)]) {
+      permutation = false;
+      break;
+    }
+    source_[j] = static_cast<int>(it - std::begin(kSignals));
+    used[source_[j]] = true;
+  }
+  if (!permutation) {
+    std::ostringstream os;
+    for (std::size_t j = 0; j < names.size(); ++j) os << (j ? ", " : "") << names[j];
+    NF_THROW_UNLESS(false, "FeedbackErrorLearningController: the inverse model's inputs are ["
+                               << os.str() << "], expected a permutation of [y_ref, y, v]");
+  }
+  if (options_.learning) {
+    NF_THROW_UNLESS(learner_ != nullptr, "FeedbackErrorLearningController: learning = true needs a learner");
+    NF_THROW_UNLESS(learner_->specs().online, "FeedbackErrorLearningController: learner '"
+                                                  << learner_->name()
+                                                  << "' has no online step (specs().online is false); "
+                                                     "use an online learner such as gd or rls");
+  }
+  Reset();
+}
+
+std::string FeedbackErrorLearningController::name() const {
+  if (!options_.compensation) return "p";
+  if (!options_.learning) return "p+model";
+  return "fel(" + learner_->name() + ")";
+}
+
+void FeedbackErrorLearningController::Reset() {
+  model_ = initial_model_;
+  if (learner_ != nullptr) learner_->ResetOnlineState();
+  snapshot_ = model_.conclusions();
+  since_snapshot_ = 0;
+  have_prev_ = false;
+  prev_saturated_ = false;
+  status_ = FelLearningStatus{};
+  status_.learning_enabled = options_.learning;
+}
+
+void FeedbackErrorLearningController::Trip(double t, const std::string& what) {
+  model_.mutable_conclusions() = snapshot_;
+  if (learner_ != nullptr) learner_->ResetOnlineState();
+  status_.learning_enabled = false;
+  status_.diverged = true;
+  status_.diverged_at_t = t;
+  std::ostringstream os;
+  os << "learning stopped at t = " << t << " s after " << status_.updates << " updates: " << what
+     << "; the last good model (snapshot every " << options_.snapshot_period_steps
+     << " updates) is kept and control continues with it";
+  status_.message = os.str();
+}
+
+bool FeedbackErrorLearningController::UpdateModel(const double* x, double omega_p, double t) {
+  if (!learner_->Update(std::span<const double>(x, 3), omega_p, &model_)) {
+    std::ostringstream os;
+    os << "learner '" << learner_->name() << "' refused the step (a parameter would become non-finite), omega_p = "
+       << omega_p << " rpm";
+    Trip(t, os.str());
+    return false;
+  }
+  const Eigen::VectorXd& w = model_.conclusions();
+  const double limit = options_.max_abs_conclusion_rpm;
+  if (!(w.array().abs() <= limit).all()) {
+    Eigen::Index worst = 0;
+    for (Eigen::Index l = 0; l < w.size(); ++l) {
+      if (!std::isfinite(w[l])) {
+        worst = l;
+        break;
+      }
+      if (std::abs(w[l]) > std::abs(w[worst])) worst = l;
+    }
+    std::ostringstream os;
+    os << "conclusion omega_" << worst << " = " << w[worst] << " rpm, expected finite and |omega_l| <= "
+       << limit << " rpm (max_abs_conclusion_rpm)";
+    Trip(t, os.str());
+    return false;
+  }
+  ++status_.updates;
+  if (++since_snapshot_ >= options_.snapshot_period_steps) {
+    snapshot_ = w;
+    since_snapshot_ = 0;
+  }
+  return true;
+}
+
+ControllerOutput FeedbackErrorLearningController::Step(const ControllerInput& input) {
+  ++status_.steps;
+  ControllerOutput out;
+  out.omega_p = options_.p_gain * (input.y_ref - input.y);
+  const double signals[3] = {input.y_ref, input.y, input.v};
+  double x[3];
+  for (int j = 0; j < 3; ++j) x[j] = signals[source_[j]];
+
+  const bool previous = options_.activation == FelActivation::kPrevious;
+  if (status_.learning_enabled && previous && have_prev_) {
+    if (options_.freeze_when_saturated && prev_saturated_) {
+      ++status_.frozen_steps;
+    } else {
+      UpdateModel(x_prev_.data(), out.omega_p, input.t);
+    }
+  }
+  if (options_.compensation) out.omega_comp = model_.Evaluate(std::span<const double>(x, 3));
+  const double raw = out.omega_p + out.omega_comp;
+  const double lim = options_.omega_max_rpm;
+  out.omega_ref = std::clamp(raw, -lim, lim);
+  const bool saturated = raw != out.omega_ref;
+  if (status_.learning_enabled && !previous) {
+    if (options_.freeze_when_saturated && saturated) {
+      ++status_.frozen_steps;
+    } else {
+      UpdateModel(x, out.omega_p, input.t);
+    }
+  }
+  std::copy(x, x + 3, x_prev_.begin());
+  have_prev_ = true;
+  prev_saturated_ = saturated;
+  return out;
+}
+
+}  // namespace nf

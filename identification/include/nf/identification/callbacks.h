@@ -1,0 +1,57 @@
+// Callbacks shared by every learner (ensmallen's PrintLoss / EarlyStopAtMinLoss). Every learner calls
+// each callback after each of its iterations (epoch, solver iteration, evaluation) and stops with
+// TerminationType::kUserSuccess when one returns true.
+#ifndef NF_IDENTIFICATION_CALLBACKS_H_
+#define NF_IDENTIFICATION_CALLBACKS_H_
+
+#include <limits>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "nf/core/fuzzy_system.h"
+#include "nf/identification/dataset.h"
+#include "nf/identification/learner.h"
+
+namespace nf {
+
+// Prints "<prefix>iteration 12: cost 3.4e+02 (0.12 s)" to `out` every `every` iterations. Never stops.
+class PrintLoss : public LearnerCallback {
+ public:
+  explicit PrintLoss(std::ostream* out, int every = 1, std::string prefix = "");
+  bool OnIteration(const IterationInfo& info) override;
+
+ private:
+  std::ostream* out_;
+  int every_;
+  std::string prefix_;
+};
+
+// Stops when the monitored cost has not improved for `patience` consecutive iterations (an
+// improvement must lower the best cost by more than `min_delta`, relative: best * (1 - min_delta)).
+// The monitored cost is 0.5 * MSE of info.model on `validation` if one is given (and the learner
+// exposes its model), otherwise the training cost info.cost. Keeps a copy of the best model seen
+// (best_model(); only when info.model is given) so that the caller can restore it.
+class EarlyStopAtMinLoss : public LearnerCallback {
+ public:
+  // `validation` (may be null) must outlive the callback.
+  explicit EarlyStopAtMinLoss(int patience = 5, const Dataset* validation = nullptr, double min_delta = 0.0);
+  bool OnIteration(const IterationInfo& info) override;
+
+  double best_cost() const { return best_cost_; }
+  int best_iteration() const { return best_iteration_; }
+  const std::optional<FuzzySystem>& best_model() const { return best_model_; }
+
+ private:
+  int patience_;
+  const Dataset* validation_;
+  double min_delta_;
+  double best_cost_ = std::numeric_limits<double>::infinity();
+  int best_iteration_ = -1;
+  int since_best_ = 0;
+  std::optional<FuzzySystem> best_model_;
+};
+
+}  // namespace nf
+
+#endif  // NF_IDENTIFICATION_CALLBACKS_H_
