@@ -26,7 +26,7 @@ Partition Partition::Uniform(std::string name, double lo, double hi, int n, Memb
   p.sets.reserve(n);
   for (int i = 0; i < n; ++i) {
     // The last centre is exactly hi (no accumulated rounding).
-    const double c = n == 1 ? 0.5 * (lo + hi) : (i == n - 1 ? hi : lo + i * spacing);
+    const double c = n == 1 ? 0.5 * (lo + hi) : (i == n - 1 ? hi : lo + i * (hi - lo) / (n - 1));
     if (shape == MembershipShape::kGaussian) {
       p.sets.push_back(MembershipFunction::Gaussian(c, width_fraction * spacing));
     } else {

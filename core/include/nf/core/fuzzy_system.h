@@ -64,7 +64,7 @@ class FuzzySystem {
  public:
   FuzzySystem() = default;
   // All conclusions start at 0. Throws InputError if a partition is invalid, names repeat, there are
-  // no inputs, or the number of rules exceeds 2^26.
+  // no inputs, there are more than 64 inputs, or the number of rules exceeds 2^26.
   FuzzySystem(std::vector<Partition> inputs, std::string output_name, TNorm t_norm = TNorm::kProduct);
 
   int num_inputs() const { return static_cast<int>(inputs_.size()); }
@@ -112,7 +112,8 @@ class FuzzySystem {
   // The reference implementation: loops over rules one by one with no separability tricks. For tests.
   double EvaluateNaive(std::span<const double> x) const;
 
-  // Exact equality of every parameter (bit for bit) and of names.
+  // Exact equality of every parameter (bit for bit; width_right of Gaussian sets, which is unused, is
+  // ignored), of names and of the t-norm.
   bool operator==(const FuzzySystem& other) const;
 
  private:
@@ -128,8 +129,28 @@ class FuzzySystem {
     bool enabled = false;
     double b0 = 0.0, inv_c = 1.0, delta = 0.0;  // z = (x - b0) / c, delta = spacing / c
     std::vector<double> q;                       // q_i = exp(-0.5 delta^2 (2i - 1))
+    double inv_spacing = 1.0;                    // 1 / spacing (nearest centre k = round((x - b0) / spacing))
+    bool unit_height = true;                     // every height is exactly 1
   };
   std::vector<UniformGaussianCache> uniform_;
+  // Offset of input j's sets in a flat array of all memberships (size num_inputs() + 1); multiples of 8.
+  std::vector<int> set_offsets_;
+  // Per input: every set is Gaussian; then centres, 1 / widths and log heights at set_offsets_.
+  std::vector<unsigned char> gaussian_input_;
+  bool all_gaussian_ = false;
+  std::vector<double> gaussian_center_, gaussian_inv_width_, gaussian_log_height_;
+  // Size of the scratch needed by the tensor contraction.
+  int contraction_size_ = 0;
+
+  // Memberships of input j at the clamped value x into mu[0, n_j). If `scalable` (product t-norm) they
+  // may be multiplied by a common positive factor so that the largest is about its height; returns true
+  // if the plain values would have underflowed (largest < 1e-300).
+  bool InputMemberships(int j, double x, bool scalable, double* mu) const;
+  // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles.
+  double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats) const;
+  // The rule used when every firing strength is 0: per input the set with the largest membership
+  // (log domain; for triangles outside their support the nearest one, in half-widths).
+  int FallbackRule(const double* x_clamped) const;
 };
 
 }  // namespace nf

@@ -19,6 +19,8 @@
 
 namespace nf {
 
+struct ExperimentKind;
+
 struct RunContext {
   std::string config_file;          // the config as the user named it
   std::filesystem::path out_dir;    // where the kind writes its files (a staging folder; the runner
@@ -28,6 +30,13 @@ struct RunContext {
   nlohmann::json metrics = nlohmann::json::object();  // the kind's measurements -> metrics.json
   // Files the kind wrote, relative to out_dir (for the manifest).
   std::vector<std::string> files;
+  // Wall times and other measurements that differ from run to run (seconds, e.g. {"fit_s": 0.8}):
+  // written to manifest.json, never to metrics.json, so that metrics stay byte-identical per seed.
+  nlohmann::json timing = nlohmann::json::object();
+  // Kinds searched before the built-in table (RunOptions::extra_kinds; tests), and how deep this run is
+  // nested inside other runs (RunNestedExperiment; a cycle of configs is an error).
+  const std::vector<ExperimentKind>* extra_kinds = nullptr;
+  int nesting_depth = 0;
 
   // out_dir / name, recorded in `files`.
   std::string Output(const std::string& name);

@@ -53,6 +53,14 @@ YAML::Node ResolveConfig(const std::string& config_path, const std::vector<std::
 // Applies one `a.b=value` override to `config` (creating maps along the path). Throws InputError.
 void ApplyOverride(const std::string& assignment, YAML::Node* config);
 
+// Sets `dotted_key` (e.g. "plant.mass", "claims.0.min") to `value` in `config`, creating maps along the
+// path. `where` names the origin in messages (e.g. "--set 'plant.mass=3'"). Throws InputError.
+void SetConfigValue(const std::string& dotted_key, const YAML::Node& value, YAML::Node* config,
+                    const std::string& where);
+
+// results/<config stem>.
+std::filesystem::path DefaultOutDir(const std::string& config_path);
+
 // Runs one config into options.out_dir (see above). Throws InputError for bad input and
 // std::runtime_error for failures; the destination is then unchanged.
 RunResult RunExperiment(const std::string& config_path, const RunOptions& options);
@@ -65,6 +73,10 @@ void RunExperimentFile(const std::string& config_path, const RunOptions& options
 // metrics.json and resolved_config.yaml there too; parent->files gains its files under `subdir/`.
 std::filesystem::path RunNestedExperiment(const std::string& config_path, const std::string& subdir,
                                           std::uint64_t seed, RunContext* parent);
+
+// A path named inside a config, resolved against that config's folder (absolute paths unchanged):
+// for kinds reading e.g. `model: fig15_model.json`.
+std::filesystem::path ResolveConfigPath(const RunContext& context, const std::string& path);
 
 // Evaluates a config's `claims:` list against metrics: a JSON array of
 // {claim, metric, min?, max?, measured, holds} (holds false with measured null for a missing metric).

@@ -3,6 +3,11 @@
 // Input names may be lagged columns written "name@k": the value of column `name` k rows earlier
 // (k >= 0; "name@0" is "name"). Rows lacking a lag (the first max-k rows) are dropped, so that a
 // dataset with lags max_lag has table.num_rows() - max_lag samples, sample i taken from row i + max_lag.
+//
+// Model input names must be identifiers (Partition::name), so a lagged input "name@k" (k > 0) is
+// called "name_lagk" in the Dataset and in the model ("CO2@1" -> "CO2_lag1"). Reading a model's inputs
+// back from a table (eval, free run) resolves "name_lagk" to column `name` lagged k rows unless the
+// table has a column literally called "name_lagk".
 #ifndef NF_IDENTIFICATION_DATASET_IO_H_
 #define NF_IDENTIFICATION_DATASET_IO_H_
 
@@ -27,8 +32,14 @@ struct LaggedName {
 };
 // Parses "name" or "name@k". Throws InputError for an empty name, a non-integer or negative k.
 LaggedName ParseLaggedName(const std::string& name);
+// "CO2@1" -> "CO2_lag1", "CO2@0" and "CO2" -> "CO2" (the model's input name).
+std::string LaggedInputIdentifier(const std::string& name);
+// The column and lag a model input name reads from `table` (see above). Throws InputError naming the
+// table and its columns if neither the name nor its un-lagged column exists.
+LaggedName ResolveModelInput(const std::string& model_input, const CsvTable& table);
 
-// The dataset of columns `inputs` (possibly lagged) and `output` (not lagged) of `table`.
+// The dataset of columns `inputs` (possibly lagged, "name@k") and `output` (not lagged) of `table`;
+// its input_names are LaggedInputIdentifier(inputs[j]).
 // Throws InputError naming the table's source for a missing column, no row left after the lags, or a
 // non-finite value.
 Dataset MakeDataset(const CsvTable& table, const std::vector<std::string>& inputs, const std::string& output);

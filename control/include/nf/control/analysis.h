@@ -1,0 +1,77 @@
+// Measurements on simulated (or recorded) runs: the static characteristic of a pump-speed sweep (Fig. 8),
+// the intervals where the pump turns but the piston stands still (Fig. 11), tracking errors per
+// direction (Fig. 10) and the amplitude ratio of a sinusoidal response (closed-loop bandwidth).
+// Everything here is computed from the outputs alone: nothing is taken from the plant's parameters.
+#ifndef NF_CONTROL_ANALYSIS_H_
+#define NF_CONTROL_ANALYSIS_H_
+
+#include <string>
+#include <vector>
+
+#include "nf/control/trace.h"
+
+namespace nf {
+
+// The piston-speed vs pump-speed characteristic measured on an up-and-down sweep.
+// On each branch (rising or falling speed reference) the dead zone is the speed interval of the run of
+// samples with |v| <= still_speed around ω = 0; only branches that cross from below -sweep_min_rpm to
+// above +sweep_min_rpm (or back) are used, and the edges are averaged over them.
+struct SweepCharacteristic {
+  bool valid = false;       // false if no complete branch of either kind was found (see message)
+  std::string message;
+  int rising_branches = 0, falling_branches = 0;
+  double rising_lower_rpm = 0.0;   // rising branch: speed where the retracting piston stops [rpm]
+  double rising_upper_rpm = 0.0;   // rising branch: speed where the piston starts extending [rpm]
+  double falling_upper_rpm = 0.0;  // falling branch: speed where the extending piston stops [rpm]
+  double falling_lower_rpm = 0.0;  // falling branch: speed where the piston starts retracting [rpm]
+  // Hysteresis of the edges [rpm], >= 0 when the breakaway needs more speed than the stop:
+  // rising_upper - falling_upper and rising_lower - falling_lower.
+  double hysteresis_upper_rpm = 0.0;
+  double hysteresis_lower_rpm = 0.0;
+  // Least-squares slopes dv/dω outside the dead zone (|ω| beyond the edges + slope_margin_rpm)
+  // [(m/s)/rpm], both > 0 for a sane plant.
+  double positive_slope = 0.0;
+  double negative_slope = 0.0;
+  // Mean piston speed at the extreme pump speeds (|ω| within 2 % of the extreme) [m/s].
+  double speed_at_max_omega = 0.0;
+  double speed_at_min_omega = 0.0;
+  // Largest |v_rising - v_falling| at the same pump speed outside the dead zone [m/s] (the hysteresis
+  // of the moving part of the curve), on a 50 rpm grid.
+  double max_branch_speed_gap = 0.0;
+};
+
+// omega: measured pump speed [rpm]; omega_ref: the sweep command [rpm] (gives the branch); v [m/s].
+SweepCharacteristic AnalyzeSweep(const std::vector<double>& omega, const std::vector<double>& omega_ref,
+                                 const std::vector<double>& v, double still_speed = 1e-4,
+                                 double sweep_min_rpm = 2000.0, double slope_margin_rpm = 300.0);
+
+// A time interval where the pump turns (|ω| >= turning_rpm) while the piston stands still (|v| <=
+// still_speed), lasting at least min_duration.
+struct StillInterval {
+  double t_begin = 0.0, t_end = 0.0;        // [s]
+  double omega_min = 0.0, omega_max = 0.0;  // pump speed range during the interval [rpm]
+};
+std::vector<StillInterval> FindStillIntervals(const Trace& trace, double turning_rpm = 50.0,
+                                              double still_speed = 1e-4, double min_duration = 0.01,
+                                              double t_start = 0.0);
+
+// Tracking error e = y_ref - y in % of the stroke, from t_start on; "rising"/"falling" split by the sign
+// of dy_ref/dt (samples with |dy_ref/dt| below 1 % of its maximum are left out of both).
+struct TrackingErrors {
+  double rms_percent = 0.0;
+  double max_abs_percent = 0.0;
+  double max_positive_percent = 0.0;  // largest e > 0 (piston behind while extending)
+  double max_negative_percent = 0.0;  // largest -e (piston behind while retracting), as a positive number
+  double rising_rms_percent = 0.0;
+  double falling_rms_percent = 0.0;
+};
+TrackingErrors AnalyzeTracking(const Trace& trace, double stroke, double t_start = 0.0);
+
+// Amplitude ratio |Y|/|U| at `frequency` [Hz] of two signals sampled at `t`, from least-squares fits of
+// a·sin + b·cos + c over t >= t_start.
+double AmplitudeRatio(const std::vector<double>& t, const std::vector<double>& u, const std::vector<double>& y,
+                      double frequency, double t_start);
+
+}  // namespace nf
+
+#endif  // NF_CONTROL_ANALYSIS_H_

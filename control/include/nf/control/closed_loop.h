@@ -1,0 +1,118 @@
+// The closed-loop harness: plant + sensors + sampled controller + reference, for a given duration, with a
+// zero-order hold between samples (the chapter's PC with A/D and D/A, Fig. 5). Also the config structs of
+// the plant, sensors, reference and controller, read strictly from YAML, for every kind that simulates.
+//
+// At each sample t_k = k T (k = 0 .. N-1, N = round(duration / T)):
+//   1. the sensors measure the true plant outputs,  2. the reference gives y_ref(t_k),
+//   3. controller->Step({t_k, y_ref, sensor y, v, omega}) gives the command,
+//   4. the trace records t_k, y_ref, the TRUE y, v, omega, p_load and the command,
+//   5. the plant integrates over T with the command held (T must be a multiple of the plant's step).
+//
+// YAML (the map handed to ReadClosedLoopConfig; every key optional, in-class defaults otherwise):
+//   duration: 20.0            # simulated time [s], > 0
+//   sampling_period: 0.001    # controller period T [s], > 0, a multiple of the plant's integration step
+//   plant:                    # ReadPlantConfig
+//     model: electro_hydraulic   # or: simple
+//     <any ElectroHydraulicParams / SimplePlantParams field>: value
+//   sensors: {<SensorConfig field>: value}
+//   reference: {type: sine, offset: 0.1, amplitude: 0.08, frequency: 0.25}   # ReadReferenceConfig
+// and, read separately by ReadControllerConfig (so that other controllers can use their own keys):
+//   controller: {type: proportional, gain: 7.0e4, saturation_rpm: 3000}
+//   controller: {type: open_loop, saturation_rpm: 3000, profile: {type: sine, offset: 0, amplitude: 2000, ...}}
+//
+// Errors are InputError naming file:line, the key, the value and the expectation: unknown keys, negative
+// masses or areas, stroke <= 0, a period that is not a multiple of the step, a reference leaving the stroke.
+#ifndef NF_CONTROL_CLOSED_LOOP_H_
+#define NF_CONTROL_CLOSED_LOOP_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "nf/control/controller.h"
+#include "nf/control/electro_hydraulic_params.h"
+#include "nf/control/plant.h"
+#include "nf/control/proportional_controller.h"
+#include "nf/control/reference.h"
+#include "nf/control/sensors.h"
+#include "nf/control/simple_plant.h"
+#include "nf/control/trace.h"
+#include "nf/core/yaml_reader.h"
+
+namespace nf {
+
+struct PlantConfig {
+  // "electro_hydraulic" (ElectroHydraulicPlant) or "simple" (SimplePlant).
+  std::string model = "electro_hydraulic";
+  ElectroHydraulicParams electro_hydraulic;
+  SimplePlantParams simple;
+
+  double stroke() const { return model == "simple" ? simple.stroke : electro_hydraulic.stroke; }
+  double integration_step() const {
+    return model == "simple" ? simple.integration_step : electro_hydraulic.integration_step;
+  }
+  double initial_position() const {
+    return model == "simple" ? simple.initial_position : electro_hydraulic.initial_position;
+  }
+};
+
+struct ControllerConfig {
+  // "proportional" or "open_loop".
+  std::string type = "proportional";
+  ProportionalControllerConfig proportional;  // gain, saturation_rpm
+  // open_loop: motor-speed profile [rpm] and saturation [rpm].
+  ReferenceConfig profile;
+  double open_loop_saturation_rpm = 3000.0;
+};
+
+struct ClosedLoopConfig {
+  PlantConfig plant;
+  SensorConfig sensors;
+  ReferenceConfig reference;
+  // Simulated time [s], > 0.
+  double duration = 20.0;
+  // Controller sampling period T [s], > 0, a multiple of plant.integration_step() (default 1 ms).
+  double sampling_period = 1e-3;
+};
+
+// Each reads the keys of the map it is given (for ReadPlantConfig: the `plant:` map itself) and checks
+// them (IsValid), throwing InputError at the offending key.
+PlantConfig ReadPlantConfig(YamlReader* reader);
+SensorConfig ReadSensorConfig(YamlReader* reader);
+ControllerConfig ReadControllerConfig(YamlReader* reader);
+// Reads duration, sampling_period, plant, sensors and reference from `reader` (see the YAML above), and
+// checks the cross-field rules: the period is a multiple of the step, the reference stays inside the
+// stroke over the duration (the reference's random parts drawn with `seed`, as RunClosedLoop will).
+ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed = 0);
+
+std::unique_ptr<Plant> MakePlant(const PlantConfig& config);
+// proportional -> ProportionalController; open_loop -> OpenLoopController (profile seeded with `seed`).
+std::unique_ptr<Controller> MakeController(const ControllerConfig& config, std::uint64_t seed = 0);
+
+// Seeds of the parts of a run, derived from the run's seed (distinct streams).
+std::uint64_t ReferenceSeed(std::uint64_t run_seed);
+std::uint64_t SensorSeed(std::uint64_t run_seed);
+
+struct ClosedLoopOptions {
+  // Run seed: the reference's random parts (unless the reference config has its own seed) and the
+  // sensor noise.
+  std::uint64_t seed = 0;
+  // Start from this plant state instead of plant.InitialState() (size must match).
+  const Eigen::VectorXd* initial_state = nullptr;
+  // If set, receives the plant state at the end.
+  Eigen::VectorXd* final_state = nullptr;
+};
+
+// Runs the loop (controller->Reset() first). Throws InputError if the period is not a multiple of the
+// plant's step or the config is invalid.
+Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, const ClosedLoopOptions& options);
+Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std::uint64_t seed = 0);
+// The same with prebuilt parts (the plant state starts at *state and ends there).
+Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& reference, Controller* controller,
+                    double duration, double sampling_period, Eigen::VectorXd* state);
+
+}  // namespace nf
+
+#endif  // NF_CONTROL_CLOSED_LOOP_H_

@@ -1,0 +1,124 @@
+// Every physical parameter of the simulated electro-hydraulic actuator (chapter section 5, Figs. 5-7), in
+// one place, with its unit and the reason for its value.
+//
+// The chapter reports what the rig does, not what it is made of (except the motor: 220 V / 1.2 N·m /
+// ±3000 rpm, and the circuit pressure of 40 bar). The values below are a starting set that reproduces
+// the reported behaviour: no piston motion at -700 rpm and +900 rpm, motion at -750 rpm and +950 rpm
+// (the asymmetric dead zone of Fig. 8), about +0.20 m/s and -0.23 m/s at ±3000 rpm, hysteresis at the
+// dead-zone edges, drift to one end of the stroke in open loop (Fig. 9) and a closed-loop bandwidth near
+// 1 Hz with the position gain 7.0e4 rpm/m. None of these numbers is written into the model: they emerge
+// from leakage, breakaway friction and the gravity load, and the tests measure them (see
+// tests/control/electro_hydraulic_plant_test.cc).
+//
+// Why a dead zone emerges. With the piston stuck, the pump flow D·ω only feeds the leakage C_L·p, so the
+// load pressure settles at p = D·ω / C_L. The piston breaks away once p·A beats the static friction
+// plus (extending) or minus (retracting) the gravity load:
+//   ω_+ = C_L (F_s + F_g) / (A_cap · D),   ω_- = -C_L (F_s - F_g) / (A_ann · D)
+// i.e. about +907 rpm and -706 rpm with the values below. Once moving, friction falls to the Coulomb
+// level, so the piston stops only at a smaller |ω| (about +790 / -577 rpm): the hysteresis. Above the
+// dead zone v ≈ (D·ω - C_L·p(v)) / A, with a different area per direction: the per-direction slopes.
+//
+// Units are SI unless the field name says otherwise (rpm for the speed limit).
+#ifndef NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
+#define NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
+
+#include <string>
+
+namespace nf {
+
+struct ElectroHydraulicParams {
+  // ---- PM synchronous motor and its electrical drive (Fig. 6) -------------------------------------
+  // Rotor plus pump inertia J [kg·m²], > 0. A small servo motor of 1.2 N·m class (~1e-4) plus the pump.
+  double motor_inertia = 1.5e-4;
+  // Viscous friction of motor and pump bearings B_m [N·m·s/rad], >= 0. Small: 6 mN·m at 3000 rpm.
+  double motor_viscous_friction = 2e-5;
+  // Time constant of the current (torque) loop τ_i [s], > 0. The inverter's current loop is modelled as
+  // a first-order lag; 0.5 ms is typical of an IGBT drive with a few kHz current bandwidth.
+  double current_loop_time_constant = 0.5e-3;
+  // Torque limit of the drive [N·m], > 0. The motor's rating (chapter: 220 V / 1.2 N·m / ±3000 rpm).
+  double torque_limit = 1.2;
+  // Speed limit [rpm], > 0: the speed reference is clamped to ±speed_limit_rpm (chapter: ±3000 rpm).
+  double speed_limit_rpm = 3000.0;
+  // Proportional gain of the speed PI regulator K_p [N·m·s/rad], > 0. Gives a speed-loop bandwidth of
+  // about K_p/J ≈ 190 rad/s (30 Hz), well above the 1 Hz position loop, as in a real drive.
+  double speed_kp = 0.028;
+  // Integral gain of the speed PI regulator K_i [N·m/rad], >= 0. Zero at K_i/K_p ≈ 46 rad/s, removing
+  // the steady speed error against the pump torque.
+  double speed_ki = 1.3;
+  // Anti-windup tracking time constant T_t [s], > 0 (back-calculation: the integrator is pulled back by
+  // (T_sat - T_unsat)/T_t while the torque saturates). 5 ms: fast against the PI zero, slow against h.
+  double anti_windup_time_constant = 5e-3;
+
+  // ---- Fixed-displacement pump (Fig. 7) ------------------------------------------------------------
+  // Displacement D [m³/rev], > 0. 2.0 cm³/rev: 1e-4 m³/s (6 L/min) at 3000 rpm, i.e. 0.32 m/s on the
+  // 20 mm bore before leakage; leakage brings it down to the reported 0.20 m/s.
+  double pump_displacement = 2.0e-6;
+  // Hydro-mechanical efficiency η_hm, in (0, 1]. Pump torque T_H = D/(2π) · p / η_hm.
+  double pump_efficiency_hm = 0.9;
+  // Leakage coefficient C_L [m³/(s·Pa)], >= 0: flow lost across the pump (internal plus external,
+  // laminar) q_L = C_L · p. This is what makes the dead zone: 2.2e-11 puts its edges near -700/+900 rpm.
+  double leakage_coefficient = 2.2e-11;
+  // Relief-valve cracking pressure [Pa], > 0 (chapter: the circuit operates at 40 bar).
+  double relief_pressure = 40e5;
+  // Relief-valve conductance above the cracking pressure [m³/(s·Pa)], > 0. 1e-10 (0.6 L/min per bar):
+  // stiff enough to clamp the pressure, soft enough for the explicit step (pole ≈ 8000 1/s).
+  double relief_conductance = 1e-10;
+
+  // ---- Lines and oil ----------------------------------------------------------------------------
+  // Oil and hose volume on each side of the piston V [m³], > 0. 20 cm³ per side.
+  double line_volume = 20e-6;
+  // Effective bulk modulus β [Pa], > 0. 0.8 GPa: mineral oil with some air and hose compliance.
+  // The load pressure obeys (V / 2β) dp/dt = D·ω/(2π) - C_L·p - q_relief - A(v)·v.
+  double bulk_modulus = 0.8e9;
+
+  // ---- Piston and load ----------------------------------------------------------------------------
+  // Bore (piston) diameter [m], > 0. Extending (v > 0) the pressure acts on the full bore area.
+  double bore_diameter = 0.020;
+  // Rod diameter [m], in [0, bore). Retracting (v < 0) the pressure acts on the annulus: 9 % smaller area,
+  // hence faster retraction for the same flow (the two slopes of Fig. 8).
+  double rod_diameter = 0.006;
+  // Moving mass of piston and rod [kg], > 0.
+  double piston_mass = 3.0;
+  // Inertial load connected to the piston (the chapter's F_x) [kg], >= 0.
+  double load_mass = 30.0;
+  // Constant external load force opposing extension [N] (e.g. a vertical load's weight), any sign.
+  // 63 N shifts the breakaway pressures apart: it widens the positive side of the dead zone and
+  // narrows the negative side, making the dead zone asymmetric (-700 / +900 rpm).
+  double gravity_load = 63.0;
+  // Static (breakaway) friction F_s [N], >= coulomb_friction. Seal friction of a small cylinder.
+  double static_friction = 369.0;
+  // Coulomb (sliding) friction F_c [N], >= 0. The drop F_s - F_c makes the edge hysteresis.
+  double coulomb_friction = 313.0;
+  // Stribeck velocity v_s [m/s], > 0: friction F_c + (F_s - F_c) exp(-(v/v_s)²) + b·v.
+  double stribeck_velocity = 5e-3;
+  // Viscous friction b [N·s/m], >= 0. 160 N at 0.2 m/s.
+  double viscous_friction = 800.0;
+  // Stroke [m], > 0: end stops at 0 and `stroke` (chapter: the piston course of 0.20 m).
+  double stroke = 0.20;
+  // End-stop stiffness [N/m], > 0, and damping [N·s/m], >= 0 (a spring-damper that only pushes).
+  double end_stop_stiffness = 1e7;
+  double end_stop_damping = 1e4;
+  // Speed below which a piston crossing zero speed is caught by stiction [m/s], > 0 (stick-slip scheme:
+  // a stuck piston has v = 0 exactly until |net force| exceeds F_s).
+  double stick_velocity = 1e-6;
+
+  // ---- Initial condition and integration ---------------------------------------------------------
+  // Initial piston position [m], in [0, stroke]. Mid-stroke.
+  double initial_position = 0.10;
+  // Fixed integration step h [s], > 0 (classic RK4). The fastest modes are the hydraulic resonance
+  // (≈ 80 Hz with the 30 kg load, ≈ 260 Hz without), the leakage pole (≈ 1800 1/s), the current loop
+  // (2000 1/s) and the end-stop contact; with h = 1e-4 s every |λ|·h < 0.9, inside RK4's stability
+  // region (2.78), and halving h changes the trajectories by less than the tolerance stated in the tests.
+  double integration_step = 1e-4;
+
+  // Derived quantities.
+  double cap_area() const;      // full bore area [m²]
+  double annulus_area() const;  // rod-side area [m²]
+  double moving_mass() const { return piston_mass + load_mass; }
+
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace nf
+
+#endif  // NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_

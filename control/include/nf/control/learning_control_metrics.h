@@ -1,0 +1,82 @@
+// Measurements of a square-wave tracking run (section 7.1, Figs. 17, 18, 20, 21), taken from the trace.
+//
+// The reference is cut into plateaus where y_ref is constant; a step is a sample-to-sample change of
+// |y_ref| > step_threshold_m. Plateau 0 starts at the first sample. A plateau is "upper" if its level is
+// above the midpoint of the lowest and highest plateau levels, "lower" otherwise. A plateau is complete
+// if a step ends it, or if it reaches the end of the trace and lasts at least as long as the shortest
+// step-terminated plateau (minus one sample); only complete plateaus enter the figures below.
+//
+// Per plateau:
+//   end_error_m   the signed error e = y_ref - y averaged over the last end_window_s of the plateau (the
+//                 offset the chapter's Fig. 17b / 18b / 21b show at the end of each half-period);
+//   overshoot_m   for a plateau entered by a step from level a to level b: max(0, max s (y - b)) over the
+//                 plateau with s = sign(b - a); overshoot_percent = 100 overshoot_m / |b - a|.
+// Per period (plateaus 2k and 2k+1, i.e. from the start of every other plateau, both complete):
+//   rms_error_m, and omega_p_rms_ratio = RMS(omega_p) / RMS(omega_ref) (falls as the feedforward takes
+//   over the command; NaN if RMS(omega_ref) = 0).
+#ifndef NF_CONTROL_LEARNING_CONTROL_METRICS_H_
+#define NF_CONTROL_LEARNING_CONTROL_METRICS_H_
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace nf {
+
+struct SquareWaveMetricsOptions {
+  // A change of y_ref larger than this between two samples is a step [m], > 0.
+  double step_threshold_m = 1e-6;
+  // The end-of-plateau error is the mean error over this last part of the plateau [s], >= 0 (0: the
+  // last sample only). Averaging removes the stick-slip hunting around the end value.
+  double end_window_s = 0.05;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct SquareWavePlateau {
+  double t_start = 0.0;  // [s] first sample
+  double t_end = 0.0;    // [s] last sample
+  double level_m = 0.0;
+  bool upper = false;
+  bool complete = false;
+  bool after_step = false;  // entered by a step (false for plateau 0)
+  double end_error_m = 0.0;
+  double overshoot_m = 0.0;
+  double overshoot_percent = 0.0;
+  int first = 0, last = 0;  // sample indices, inclusive
+};
+
+struct SquareWavePeriod {
+  double t_start = 0.0, t_end = 0.0;  // [s]
+  double rms_error_m = 0.0;
+  double omega_p_rms_ratio = 0.0;
+};
+
+struct SquareWaveAnalysis {
+  std::vector<SquareWavePlateau> plateaus;  // every plateau, complete or not
+  std::vector<SquareWavePeriod> periods;
+
+  // Median |end_error_m| over the complete plateaus of one side (NaN if there are none): the
+  // "P-only figure" of Fig. 17.
+  double MedianAbsEndError(bool upper) const;
+  // The time after which the offset is gone: find the first complete plateau p such that every complete
+  // plateau from p on has |end_error_m| < fraction x reference of its side (upper_ref / lower_ref); the
+  // result is the last time inside p at which |e| >= that threshold (p's start if there is none).
+  // nullopt if no such plateau exists (the offset never stays removed) or there are no complete plateaus.
+  std::optional<double> OffsetRemovedTime(std::span<const double> t, std::span<const double> y_ref,
+                                          std::span<const double> y, double upper_ref, double lower_ref,
+                                          double fraction) const;
+};
+
+// All spans have the same length >= 2 and t increases. Throws InputError otherwise.
+SquareWaveAnalysis AnalyzeSquareWave(std::span<const double> t, std::span<const double> y_ref,
+                                     std::span<const double> y, std::span<const double> omega_p,
+                                     std::span<const double> omega_ref, const SquareWaveMetricsOptions& options);
+
+// RMS of a - b over [first, last] (b may be empty: RMS of a).
+double RmsOf(std::span<const double> a, std::span<const double> b, int first, int last);
+
+}  // namespace nf
+
+#endif  // NF_CONTROL_LEARNING_CONTROL_METRICS_H_

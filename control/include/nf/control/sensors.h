@@ -1,0 +1,73 @@
+// The sensor set the controller sees (the chapter's A/D converters): piston position with quantisation
+// and Gaussian noise, piston speed by filtered differentiation of the measured position or as a noisy
+// measurement, and motor speed with Gaussian noise. Sampled at the controller period; seeded.
+//
+// @system
+// name: Sensors
+// input_ports:
+// - y [m], v [m/s], omega [rpm]  (true plant outputs)
+// output_ports:
+// - y [m], v [m/s], omega [rpm]  (measured)
+// @endsystem
+#ifndef NF_CONTROL_SENSORS_H_
+#define NF_CONTROL_SENSORS_H_
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "nf/control/plant.h"
+
+namespace nf {
+
+struct SensorConfig {
+  // Position quantisation step [m], >= 0 (0: none). 5 µm: a 16-bit reading of the 0.2 m stroke (3 µm),
+  // rounded up.
+  double position_resolution = 5e-6;
+  // Standard deviation of the Gaussian position noise [m], >= 0.
+  double position_noise_std = 1e-5;
+  // How the piston speed is obtained: "derivative" (first-order filtered difference of the measured
+  // position) or "measured" (true speed plus Gaussian noise, e.g. a velocity transducer).
+  std::string velocity_mode = "derivative";
+  // Cut-off frequency of the differentiation filter [Hz], > 0 ("derivative" mode).
+  double velocity_filter_cutoff_hz = 30.0;
+  // Standard deviation of the speed noise [m/s], >= 0 ("measured" mode).
+  double velocity_noise_std = 1e-3;
+  // Standard deviation of the motor-speed noise [rpm], >= 0 (the drive's encoder/resolver output).
+  double omega_noise_std = 1.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct SensorReading {
+  double y = 0.0;      // [m]
+  double v = 0.0;      // [m/s]
+  double omega = 0.0;  // [rpm]
+};
+
+class Sensors {
+ public:
+  // `sample_period` [s] > 0 is the period between Measure() calls. Throws InputError for a bad config.
+  Sensors(const SensorConfig& config, double sample_period, std::uint64_t seed);
+  // Back to the state after construction (same noise sequence).
+  void Reset();
+  // One sample of the true outputs.
+  SensorReading Measure(const PlantOutputs& truth);
+
+  const SensorConfig& config() const { return config_; }
+
+ private:
+  SensorConfig config_;
+  double period_;
+  std::uint64_t seed_;
+  bool derivative_;
+  double filter_decay_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_;
+  bool first_ = true;
+  double last_y_ = 0.0, v_filtered_ = 0.0;
+};
+
+}  // namespace nf
+
+#endif  // NF_CONTROL_SENSORS_H_

@@ -1,0 +1,82 @@
+// A fast, simple stand-in for the electro-hydraulic actuator: the static characteristic of Fig. 8 written
+// as a block diagram, without any physics behind it. Used by fast tests and to show how much the
+// physical model (ElectroHydraulicPlant) matters.
+//
+// @system
+// name: SimplePlant
+// input_ports:
+// - omega_ref [rpm]  (clamped to ±speed_limit_rpm; zero-order hold)
+// output_ports:
+// - y [m], v [m/s], omega [rpm], p_load [bar] (always 0: no hydraulics here)
+// @endsystem
+//
+// Blocks, in order:
+//   motor:      τ_m dω/dt = sat(ω_ref) - ω                         (first-order lag, exact discretisation)
+//   backlash:   ω_b = clamp(ω_b, ω - w/2, ω + w/2)                  (play operator: the hysteresis)
+//   dead zone:  v* = g_+ (ω_b - ω_+) if ω_b > ω_+;  g_- (ω_b - ω_-) if ω_b < ω_-;  0 otherwise
+//   piston:     τ_v dv/dt = v* - v,  dy/dt = v,  y clamped to [0, stroke] (v = 0 against a limit)
+// With backlash the rising branch starts moving at ω_+ + w/2 and the falling branch stops at ω_+ - w/2.
+//
+// State vector: omega [rpm], backlash [rpm], v [m/s], y [m].
+#ifndef NF_CONTROL_SIMPLE_PLANT_H_
+#define NF_CONTROL_SIMPLE_PLANT_H_
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nf/control/plant.h"
+
+namespace nf {
+
+struct SimplePlantParams {
+  // Motor-speed lag τ_m [s], > 0 (the closed speed loop of the drive).
+  double motor_time_constant = 0.01;
+  // Speed limit [rpm], > 0.
+  double speed_limit_rpm = 3000.0;
+  // Centres of the dead-zone edges [rpm]: lower < 0 < upper. Defaults: the centres of the edges measured
+  // on the ElectroHydraulicPlant's sweep (rising/falling branch: -577/-706 and +907/+790 rpm).
+  double dead_zone_lower_rpm = -640.0;
+  double dead_zone_upper_rpm = 850.0;
+  // Backlash (play) width [rpm], >= 0: the hysteresis of the edges.
+  double backlash_width_rpm = 120.0;
+  // Slopes outside the dead zone [(m/s)/rpm], > 0: 0.2 m/s at +3000 rpm, 0.23 m/s at -3000 rpm.
+  double gain_positive = 9.3e-5;
+  double gain_negative = 9.8e-5;
+  // Piston-speed lag τ_v [s], > 0 (the hydraulic dynamics lumped into one lag).
+  double velocity_time_constant = 0.005;
+  // Stroke [m], > 0, and initial position [m], in [0, stroke].
+  double stroke = 0.20;
+  double initial_position = 0.10;
+  // Integration step [s], > 0 (the lags are discretised exactly, so the step only sets the time grid).
+  double integration_step = 1e-3;
+
+  bool IsValid(std::string* error) const;
+};
+
+class SimplePlant final : public Plant {
+ public:
+  enum StateIndex { kOmega = 0, kBacklash, kVelocity, kPosition, kNumStates };
+
+  // Throws InputError if !params.IsValid().
+  explicit SimplePlant(const SimplePlantParams& params);
+
+  std::string name() const override { return "simple"; }
+  std::vector<std::string> state_names() const override;
+  Eigen::VectorXd InitialState() const override;
+  double integration_step() const override { return params_.integration_step; }
+  double stroke() const override { return params_.stroke; }
+  void Advance(double omega_ref, double dt, Eigen::VectorXd* state) const override;
+  PlantOutputs Outputs(const Eigen::VectorXd& state) const override;
+
+  const SimplePlantParams& params() const { return params_; }
+
+ private:
+  SimplePlantParams params_;
+  double motor_decay_, velocity_decay_;  // exp(-h/τ)
+};
+
+}  // namespace nf
+
+#endif  // NF_CONTROL_SIMPLE_PLANT_H_

@@ -1,0 +1,40 @@
+// The record of a closed-loop (or open-loop) run, one row per controller sample.
+//
+// CSV columns, exactly and in this order (Trace::Columns()):
+//   t [s], y_ref [m], y [m], v [m/s], omega_ref [rpm], omega [rpm], omega_p [rpm], omega_comp [rpm],
+//   p_load [bar]
+// y, v, omega and p_load are the true plant values at the sampling instant t; omega_ref, omega_p and
+// omega_comp are the command computed at t and held until t + T. The sensor values the controller saw
+// are kept too (y_sensor, v_sensor, omega_sensor) for the training-data files of Fig. 13.
+#ifndef NF_CONTROL_TRACE_H_
+#define NF_CONTROL_TRACE_H_
+
+#include <string>
+#include <vector>
+
+#include "nf/core/csv_table.h"
+
+namespace nf {
+
+struct Trace {
+  std::vector<double> t, y_ref, y, v, omega_ref, omega, omega_p, omega_comp, p_load;
+  std::vector<double> y_sensor, v_sensor, omega_sensor;
+
+  int size() const { return static_cast<int>(t.size()); }
+  void Reserve(int n);
+
+  // {"t","y_ref","y","v","omega_ref","omega","omega_p","omega_comp","p_load"}.
+  static const std::vector<std::string>& Columns();
+  // The nine columns above.
+  CsvTable ToTable() const;
+  // Atomic write of ToTable().
+  void WriteCsv(const std::string& path) const;
+  // Training-data layout: t, y_ref, omega, v, y with the SENSOR values (Fig. 13, section 5.1).
+  CsvTable SensorTable() const;
+  // Reads a trace CSV (the nine columns, any extra columns ignored; sensor vectors left empty).
+  static Trace FromTable(const CsvTable& table);
+};
+
+}  // namespace nf
+
+#endif  // NF_CONTROL_TRACE_H_

@@ -1,0 +1,223 @@
+#include "nf/control/closed_loop.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "config_util.h"
+#include "nf/control/electro_hydraulic_plant.h"
+#include "nf/control/open_loop_controller.h"
+#include "nf/core/check.h"
+
+namespace nf {
+namespace {
+using control_internal::FailFromIsValid;
+
+#define NF_READ_FIELD(reader, config, field) (reader)->Read(#field, &(config).field)
+
+void ReadElectroHydraulic(YamlReader* r, ElectroHydraulicParams* p) {
+  NF_READ_FIELD(r, *p, motor_inertia);
+  NF_READ_FIELD(r, *p, motor_viscous_friction);
+  NF_READ_FIELD(r, *p, current_loop_time_constant);
+  NF_READ_FIELD(r, *p, torque_limit);
+  NF_READ_FIELD(r, *p, speed_limit_rpm);
+  NF_READ_FIELD(r, *p, speed_kp);
+  NF_READ_FIELD(r, *p, speed_ki);
+  NF_READ_FIELD(r, *p, anti_windup_time_constant);
+  NF_READ_FIELD(r, *p, pump_displacement);
+  NF_READ_FIELD(r, *p, pump_efficiency_hm);
+  NF_READ_FIELD(r, *p, leakage_coefficient);
+  NF_READ_FIELD(r, *p, relief_pressure);
+  NF_READ_FIELD(r, *p, relief_conductance);
+  NF_READ_FIELD(r, *p, line_volume);
+  NF_READ_FIELD(r, *p, bulk_modulus);
+  NF_READ_FIELD(r, *p, bore_diameter);
+  NF_READ_FIELD(r, *p, rod_diameter);
+  NF_READ_FIELD(r, *p, piston_mass);
+  NF_READ_FIELD(r, *p, load_mass);
+  NF_READ_FIELD(r, *p, gravity_load);
+  NF_READ_FIELD(r, *p, static_friction);
+  NF_READ_FIELD(r, *p, coulomb_friction);
+  NF_READ_FIELD(r, *p, stribeck_velocity);
+  NF_READ_FIELD(r, *p, viscous_friction);
+  NF_READ_FIELD(r, *p, stroke);
+  NF_READ_FIELD(r, *p, end_stop_stiffness);
+  NF_READ_FIELD(r, *p, end_stop_damping);
+  NF_READ_FIELD(r, *p, stick_velocity);
+  NF_READ_FIELD(r, *p, initial_position);
+  NF_READ_FIELD(r, *p, integration_step);
+}
+
+void ReadSimple(YamlReader* r, SimplePlantParams* p) {
+  NF_READ_FIELD(r, *p, motor_time_constant);
+  NF_READ_FIELD(r, *p, speed_limit_rpm);
+  NF_READ_FIELD(r, *p, dead_zone_lower_rpm);
+  NF_READ_FIELD(r, *p, dead_zone_upper_rpm);
+  NF_READ_FIELD(r, *p, backlash_width_rpm);
+  NF_READ_FIELD(r, *p, gain_positive);
+  NF_READ_FIELD(r, *p, gain_negative);
+  NF_READ_FIELD(r, *p, velocity_time_constant);
+  NF_READ_FIELD(r, *p, stroke);
+  NF_READ_FIELD(r, *p, initial_position);
+  NF_READ_FIELD(r, *p, integration_step);
+}
+
+bool IsMultiple(double period, double step) {
+  const double n = std::round(period / step);
+  return n >= 1.0 && std::abs(n * step - period) <= 1e-9 * period;
+}
+}  // namespace
+
+PlantConfig ReadPlantConfig(YamlReader* reader) {
+  PlantConfig c;
+  reader->ReadChoice("model", {"electro_hydraulic", "simple"}, &c.model);
+  std::string error;
+  if (c.model == "simple") {
+    ReadSimple(reader, &c.simple);
+    if (!c.simple.IsValid(&error)) FailFromIsValid(reader, error);
+  } else {
+    ReadElectroHydraulic(reader, &c.electro_hydraulic);
+    if (!c.electro_hydraulic.IsValid(&error)) FailFromIsValid(reader, error);
+  }
+  return c;
+}
+
+SensorConfig ReadSensorConfig(YamlReader* reader) {
+  SensorConfig c;
+  NF_READ_FIELD(reader, c, position_resolution);
+  NF_READ_FIELD(reader, c, position_noise_std);
+  reader->ReadChoice("velocity_mode", {"derivative", "measured"}, &c.velocity_mode);
+  NF_READ_FIELD(reader, c, velocity_filter_cutoff_hz);
+  NF_READ_FIELD(reader, c, velocity_noise_std);
+  NF_READ_FIELD(reader, c, omega_noise_std);
+  std::string error;
+  if (!c.IsValid(&error)) FailFromIsValid(reader, error);
+  return c;
+}
+
+ControllerConfig ReadControllerConfig(YamlReader* reader) {
+  ControllerConfig c;
+  reader->ReadChoice("type", {"open_loop", "proportional"}, &c.type);
+  std::string error;
+  if (c.type == "proportional") {
+    NF_READ_FIELD(reader, c.proportional, gain);
+    NF_READ_FIELD(reader, c.proportional, saturation_rpm);
+    if (!c.proportional.IsValid(&error)) FailFromIsValid(reader, error);
+  } else {
+    reader->Read("saturation_rpm", &c.open_loop_saturation_rpm);
+    if (!(c.open_loop_saturation_rpm > 0.0)) reader->Fail("saturation_rpm", "expected > 0");
+    if (!reader->Has("profile")) reader->Fail("profile", "expected a motor-speed profile (a reference map in rpm)");
+    YamlReader profile = reader->Child("profile");
+    c.profile = ReadReferenceConfig(&profile);
+  }
+  return c;
+}
+
+std::uint64_t ReferenceSeed(std::uint64_t run_seed) { return control_internal::Mix(run_seed, 0x5245465FULL); }
+std::uint64_t SensorSeed(std::uint64_t run_seed) { return control_internal::Mix(run_seed, 0x53454E53ULL); }
+
+ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed) {
+  ClosedLoopConfig c;
+  reader->Read("duration", &c.duration);
+  if (!(c.duration > 0.0)) reader->Fail("duration", "expected > 0 s");
+  reader->Read("sampling_period", &c.sampling_period);
+  if (!(c.sampling_period > 0.0)) reader->Fail("sampling_period", "expected > 0 s");
+  YamlReader plant = reader->Child("plant");
+  c.plant = ReadPlantConfig(&plant);
+  if (!IsMultiple(c.sampling_period, c.plant.integration_step())) {
+    std::ostringstream msg;
+    msg << "expected a positive multiple of the plant's integration step " << c.plant.integration_step() << " s";
+    reader->Fail("sampling_period", msg.str());
+  }
+  YamlReader sensors = reader->Child("sensors");
+  c.sensors = ReadSensorConfig(&sensors);
+  YamlReader reference = reader->Child("reference");
+  c.reference = ReadReferenceConfig(&reference);
+  const Reference built(c.reference, ReferenceSeed(seed));
+  std::ostringstream what;
+  what << "the stroke";
+  CheckReferenceInside(built, 0.0, c.plant.stroke(), c.duration, c.sampling_period, what.str() + " [m]", &reference);
+  return c;
+}
+
+std::unique_ptr<Plant> MakePlant(const PlantConfig& config) {
+  if (config.model == "simple") return std::make_unique<SimplePlant>(config.simple);
+  NF_THROW_UNLESS(config.model == "electro_hydraulic",
+                  "MakePlant(): model = '" << config.model << "', expected 'electro_hydraulic' or 'simple'");
+  return std::make_unique<ElectroHydraulicPlant>(config.electro_hydraulic);
+}
+
+std::unique_ptr<Controller> MakeController(const ControllerConfig& config, std::uint64_t seed) {
+  if (config.type == "open_loop") {
+    return std::make_unique<OpenLoopController>(Reference(config.profile, ReferenceSeed(seed)),
+                                                config.open_loop_saturation_rpm);
+  }
+  NF_THROW_UNLESS(config.type == "proportional",
+                  "MakeController(): type = '" << config.type << "', expected 'proportional' or 'open_loop'");
+  return std::make_unique<ProportionalController>(config.proportional);
+}
+
+Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& reference, Controller* controller,
+                    double duration, double sampling_period, Eigen::VectorXd* state) {
+  NF_DEMAND(sensors != nullptr && controller != nullptr && state != nullptr);
+  NF_THROW_UNLESS(sampling_period > 0.0 && IsMultiple(sampling_period, plant.integration_step()),
+                  "RunClosedLoop(): sampling_period = " << sampling_period
+                                                        << " s, expected a positive multiple of the plant's "
+                                                           "integration step "
+                                                        << plant.integration_step() << " s");
+  NF_THROW_UNLESS(duration > 0.0, "RunClosedLoop(): duration = " << duration << " s, expected > 0");
+  const long n = std::lround(duration / sampling_period);
+  Trace trace;
+  trace.Reserve(static_cast<int>(n));
+  for (long k = 0; k < n; ++k) {
+    const double t = k * sampling_period;
+    const PlantOutputs truth = plant.Outputs(*state);
+    const SensorReading seen = sensors->Measure(truth);
+    ControllerInput in;
+    in.t = t;
+    in.y_ref = reference.Value(t);
+    in.y = seen.y;
+    in.v = seen.v;
+    in.omega = seen.omega;
+    const ControllerOutput out = controller->Step(in);
+    trace.t.push_back(t);
+    trace.y_ref.push_back(in.y_ref);
+    trace.y.push_back(truth.y);
+    trace.v.push_back(truth.v);
+    trace.omega_ref.push_back(out.omega_ref);
+    trace.omega.push_back(truth.omega);
+    trace.omega_p.push_back(out.omega_p);
+    trace.omega_comp.push_back(out.omega_comp);
+    trace.p_load.push_back(truth.p_load);
+    trace.y_sensor.push_back(seen.y);
+    trace.v_sensor.push_back(seen.v);
+    trace.omega_sensor.push_back(seen.omega);
+    plant.Advance(out.omega_ref, sampling_period, state);
+  }
+  return trace;
+}
+
+Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, const ClosedLoopOptions& options) {
+  NF_DEMAND(controller != nullptr);
+  const std::unique_ptr<Plant> plant = MakePlant(config.plant);
+  Sensors sensors(config.sensors, config.sampling_period, SensorSeed(options.seed));
+  const Reference reference(config.reference, ReferenceSeed(options.seed));
+  Eigen::VectorXd state = plant->InitialState();
+  if (options.initial_state != nullptr) {
+    NF_THROW_UNLESS(options.initial_state->size() == state.size(),
+                    "RunClosedLoop(): initial state has " << options.initial_state->size() << " entries, expected "
+                                                          << state.size() << " for plant " << plant->name());
+    state = *options.initial_state;
+  }
+  controller->Reset();
+  Trace trace = RunClosedLoop(*plant, &sensors, reference, controller, config.duration, config.sampling_period, &state);
+  if (options.final_state != nullptr) *options.final_state = state;
+  return trace;
+}
+
+Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std::uint64_t seed) {
+  ClosedLoopOptions options;
+  options.seed = seed;
+  return RunClosedLoop(config, controller, options);
+}
+
+}  // namespace nf

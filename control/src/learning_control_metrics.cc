@@ -1,0 +1,134 @@
+#include "nf/control/learning_control_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "nf/core/check.h"
+#include "nf/core/options.h"
+
+namespace nf {
+
+bool SquareWaveMetricsOptions::IsValid(std::string* error) const {
+  NF_OPTION_GT(step_threshold_m, 0.0);
+  NF_OPTION_GE(end_window_s, 0.0);
+  return true;
+}
+
+double RmsOf(std::span<const double> a, std::span<const double> b, int first, int last) {
+  double sum = 0.0;
+  for (int i = first; i <= last; ++i) {
+    const double d = b.empty() ? a[i] : a[i] - b[i];
+    sum += d * d;
+  }
+  return last >= first ? std::sqrt(sum / (last - first + 1)) : 0.0;
+}
+
+SquareWaveAnalysis AnalyzeSquareWave(std::span<const double> t, std::span<const double> y_ref,
+                                     std::span<const double> y, std::span<const double> omega_p,
+                                     std::span<const double> omega_ref, const SquareWaveMetricsOptions& options) {
+  std::string error;
+  NF_THROW_UNLESS(options.IsValid(&error), "AnalyzeSquareWave(): " << error);
+  const std::size_t n = t.size();
+  NF_THROW_UNLESS(n >= 2 && y_ref.size() == n && y.size() == n && omega_p.size() == n && omega_ref.size() == n,
+                  "AnalyzeSquareWave(): columns of different lengths or fewer than 2 samples (t has " << n << ")");
+  for (std::size_t i = 1; i < n; ++i) {
+    NF_THROW_UNLESS(t[i] > t[i - 1], "AnalyzeSquareWave(): t does not increase at sample " << i);
+  }
+  SquareWaveAnalysis out;
+  int start = 0;
+  for (int i = 1; i <= static_cast<int>(n); ++i) {
+    if (i == static_cast<int>(n) || std::abs(y_ref[i] - y_ref[i - 1]) > options.step_threshold_m) {
+      SquareWavePlateau p;
+      p.first = start;
+      p.last = i - 1;
+      p.t_start = t[start];
+      p.t_end = t[i - 1];
+      p.level_m = y_ref[i - 1];
+      p.after_step = start > 0;
+      p.complete = i < static_cast<int>(n);
+      out.plateaus.push_back(p);
+      start = i;
+    }
+  }
+  double shortest = std::numeric_limits<double>::infinity();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& p : out.plateaus) {
+    if (p.complete) shortest = std::min(shortest, p.t_end - p.t_start);
+    lo = std::min(lo, p.level_m);
+    hi = std::max(hi, p.level_m);
+  }
+  const double dt = t[1] - t[0];
+  SquareWavePlateau& final_plateau = out.plateaus.back();
+  if (std::isfinite(shortest) && final_plateau.t_end - final_plateau.t_start >= shortest - 1.5 * dt) {
+    final_plateau.complete = true;
+  }
+  const double mid = 0.5 * (lo + hi);
+  for (std::size_t k = 0; k < out.plateaus.size(); ++k) {
+    SquareWavePlateau& p = out.plateaus[k];
+    p.upper = p.level_m > mid;
+    double sum = 0.0;
+    int count = 0;
+    for (int i = p.last; i >= p.first && (count == 0 || t[p.last] - t[i] <= options.end_window_s); --i) {
+      sum += y_ref[i] - y[i];
+      ++count;
+    }
+    p.end_error_m = sum / count;
+    if (p.after_step) {
+      const double a = out.plateaus[k - 1].level_m, b = p.level_m;
+      const double s = b > a ? 1.0 : -1.0;
+      double worst = 0.0;
+      for (int i = p.first; i <= p.last; ++i) worst = std::max(worst, s * (y[i] - b));
+      p.overshoot_m = worst;
+      p.overshoot_percent = 100.0 * worst / std::abs(b - a);
+    }
+  }
+  for (std::size_t k = 0; k + 1 < out.plateaus.size(); k += 2) {
+    const SquareWavePlateau& a = out.plateaus[k];
+    const SquareWavePlateau& b = out.plateaus[k + 1];
+    if (!a.complete || !b.complete) break;
+    SquareWavePeriod period;
+    period.t_start = a.t_start;
+    period.t_end = b.t_end;
+    period.rms_error_m = RmsOf(y_ref, y, a.first, b.last);
+    const double ref = RmsOf(omega_ref, {}, a.first, b.last);
+    period.omega_p_rms_ratio =
+        ref > 0.0 ? RmsOf(omega_p, {}, a.first, b.last) / ref : std::numeric_limits<double>::quiet_NaN();
+    out.periods.push_back(period);
+  }
+  return out;
+}
+
+double SquareWaveAnalysis::MedianAbsEndError(bool upper) const {
+  std::vector<double> e;
+  for (const auto& p : plateaus) {
+    if (p.complete && p.upper == upper) e.push_back(std::abs(p.end_error_m));
+  }
+  if (e.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(e.begin(), e.end());
+  const std::size_t m = e.size() / 2;
+  return e.size() % 2 == 1 ? e[m] : 0.5 * (e[m - 1] + e[m]);
+}
+
+std::optional<double> SquareWaveAnalysis::OffsetRemovedTime(std::span<const double> t,
+                                                            std::span<const double> y_ref,
+                                                            std::span<const double> y, double upper_ref,
+                                                            double lower_ref, double fraction) const {
+  auto threshold = [&](const SquareWavePlateau& p) { return fraction * (p.upper ? upper_ref : lower_ref); };
+  int first_good = -1;
+  for (int k = static_cast<int>(plateaus.size()) - 1; k >= 0; --k) {
+    const SquareWavePlateau& p = plateaus[k];
+    if (!p.complete) continue;
+    if (!(std::abs(p.end_error_m) < threshold(p))) break;
+    first_good = k;
+  }
+  if (first_good < 0) return std::nullopt;
+  const SquareWavePlateau& p = plateaus[first_good];
+  const double thr = threshold(p);
+  for (int i = p.last; i >= p.first; --i) {
+    if (std::abs(y_ref[i] - y[i]) >= thr) return t[i];
+  }
+  return p.t_start;
+}
+
+}  // namespace nf

@@ -1,0 +1,29 @@
+#include "nf/control/proportional_controller.h"
+
+#include <algorithm>
+
+#include "nf/core/check.h"
+#include "nf/core/options.h"
+
+namespace nf {
+
+bool ProportionalControllerConfig::IsValid(std::string* error) const {
+  NF_OPTION_GT(gain, 0.0);
+  NF_OPTION_GT(saturation_rpm, 0.0);
+  return true;
+}
+
+ProportionalController::ProportionalController(const ProportionalControllerConfig& config) : config_(config) {
+  std::string error;
+  NF_THROW_UNLESS(config_.IsValid(&error), "ProportionalController: invalid config: " << error);
+}
+
+ControllerOutput ProportionalController::Step(const ControllerInput& input) {
+  ControllerOutput out;
+  out.omega_ref = std::clamp(config_.gain * (input.y_ref - input.y), -config_.saturation_rpm, config_.saturation_rpm);
+  out.omega_p = out.omega_ref;
+  out.omega_comp = 0.0;
+  return out;
+}
+
+}  // namespace nf

@@ -1,0 +1,210 @@
+#include "nf/control/reference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+
+#include "config_util.h"
+#include "nf/core/check.h"
+#include "nf/core/csv_table.h"
+#include "nf/core/options.h"
+
+namespace nf {
+namespace {
+using control_internal::FailFromIsValid;
+using control_internal::SplitMix64;
+
+const std::vector<std::string>& Types() {
+  static const std::vector<std::string> types = {"constant", "csv",   "multi_sine", "prbs",
+                                                 "sine",     "square", "steps",     "triangle"};
+  return types;
+}
+
+bool IsPeriodic(const std::string& type) { return type == "sine" || type == "square" || type == "triangle"; }
+}  // namespace
+
+bool ReferenceConfig::IsValid(std::string* error) const {
+  NF_OPTION_CHECK(std::find(Types().begin(), Types().end(), type) != Types().end(),
+                  "type = '" + type + "', expected one of constant, csv, multi_sine, prbs, sine, square, steps, triangle");
+  if (IsPeriodic(type) || type == "prbs") NF_OPTION_GE(amplitude, 0.0);
+  if (IsPeriodic(type)) NF_OPTION_GT(frequency, 0.0);
+  if (type == "prbs") NF_OPTION_GT(bit_period, 0.0);
+  if (type == "multi_sine") {
+    NF_OPTION_GE(components, 1);
+    NF_OPTION_CHECK(amplitude_range.size() == 2 && amplitude_range[0] >= 0.0 && amplitude_range[0] <= amplitude_range[1],
+                    "amplitude_range = [...], expected [lo, hi] with 0 <= lo <= hi");
+    NF_OPTION_CHECK(frequency_range.size() == 2 && frequency_range[0] >= 0.0 && frequency_range[0] <= frequency_range[1],
+                    "frequency_range = [...], expected [lo, hi] with 0 <= lo <= hi");
+    NF_OPTION_GE(max_total_amplitude, 0.0);
+  }
+  if (type == "steps") {
+    NF_OPTION_CHECK(!values.empty() && values.size() == times.size(),
+                    "values = [...], expected a non-empty list as long as times");
+    NF_OPTION_CHECK(std::is_sorted(times.begin(), times.end()), "times = [...], expected non-decreasing times");
+  }
+  if (type == "csv") NF_OPTION_CHECK(!file.empty(), "file = '', expected a CSV file name");
+  return true;
+}
+
+ReferenceConfig ReadReferenceConfig(YamlReader* reader) {
+  ReferenceConfig c;
+  reader->ReadChoice("type", Types(), &c.type);
+  const std::string& type = c.type;
+  if (type == "constant") reader->Read("value", &c.value);
+  if (IsPeriodic(type) || type == "multi_sine" || type == "prbs") reader->Read("offset", &c.offset);
+  if (IsPeriodic(type) || type == "prbs") reader->Read("amplitude", &c.amplitude);
+  if (IsPeriodic(type)) {
+    reader->Read("frequency", &c.frequency);
+    reader->Read("phase", &c.phase);
+  }
+  if (type == "multi_sine") {
+    reader->Read("components", &c.components);
+    reader->Read("amplitude_range", &c.amplitude_range);
+    reader->Read("frequency_range", &c.frequency_range);
+    reader->Read("max_total_amplitude", &c.max_total_amplitude);
+  }
+  if (type == "steps") {
+    reader->Require("times", &c.times);
+    reader->Require("values", &c.values);
+  }
+  if (type == "prbs") reader->Read("bit_period", &c.bit_period);
+  if (type == "multi_sine" || type == "prbs") {
+    if (reader->Has("seed")) {
+      std::uint64_t seed = 0;
+      reader->Read("seed", &seed);
+      c.seed = seed;
+    }
+  }
+  if (type == "csv") {
+    std::string file;
+    reader->Require("file", &file);
+    reader->Read("time_column", &c.time_column);
+    reader->Read("column", &c.column);
+    std::filesystem::path path(file);
+    if (path.is_relative()) path = std::filesystem::path(reader->file()).parent_path() / path;
+    c.file = path.string();
+    try {
+      const CsvTable table = CsvTable::Read(c.file);
+      table.ColumnIndex(c.time_column);
+      table.ColumnIndex(c.column);
+    } catch (const InputError& e) {
+      reader->Fail("file", std::string("expected a readable CSV with columns '") + c.time_column + "' and '" +
+                               c.column + "': " + e.what());
+    }
+  }
+  std::string error;
+  if (!c.IsValid(&error)) FailFromIsValid(reader, error);
+  return c;
+}
+
+Reference::Reference(const ReferenceConfig& config, std::uint64_t seed)
+    : config_(config), seed_(config.seed.value_or(seed)) {
+  std::string error;
+  NF_THROW_UNLESS(config_.IsValid(&error), "Reference: invalid reference config: " << error);
+  if (config_.type == "multi_sine") {
+    SplitMix64 rng(seed_);
+    const auto& ar = config_.amplitude_range;
+    const auto& fr = config_.frequency_range;
+    double total = 0.0;
+    for (int k = 0; k < config_.components; ++k) {
+      amplitudes_.push_back(ar[0] + (ar[1] - ar[0]) * rng.Uniform());
+      frequencies_.push_back(fr[0] + (fr[1] - fr[0]) * rng.Uniform());
+      phases_.push_back(2.0 * std::numbers::pi * rng.Uniform());
+      total += amplitudes_.back();
+    }
+    if (config_.max_total_amplitude > 0.0 && total > config_.max_total_amplitude) {
+      for (double& a : amplitudes_) a *= config_.max_total_amplitude / total;
+    }
+  } else if (config_.type == "csv") {
+    const CsvTable table = CsvTable::Read(config_.file);
+    const Eigen::VectorXd t = table.Column(config_.time_column);
+    const Eigen::VectorXd y = table.Column(config_.column);
+    NF_THROW_UNLESS(t.size() >= 1, "Reference: " << config_.file << ": no rows");
+    for (int i = 1; i < t.size(); ++i) {
+      NF_THROW_UNLESS(t[i] >= t[i - 1], "Reference: " << config_.file << ": row " << i + 2 << ": column '"
+                                                      << config_.time_column << "' = " << t[i]
+                                                      << ", expected non-decreasing times");
+    }
+    table_t_.assign(t.data(), t.data() + t.size());
+    table_y_.assign(y.data(), y.data() + y.size());
+  }
+}
+
+double Reference::Value(double t) const {
+  const ReferenceConfig& c = config_;
+  const std::string& type = c.type;
+  const double theta = 2.0 * std::numbers::pi * c.frequency * t + c.phase;
+  if (type == "constant") return c.value;
+  if (type == "sine") return c.offset + c.amplitude * std::sin(theta);
+  if (type == "square") return c.offset + (std::sin(theta) >= 0.0 ? c.amplitude : -c.amplitude);
+  if (type == "triangle") return c.offset + c.amplitude * (2.0 / std::numbers::pi) * std::asin(std::sin(theta));
+  if (type == "multi_sine") {
+    double y = c.offset;
+    for (size_t k = 0; k < amplitudes_.size(); ++k) {
+      y += amplitudes_[k] * std::sin(2.0 * std::numbers::pi * frequencies_[k] * t + phases_[k]);
+    }
+    return y;
+  }
+  if (type == "steps") {
+    const auto it = std::upper_bound(c.times.begin(), c.times.end(), t);
+    const size_t i = it == c.times.begin() ? 0 : static_cast<size_t>(it - c.times.begin()) - 1;
+    return c.values[i];
+  }
+  if (type == "prbs") {
+    const auto bit = static_cast<std::uint64_t>(std::max(0.0, std::floor(t / c.bit_period)));
+    return c.offset + ((control_internal::Mix(seed_, bit) & 1ULL) ? c.amplitude : -c.amplitude);
+  }
+  // csv
+  if (t <= table_t_.front()) return table_y_.front();
+  if (t >= table_t_.back()) return table_y_.back();
+  const auto it = std::upper_bound(table_t_.begin(), table_t_.end(), t);
+  const size_t i = static_cast<size_t>(it - table_t_.begin());
+  const double t0 = table_t_[i - 1], t1 = table_t_[i];
+  const double w = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
+  return table_y_[i - 1] + w * (table_y_[i] - table_y_[i - 1]);
+}
+
+Reference::Range Reference::RangeOver(double duration, double dt) const {
+  NF_DEMAND(dt > 0.0);
+  Range r{Value(0.0), Value(0.0), 0.0, 0.0};
+  const long n = static_cast<long>(std::floor(duration / dt + 1e-9));
+  for (long k = 1; k <= n; ++k) {
+    const double t = k * dt;
+    const double y = Value(t);
+    if (y < r.min) {
+      r.min = y;
+      r.t_min = t;
+    }
+    if (y > r.max) {
+      r.max = y;
+      r.t_max = t;
+    }
+  }
+  return r;
+}
+
+void CheckReferenceInside(const Reference& reference, double lo, double hi, double duration, double dt,
+                          const std::string& what, YamlReader* reader) {
+  const Reference::Range r = reference.RangeOver(duration, dt);
+  const double tol = 1e-12 * std::max(1.0, hi - lo);
+  if (r.min >= lo - tol && r.max <= hi + tol) return;
+  const std::string& type = reference.config().type;
+  std::string key = "amplitude";
+  if (type == "constant") key = "value";
+  if (type == "multi_sine") key = "amplitude_range";
+  if (type == "steps") key = "values";
+  if (type == "csv") key = "file";
+  if (type != "constant" && type != "steps" && type != "csv" && reader->Has("offset") &&
+      (reference.config().offset < lo || reference.config().offset > hi)) {
+    key = "offset";
+  }
+  const bool low = r.min < lo - tol;
+  std::ostringstream msg;
+  msg << "expected the reference to stay inside " << what << " [" << lo << ", " << hi << "]; it reaches "
+      << (low ? r.min : r.max) << " at t = " << (low ? r.t_min : r.t_max) << " s";
+  reader->Fail(key, msg.str());
+}
+
+}  // namespace nf

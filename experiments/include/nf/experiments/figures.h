@@ -1,0 +1,41 @@
+// Rendering figures from run folders with Python and matplotlib (experiments/scripts/figures.py).
+//
+// The interpreter is the first of: $NFDRIVE_PYTHON (if set), `python3` on PATH if it can
+// `import matplotlib, pandas`, /usr/bin/python3. If none can, nothing is rendered and the message names
+// what was tried and the Debian packages to install (python3-matplotlib python3-pandas); runs still
+// succeed. The script folder is $NFDRIVE_SCRIPTS_DIR if set, else the source tree's
+// experiments/scripts.
+#ifndef NF_EXPERIMENTS_FIGURES_H_
+#define NF_EXPERIMENTS_FIGURES_H_
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace nf {
+
+struct FigureRendering {
+  bool rendered = false;
+  std::string message;  // why not, or where the log is
+  std::string python;   // the interpreter used ("" if none)
+};
+
+// The interpreter that has matplotlib and pandas ("" if none; *tried lists what was tried). Cached.
+std::string FindPlottingPython(std::string* tried = nullptr);
+std::filesystem::path ScriptsDir();
+
+// Runs `figures.py run DIR...`: each run folder gets its figure (<figure>.png, named by the
+// manifest/resolved config's `figure`, or trace.png etc. for runs without one).
+FigureRendering RenderFigures(const std::vector<std::filesystem::path>& run_dirs);
+// Runs `figures.py compare DIR`: DIR/plots/<metric>.png from DIR/summary.csv.
+FigureRendering RenderComparisonPlots(const std::filesystem::path& compare_dir);
+// The PNG files in a folder (names relative to it, sorted).
+std::vector<std::string> ListFigureFiles(const std::filesystem::path& dir);
+
+// Runs argv[0] (searched on PATH) with its output appended to `log_file` ("" -> inherited);
+// returns the exit status (-1 if it could not start).
+int RunProcess(const std::vector<std::string>& argv, const std::string& log_file);
+
+}  // namespace nf
+
+#endif  // NF_EXPERIMENTS_FIGURES_H_

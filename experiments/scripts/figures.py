@@ -1,0 +1,406 @@
+#!/usr/bin/env python3
+"""Figures of nfdrive run folders (matplotlib, Agg), driven by `nfdrive run/reproduce/compare`.
+
+    figures.py run DIR [DIR ...]     each run folder gets <figure>.png (fig08.png, ...) from its CSVs
+    figures.py compare DIR           DIR/plots/<metric>.png from DIR/summary.csv
+
+The figure is chosen by the run's `figure:` (resolved_config.yaml); content follows the chapter's
+captions. Data files a figure reads (written by the experiment kinds):
+
+    trace.csv        t,y_ref,y,v,omega_ref,omega,omega_p,omega_comp,p_load  (closed/open-loop runs)
+    sweep.csv        omega [rpm], v [m/s] (+ optional branch/direction column)  (fig08)
+    train.csv        t,y_ref,omega,v,y  (fig13; test.csv likewise)
+    prediction.csv   t, omega (measured), omega_hat (inferred) (fig14, fig15; other names for the
+                     inferred column: omega_star, omega_pred, predicted, inferred)
+    trace_*.csv      several traces (generalisation): one row of panels each
+
+A figure whose files are missing falls back to plotting every CSV of the folder against its first
+column. The notebooks import this module (draw_run, draw_compare) to redraw the same figures.
+"""
+import glob
+import json
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+STROKE_M = 0.20  # piston stroke, for errors in % of stroke (chapter, section 5)
+
+
+# --- run folders ---------------------------------------------------------------------------------
+def read_config_value(run_dir, key):
+    """A top-level scalar of resolved_config.yaml (no YAML library needed for `key: value`)."""
+    path = os.path.join(run_dir, "resolved_config.yaml")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"^%s:\s*(.*?)\s*$" % re.escape(key), line)
+            if m:
+                return m.group(1).strip("'\"")
+    return None
+
+
+def read_metrics(run_dir):
+    path = os.path.join(run_dir, "metrics.json")
+    if not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        return json.load(f)
+
+
+def find_metric(metrics, *patterns):
+    """First numeric metric (flattened, dotted) whose name contains every pattern."""
+    def walk(obj, prefix):
+        if isinstance(obj, dict):
+            for k, v in obj.items():
+                if k == "claims" and not prefix:
+                    continue
+                yield from walk(v, prefix + "." + k if prefix else k)
+        elif isinstance(obj, (int, float)) and not isinstance(obj, bool):
+            yield prefix, obj
+    for name, value in walk(metrics, ""):
+        if all(p in name for p in patterns) and math.isfinite(value):
+            return value
+    return None
+
+
+def load_csv(run_dir, name):
+    path = os.path.join(run_dir, name)
+    return pd.read_csv(path) if os.path.exists(path) else None
+
+
+def figure_id(run_dir):
+    return read_config_value(run_dir, "figure") or os.path.basename(os.path.normpath(run_dir))
+
+
+def title_of(run_dir):
+    return read_config_value(run_dir, "title") or figure_id(run_dir)
+
+
+def _panels(n, height=2.2):
+    fig, axes = plt.subplots(n, 1, figsize=(8, 0.6 + height * n), sharex=True, squeeze=False)
+    return fig, [a[0] for a in axes]
+
+
+def _error_pct(trace):
+    return 100.0 * (trace["y_ref"] - trace["y"]) / STROKE_M
+
+
+def _shade_dead_zone(ax, metrics, horizontal=True):
+    lo = find_metric(metrics, "dead_zone", "lower")
+    hi = find_metric(metrics, "dead_zone", "upper")
+    if lo is None or hi is None:
+        return
+    if horizontal:
+        ax.axhspan(lo, hi, color="tab:orange", alpha=0.15, label="dead zone (measured)")
+    else:
+        ax.axvspan(lo, hi, color="tab:orange", alpha=0.15, label="dead zone (measured)")
+
+
+def draw_sweep(run_dir, metrics):
+    sweep = load_csv(run_dir, "sweep.csv")
+    if sweep is None:
+        sweep = load_csv(run_dir, "trace.csv")
+    if sweep is None or "omega" not in sweep or "v" not in sweep:
+        return None
+    fig, ax = plt.subplots(figsize=(7, 5))
+    branch = next((c for c in ("branch", "direction") if c in sweep), None)
+    if branch:
+        for key, part in sweep.groupby(branch):
+            ax.plot(part["omega"], part["v"], ".", ms=2, label="%s %s" % (branch, key))
+    else:
+        ax.plot(sweep["omega"], sweep["v"], "-", lw=0.8, label="v(ω)")
+    _shade_dead_zone(ax, metrics, horizontal=False)
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_xlabel("pump speed ω [rpm]")
+    ax.set_ylabel("piston speed v [m/s]")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def draw_open_loop(run_dir, metrics):
+    trace = load_csv(run_dir, "trace.csv")
+    if trace is None:
+        return None
+    fig, (a, b) = _panels(2)
+    a.plot(trace["t"], trace["omega"], lw=0.8)
+    a.set_ylabel("(a) motor speed ω [rpm]")
+    b.plot(trace["t"], trace["y"], lw=0.8)
+    b.axhline(0, color="k", lw=0.5, ls="--")
+    b.axhline(STROKE_M, color="k", lw=0.5, ls="--")
+    b.set_ylabel("(b) position y [m]")
+    b.set_xlabel("t [s]")
+    return fig
+
+
+def draw_closed_loop(run_dir, metrics, panels):
+    """panels: a list of 'pos', 'err', 'omega', 'v', 'err_m'."""
+    trace = load_csv(run_dir, "trace.csv")
+    if trace is None:
+        return None
+    fig, axes = _panels(len(panels))
+    for ax, (label, panel) in zip(axes, zip("abcdefg", panels)):
+        if panel == "pos":
+            ax.plot(trace["t"], trace["y_ref"], lw=0.8, label="y_ref")
+            ax.plot(trace["t"], trace["y"], lw=0.8, label="y")
+            ax.set_ylabel("(%s) position [m]" % label)
+            ax.legend(loc="upper right", fontsize=8)
+        elif panel == "err":
+            ax.plot(trace["t"], _error_pct(trace), lw=0.8, color="tab:red")
+            ax.axhline(0, color="k", lw=0.5)
+            ax.set_ylabel("(%s) error [%% of stroke]" % label)
+        elif panel == "omega":
+            ax.plot(trace["t"], trace["omega"], lw=0.8, label="ω")
+            if "omega_comp" in trace and trace["omega_comp"].abs().max() > 0:
+                ax.plot(trace["t"], trace["omega_comp"], lw=0.6, label="ω_comp")
+            _shade_dead_zone(ax, metrics)
+            ax.set_ylabel("(%s) pump speed [rpm]" % label)
+            ax.legend(loc="upper right", fontsize=8)
+        elif panel == "v":
+            ax.plot(trace["t"], trace["v"], lw=0.8, color="tab:green")
+            ax.axhline(0, color="k", lw=0.5)
+            ax.set_ylabel("(%s) piston speed v [m/s]" % label)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t [s]")
+    return fig
+
+
+def draw_dead_zone_detail(run_dir, metrics):
+    """Fig. 11: pump speed with the dead-zone band, piston speed with the intervals where it stands."""
+    trace = load_csv(run_dir, "trace.csv")
+    if trace is None:
+        return None
+    fig, (a, b) = _panels(2)
+    a.plot(trace["t"], trace["omega"], lw=0.8)
+    _shade_dead_zone(a, metrics)
+    a.set_ylabel("pump speed ω [rpm]")
+    a.legend(loc="upper right", fontsize=8)
+    b.plot(trace["t"], trace["v"], lw=0.8, color="tab:green")
+    still = (trace["v"].abs() < 1e-3) & (trace["omega"].abs() > 50)
+    b.fill_between(trace["t"], 0, 1, where=still, transform=b.get_xaxis_transform(), color="tab:orange",
+                   alpha=0.2, label="pump turns, piston still")
+    b.set_ylabel("piston speed v [m/s]")
+    b.set_xlabel("t [s]")
+    b.legend(loc="upper right", fontsize=8)
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    return fig
+
+
+def draw_acquisition(run_dir, metrics):
+    train = load_csv(run_dir, "train.csv")
+    if train is None:
+        return None
+    fig, (a, b, c) = _panels(3)
+    a.plot(train["t"], train["y_ref"], lw=0.8, label="y_ref")
+    a.plot(train["t"], train["y"], lw=0.8, label="y")
+    a.set_ylabel("(a) position [m]")
+    a.legend(loc="upper right", fontsize=8)
+    b.plot(train["t"], train["omega"], lw=0.8)
+    b.set_ylabel("(b) pump speed ω [rpm]")
+    c.plot(train["t"], train["v"], lw=0.8, color="tab:green")
+    c.set_ylabel("(c) piston speed v [m/s]")
+    c.set_xlabel("t [s]")
+    for ax in (a, b, c):
+        ax.grid(alpha=0.3)
+    return fig
+
+
+INFERRED = ("omega_hat", "omega_star", "omega_pred", "predicted", "inferred", "omega_model")
+
+
+def draw_model(run_dir, metrics):
+    """Figs. 14-15: measured and inferred pump speed on the test set, and the error."""
+    data = load_csv(run_dir, "prediction.csv")
+    if data is None:
+        for path in sorted(glob.glob(os.path.join(run_dir, "*.csv"))):
+            frame = pd.read_csv(path)
+            if any(c in frame for c in INFERRED):
+                data = frame
+                break
+    if data is None:
+        return None
+    inferred = next(c for c in INFERRED if c in data)
+    measured = "omega" if "omega" in data else data.columns[1]
+    x = data["t"] if "t" in data else pd.Series(range(len(data)), name="sample")
+    fig, (a, b) = _panels(2)
+    a.plot(x, data[measured], lw=0.8, label="ω (measured)")
+    a.plot(x, data[inferred], lw=0.8, label="ω* (inferred)")
+    a.set_ylabel("(a) pump speed [rpm]")
+    a.legend(loc="upper right", fontsize=8)
+    b.plot(x, data[measured] - data[inferred], lw=0.8, color="tab:red")
+    b.set_ylabel("(b) error ω − ω* [rpm]")
+    b.set_xlabel("t [s]" if "t" in data else "sample")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    return fig
+
+
+def draw_generalisation(run_dir, metrics):
+    traces = sorted(glob.glob(os.path.join(run_dir, "trace_*.csv")))
+    if not traces:
+        return draw_closed_loop(run_dir, metrics, ["pos", "err"])
+    fig, axes = plt.subplots(len(traces), 2, figsize=(11, 0.6 + 2.2 * len(traces)), squeeze=False)
+    for row, path in zip(axes, traces):
+        trace = pd.read_csv(path)
+        name = os.path.basename(path)[len("trace_"):-len(".csv")]
+        row[0].plot(trace["t"], trace["y_ref"], lw=0.8, label="y_ref")
+        row[0].plot(trace["t"], trace["y"], lw=0.8, label="y")
+        row[0].set_ylabel("%s: position [m]" % name)
+        row[0].legend(loc="upper right", fontsize=8)
+        row[1].plot(trace["t"], _error_pct(trace), lw=0.8, color="tab:red")
+        row[1].set_ylabel("error [% of stroke]")
+        for ax in row:
+            ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    return fig
+
+
+def draw_generic(run_dir, metrics):
+    csvs = sorted(glob.glob(os.path.join(run_dir, "*.csv")))
+    if not csvs:
+        return None
+    frame = pd.read_csv(csvs[0])
+    columns = list(frame.columns[1:7])
+    fig, axes = _panels(max(1, len(columns)), height=1.6)
+    for ax, column in zip(axes, columns):
+        ax.plot(frame[frame.columns[0]], frame[column], lw=0.8)
+        ax.set_ylabel(column)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(frame.columns[0])
+    return fig
+
+
+DRAWERS = {
+    "fig08": draw_sweep,
+    "fig09": draw_open_loop,
+    "fig10": lambda d, m: draw_closed_loop(d, m, ["pos", "err", "omega", "v"]),
+    "fig11": draw_dead_zone_detail,
+    "fig13": draw_acquisition,
+    "fig14": draw_model,
+    "fig15": draw_model,
+    "fig17": lambda d, m: draw_closed_loop(d, m, ["pos", "err"]),
+    "fig18": lambda d, m: draw_closed_loop(d, m, ["pos", "err"]),
+    "fig20": lambda d, m: draw_closed_loop(d, m, ["pos", "omega", "err"]),
+    "fig21": lambda d, m: draw_closed_loop(d, m, ["pos", "err"]),
+    "generalisation": draw_generalisation,
+}
+
+
+def draw_run(run_dir):
+    """The figure of one run folder as a matplotlib Figure (None if it has no data to draw)."""
+    fid = figure_id(run_dir)
+    metrics = read_metrics(run_dir)
+    drawer = DRAWERS.get(fid)
+    if drawer is None and fid.startswith("generalisation"):
+        drawer = draw_generalisation
+    fig = drawer(run_dir, metrics) if drawer else None
+    if fig is None and os.path.exists(os.path.join(run_dir, "trace.csv")):
+        fig = draw_closed_loop(run_dir, metrics, ["pos", "err", "omega", "v"])
+    if fig is None:
+        fig = draw_generic(run_dir, metrics)
+    if fig is not None:
+        fig.suptitle("%s — %s" % (fid, title_of(run_dir)) if fid != title_of(run_dir) else fid, fontsize=10)
+        fig.tight_layout()
+    return fig
+
+
+def save(fig, path):
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def render_run(run_dir):
+    fig = draw_run(run_dir)
+    if fig is None:
+        print("figures.py: %s: no data to draw" % run_dir)
+        return None
+    path = os.path.join(run_dir, figure_id(run_dir) + ".png")
+    save(fig, path)
+    return path
+
+
+# --- comparisons ---------------------------------------------------------------------------------
+def metric_columns(summary):
+    return [c for c in summary.columns if c not in ("variant", "scenario", "seed")]
+
+
+def draw_compare(compare_dir, metric):
+    """One metric of a comparison: every seed's value per variant and scenario, mean ± 95% interval."""
+    summary = pd.read_csv(os.path.join(compare_dir, "summary.csv"))
+    scenarios = list(dict.fromkeys(summary["scenario"]))
+    variants = list(dict.fromkeys(summary["variant"]))
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(max(4, 1.4 * len(variants)) * len(scenarios), 3.6),
+                             squeeze=False)
+    for ax, scenario in zip(axes[0], scenarios):
+        part = summary[summary["scenario"] == scenario]
+        for i, variant in enumerate(variants):
+            values = part[part["variant"] == variant][metric].dropna()
+            if values.empty:
+                continue
+            ax.plot([i] * len(values), values, "o", ms=4, alpha=0.5, color="tab:blue")
+            n = len(values)
+            mean = values.mean()
+            half = 0.0
+            if n > 1:
+                half = t975(n - 1) * values.std(ddof=1) / math.sqrt(n)
+            ax.errorbar([i + 0.15], [mean], yerr=[half], fmt="s", color="tab:red", capsize=4)
+        ax.set_xticks(range(len(variants)))
+        ax.set_xticklabels(variants, rotation=20)
+        ax.set_title(scenario, fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel(metric)
+    fig.suptitle("%s (mean and 95%% interval in red)" % metric, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
+        2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
+        2.045, 2.042]
+
+
+def t975(dof):
+    return T975[dof - 1] if dof <= 30 else 1.96 + 2.4 / dof
+
+
+def render_compare(compare_dir):
+    summary = pd.read_csv(os.path.join(compare_dir, "summary.csv"))
+    out = os.path.join(compare_dir, "plots")
+    os.makedirs(out, exist_ok=True)
+    paths = []
+    for metric in metric_columns(summary):
+        if not pd.api.types.is_numeric_dtype(summary[metric]) or summary[metric].dropna().empty:
+            continue
+        fig = draw_compare(compare_dir, metric)
+        path = os.path.join(out, re.sub(r"[^A-Za-z0-9_.-]", "_", metric) + ".png")
+        save(fig, path)
+        paths.append(path)
+    return paths
+
+
+def main(argv):
+    if len(argv) < 3 or argv[1] not in ("run", "compare"):
+        print(__doc__)
+        return 2
+    if argv[1] == "run":
+        for run_dir in argv[2:]:
+            render_run(run_dir)
+    else:
+        render_compare(argv[2])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,125 @@
+#include "nf/experiments/figures.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <mutex>
+#include <sstream>
+
+#include "nf/core/atomic_file.h"
+
+extern char** environ;
+
+namespace nf {
+namespace fs = std::filesystem;
+
+int RunProcess(const std::vector<std::string>& argv, const std::string& log_file) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!log_file.empty()) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND,
+                                     0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  }
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  pid_t pid = 0;
+  const int started = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string FindPlottingPython(std::string* tried) {
+  static std::once_flag once;
+  static std::string found, attempts;
+  std::call_once(once, [] {
+    std::vector<std::string> candidates;
+    if (const char* env = std::getenv("NFDRIVE_PYTHON"); env && *env) candidates.push_back(env);
+    candidates.push_back("python3");
+    candidates.push_back("/usr/bin/python3");
+    std::ostringstream list;
+    for (const auto& python : candidates) {
+      list << (list.tellp() > 0 ? ", " : "") << python;
+      if (RunProcess({python, "-c", "import matplotlib, pandas"}, "/dev/null") == 0) {
+        found = python;
+        break;
+      }
+    }
+    attempts = list.str();
+  });
+  if (tried) *tried = attempts;
+  return found;
+}
+
+fs::path ScriptsDir() {
+  if (const char* env = std::getenv("NFDRIVE_SCRIPTS_DIR"); env && *env) return env;
+  return NFDRIVE_SCRIPTS_DIR;
+}
+
+namespace {
+
+FigureRendering RunScript(const std::vector<std::string>& script_args, const fs::path& log_dir) {
+  FigureRendering out;
+  std::string tried;
+  out.python = FindPlottingPython(&tried);
+  if (out.python.empty()) {
+    out.message = "no Python interpreter with matplotlib and pandas (tried " + tried +
+                  "); install the Debian packages python3-matplotlib python3-pandas or set NFDRIVE_PYTHON";
+    return out;
+  }
+  const fs::path script = ScriptsDir() / "figures.py";
+  if (!fs::is_regular_file(script)) {
+    out.message = "figure script " + script.string() + " not found (set NFDRIVE_SCRIPTS_DIR)";
+    return out;
+  }
+  const fs::path log = log_dir / "figures.log";
+  std::vector<std::string> argv = {out.python, script.string()};
+  argv.insert(argv.end(), script_args.begin(), script_args.end());
+  const int status = RunProcess(argv, log.string());
+  if (status == 0) {
+    std::error_code ignored;
+    fs::remove(log, ignored);
+    out.rendered = true;
+    out.message = "rendered with " + out.python;
+  } else {
+    out.message = out.python + " " + script.string() + " failed (status " + std::to_string(status) + "); see " +
+                  log.string();
+  }
+  return out;
+}
+
+}  // namespace
+
+FigureRendering RenderFigures(const std::vector<fs::path>& run_dirs) {
+  if (run_dirs.empty()) return {true, "nothing to render", ""};
+  std::vector<std::string> args = {"run"};
+  for (const auto& dir : run_dirs) args.push_back(dir.string());
+  return RunScript(args, run_dirs.size() == 1 ? run_dirs[0] : run_dirs[0].parent_path());
+}
+
+FigureRendering RenderComparisonPlots(const fs::path& compare_dir) {
+  return RunScript({"compare", compare_dir.string()}, compare_dir);
+}
+
+std::vector<std::string> ListFigureFiles(const fs::path& dir) {
+  std::vector<std::string> out;
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".png") out.push_back(entry.path().filename());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace nf

@@ -1,0 +1,504 @@
+#include "nf/experiments/run.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fcntl.h>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "nf/core/atomic_file.h"
+#include "nf/core/check.h"
+#include "nf/core/version.h"
+#include "nf/experiments/build_info.h"
+#include "nf/experiments/figures.h"
+#include "nf/experiments/yaml_json.h"
+
+namespace nf {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kMaxNesting = 8;
+
+// Merges `over` onto `base`: maps merge key by key (recursively), anything else is replaced. Key and
+// value nodes are shared, not cloned, so that their line numbers survive for error messages.
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return over;
+  YAML::Node result(YAML::NodeType::Map);
+  std::set<std::string> over_keys;
+  for (auto it = over.begin(); it != over.end(); ++it) over_keys.insert(it->first.Scalar());
+  for (auto it = base.begin(); it != base.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (!over_keys.count(key)) {
+      result.force_insert(it->first, it->second);
+      continue;
+    }
+    for (auto jt = over.begin(); jt != over.end(); ++jt) {
+      if (jt->first.Scalar() == key) result.force_insert(jt->first, Merge(it->second, jt->second));
+    }
+  }
+  for (auto jt = over.begin(); jt != over.end(); ++jt) {
+    if (!base[jt->first.Scalar()]) result.force_insert(jt->first, jt->second);
+  }
+  return result;
+}
+
+YAML::Node LoadWithBases(const fs::path& path, std::vector<std::string>* chain) {
+  const std::string name = path.lexically_normal().string();
+  for (const auto& seen : *chain) {
+    NF_THROW_UNLESS(seen != name, name << ": 'base' chain loops back to this file");
+  }
+  chain->push_back(name);
+  YAML::Node node = YamlReader::LoadFile(path.string());
+  NF_THROW_UNLESS(node.IsMap() || node.IsNull(), path.string() << ": expected a map of key: value pairs at the top");
+  if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+  YAML::Node base_key = node["base"];
+  if (!base_key) return node;
+  NF_THROW_UNLESS(base_key.IsScalar(), path.string() << ":" << base_key.Mark().line + 1
+                                                     << ": key 'base': expected a file name (relative to this file)");
+  fs::path base_path = base_key.Scalar();
+  if (base_path.is_relative()) base_path = path.parent_path() / base_path;
+  NF_THROW_UNLESS(fs::exists(base_path), path.string() << ":" << base_key.Mark().line + 1 << ": key 'base' = '"
+                                                       << base_key.Scalar() << "': no such file "
+                                                       << base_path.string());
+  YAML::Node base = LoadWithBases(base_path, chain);
+  node.remove("base");
+  return Merge(base, node);
+}
+
+bool IsDigits(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+std::string NowUtc() {
+  std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+std::string HostName() {
+  char buffer[256] = {};
+  if (gethostname(buffer, sizeof buffer - 1) != 0) return "unknown";
+  return buffer;
+}
+
+std::string Dump(const nlohmann::json& json) { return json.dump(2) + "\n"; }
+
+std::string EmitYaml(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << node;
+  return std::string(out.c_str()) + "\n";
+}
+
+struct Claim {
+  std::string claim;
+  std::string metric;
+  std::optional<double> min, max;
+};
+
+std::vector<Claim> ParseClaims(const YAML::Node& claims, const std::string& where) {
+  std::vector<Claim> out;
+  if (!claims || claims.IsNull()) return out;
+  NF_THROW_UNLESS(claims.IsSequence(), where << ": key 'claims': expected a list of {claim, metric, min, max}");
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    YamlReader item(claims[i], where, "claims[" + std::to_string(i) + "]");
+    Claim c;
+    item.Require("claim", &c.claim);
+    item.Require("metric", &c.metric);
+    double bound = 0.0;
+    if (item.Has("min")) c.min = (item.Read("min", &bound), bound);
+    if (item.Has("max")) c.max = (item.Read("max", &bound), bound);
+    if (!c.min && !c.max) item.Fail("metric", "a claim needs 'min', 'max' or both");
+    if (c.min && c.max && *c.min > *c.max) item.Fail("max", "expected max >= min");
+    item.Finish();
+    out.push_back(c);
+  }
+  return out;
+}
+
+const nlohmann::json* FindMetric(const nlohmann::json& metrics, const std::string& dotted) {
+  const nlohmann::json* at = &metrics;
+  std::stringstream parts(dotted);
+  std::string part;
+  while (std::getline(parts, part, '.')) {
+    if (at->is_object()) {
+      auto it = at->find(part);
+      if (it == at->end()) return nullptr;
+      at = &*it;
+    } else if (at->is_array() && IsDigits(part) && std::stoul(part) < at->size()) {
+      at = &(*at)[std::stoul(part)];
+    } else {
+      return nullptr;
+    }
+  }
+  return at;
+}
+
+nlohmann::json ClaimsJson(const std::vector<Claim>& claims, const nlohmann::json& metrics) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Claim& c : claims) {
+    nlohmann::json row = {{"claim", c.claim}, {"metric", c.metric}};
+    if (c.min) row["min"] = *c.min;
+    if (c.max) row["max"] = *c.max;
+    const nlohmann::json* value = FindMetric(metrics, c.metric);
+    bool holds = false;
+    if (value && (value->is_number() || value->is_boolean())) {
+      const double x = value->is_boolean() ? (value->get<bool>() ? 1.0 : 0.0) : value->get<double>();
+      row["measured"] = *value;
+      holds = std::isfinite(x) && (!c.min || x >= *c.min) && (!c.max || x <= *c.max);
+    } else {
+      row["measured"] = nullptr;
+      row["note"] = value ? "metric is not a number" : "metric not found in metrics.json";
+    }
+    row["holds"] = holds;
+    out.push_back(row);
+  }
+  return out;
+}
+
+const ExperimentKind& LookUpKind(const std::string& name, const std::string& where,
+                                 const std::vector<ExperimentKind>* extra) {
+  if (extra) {
+    for (const auto& kind : *extra) {
+      if (kind.name == name) return kind;
+    }
+  }
+  return FindExperimentKind(name, where);
+}
+
+// The common part of a top-level and a nested run: reads the common keys, runs the kind, checks that
+// every key was read, evaluates the claims, writes metrics.json and resolved_config.yaml into
+// context->out_dir. Returns the header fields (kind, figure, title) for the manifest.
+nlohmann::json Execute(const YAML::Node& resolved, RunContext* context, std::optional<std::uint64_t> seed) {
+  NF_THROW_UNLESS(context->nesting_depth <= kMaxNesting,
+                  context->config_file << ": runs nested more than " << kMaxNesting
+                                       << " deep (does a config name itself through 'from'?)");
+  YamlReader reader(resolved, context->config_file);
+  std::string kind_name, figure, title;
+  reader.Require("kind", &kind_name);
+  reader.Read("figure", &figure);
+  reader.Read("title", &title);
+  std::uint64_t config_seed = 1;
+  reader.Read("seed", &config_seed);
+  const std::vector<Claim> claims = ParseClaims(reader.Node("claims"), reader.Where("claims"));
+  const ExperimentKind& kind = LookUpKind(kind_name, reader.Where("kind"), context->extra_kinds);
+  context->seed = seed.value_or(config_seed);
+  fs::create_directories(context->out_dir);
+  kind.run(&reader, context);
+  reader.Finish();
+  NF_DEMAND_MSG(context->metrics.is_object(), "kind " << kind_name << " left metrics that are not a JSON object");
+  NF_DEMAND_MSG(!context->metrics.contains("claims"), "kind " << kind_name << " wrote a metric named 'claims'");
+  nlohmann::json metrics = context->metrics;
+  metrics["claims"] = ClaimsJson(claims, context->metrics);
+  context->metrics = metrics;
+  WriteFileAtomically((context->out_dir / "metrics.json").string(), Dump(metrics));
+  WriteFileAtomically((context->out_dir / "resolved_config.yaml").string(), EmitYaml(resolved));
+  return {{"kind", kind_name}, {"figure", figure}, {"title", title}};
+}
+
+// A folder that an earlier nfdrive run wrote (so it may be replaced).
+bool IsRunFolder(const fs::path& dir) {
+  const fs::path manifest = dir / "manifest.json";
+  if (!fs::is_regular_file(manifest)) return false;
+  try {
+    const nlohmann::json json = nlohmann::json::parse(ReadFile(manifest.string()));
+    return json.is_object() && json.contains("nfdrive_version") && json.contains("config");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+fs::path MakeStagingFolder(const fs::path& destination) {
+  const fs::path parent = destination.has_parent_path() ? destination.parent_path() : fs::path(".");
+  fs::create_directories(parent);
+  std::string pattern = (parent / (destination.filename().string() + ".partial-XXXXXX")).string();
+  NF_THROW_UNLESS(mkdtemp(pattern.data()) != nullptr,
+                  "cannot create a staging folder next to " << destination.string() << ": " << std::strerror(errno));
+  return pattern;
+}
+
+// Moves `staging` to `destination`, replacing an earlier run folder there (atomically where Linux
+// allows: renameat2 RENAME_EXCHANGE, then the old folder is removed).
+void MoveIntoPlace(const fs::path& staging, const fs::path& destination) {
+  if (!fs::exists(destination)) {
+    fs::rename(staging, destination);
+    return;
+  }
+#ifdef RENAME_EXCHANGE
+  if (renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, destination.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(staging);  // now holds the previous run
+    return;
+  }
+#endif
+  fs::path old = staging;
+  old += ".old";
+  fs::rename(destination, old);
+  fs::rename(staging, destination);
+  fs::remove_all(old);
+}
+
+// Nested runs with the same resolved config and seed give the same files (runs are deterministic), so
+// each is computed once per process and copied afterwards: `reproduce` runs fig13 once, not six times.
+class NestedCache {
+ public:
+  static NestedCache& Get() {
+    static NestedCache cache;
+    return cache;
+  }
+  ~NestedCache() {
+    std::error_code ignored;
+    if (!root_.empty()) fs::remove_all(root_, ignored);
+  }
+  struct Entry {
+    std::mutex mutex;
+    bool done = false;
+    fs::path folder;
+    std::vector<std::string> files;
+  };
+  std::shared_ptr<Entry> Find(const std::string& key) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& entry = entries_[key];
+    if (!entry) entry = std::make_shared<Entry>();
+    return entry;
+  }
+  fs::path NewFolder() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (root_.empty()) {
+      std::string pattern = (fs::temp_directory_path() / "nfdrive-nested-XXXXXX").string();
+      NF_DEMAND(mkdtemp(pattern.data()) != nullptr);
+      root_ = pattern;
+    }
+    return root_ / std::to_string(count_++);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<Entry>> entries_;
+  fs::path root_;
+  int count_ = 0;
+};
+
+}  // namespace
+
+YAML::Node ResolveConfig(const std::string& config_path, const std::vector<std::string>& sets) {
+  NF_THROW_UNLESS(fs::is_regular_file(config_path), config_path << ": no such config file");
+  std::vector<std::string> chain;
+  YAML::Node node = LoadWithBases(config_path, &chain);
+  for (const auto& assignment : sets) ApplyOverride(assignment, &node);
+  return node;
+}
+
+void ApplyOverride(const std::string& assignment, YAML::Node* config) {
+  const auto eq = assignment.find('=');
+  NF_THROW_UNLESS(eq != std::string::npos && eq > 0,
+                  "--set '" << assignment << "': expected KEY=VALUE with a dotted key, e.g. plant.mass=3");
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    NF_THROW_UNLESS(false, "--set '" << assignment << "': the value is not YAML: " << e.msg);
+  }
+  SetConfigValue(key, value, config, "--set '" + assignment + "'");
+}
+
+void SetConfigValue(const std::string& dotted_key, const YAML::Node& value, YAML::Node* config,
+                    const std::string& where) {
+  std::vector<std::string> parts;
+  std::stringstream stream(dotted_key);
+  std::string part;
+  while (std::getline(stream, part, '.')) parts.push_back(part);
+  NF_THROW_UNLESS(!parts.empty() && dotted_key.back() != '.', where << ": empty key in '" << dotted_key << "'");
+  for (const auto& p : parts) NF_THROW_UNLESS(!p.empty(), where << ": empty key in '" << dotted_key << "'");
+  NF_THROW_UNLESS(parts[0] != "base", where << ": 'base' cannot be overridden (it is resolved first)");
+  YAML::Node at;
+  at.reset(*config);
+  std::string prefix;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (at.IsSequence()) {
+      NF_THROW_UNLESS(IsDigits(p) && std::stoul(p) < at.size(),
+                      where << ": '" << prefix << "' is a list of " << at.size() << "; '" << p
+                            << "' is not an index in it");
+      if (last) {
+        at[std::stoul(p)] = value;
+        return;
+      }
+      YAML::Node next = at[std::stoul(p)];
+      at.reset(next);
+    } else {
+      if (at.IsNull() || !at.IsDefined()) at = YAML::Node(YAML::NodeType::Map);
+      NF_THROW_UNLESS(at.IsMap(), where << ": '" << prefix << "' is a value, not a map; cannot set '" << p
+                                        << "' inside it");
+      if (last) {
+        at[p] = value;
+        return;
+      }
+      if (!at[p] || at[p].IsNull()) at[p] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node next = at[p];
+      at.reset(next);
+    }
+    prefix += (prefix.empty() ? "" : ".") + p;
+  }
+}
+
+fs::path ResolveConfigPath(const RunContext& context, const std::string& path) {
+  fs::path p = path;
+  if (p.is_absolute() || context.config_file.empty()) return p;
+  return fs::path(context.config_file).parent_path() / p;
+}
+
+nlohmann::json EvaluateClaims(const YAML::Node& claims, const nlohmann::json& metrics, const std::string& where) {
+  return ClaimsJson(ParseClaims(claims, where), metrics);
+}
+
+fs::path DefaultOutDir(const std::string& config_path) {
+  return fs::path("results") / fs::path(config_path).stem();
+}
+
+RunResult RunExperiment(const std::string& config_path, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string start_time = NowUtc();
+  const YAML::Node resolved = ResolveConfig(config_path, options.sets);
+  const fs::path destination = options.out_dir.empty() ? DefaultOutDir(config_path) : options.out_dir;
+  NF_THROW_UNLESS(!fs::exists(destination) || IsRunFolder(destination),
+                  destination.string() << " exists and is not an nfdrive run folder (no nfdrive manifest.json); "
+                                          "not replacing it: choose another --out or remove it yourself");
+  const fs::path staging = MakeStagingFolder(destination);
+  RunResult result;
+  result.out_dir = destination;
+  try {
+    RunContext context;
+    context.config_file = config_path;
+    context.out_dir = staging;
+    context.quiet = options.quiet;
+    context.extra_kinds = &options.extra_kinds;
+    const nlohmann::json header = Execute(resolved, &context, options.seed);
+    result.metrics = context.metrics;
+    nlohmann::json figure_info = {{"rendered", false}};
+    const std::string figure = header["figure"].get<std::string>();
+    if (options.render_figures) {
+      const FigureRendering rendering = RenderFigures({staging});
+      result.figures_rendered = rendering.rendered;
+      result.figure_message = rendering.message;
+      figure_info = {{"rendered", rendering.rendered}, {"message", rendering.message},
+                     {"python", rendering.python}};
+      for (const auto& name : ListFigureFiles(staging)) context.files.push_back(name);
+    } else {
+      figure_info["message"] = "not rendered (render_figures off)";
+    }
+    const auto end = std::chrono::steady_clock::now();
+    result.seconds = std::chrono::duration<double>(end - start).count();
+    nlohmann::json manifest = {
+        {"nfdrive_version", NfdriveVersion()},
+        {"git_commit", NfdriveGitCommit()},
+        {"config", config_path},
+        {"kind", header["kind"]},
+        {"figure", figure},
+        {"title", header["title"]},
+        {"seed", context.seed},
+        {"overrides", options.sets},
+        {"resolved_config", YamlToJson(resolved)},
+        {"dependencies", DependencyVersions()},
+        {"host", HostName()},
+        {"start_time", start_time},
+        {"end_time", NowUtc()},
+        {"wall_time_s", result.seconds},
+        {"timing", context.timing},
+        {"figures", figure_info},
+        {"files", context.files},
+    };
+    WriteFileAtomically((staging / "manifest.json").string(), Dump(manifest));
+    MoveIntoPlace(staging, destination);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    throw;
+  }
+  return result;
+}
+
+void RunExperimentFile(const std::string& config_path, const RunOptions& options) {
+  const RunResult result = RunExperiment(config_path, options);
+  if (options.quiet) return;
+  int holds = 0, total = 0;
+  std::ostringstream failing;
+  for (const auto& claim : result.metrics["claims"]) {
+    ++total;
+    if (claim["holds"].get<bool>()) {
+      ++holds;
+    } else {
+      failing << "  does not reproduce: " << claim["claim"].get<std::string>() << " (" << claim["metric"].get<std::string>()
+              << " = " << claim["measured"].dump() << ")\n";
+    }
+  }
+  std::cout << "nfdrive run: " << config_path << " -> " << result.out_dir.string() << " in " << std::fixed
+            << std::setprecision(2) << result.seconds << " s\n";
+  if (total > 0) std::cout << "  claims: " << holds << " of " << total << " hold\n" << failing.str();
+  std::cout << "  figures: " << (result.figures_rendered ? "rendered" : "not rendered: " + result.figure_message)
+            << "\n";
+}
+
+fs::path RunNestedExperiment(const std::string& config_path, const std::string& subdir, std::uint64_t seed,
+                             RunContext* parent) {
+  const fs::path path = ResolveConfigPath(*parent, config_path);
+  NF_THROW_UNLESS(fs::is_regular_file(path), parent->config_file << ": the nested config '" << config_path
+                                                                  << "' does not exist (looked for "
+                                                                  << path.string() << ")");
+  const YAML::Node resolved = ResolveConfig(path.string(), {});
+  const fs::path out = parent->out_dir / subdir;
+  const std::string key = fs::absolute(path).lexically_normal().string() + "\n" + std::to_string(seed) + "\n" +
+                          std::to_string(reinterpret_cast<std::uintptr_t>(parent->extra_kinds)) + "\n" +
+                          EmitYaml(resolved);
+  // Runs active on this thread: a config that nests itself (directly or not) is an error, not a deadlock.
+  thread_local std::vector<std::string> active;
+  for (const auto& running : active) {
+    NF_THROW_UNLESS(running != key, parent->config_file << ": the nested config " << path.string()
+                                                        << " is already running (configs nested in a cycle)");
+  }
+  active.push_back(key);
+  struct Pop {
+    std::vector<std::string>* stack;
+    ~Pop() { stack->pop_back(); }
+  } pop{&active};
+  auto entry = NestedCache::Get().Find(key);
+  std::lock_guard<std::mutex> lock(entry->mutex);
+  if (!entry->done) {
+    RunContext context;
+    context.config_file = path.string();
+    context.out_dir = NestedCache::Get().NewFolder();
+    context.quiet = true;
+    context.extra_kinds = parent->extra_kinds;
+    context.nesting_depth = parent->nesting_depth + 1;
+    Execute(resolved, &context, seed);
+    context.files.push_back("metrics.json");
+    context.files.push_back("resolved_config.yaml");
+    entry->folder = context.out_dir;
+    entry->files = context.files;
+    entry->done = true;
+  }
+  fs::create_directories(out);
+  fs::copy(entry->folder, out, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  for (const auto& file : entry->files) parent->files.push_back((fs::path(subdir) / file).string());
+  return out;
+}
+
+}  // namespace nf

@@ -1,0 +1,47 @@
+// `cluster`: the cluster-based initialisation of section 4.2, eqs. (8)-(13) (Wang's neighbourhood
+// clustering, ref. [19] of the chapter).
+//
+// For every rule l, over all training samples k:
+//   S1_l(k) = prod_j mu_{A_j^(l)}(x_j(k))            (eq. 9, the firing strength d_l(k) of eq. 27)
+//   S2_l(k) = y(k) S1_l(k)                           (eq. 10)
+//   omega_l = sum_k S2_l(k) / sum_k S1_l(k)          (eqs. 11-13)
+// Rules whose denominator sum_k S1_l(k) is below Options::min_firing_sum ("no data") keep the
+// conclusion they had (0 for a fresh model), so that cluster can also refine a given model.
+// One pass over the data; deterministic; tunes the conclusions only. Firing strengths are the model's
+// (its t-norm, clamping to the universes).
+#ifndef NF_IDENTIFICATION_CLUSTER_LEARNER_H_
+#define NF_IDENTIFICATION_CLUSTER_LEARNER_H_
+
+#include <string>
+#include <utility>
+
+#include "nf/identification/learner.h"
+
+namespace nf {
+
+class ClusterLearner : public Learner {
+ public:
+  struct Options {
+    // A rule with sum_k d_l(k) below this keeps its previous conclusion. >= 0, dimensionless
+    // (1e-300: only rules that no sample fires at all, e.g. with triangular sets).
+    double min_firing_sum = 1e-300;
+    bool IsValid(std::string* error) const;
+  };
+  ClusterLearner() = default;
+  explicit ClusterLearner(Options options) : options_(std::move(options)) {}
+  std::string name() const override { return "cluster"; }
+  LearnerSpecs specs() const override;
+  LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
+                     const std::vector<LearnerCallback*>& callbacks = {}) override;
+  // The per-rule numerator and denominator of eq. (13) of the last Fit (for diagnostics and tests).
+  const Eigen::VectorXd& numerators() const { return numerators_; }
+  const Eigen::VectorXd& denominators() const { return denominators_; }
+
+ private:
+  Options options_;
+  Eigen::VectorXd numerators_, denominators_;
+};
+
+}  // namespace nf
+
+#endif  // NF_IDENTIFICATION_CLUSTER_LEARNER_H_

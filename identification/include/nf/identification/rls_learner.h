@@ -1,0 +1,49 @@
+// `rls`: recursive least squares on the conclusions (the model is linear in omega: Y = phi(x) . omega),
+// with exponential forgetting factor lambda and initial covariance delta * I:
+//   k = P phi / (lambda + phi' P phi),  omega <- omega + k e,  P <- (P - k phi' P) / lambda,
+// where e = desired - predicted is the a-priori error. Fit = one pass over the data in order (e = y - Y);
+// Update(x, e) = one step with the given error (inside the feedback-error loop, e = omega_p).
+// The covariance P (num_rules^2 doubles) persists across Fit and Update until ResetOnlineState() or a
+// model of another size.
+#ifndef NF_IDENTIFICATION_RLS_LEARNER_H_
+#define NF_IDENTIFICATION_RLS_LEARNER_H_
+
+#include <string>
+#include <utility>
+
+#include <Eigen/Core>
+
+#include "nf/identification/learner.h"
+
+namespace nf {
+
+class RlsLearner : public Learner {
+ public:
+  struct Options {
+    // Forgetting factor lambda, (0, 1]; 1 = no forgetting. Time constant ~ 1 / (1 - lambda) samples.
+    double forgetting_factor = 0.999;
+    // Initial covariance P = delta * I, > 0, in (output units)^2: large = trust the data quickly.
+    double initial_covariance = 1000.0;
+    // Passes over the data in Fit, >= 1.
+    int passes = 1;
+    bool IsValid(std::string* error) const;
+  };
+  RlsLearner() = default;
+  explicit RlsLearner(Options options) : options_(std::move(options)) {}
+  std::string name() const override { return "rls"; }
+  LearnerSpecs specs() const override;
+  LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
+                     const std::vector<LearnerCallback*>& callbacks = {}) override;
+  bool Update(std::span<const double> x, double error, FuzzySystem* model) override;
+  void ResetOnlineState() override { covariance_.resize(0, 0); }
+
+ private:
+  bool Step(const Eigen::VectorXd& phi, double error, Eigen::VectorXd* omega);
+  Options options_;
+  Eigen::MatrixXd covariance_;
+  Eigen::VectorXd phi_, p_phi_;
+};
+
+}  // namespace nf
+
+#endif  // NF_IDENTIFICATION_RLS_LEARNER_H_

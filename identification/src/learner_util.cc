@@ -1,0 +1,121 @@
+#include "learner_util.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace nf::internal {
+
+std::string CheckDataMatchesModel(const Dataset& data, const FuzzySystem& model) {
+  std::ostringstream os;
+  if (data.input_names != model.input_names()) {
+    os << "data inputs (";
+    for (size_t i = 0; i < data.input_names.size(); ++i) os << (i ? "," : "") << data.input_names[i];
+    os << ") differ from the model's (";
+    const auto names = model.input_names();
+    for (size_t i = 0; i < names.size(); ++i) os << (i ? "," : "") << names[i];
+    os << ")";
+    return os.str();
+  }
+  if (data.inputs.rows() != data.outputs.size() || data.inputs.cols() != model.num_inputs()) {
+    os << "data has " << data.inputs.rows() << "x" << data.inputs.cols() << " inputs and " << data.outputs.size()
+       << " outputs";
+    return os.str();
+  }
+  if (data.num_samples() < 1) return "data has no samples";
+  if (!data.inputs.allFinite() || !data.outputs.allFinite()) return "data holds a non-finite value";
+  return "";
+}
+
+bool BeginFit(const std::string& learner, bool options_valid, const std::string& options_error, const Dataset& data,
+              const FuzzySystem& model, LearnerSummary* summary) {
+  summary->learner = learner;
+  summary->termination_type = TerminationType::kFailure;
+  if (!options_valid) {
+    summary->message = "invalid options: " + options_error;
+    return false;
+  }
+  const std::string data_error = CheckDataMatchesModel(data, model);
+  if (!data_error.empty()) {
+    summary->message = data_error;
+    return false;
+  }
+  return true;
+}
+
+bool NotifyCallbacks(const std::vector<LearnerCallback*>& callbacks, const IterationInfo& info) {
+  bool stop = false;
+  for (LearnerCallback* callback : callbacks) {
+    if (callback != nullptr && callback->OnIteration(info)) stop = true;
+  }
+  return stop;
+}
+
+bool NormalizedMemberships(const Partition& partition, double x, double* mu) {
+  x = std::clamp(x, partition.lo, partition.hi);
+  const int n = partition.size();
+  bool all_gaussian = true;
+  for (const auto& set : partition.sets) all_gaussian &= set.shape == MembershipShape::kGaussian;
+  double sum = 0.0;
+  if (all_gaussian) {
+    double max_log = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const auto& s = partition.sets[i];
+      const double z = (x - s.center) / s.width;
+      mu[i] = std::log(s.height) - 0.5 * z * z;
+      max_log = std::max(max_log, mu[i]);
+    }
+    for (int i = 0; i < n; ++i) sum += (mu[i] = std::exp(mu[i] - max_log));
+  } else {
+    for (int i = 0; i < n; ++i) sum += (mu[i] = partition.sets[i].Value(x));
+  }
+  if (!(sum > 0.0) || !std::isfinite(sum)) return false;
+  const double inv = 1.0 / sum;
+  for (int i = 0; i < n; ++i) mu[i] *= inv;
+  return true;
+}
+
+BasisCache::BasisCache(const FuzzySystem& model, const RowMatrixXd& x)
+    : model_(&model), x_(&x), num_rules_(model.num_rules()) {
+  separable_ = model.t_norm() == TNorm::kProduct;
+  if (!separable_) return;
+  int total = 0;
+  for (const auto& p : model.inputs()) {
+    offsets_.push_back(total);
+    sizes_.push_back(p.size());
+    total += p.size();
+  }
+  mu_.resize(x.rows(), total);
+  fallback_.assign(x.rows(), 0);
+  for (Eigen::Index k = 0; k < x.rows(); ++k) {
+    for (int j = 0; j < model.num_inputs(); ++j) {
+      if (!NormalizedMemberships(model.input(j), x(k, j), &mu_(k, offsets_[j]))) fallback_[k] = 1;
+    }
+  }
+}
+
+void BasisCache::Basis(int k, double* phi) const {
+  if (!separable_ || fallback_[k]) {
+    Eigen::VectorXd tmp(num_rules_);
+    model_->NormalizedBasis(std::span<const double>(x_->row(k).data(), x_->cols()), &tmp);
+    std::copy(tmp.data(), tmp.data() + num_rules_, phi);
+    return;
+  }
+  const double* m = &mu_(k, 0);
+  // Kronecker product of the per-input membership vectors, last input fastest, built in place.
+  int size = sizes_[0];
+  for (int i = 0; i < size; ++i) phi[i] = m[i];
+  for (size_t j = 1; j < sizes_.size(); ++j) {
+    const int n = sizes_[j];
+    const double* mj = m + offsets_[j];
+    for (int a = size - 1; a >= 0; --a) {
+      const double pa = phi[a];
+      double* out = phi + a * n;
+      for (int b = n - 1; b >= 0; --b) out[b] = pa * mj[b];
+    }
+    size *= n;
+  }
+}
+
+}  // namespace nf::internal

@@ -1,0 +1,63 @@
+// Internal helpers shared by the learners (not installed).
+#ifndef NF_IDENTIFICATION_SRC_LEARNER_UTIL_H_
+#define NF_IDENTIFICATION_SRC_LEARNER_UTIL_H_
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nf/core/fuzzy_system.h"
+#include "nf/identification/dataset.h"
+#include "nf/identification/learner.h"
+
+namespace nf::internal {
+
+class Stopwatch {
+ public:
+  Stopwatch() : start_(std::chrono::steady_clock::now()) {}
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+// "" if data fits model (names, sizes, finite values), else a message.
+std::string CheckDataMatchesModel(const Dataset& data, const FuzzySystem& model);
+// Starts a summary: validates options (`options_error` non-empty = invalid) and data. Returns false
+// with summary filled as kFailure if anything is wrong.
+bool BeginFit(const std::string& learner, bool options_valid, const std::string& options_error,
+              const Dataset& data, const FuzzySystem& model, LearnerSummary* summary);
+// Calls every callback; true if one asks to stop.
+bool NotifyCallbacks(const std::vector<LearnerCallback*>& callbacks, const IterationInfo& info);
+
+// The normalised basis phi_l(x_k) of every sample, computed fast for the product t-norm by the
+// separability phi_l = prod_j mu_{j,i_j} / sum_i mu_{j,i} (per-input memberships cached, in the log
+// domain for Gaussian sets so that nothing underflows); other t-norms (and samples where an input
+// fires no set) use FuzzySystem::NormalizedBasis.
+class BasisCache {
+ public:
+  BasisCache(const FuzzySystem& model, const RowMatrixXd& x);
+  int num_rules() const { return num_rules_; }
+  // phi of sample k; phi->size() must be num_rules().
+  void Basis(int k, double* phi) const;
+
+ private:
+  const FuzzySystem* model_;
+  const RowMatrixXd* x_;
+  int num_rules_ = 0;
+  bool separable_ = false;
+  std::vector<int> sizes_, offsets_;
+  RowMatrixXd mu_;             // per sample, normalised memberships of every input, concatenated
+  std::vector<char> fallback_;  // per sample: use model->NormalizedBasis
+};
+
+// Normalised memberships of input j at x (clamped), sum 1 unless every set is 0 (returns false).
+bool NormalizedMemberships(const Partition& partition, double x, double* mu);
+
+}  // namespace nf::internal
+
+#endif  // NF_IDENTIFICATION_SRC_LEARNER_UTIL_H_

@@ -1,0 +1,307 @@
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 reductions (_mm512_undefined_pd).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "nf/identification/least_squares_learners.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <Eigen/Cholesky>
+#include <ceres/ceres.h>
+
+#include "learner_util.h"
+#include "nf/core/options.h"
+#include "nf/identification/fuzzy_residuals.h"
+#include "nf/identification/metrics.h"
+
+namespace nf {
+
+bool RegularizedLossOptions::IsValid(std::string* error) const {
+  NF_OPTION_GE(regularization, 0.0);
+  NF_OPTION_CHECK(regularize_to == "initial" || regularize_to == "zero",
+                  "regularize_to = " + regularize_to + ", expected initial or zero");
+  NF_OPTION_CHECK(loss == "none" || loss == "huber" || loss == "cauchy",
+                  "loss = " + loss + ", expected one of none, huber, cauchy");
+  NF_OPTION_GT(loss_scale, 0.0);
+  return true;
+}
+
+bool LsConclusionsLearner::Options::IsValid(std::string* error) const {
+  if (!RegularizedLossOptions::IsValid(error)) return false;
+  NF_OPTION_GE(max_iterations, 1);
+  return true;
+}
+
+bool LsWidthsLearner::Options::IsValid(std::string* error) const {
+  if (!RegularizedLossOptions::IsValid(error)) return false;
+  NF_OPTION_GE(max_iterations, 1);
+  NF_OPTION_GT(max_seconds, 0.0);
+  NF_OPTION_GT(min_width_fraction, 0.0);
+  NF_OPTION_GT(function_tolerance, 0.0);
+  return true;
+}
+
+bool SolveConclusionsNormalEquations(const FuzzySystem& model, const Dataset& data, const Eigen::VectorXd& weights,
+                                     double lambda, const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega) {
+  const int rules = model.num_rules(), n = data.num_samples();
+  const internal::BasisCache basis(model, data.inputs);
+  constexpr int kBlock = 128;
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(rules, rules);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(rules);
+  Eigen::MatrixXd block(rules, kBlock);  // columns = samples
+  Eigen::VectorXd targets(kBlock);
+  for (int begin = 0; begin < n; begin += kBlock) {
+    const int m = std::min(kBlock, n - begin);
+    for (int i = 0; i < m; ++i) {
+      basis.Basis(begin + i, block.col(i).data());
+      double w = weights.size() ? std::sqrt(weights[begin + i]) : 1.0;
+      block.col(i) *= w;
+      targets[i] = w * data.outputs[begin + i];
+    }
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(block.leftCols(m));  // Phi' W Phi
+    rhs.noalias() += block.leftCols(m) * targets.head(m);
+  }
+  gram /= n;
+  rhs /= n;
+  gram.diagonal().array() += lambda;
+  rhs += lambda * omega_ref;
+  Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(gram);
+  if (llt.info() == Eigen::Success) {
+    *omega = llt.solve(rhs);
+  } else {
+    Eigen::LDLT<Eigen::MatrixXd, Eigen::Lower> ldlt(gram);
+    if (ldlt.info() != Eigen::Success) return false;
+    *omega = ldlt.solve(rhs);
+  }
+  return omega->allFinite();
+}
+
+double MeanBasisEnergy(const FuzzySystem& model, const Dataset& data) {
+  const internal::BasisCache basis(model, data.inputs);
+  Eigen::VectorXd phi(model.num_rules());
+  double sum = 0.0;
+  for (int k = 0; k < data.num_samples(); ++k) {
+    basis.Basis(k, phi.data());
+    sum += phi.squaredNorm();
+  }
+  return sum / (static_cast<double>(data.num_samples()) * model.num_rules());
+}
+
+namespace {
+// IRLS weight rho'(r^2) for the robust losses (Ceres' HuberLoss / CauchyLoss conventions).
+double RobustWeight(const std::string& loss, double scale, double r) {
+  const double a = std::abs(r) / scale;
+  if (loss == "huber") return a <= 1.0 ? 1.0 : 1.0 / a;
+  if (loss == "cauchy") return 1.0 / (1.0 + a * a);
+  return 1.0;
+}
+}  // namespace
+
+LearnerSpecs LsConclusionsLearner::specs() const {
+  LearnerSpecs s;
+  s.tunes_conclusions = true;
+  return s;
+}
+
+LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model,
+                                         const std::vector<LearnerCallback*>& callbacks) {
+  internal::Stopwatch watch;
+  LearnerSummary summary;
+  summary.iteration_unit = "solves";
+  std::string error;
+  const bool valid = options_.IsValid(&error);
+  if (!internal::BeginFit(name(), valid, error, data, *model, &summary)) return summary;
+  summary.initial_cost = HalfMeanSquaredError(*model, data);
+  summary.num_parameters_tuned = model->num_rules();
+  const Eigen::VectorXd reference =
+      options_.regularize_to == "zero" ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
+  const int iterations = options_.loss == "none" ? 1 : options_.max_iterations;
+  Eigen::VectorXd weights, omega;
+  const double lambda = options_.regularization > 0.0 ? options_.regularization * MeanBasisEnergy(*model, data) : 0.0;
+  FuzzySystem trial = *model;
+  Eigen::VectorXd predictions(data.num_samples());
+  summary.termination_type = iterations == 1 ? TerminationType::kConvergence : TerminationType::kNoConvergence;
+  summary.message = iterations == 1 ? "normal equations solved" : "IRLS iteration budget reached";
+  for (int it = 1; it <= iterations; ++it) {
+    if (!SolveConclusionsNormalEquations(trial, data, weights, lambda, reference, &omega)) {
+      summary.termination_type = TerminationType::kFailure;
+      summary.message = "singular normal equations (rules without data and regularization = 0)";
+      summary.wall_time_seconds = watch.Seconds();
+      return summary;
+    }
+    const Eigen::VectorXd previous = trial.conclusions();
+    trial.mutable_conclusions() = omega;
+    trial.EvaluateBatch(data.inputs, predictions);
+    const Eigen::VectorXd residuals = predictions - data.outputs;
+    const double cost = 0.5 * residuals.squaredNorm() / data.num_samples();
+    summary.cost_history.push_back(cost);
+    summary.iterations = it;
+    if (internal::NotifyCallbacks(callbacks, IterationInfo{it, cost, watch.Seconds(), &trial})) {
+      summary.termination_type = TerminationType::kUserSuccess;
+      summary.message = "stopped by a callback";
+      break;
+    }
+    if (iterations > 1) {
+      if (it > 1 && (omega - previous).norm() <= 1e-10 * (1.0 + omega.norm())) {
+        summary.termination_type = TerminationType::kConvergence;
+        summary.message = "IRLS converged";
+        break;
+      }
+      weights.resize(data.num_samples());
+      for (int k = 0; k < data.num_samples(); ++k) {
+        weights[k] = RobustWeight(options_.loss, options_.loss_scale, residuals[k]);
+      }
+    }
+  }
+  model->mutable_conclusions() = trial.conclusions();
+  summary.final_cost = HalfMeanSquaredError(*model, data);
+  summary.wall_time_seconds = watch.Seconds();
+  return summary;
+}
+
+LearnerSpecs LsWidthsLearner::specs() const {
+  LearnerSpecs s;
+  s.tunes_conclusions = true;
+  s.tunes_widths = true;
+  s.tunes_centers = options_.tune_centers;
+  return s;
+}
+
+namespace {
+class CallbackBridge : public ceres::IterationCallback {
+ public:
+  CallbackBridge(const std::vector<LearnerCallback*>* callbacks, const internal::Stopwatch* watch, double scale,
+                 std::vector<double>* history, bool* stopped)
+      : callbacks_(callbacks), watch_(watch), scale_(scale), history_(history), stopped_(stopped) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.iteration == 0) return ceres::SOLVER_CONTINUE;
+    history_->push_back(s.cost * scale_);
+    if (internal::NotifyCallbacks(*callbacks_, IterationInfo{s.iteration, s.cost * scale_, watch_->Seconds(), nullptr})) {
+      *stopped_ = true;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::vector<LearnerCallback*>* callbacks_;
+  const internal::Stopwatch* watch_;
+  double scale_;
+  std::vector<double>* history_;
+  bool* stopped_;
+};
+
+// 0.5 * lambda * |omega - ref|^2 as residuals sqrt(lambda) (omega - ref).
+class TikhonovCost : public ceres::CostFunction {
+ public:
+  TikhonovCost(Eigen::VectorXd reference, double lambda) : reference_(std::move(reference)), root_(std::sqrt(lambda)) {
+    set_num_residuals(static_cast<int>(reference_.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(reference_.size()));
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const Eigen::Index r = reference_.size();
+    for (Eigen::Index l = 0; l < r; ++l) residuals[l] = root_ * (parameters[0][l] - reference_[l]);
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> j(jacobians[0], r, r);
+      j.setZero();
+      j.diagonal().setConstant(root_);
+    }
+    return true;
+  }
+
+ private:
+  Eigen::VectorXd reference_;
+  double root_;
+};
+}  // namespace
+
+LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
+                                    const std::vector<LearnerCallback*>& callbacks) {
+  internal::Stopwatch watch;
+  LearnerSummary summary;
+  summary.iteration_unit = "solver iterations";
+  std::string error;
+  bool valid = options_.IsValid(&error);
+  if (!internal::BeginFit(name(), valid, error, data, *model, &summary)) return summary;
+  for (const auto& p : model->inputs()) {
+    for (const auto& s : p.sets) {
+      if (s.shape != MembershipShape::kGaussian) {
+        summary.message = "ls_widths tunes Gaussian sets only; input '" + p.name + "' has triangular sets";
+        return summary;
+      }
+    }
+  }
+  summary.initial_cost = HalfMeanSquaredError(*model, data);
+  const int n = data.num_samples();
+  std::vector<double> omega(model->conclusions().data(), model->conclusions().data() + model->num_rules());
+  std::vector<double> widths = FuzzyResidualBlock::Widths(*model), centers = FuzzyResidualBlock::Centers(*model);
+  ceres::Problem::Options problem_options;
+  ceres::Problem problem(problem_options);
+  constexpr int kChunk = 500;
+  std::vector<double*> blocks = {omega.data(), widths.data()};
+  if (options_.tune_centers) blocks.push_back(centers.data());
+  ceres::LossFunction* loss = nullptr;
+  // Residuals are scaled by 1/sqrt(N); the robust scale is scaled likewise.
+  const double scaled = options_.loss_scale / std::sqrt(static_cast<double>(n));
+  for (int begin = 0; begin < n; begin += kChunk) {
+    auto* cost = new FuzzyResidualBlock(*model, &data, begin, std::min(n, begin + kChunk), true, options_.tune_centers);
+    if (options_.loss == "huber") loss = new ceres::HuberLoss(scaled);
+    if (options_.loss == "cauchy") loss = new ceres::CauchyLoss(scaled);
+    problem.AddResidualBlock(cost, loss, blocks);
+  }
+  if (options_.regularization > 0.0) {
+    const Eigen::VectorXd reference =
+        options_.regularize_to == "zero" ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
+    problem.AddResidualBlock(new TikhonovCost(reference, options_.regularization * MeanBasisEnergy(*model, data)), nullptr, omega.data());
+  }
+  int index = 0;
+  for (const auto& p : model->inputs()) {
+    const double spacing = (p.hi - p.lo) / std::max(1, p.size() - 1);
+    for (int i = 0; i < p.size(); ++i, ++index) {
+      problem.SetParameterLowerBound(widths.data(), index, options_.min_width_fraction * spacing);
+      if (options_.tune_centers) {
+        problem.SetParameterLowerBound(centers.data(), index, p.lo);
+        problem.SetParameterUpperBound(centers.data(), index, p.hi);
+      }
+    }
+  }
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  solver_options.max_num_iterations = options_.max_iterations;
+  solver_options.max_solver_time_in_seconds = options_.max_seconds;
+  solver_options.function_tolerance = options_.function_tolerance;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  bool stopped = false;
+  CallbackBridge bridge(&callbacks, &watch, 1.0, &summary.cost_history, &stopped);
+  solver_options.callbacks.push_back(&bridge);
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver_options, &problem, &ceres_summary);
+  summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+  summary.num_parameters_tuned = static_cast<int>(omega.size() + widths.size() +
+                                                  (options_.tune_centers ? centers.size() : 0));
+  summary.message = "ceres: " + ceres_summary.message;
+  if (!ceres_summary.IsSolutionUsable()) {
+    summary.termination_type = TerminationType::kFailure;
+    summary.final_cost = summary.initial_cost;
+    summary.wall_time_seconds = watch.Seconds();
+    return summary;
+  }
+  FuzzySystem trial = *model;
+  if (!FuzzyResidualBlock::Apply(omega.data(), widths.data(), options_.tune_centers ? centers.data() : nullptr, &trial)) {
+    summary.termination_type = TerminationType::kFailure;
+    summary.message += "; the solution is not a valid partition";
+    summary.final_cost = summary.initial_cost;
+    summary.wall_time_seconds = watch.Seconds();
+    return summary;
+  }
+  *model = std::move(trial);
+  summary.termination_type = stopped ? TerminationType::kUserSuccess
+                             : ceres_summary.termination_type == ceres::CONVERGENCE ? TerminationType::kConvergence
+                                                                                   : TerminationType::kNoConvergence;
+  summary.final_cost = HalfMeanSquaredError(*model, data);
+  summary.wall_time_seconds = watch.Seconds();
+  return summary;
+}
+
+}  // namespace nf

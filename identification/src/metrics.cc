@@ -1,0 +1,74 @@
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 reductions (_mm512_undefined_pd).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "nf/identification/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+#include "nf/core/check.h"
+
+namespace nf {
+
+nlohmann::json FitMetrics::ToJson() const {
+  return {{"samples", samples}, {"rmse", rmse}, {"nrmse_percent", nrmse_percent}, {"max_abs_error", max_abs_error},
+          {"r2", r2}};
+}
+
+FitMetrics ComputeMetrics(const Eigen::VectorXd& measured, const Eigen::VectorXd& predicted) {
+  NF_DEMAND(measured.size() == predicted.size() && measured.size() >= 1);
+  FitMetrics m;
+  m.samples = static_cast<int>(measured.size());
+  const Eigen::VectorXd e = measured - predicted;
+  const double sse = e.squaredNorm();
+  m.rmse = std::sqrt(sse / m.samples);
+  const double range = measured.maxCoeff() - measured.minCoeff();
+  m.nrmse_percent = range > 0.0 ? 100.0 * m.rmse / range : 0.0;
+  m.max_abs_error = e.cwiseAbs().maxCoeff();
+  const double sst = (measured.array() - measured.mean()).square().sum();
+  m.r2 = sst > 0.0 ? 1.0 - sse / sst : (sse == 0.0 ? 1.0 : 0.0);
+  return m;
+}
+
+FitMetrics EvaluateModel(const FuzzySystem& model, const Dataset& data, Eigen::VectorXd* predictions) {
+  Eigen::VectorXd y(data.num_samples());
+  model.EvaluateBatch(data.inputs, y);
+  FitMetrics m = ComputeMetrics(data.outputs, y);
+  if (predictions != nullptr) *predictions = std::move(y);
+  return m;
+}
+
+double HalfMeanSquaredError(const FuzzySystem& model, const Dataset& data) {
+  if (data.num_samples() == 0) return 0.0;
+  Eigen::VectorXd y(data.num_samples());
+  model.EvaluateBatch(data.inputs, y);
+  return 0.5 * (y - data.outputs).squaredNorm() / data.num_samples();
+}
+
+nlohmann::json CoverageDiagnostics::ToJson() const {
+  std::vector<double> sums(firing_sums.data(), firing_sums.data() + firing_sums.size());
+  return {{"samples", samples},
+          {"num_rules", firing_sums.size()},
+          {"sparse_threshold", kSparseThreshold},
+          {"num_sparse_rules", num_sparse_rules},
+          {"num_empty_rules", num_empty_rules},
+          {"rule_firing_sums", sums}};
+}
+
+CoverageDiagnostics ComputeCoverage(const FuzzySystem& model, const Dataset& data) {
+  CoverageDiagnostics c;
+  c.samples = data.num_samples();
+  c.firing_sums = Eigen::VectorXd::Zero(model.num_rules());
+  Eigen::VectorXd d(model.num_rules());
+  for (int k = 0; k < data.num_samples(); ++k) {
+    model.FiringStrengths(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &d);
+    c.firing_sums += d;
+  }
+  for (Eigen::Index l = 0; l < c.firing_sums.size(); ++l) {
+    if (c.firing_sums[l] < CoverageDiagnostics::kSparseThreshold) ++c.num_sparse_rules;
+    if (c.firing_sums[l] < 1e-12) ++c.num_empty_rules;
+  }
+  return c;
+}
+
+}  // namespace nf

@@ -1,0 +1,157 @@
+// The behaviour the chapter reports for the rig (section 5, Figs. 8-9) must emerge from the physical model;
+// these tests measure it from simulated outputs only.
+#include "nf/control/electro_hydraulic_plant.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "nf/control/analysis.h"
+#include "nf/control/closed_loop.h"
+#include "nf/control/open_loop_controller.h"
+#include "nf/core/check.h"
+
+namespace nf {
+namespace {
+
+// Tolerances, named per quantity.
+constexpr double kStandStillDisplacement = 1e-9;  // [m] "no motion" over a hold
+constexpr double kMotionDisplacement = 5e-3;      // [m] "motion" over a 2 s hold
+constexpr double kDeadZoneEdgeTolerance = 60.0;   // [rpm] around the chapter's -700 / +900 rpm
+
+// Holds the speed reference for `seconds` from rest at mid-stroke; returns the displacement.
+double HoldDisplacement(const ElectroHydraulicPlant& plant, double omega_rpm, double seconds) {
+  Eigen::VectorXd x = plant.InitialState();
+  const double y0 = plant.Outputs(x).y;
+  plant.Advance(omega_rpm, seconds, &x);
+  return plant.Outputs(x).y - y0;
+}
+
+Trace Sweep(double amplitude_rpm, double period, double duration) {
+  ClosedLoopConfig c;
+  // Long stroke: away from the stops the dynamics do not depend on the position, and a slow sweep needs
+  // more travel than the rig's 0.2 m.
+  c.plant.electro_hydraulic.stroke = 20.0;
+  c.plant.electro_hydraulic.initial_position = 10.0;
+  c.duration = duration;
+  ReferenceConfig profile;
+  profile.type = "triangle";
+  profile.offset = 0.0;
+  profile.amplitude = amplitude_rpm;
+  profile.frequency = 1.0 / period;
+  OpenLoopController controller(Reference(profile, 0));
+  return RunClosedLoop(c, &controller, 1);
+}
+
+TEST(ElectroHydraulicPlantTest, NoMotionInsideTheDeadZoneMotionJustOutside) {
+  const ElectroHydraulicPlant plant{ElectroHydraulicParams{}};
+  EXPECT_LT(std::abs(HoldDisplacement(plant, -700.0, 2.0)), kStandStillDisplacement);
+  EXPECT_LT(std::abs(HoldDisplacement(plant, 900.0, 2.0)), kStandStillDisplacement);
+  EXPECT_LT(std::abs(HoldDisplacement(plant, 300.0, 1.0)), kStandStillDisplacement);
+  EXPECT_LT(HoldDisplacement(plant, -750.0, 2.0), -kMotionDisplacement);
+  EXPECT_GT(HoldDisplacement(plant, 950.0, 2.0), kMotionDisplacement);
+}
+
+TEST(ElectroHydraulicPlantTest, StuckPistonHasExactlyZeroSpeed) {
+  const ElectroHydraulicPlant plant{ElectroHydraulicParams{}};
+  Eigen::VectorXd x = plant.InitialState();
+  plant.Advance(800.0, 0.5, &x);
+  for (int k = 0; k < 100; ++k) {
+    plant.Advance(800.0, 1e-3, &x);
+    ASSERT_EQ(plant.Outputs(x).v, 0.0);
+    ASSERT_EQ(plant.Outputs(x).y, 0.10);
+  }
+  EXPECT_GT(plant.Outputs(x).p_load, 5.0);  // the pump does build pressure
+  EXPECT_NEAR(plant.Outputs(x).omega, 800.0, 5.0);
+}
+
+TEST(ElectroHydraulicPlantTest, SpeedsAtFullPumpSpeedAreAsymmetric) {
+  const ElectroHydraulicPlant plant{ElectroHydraulicParams{}};
+  Eigen::VectorXd up = plant.InitialState(), down = plant.InitialState();
+  plant.Advance(3000.0, 0.3, &up);
+  plant.Advance(-3000.0, 0.3, &down);
+  EXPECT_NEAR(plant.Outputs(up).v, 0.20, 0.015);
+  EXPECT_NEAR(plant.Outputs(down).v, -0.23, 0.015);
+  EXPECT_GT(-plant.Outputs(down).v, plant.Outputs(up).v);
+}
+
+TEST(ElectroHydraulicPlantTest, SweepShowsAsymmetricDeadZoneHysteresisAndTwoSlopes) {
+  const Trace trace = Sweep(3000.0, 16.0, 32.0);
+  const SweepCharacteristic s = AnalyzeSweep(trace.omega, trace.omega_ref, trace.v);
+  ASSERT_TRUE(s.valid) << s.message;
+  // Breakaway edges: where the piston starts moving (rising branch up, falling branch down).
+  EXPECT_NEAR(s.rising_upper_rpm, 900.0, kDeadZoneEdgeTolerance);
+  EXPECT_NEAR(s.falling_lower_rpm, -700.0, kDeadZoneEdgeTolerance);
+  EXPECT_GT(s.rising_upper_rpm, -s.falling_lower_rpm + 100.0);  // asymmetric
+  // Hysteresis: a moving piston stops at a smaller |speed| than it needs to start.
+  EXPECT_GT(s.hysteresis_upper_rpm, 20.0);
+  EXPECT_GT(s.hysteresis_lower_rpm, 20.0);
+  // Slopes per direction: retraction (rod side, smaller area) is steeper.
+  EXPECT_GT(s.positive_slope, 0.0);
+  EXPECT_GT(s.negative_slope, s.positive_slope * 1.02);
+  EXPECT_NEAR(s.speed_at_max_omega, 0.20, 0.015);
+  EXPECT_NEAR(s.speed_at_min_omega, -0.23, 0.015);
+}
+
+TEST(ElectroHydraulicPlantTest, EndStopsHoldThePiston) {
+  const ElectroHydraulicPlant plant{ElectroHydraulicParams{}};
+  Eigen::VectorXd x = plant.InitialState();
+  plant.Advance(3000.0, 1.5, &x);
+  EXPECT_NEAR(plant.Outputs(x).y, 0.20, 1e-3);
+  EXPECT_LT(std::abs(plant.Outputs(x).v), 1e-3);
+  plant.Advance(-3000.0, 2.0, &x);
+  EXPECT_NEAR(plant.Outputs(x).y, 0.0, 1e-3);
+  // Against the stop the pump runs into the torque limit or the relief valve: pressure is bounded.
+  EXPECT_LT(std::abs(plant.Outputs(x).p_load), 41.0);
+  EXPECT_GT(std::abs(plant.Outputs(x).p_load), 20.0);
+}
+
+// Halving the integration step changes an open-loop trajectory (with stick-slip, end stops and speed
+// reversals) by less than kStepHalvingTolerance in position and 2 % of the peak in pressure.
+TEST(ElectroHydraulicPlantTest, HalvingTheStepConverges) {
+  constexpr double kStepHalvingTolerance = 2e-4;  // [m], 0.1 % of the stroke
+  ElectroHydraulicParams coarse_params;
+  ElectroHydraulicParams fine_params;
+  fine_params.integration_step = coarse_params.integration_step / 2.0;
+  const ElectroHydraulicPlant coarse(coarse_params), fine(fine_params);
+  Eigen::VectorXd xc = coarse.InitialState(), xf = fine.InitialState();
+  double max_dy = 0.0, max_dp = 0.0, max_p = 0.0;
+  for (int k = 0; k < 6000; ++k) {
+    const double t = k * 1e-3;
+    const double omega = 2500.0 * std::sin(2.0 * 3.141592653589793 * 0.5 * t);
+    coarse.Advance(omega, 1e-3, &xc);
+    fine.Advance(omega, 1e-3, &xf);
+    max_dy = std::max(max_dy, std::abs(coarse.Outputs(xc).y - fine.Outputs(xf).y));
+    max_dp = std::max(max_dp, std::abs(coarse.Outputs(xc).p_load - fine.Outputs(xf).p_load));
+    max_p = std::max(max_p, std::abs(fine.Outputs(xf).p_load));
+  }
+  EXPECT_LT(max_dy, kStepHalvingTolerance);
+  EXPECT_LT(max_dp, 0.02 * max_p);
+  EXPECT_GT(max_p, 10.0);
+}
+
+TEST(ElectroHydraulicPlantTest, InvalidParametersThrow) {
+  ElectroHydraulicParams p;
+  p.piston_mass = -1.0;
+  EXPECT_THROW(ElectroHydraulicPlant{p}, InputError);
+  p = ElectroHydraulicParams{};
+  p.rod_diameter = 0.03;
+  std::string error;
+  EXPECT_FALSE(p.IsValid(&error));
+  EXPECT_NE(error.find("rod_diameter"), std::string::npos);
+  p = ElectroHydraulicParams{};
+  p.stroke = 0.0;
+  EXPECT_FALSE(p.IsValid(&error));
+  EXPECT_NE(error.find("stroke"), std::string::npos);
+}
+
+TEST(ElectroHydraulicPlantTest, DerivedAreasMatchTheGeometry) {
+  const ElectroHydraulicParams p;
+  EXPECT_NEAR(p.cap_area(), 3.14159e-4, 1e-8);
+  EXPECT_NEAR(p.annulus_area(), 2.85885e-4, 1e-8);
+  EXPECT_EQ(ElectroHydraulicPlant(p).state_names().size(), 7u);
+}
+
+}  // namespace
+}  // namespace nf

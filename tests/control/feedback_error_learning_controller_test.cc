@@ -1,0 +1,159 @@
+#include "nf/control/feedback_error_learning_controller.h"
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "nf/core/check.h"
+#include "nf/core/partition.h"
+#include "nf/core/yaml_reader.h"
+#include "nf/identification/learner_registry.h"
+
+namespace nf {
+namespace {
+
+std::unique_ptr<Learner> MakeLearner(const std::string& name, const std::string& options_yaml) {
+  YamlReader options(YAML::Load(options_yaml), "test");
+  return CreateLearner(name, &options);
+}
+
+// A hand-checkable model with inputs in the order (y, v, y_ref) (to exercise binding by name):
+// two triangular sets on y and y_ref over [0, 0.2] (memberships linear: mu_0 = 1 - x / 0.2,
+// mu_1 = x / 0.2) and one Gaussian set on v (which cancels in the normalisation).
+// Rule l = (i_y * 1 + i_v) * 2 + i_yref.
+FuzzySystem HandModel() {
+  FuzzySystem model({Partition::Uniform("y", 0.0, 0.2, 2, MembershipShape::kTriangular),
+                     Partition::Uniform("v", -0.3, 0.3, 1, MembershipShape::kGaussian),
+                     Partition::Uniform("y_ref", 0.0, 0.2, 2, MembershipShape::kTriangular)},
+                    "omega");
+  Eigen::VectorXd w(4);
+  w << 100.0, 200.0, 300.0, 400.0;
+  model.set_conclusions(w);
+  return model;
+}
+
+FeedbackErrorLearningController::Options HandOptions() {
+  FeedbackErrorLearningController::Options o;
+  o.p_gain = 1000.0;
+  return o;
+}
+
+TEST(FeedbackErrorLearningControllerTest, AdaptationIsEquation37WithTheAnteriorActivation) {
+  FeedbackErrorLearningController c(HandOptions(), HandModel(), MakeLearner("gd", "{alpha: 0.1}"));
+  // Step 1: y = 0.15 (mu_y = 0.25, 0.75), y_ref = 0.05 (mu_r = 0.75, 0.25).
+  // phi = (0.1875, 0.0625, 0.5625, 0.1875); omega_comp = 18.75 + 12.5 + 168.75 + 75 = 275.
+  ControllerOutput o1 = c.Step({0.0, 0.05, 0.15, 0.0, 0.0});
+  EXPECT_DOUBLE_EQ(o1.omega_p, -100.0);
+  EXPECT_NEAR(o1.omega_comp, 275.0, 1e-9);
+  EXPECT_NEAR(o1.omega_ref, 175.0, 1e-9);
+  EXPECT_EQ(c.learning_status().updates, 0);  // nothing to judge yet
+  // Step 2: y = 0.10, omega_p = -50. Update with the step-1 activation: omega += 0.1 * (-50) * phi_1.
+  ControllerOutput o2 = c.Step({0.001, 0.05, 0.10, 0.0, 0.0});
+  EXPECT_DOUBLE_EQ(o2.omega_p, -50.0);
+  const Eigen::VectorXd& w = c.model().conclusions();
+  EXPECT_NEAR(w[0], 100.0 - 5.0 * 0.1875, 1e-12);
+  EXPECT_NEAR(w[1], 200.0 - 5.0 * 0.0625, 1e-12);
+  EXPECT_NEAR(w[2], 300.0 - 5.0 * 0.5625, 1e-12);
+  EXPECT_NEAR(w[3], 400.0 - 5.0 * 0.1875, 1e-12);
+  // Step-2 compensation uses the corrected rules at y = 0.1 (mu_y = 0.5, 0.5).
+  const double phi2[4] = {0.375, 0.125, 0.375, 0.125};
+  double expected = 0.0;
+  for (int l = 0; l < 4; ++l) expected += phi2[l] * w[l];
+  EXPECT_NEAR(o2.omega_comp, expected, 1e-9);
+  EXPECT_EQ(c.learning_status().updates, 1);
+}
+
+TEST(FeedbackErrorLearningControllerTest, CurrentActivationUpdatesAfterInference) {
+  FeedbackErrorLearningController::Options o = HandOptions();
+  o.activation = FelActivation::kCurrent;
+  FeedbackErrorLearningController c(o, HandModel(), MakeLearner("gd", "{alpha: 0.1}"));
+  ControllerOutput o1 = c.Step({0.0, 0.05, 0.15, 0.0, 0.0});
+  EXPECT_NEAR(o1.omega_comp, 275.0, 1e-9);  // the rules before the update
+  const Eigen::VectorXd& w = c.model().conclusions();
+  EXPECT_NEAR(w[2], 300.0 - 10.0 * 0.5625, 1e-12);  // 0.1 * (-100) * phi_1
+  EXPECT_EQ(c.learning_status().updates, 1);
+}
+
+TEST(FeedbackErrorLearningControllerTest, SaturatesAndFreezesLearningWhileSaturated) {
+  FeedbackErrorLearningController c(HandOptions(), HandModel(), MakeLearner("gd", "{alpha: 0.1}"));
+  // omega_p = 1000 * 4 = 4000 rpm + 275: clipped to 3000.
+  ControllerOutput o1 = c.Step({0.0, 4.15, 0.15, 0.0, 0.0});
+  EXPECT_DOUBLE_EQ(o1.omega_ref, 3000.0);
+  c.Step({0.001, 0.05, 0.15, 0.0, 0.0});
+  EXPECT_EQ(c.learning_status().updates, 0);
+  EXPECT_EQ(c.learning_status().frozen_steps, 1);
+  EXPECT_EQ(c.model().conclusions(), HandModel().conclusions());
+  // Without the freeze the same steps adapt.
+  FeedbackErrorLearningController::Options o = HandOptions();
+  o.freeze_when_saturated = false;
+  FeedbackErrorLearningController d(o, HandModel(), MakeLearner("gd", "{alpha: 0.1}"));
+  d.Step({0.0, 4.15, 0.15, 0.0, 0.0});
+  d.Step({0.001, 0.05, 0.15, 0.0, 0.0});
+  EXPECT_EQ(d.learning_status().updates, 1);
+}
+
+TEST(FeedbackErrorLearningControllerTest, POnlyAndNoLearningLeaveTheModelAlone) {
+  FeedbackErrorLearningController::Options o = HandOptions();
+  o.compensation = false;
+  o.learning = false;
+  FeedbackErrorLearningController p(o, HandModel(), nullptr);
+  ControllerOutput out = p.Step({0.0, 0.05, 0.15, 0.0, 0.0});
+  EXPECT_DOUBLE_EQ(out.omega_comp, 0.0);
+  EXPECT_DOUBLE_EQ(out.omega_ref, -100.0);
+  o.compensation = true;
+  FeedbackErrorLearningController m(o, HandModel(), nullptr);
+  for (int k = 0; k < 5; ++k) m.Step({0.001 * k, 0.05, 0.15, 0.0, 0.0});
+  EXPECT_EQ(m.model().conclusions(), HandModel().conclusions());
+  EXPECT_EQ(m.learning_status().updates, 0);
+}
+
+TEST(FeedbackErrorLearningControllerTest, DivergenceGuardKeepsTheLastGoodModel) {
+  FeedbackErrorLearningController::Options o = HandOptions();
+  o.max_abs_conclusion_rpm = 1000.0;
+  o.freeze_when_saturated = false;
+  FeedbackErrorLearningController c(o, HandModel(), MakeLearner("gd", "{alpha: 1.5}"));
+  // A steady error of +0.5 m -> omega_p = 500 rpm per step (y_ref is clamped to 0.2 in the model):
+  // every update adds 1.5 * 500 * phi_l; rule 1 (phi = 0.75, from 200 rpm) passes 1000 rpm on the 2nd.
+  Eigen::VectorXd before_trip;
+  for (int k = 0; k < 20 && !c.learning_status().diverged; ++k) {
+    before_trip = c.model().conclusions();
+    c.Step({0.001 * k, 0.55, 0.05, 0.0, 0.0});
+  }
+  const FelLearningStatus& s = c.learning_status();
+  ASSERT_TRUE(s.diverged);
+  EXPECT_FALSE(s.learning_enabled);
+  EXPECT_NE(s.message.find("max_abs_conclusion_rpm"), std::string::npos) << s.message;
+  EXPECT_EQ(c.model().conclusions(), before_trip);  // the model before the step that diverged
+  EXPECT_TRUE((c.model().conclusions().array().abs() <= 1000.0).all());
+  // Learning stays off; control continues with the kept model.
+  const Eigen::VectorXd kept = c.model().conclusions();
+  c.Step({1.0, 0.55, 0.05, 0.0, 0.0});
+  EXPECT_EQ(c.model().conclusions(), kept);
+  // Reset restores the initial model and learning.
+  c.Reset();
+  EXPECT_EQ(c.model().conclusions(), HandModel().conclusions());
+  EXPECT_TRUE(c.learning_status().learning_enabled);
+  EXPECT_FALSE(c.learning_status().diverged);
+}
+
+TEST(FeedbackErrorLearningControllerTest, RejectsModelsWithOtherInputsAndBadOptions) {
+  FuzzySystem wrong({Partition::Uniform("y_ref", 0.0, 0.2, 2), Partition::Uniform("y", 0.0, 0.2, 2),
+                     Partition::Uniform("omega", -3000, 3000, 2)},
+                    "omega");
+  try {
+    FeedbackErrorLearningController c(HandOptions(), wrong, MakeLearner("gd", "{}"));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("permutation of [y_ref, y, v]"), std::string::npos) << e.what();
+  }
+  FeedbackErrorLearningController::Options o = HandOptions();
+  o.p_gain = -1.0;
+  EXPECT_THROW(FeedbackErrorLearningController(o, HandModel(), MakeLearner("gd", "{}")), InputError);
+  EXPECT_THROW(FeedbackErrorLearningController(HandOptions(), HandModel(), nullptr), InputError);
+}
+
+}  // namespace
+}  // namespace nf

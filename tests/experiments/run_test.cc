@@ -1,0 +1,261 @@
+#include "nf/experiments/run.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "experiments/test_kinds.h"
+#include "experiments/test_util.h"
+#include "nf/core/check.h"
+
+namespace nf {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::Slurp;
+using testing::TempDir;
+namespace fs = std::filesystem;
+
+RunOptions Options(const fs::path& out) {
+  RunOptions options;
+  options.out_dir = out;
+  options.quiet = true;
+  options.render_figures = false;
+  options.extra_kinds = testing::TestKinds();
+  return options;
+}
+
+std::string ErrorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(RunConfig, UnknownKeyIsAnErrorWithFileAndLine) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\nduraton: 3\n");
+  const std::string error = ErrorOf([&] { RunExperiment(config, Options(dir / "out")); });
+  EXPECT_THAT(error, HasSubstr("cfg.yaml:3"));
+  EXPECT_THAT(error, HasSubstr("duraton"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_EQ(testing::CountEntriesContaining(dir.path(), ".partial-"), 0);
+}
+
+TEST(RunConfig, UnknownNestedKeyNamesItsPath) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nextra:\n  scale: 2\n  scael: 1\n");
+  const std::string error = ErrorOf([&] { RunExperiment(config, Options(dir / "out")); });
+  EXPECT_THAT(error, HasSubstr("cfg.yaml:4"));
+  EXPECT_THAT(error, HasSubstr("scael"));
+}
+
+TEST(RunConfig, UnknownKindListsTheValidOnes) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: no_such_kind\n");
+  const std::string error = ErrorOf([&] { RunExperiment(config, Options(dir / "out")); });
+  EXPECT_THAT(error, HasSubstr("no_such_kind"));
+  EXPECT_THAT(error, HasSubstr("valid kinds"));
+}
+
+TEST(RunConfig, BaseIsMergedUnderTheConfig) {
+  TempDir dir;
+  dir.Write("shared/_base.yaml",
+            "kind: test_trace\nduration: 2\nextra: {scale: 3}\nlist: [1, 2, 3]\nplant: {mass: 3, area: 2}\n");
+  const std::string config =
+      dir.Write("cfg.yaml", "base: shared/_base.yaml\nduration: 0.5\nlist: [9]\nplant: {mass: 4}\n");
+  const YAML::Node resolved = ResolveConfig(config, {});
+  EXPECT_EQ(resolved["kind"].as<std::string>(), "test_trace");
+  EXPECT_DOUBLE_EQ(resolved["duration"].as<double>(), 0.5);  // scalar replaced
+  ASSERT_EQ(resolved["list"].size(), 1u);                    // list replaced, not appended
+  EXPECT_EQ(resolved["list"][0].as<int>(), 9);
+  EXPECT_EQ(resolved["plant"]["mass"].as<int>(), 4);  // maps merge key by key
+  EXPECT_EQ(resolved["plant"]["area"].as<int>(), 2);
+  EXPECT_EQ(resolved["extra"]["scale"].as<int>(), 3);
+  EXPECT_FALSE(resolved["base"]);
+}
+
+TEST(RunConfig, BaseLoopAndMissingBaseAreErrors) {
+  TempDir dir;
+  const std::string a = dir.Write("a.yaml", "base: b.yaml\nkind: test_trace\n");
+  dir.Write("b.yaml", "base: a.yaml\n");
+  EXPECT_THAT(ErrorOf([&] { ResolveConfig(a, {}); }), HasSubstr("loops"));
+  const std::string c = dir.Write("c.yaml", "kind: test_trace\nbase: missing.yaml\n");
+  EXPECT_THAT(ErrorOf([&] { ResolveConfig(c, {}); }), HasSubstr("c.yaml:2"));
+}
+
+TEST(RunConfig, SetOverridesScalarsMapsAndListItems) {
+  TempDir dir;
+  const std::string config =
+      dir.Write("cfg.yaml", "kind: test_trace\nduration: 2\nlist: [1, 2]\nextra: {scale: 3}\n");
+  const YAML::Node resolved =
+      ResolveConfig(config, {"duration=0.25", "extra.scale=5", "list.1=7", "new.deep.key={a: 1}"});
+  EXPECT_DOUBLE_EQ(resolved["duration"].as<double>(), 0.25);
+  EXPECT_EQ(resolved["extra"]["scale"].as<int>(), 5);
+  EXPECT_EQ(resolved["list"][1].as<int>(), 7);
+  EXPECT_EQ(resolved["new"]["deep"]["key"]["a"].as<int>(), 1);
+}
+
+TEST(RunConfig, BadSetIsAnError) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 2\nlist: [1, 2]\n");
+  for (const std::string bad : {"duration", "=3", "a..b=1", "duration.x=1", "list.5=1", "list.x=1", "d=[1, 2",
+                                "base=x.yaml"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_THAT(ErrorOf([&] { ResolveConfig(config, {bad}); }), HasSubstr("--set")) << bad;
+  }
+}
+
+TEST(RunConfig, SetKeyTheKindDoesNotReadIsCaughtByFinish) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\n");
+  RunOptions options = Options(dir / "out");
+  options.sets = {"extra.nonsense=1"};
+  EXPECT_THAT(ErrorOf([&] { RunExperiment(config, options); }), HasSubstr("nonsense"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(Run, WritesTheRunFolder) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nfigure: fig99\ntitle: A test\nseed: 7\n"
+                                                   "duration: 0.5\n");
+  RunOptions options = Options(dir / "out");
+  options.sets = {"extra.scale=2"};
+  const RunResult result = RunExperiment(config, options);
+  for (const char* name : {"manifest.json", "metrics.json", "resolved_config.yaml", "trace.csv"}) {
+    EXPECT_TRUE(fs::is_regular_file(dir / "out" / name)) << name;
+  }
+  const auto manifest = nlohmann::json::parse(Slurp(dir / "out" / "manifest.json"));
+  EXPECT_EQ(manifest["seed"], 7);
+  EXPECT_EQ(manifest["kind"], "test_trace");
+  EXPECT_EQ(manifest["figure"], "fig99");
+  EXPECT_EQ(manifest["resolved_config"]["extra"]["scale"], 2);
+  EXPECT_EQ(manifest["overrides"][0], "extra.scale=2");
+  EXPECT_DOUBLE_EQ(manifest["timing"]["fake_s"].get<double>(), 0.5);
+  for (const char* dep : {"eigen", "ceres", "nlopt", "yaml-cpp", "fuzzylite", "compiler"}) {
+    EXPECT_TRUE(manifest["dependencies"].contains(dep)) << dep;
+  }
+  for (const char* key : {"nfdrive_version", "git_commit", "host", "start_time", "end_time"}) {
+    EXPECT_TRUE(manifest.contains(key)) << key;
+  }
+  EXPECT_THAT(Slurp(dir / "out" / "trace.csv"), ::testing::StartsWith("t,y_ref,y,v,omega_ref,omega,omega_p,"
+                                                                     "omega_comp,p_load\n"));
+  // The resolved config is a config: it runs again with the same result.
+  const RunResult again = RunExperiment((dir / "out" / "resolved_config.yaml").string(), Options(dir / "out2"));
+  EXPECT_EQ(Slurp(dir / "out" / "metrics.json"), Slurp(dir / "out2" / "metrics.json"));
+  EXPECT_EQ(result.metrics["nested"]["scale"], 2.0);
+}
+
+TEST(Run, SameSeedGivesByteIdenticalDataAndMetrics) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nseed: 3\nduration: 1\nnoise: 0.02\n");
+  RunExperiment(config, Options(dir / "a"));
+  RunExperiment(config, Options(dir / "b"));
+  RunOptions other = Options(dir / "c");
+  other.seed = 4;
+  RunExperiment(config, other);
+  EXPECT_EQ(Slurp(dir / "a" / "metrics.json"), Slurp(dir / "b" / "metrics.json"));
+  EXPECT_EQ(Slurp(dir / "a" / "trace.csv"), Slurp(dir / "b" / "trace.csv"));
+  EXPECT_EQ(Slurp(dir / "a" / "resolved_config.yaml"), Slurp(dir / "b" / "resolved_config.yaml"));
+  EXPECT_NE(Slurp(dir / "a" / "trace.csv"), Slurp(dir / "c" / "trace.csv"));
+  EXPECT_NE(Slurp(dir / "a" / "metrics.json"), Slurp(dir / "c" / "metrics.json"));
+}
+
+TEST(Run, FailedRunLeavesNoFolderAndNoStaging) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\nfail: true\n");
+  EXPECT_THROW(RunExperiment(config, Options(dir / "out")), std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_EQ(testing::CountEntriesContaining(dir.path(), ".partial-"), 0);
+}
+
+TEST(Run, FailedRunLeavesAnEarlierRunUntouched) {
+  TempDir dir;
+  const std::string good = dir.Write("good.yaml", "kind: test_trace\nduration: 0.5\n");
+  RunExperiment(good, Options(dir / "out"));
+  const std::string before = Slurp(dir / "out" / "metrics.json");
+  const std::string bad = dir.Write("bad.yaml", "kind: test_trace\nduration: 0.7\nfail: true\n");
+  EXPECT_THROW(RunExperiment(bad, Options(dir / "out")), std::runtime_error);
+  EXPECT_EQ(Slurp(dir / "out" / "metrics.json"), before);
+  EXPECT_EQ(testing::CountEntriesContaining(dir.path(), ".partial-"), 0);
+  // A successful run replaces the earlier run folder.
+  const std::string other = dir.Write("other.yaml", "kind: test_trace\nduration: 0.7\n");
+  RunExperiment(other, Options(dir / "out"));
+  EXPECT_NE(Slurp(dir / "out" / "metrics.json"), before);
+  EXPECT_EQ(testing::CountEntriesContaining(dir.path(), ".partial-"), 0);
+}
+
+TEST(Run, NeverReplacesAFolderThatIsNotARunFolder) {
+  TempDir dir;
+  dir.Write("mine/notes.txt", "my notes");
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\n");
+  EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "mine")); }), HasSubstr("not an nfdrive run"));
+  EXPECT_EQ(Slurp(dir / "mine" / "notes.txt"), "my notes");
+  EXPECT_EQ(testing::CountEntriesContaining(dir.path(), ".partial-"), 0);
+}
+
+TEST(Claims, AreEvaluatedAgainstTheMetrics) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml",
+                                       "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
+                                       "  - {claim: 'no error at all', metric: rms_error_m, max: 1e-12}\n"
+                                       "  - {claim: 'many samples', metric: samples, min: 1000}\n"
+                                       "  - {claim: 'nested value', metric: nested.scale, min: 0.5, max: 1.5}\n"
+                                       "  - {claim: 'missing', metric: no.such.metric, min: 0}\n");
+  const RunResult result = RunExperiment(config, Options(dir / "out"));
+  const auto metrics = nlohmann::json::parse(Slurp(dir / "out" / "metrics.json"));
+  ASSERT_EQ(metrics["claims"].size(), 4u);
+  EXPECT_TRUE(metrics["claims"][0]["holds"].get<bool>());
+  EXPECT_FALSE(metrics["claims"][1]["holds"].get<bool>());  // about 51 samples < 1000
+  EXPECT_EQ(metrics["claims"][1]["measured"], metrics["samples"]);
+  EXPECT_LT(metrics["samples"].get<int>(), 1000);
+  EXPECT_TRUE(metrics["claims"][2]["holds"].get<bool>());
+  EXPECT_FALSE(metrics["claims"][3]["holds"].get<bool>());
+  EXPECT_TRUE(metrics["claims"][3]["measured"].is_null());
+  EXPECT_EQ(result.metrics["claims"], metrics["claims"]);
+}
+
+TEST(Claims, MalformedClaimsAreErrors) {
+  TempDir dir;
+  for (const std::string claims :
+       {"claims: {claim: x}\n", "claims:\n  - {claim: x, metric: samples}\n",
+        "claims:\n  - {claim: x, metric: samples, min: 3, max: 1}\n",
+        "claims:\n  - {claim: x, metric: samples, min: 3, typo: 1}\n"}) {
+    SCOPED_TRACE(claims);
+    const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\n" + claims);
+    EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "out")); }), HasSubstr("claims"));
+  }
+}
+
+TEST(Nested, RunsAnotherConfigRelativeToTheCallingOne) {
+  TempDir dir;
+  dir.Write("configs/data.yaml", "kind: test_trace\nduration: 0.3\n");
+  const std::string config = dir.Write("configs/nest.yaml", "kind: test_nest\nfrom: data.yaml\nseed: 5\n");
+  RunExperiment(config, Options(dir / "out"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "data" / "trace.csv"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "data" / "metrics.json"));
+  const auto metrics = nlohmann::json::parse(Slurp(dir / "out" / "metrics.json"));
+  EXPECT_TRUE(metrics["nested_has_trace"].get<bool>());
+  // The nested run equals the config run on its own with the same seed.
+  RunOptions alone = Options(dir / "alone");
+  alone.seed = 5;
+  RunExperiment((dir / "configs" / "data.yaml").string(), alone);
+  EXPECT_EQ(Slurp(dir / "alone" / "trace.csv"), Slurp(dir / "out" / "data" / "trace.csv"));
+  // Twice (the second from the in-process cache) gives the same files.
+  RunExperiment(config, Options(dir / "out2"));
+  EXPECT_EQ(Slurp(dir / "out" / "data" / "trace.csv"), Slurp(dir / "out2" / "data" / "trace.csv"));
+  const auto manifest = nlohmann::json::parse(Slurp(dir / "out" / "manifest.json"));
+  EXPECT_THAT(manifest["files"].dump(), HasSubstr("data/trace.csv"));
+}
+
+TEST(Nested, ACycleIsAnError) {
+  TempDir dir;
+  const std::string config = dir.Write("self.yaml", "kind: test_nest\nfrom: self.yaml\n");
+  EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "out")); }), HasSubstr("nested"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace nf

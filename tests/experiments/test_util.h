@@ -1,0 +1,59 @@
+// A fresh temporary folder per test, removed afterwards, and small file helpers.
+#ifndef NF_TESTS_EXPERIMENTS_TEST_UTIL_H_
+#define NF_TESTS_EXPERIMENTS_TEST_UTIL_H_
+
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace nf::testing {
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "nfdrive-test-XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+  // Writes `text` to path()/name (creating folders) and returns the path as a string.
+  std::string Write(const std::string& name, const std::string& text) const {
+    const auto p = path_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p.string();
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Names in `dir` that contain `part` (e.g. ".partial-").
+inline int CountEntriesContaining(const std::filesystem::path& dir, const std::string& part) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().filename().string().find(part) != std::string::npos) ++n;
+  }
+  return n;
+}
+
+}  // namespace nf::testing
+
+#endif  // NF_TESTS_EXPERIMENTS_TEST_UTIL_H_

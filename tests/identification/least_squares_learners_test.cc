@@ -1,0 +1,180 @@
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
+#include "nf/identification/least_squares_learners.h"
+
+#include <Eigen/Dense>
+#include <ceres/gradient_checker.h>
+#include <ceres/numeric_diff_cost_function.h>
+#include <gtest/gtest.h>
+
+#include "identification/test_problems.h"
+#include "nf/identification/fuzzy_residuals.h"
+#include "nf/identification/metrics.h"
+
+namespace nf {
+namespace {
+
+// An independent solve: the dense basis matrix from FuzzySystem::NormalizedBasis, normal equations
+// formed explicitly and solved by a column-pivoting QR.
+Eigen::VectorXd ReferenceSolve(const FuzzySystem& model, const Dataset& data, double lambda,
+                               const Eigen::VectorXd& reference) {
+  const int n = data.num_samples(), r = model.num_rules();
+  Eigen::MatrixXd phi(n, r);
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd row;
+    model.NormalizedBasis(std::vector<double>{data.inputs(k, 0), data.inputs(k, 1)}, &row);
+    phi.row(k) = row.transpose();
+  }
+  Eigen::MatrixXd a = phi.transpose() * phi / n;
+  const double absolute = lambda * a.trace() / r;  // the documented relative scale
+  a += absolute * Eigen::MatrixXd::Identity(r, r);
+  Eigen::VectorXd b = phi.transpose() * data.outputs / n + absolute * reference;
+  return a.colPivHouseholderQr().solve(b);
+}
+
+TEST(LsConclusions, MatchesIndependentNormalEquationsSolve) {
+  const Dataset data = testing::TargetData(400, 3, 0.1);
+  for (const double lambda : {0.0, 1e-6, 1e-2}) {
+    FuzzySystem model = testing::StartSystem();
+    model.mutable_conclusions().setConstant(0.5);
+    const Eigen::VectorXd reference = model.conclusions();
+    LsConclusionsLearner::Options options;
+    options.regularization = lambda;
+    const LearnerSummary summary = LsConclusionsLearner(options).Fit(data, &model);
+    ASSERT_EQ(summary.termination_type, TerminationType::kConvergence) << summary.message;
+    const Eigen::VectorXd expected = ReferenceSolve(model, data, lambda, reference);
+    EXPECT_LT((model.conclusions() - expected).cwiseAbs().maxCoeff(), 1e-8) << "lambda " << lambda;
+  }
+}
+
+TEST(LsConclusions, RecoversTheKnownOptimum) {
+  const Dataset data = testing::TargetData(300);
+  FuzzySystem model = testing::StartSystem();
+  LsConclusionsLearner::Options options;
+  options.regularization = 0.0;
+  LsConclusionsLearner(options).Fit(data, &model);
+  EXPECT_LT((model.conclusions() - testing::TargetSystem().conclusions()).cwiseAbs().maxCoeff(), 1e-7);
+}
+
+TEST(LsConclusions, RegularizationHoldsRulesWithoutData) {
+  // Data only in a < -0.5: the rules of the sets centred at a = 1/3 and 1 see (almost) nothing.
+  Dataset data = testing::TargetData(300);
+  for (int k = 0; k < data.num_samples(); ++k) data.inputs(k, 0) = -1.0 + 0.5 * (data.inputs(k, 0) + 1.0) / 2.0;
+  FuzzySystem model = testing::StartSystem();
+  model.mutable_conclusions().setConstant(1.0);
+  LsConclusionsLearner(LsConclusionsLearner::Options{}).Fit(data, &model);
+  const int far_rule = model.RuleIndex(std::vector<int>{3, 1});
+  EXPECT_NEAR(model.conclusions()[far_rule], 1.0, 0.5);
+  EXPECT_LT(model.conclusions().cwiseAbs().maxCoeff(), 20.0);
+}
+
+TEST(LsConclusions, RobustLossResistsOutliers) {
+  Dataset data = testing::TargetData(300);
+  for (int k = 0; k < 300; k += 20) data.outputs[k] += 50.0;
+  const Dataset clean = testing::TargetData(300);
+  FuzzySystem plain = testing::StartSystem(), robust = testing::StartSystem();
+  LsConclusionsLearner(LsConclusionsLearner::Options{}).Fit(data, &plain);
+  LsConclusionsLearner::Options options;
+  options.loss = "cauchy";
+  options.loss_scale = 0.5;
+  const LearnerSummary summary = LsConclusionsLearner(options).Fit(data, &robust);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
+  EXPECT_LT(EvaluateModel(robust, clean).rmse, 0.5 * EvaluateModel(plain, clean).rmse);
+}
+
+TEST(LsConclusions, InvalidLossFails) {
+  LsConclusionsLearner::Options options;
+  options.loss = "tukey";
+  FuzzySystem model = testing::StartSystem();
+  const LearnerSummary summary = LsConclusionsLearner(options).Fit(testing::TargetData(10), &model);
+  EXPECT_EQ(summary.termination_type, TerminationType::kFailure);
+  EXPECT_NE(summary.message.find("loss"), std::string::npos);
+}
+
+// The analytic Jacobians of the residual block against Ceres' numeric differentiation.
+struct NumericResiduals {
+  const FuzzyResidualBlock* block;
+  bool operator()(double const* const* parameters, double* residuals) const {
+    return block->Evaluate(parameters, residuals, nullptr);
+  }
+};
+
+TEST(FuzzyResidualBlock, AnalyticJacobiansMatchCeresNumericDiff) {
+  const Dataset data = testing::TargetData(30);
+  FuzzySystem model = testing::TargetSystem();
+  model.mutable_conclusions().array() += 0.3;
+  for (const bool centers : {false, true}) {
+    FuzzyResidualBlock block(model, &data, 5, 25, true, centers);
+    std::vector<double> omega(model.conclusions().data(), model.conclusions().data() + model.num_rules());
+    std::vector<double> widths = FuzzyResidualBlock::Widths(model), c = FuzzyResidualBlock::Centers(model);
+    for (double& w : widths) w *= 1.1;
+    for (size_t i = 0; i < c.size(); ++i) c[i] += 0.01 * static_cast<double>(i % 3);
+    std::vector<const double*> params = {omega.data(), widths.data()};
+    if (centers) params.push_back(c.data());
+    auto* numeric = new ceres::DynamicNumericDiffCostFunction<NumericResiduals, ceres::CENTRAL>(
+        new NumericResiduals{&block});
+    for (int size : block.parameter_block_sizes()) numeric->AddParameterBlock(size);
+    numeric->SetNumResiduals(block.num_residuals());
+    const int rows = block.num_residuals();
+    std::vector<std::vector<double>> ja, jn;
+    std::vector<double*> pa, pn;
+    for (int size : block.parameter_block_sizes()) {
+      ja.emplace_back(rows * size);
+      jn.emplace_back(rows * size);
+    }
+    for (size_t b = 0; b < ja.size(); ++b) {
+      pa.push_back(ja[b].data());
+      pn.push_back(jn[b].data());
+    }
+    std::vector<double> ra(rows), rn(rows);
+    ASSERT_TRUE(block.Evaluate(params.data(), ra.data(), pa.data()));
+    ASSERT_TRUE(numeric->Evaluate(params.data(), rn.data(), pn.data()));
+    for (size_t b = 0; b < ja.size(); ++b) {
+      double worst = 0.0, scale = 1e-12;
+      for (size_t i = 0; i < ja[b].size(); ++i) {
+        worst = std::max(worst, std::abs(ja[b][i] - jn[b][i]));
+        scale = std::max(scale, std::abs(jn[b][i]));
+      }
+      EXPECT_LT(worst, 1e-6 * scale) << "block " << b << " centers " << centers;
+    }
+    delete numeric;
+  }
+}
+
+TEST(FuzzyResidualBlock, RejectsUnorderedCentresAndNonPositiveWidths) {
+  const Dataset data = testing::TargetData(10);
+  const FuzzySystem model = testing::TargetSystem();
+  FuzzyResidualBlock block(model, &data, 0, 10, true, true);
+  std::vector<double> omega(model.num_rules(), 0.0), w = FuzzyResidualBlock::Widths(model),
+                                                     c = FuzzyResidualBlock::Centers(model);
+  std::vector<double> r(10);
+  const double* params[] = {omega.data(), w.data(), c.data()};
+  EXPECT_TRUE(block.Evaluate(params, r.data(), nullptr));
+  std::swap(c[0], c[1]);
+  EXPECT_FALSE(block.Evaluate(params, r.data(), nullptr));
+  std::swap(c[0], c[1]);
+  w[2] = -0.1;
+  EXPECT_FALSE(block.Evaluate(params, r.data(), nullptr));
+}
+
+TEST(LsWidths, TunesWidthsTowardsTheTarget) {
+  const Dataset data = testing::TargetData(300);
+  FuzzySystem model = testing::TargetSystem();
+  for (int j = 0; j < 2; ++j) {
+    Partition p = model.input(j);
+    for (auto& s : p.sets) s.width *= 1.6;
+    model.SetPartition(j, p);
+  }
+  const double start = HalfMeanSquaredError(model, data);
+  LsWidthsLearner::Options options;
+  options.regularization = 0.0;
+  options.tune_centers = true;
+  const LearnerSummary summary = LsWidthsLearner(options).Fit(data, &model);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
+  EXPECT_LT(summary.final_cost, 1e-3 * start) << summary.FullReport();
+  for (const auto& p : model.inputs()) {
+    for (const auto& s : p.sets) EXPECT_GT(s.width, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace nf

@@ -1,0 +1,125 @@
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
+#include "nf/identification/nlopt_learner.h"
+
+#include <gtest/gtest.h>
+
+#include "identification/test_problems.h"
+#include "nf/identification/callbacks.h"
+#include "nf/identification/metrics.h"
+
+namespace nf {
+namespace {
+
+// The target's partitions with widened sets: the optimum (the target) is reachable.
+FuzzySystem Perturbed() {
+  FuzzySystem model = testing::StartSystem();
+  for (int j = 0; j < 2; ++j) {
+    Partition p = model.input(j);
+    for (auto& s : p.sets) s.width *= 1.5;
+    model.SetPartition(j, p);
+  }
+  return model;
+}
+
+TEST(NloptLearner, EncodeDecodeRoundTripsAndKeepsCentresOrdered) {
+  const FuzzySystem model = testing::TargetSystem();
+  NloptLearner learner;
+  const std::vector<double> theta = learner.Encode(model);
+  std::vector<double> lower, upper;
+  learner.Bounds(model, &lower, &upper);
+  ASSERT_EQ(theta.size(), lower.size());
+  for (size_t i = 0; i < theta.size(); ++i) {
+    EXPECT_GE(theta[i], lower[i]);
+    EXPECT_LE(theta[i], upper[i]);
+  }
+  FuzzySystem decoded = model;
+  const Dataset data = testing::TargetData(50);
+  learner.Objective(theta, data, model.conclusions(), 1e-6, &decoded, nullptr);
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < model.input(j).size(); ++i) {
+      EXPECT_NEAR(decoded.input(j).sets[i].center, model.input(j).sets[i].center, 1e-12);
+      EXPECT_NEAR(decoded.input(j).sets[i].width, model.input(j).sets[i].width, 1e-12);
+    }
+  }
+  // Any point of the box decodes to ordered centres inside the universe.
+  std::vector<double> mid(theta.size());
+  for (size_t i = 0; i < mid.size(); ++i) mid[i] = lower[i] + 0.37 * (upper[i] - lower[i]);
+  EXPECT_TRUE(std::isfinite(learner.Objective(mid, data, model.conclusions(), 1e-6, &decoded, nullptr)));
+  for (const auto& p : decoded.inputs()) {
+    std::string error;
+    EXPECT_TRUE(p.IsValid(&error)) << error;
+    EXPECT_GE(p.sets.front().center, p.lo);
+    EXPECT_LE(p.sets.back().center, p.hi);
+  }
+}
+
+TEST(NloptLearner, EnvelopeGradientMatchesFiniteDifferences) {
+  const Dataset data = testing::TargetData(80);
+  FuzzySystem model = Perturbed();
+  NloptLearner learner;
+  std::vector<double> theta = learner.Encode(model), lower, upper;
+  learner.Bounds(model, &lower, &upper);
+  for (size_t i = 0; i < theta.size(); ++i) theta[i] = lower[i] + (0.3 + 0.05 * (i % 5)) * (upper[i] - lower[i]);
+  const Eigen::VectorXd reference = Eigen::VectorXd::Zero(model.num_rules());
+  std::vector<double> gradient;
+  FuzzySystem work = model;
+  learner.Objective(theta, data, reference, 1e-4, &work, &gradient);
+  for (size_t i = 0; i < theta.size(); ++i) {
+    const double h = 1e-6 * (upper[i] - lower[i]);
+    std::vector<double> plus = theta, minus = theta;
+    plus[i] += h;
+    minus[i] -= h;
+    const double fd = (learner.Objective(plus, data, reference, 1e-4, &work, nullptr) -
+                       learner.Objective(minus, data, reference, 1e-4, &work, nullptr)) /
+                      (2 * h);
+    EXPECT_NEAR(gradient[i], fd, 1e-5 * (1.0 + std::abs(fd))) << "parameter " << i;
+  }
+}
+
+TEST(NloptLearner, EveryAlgorithmLowersTheCostWithinItsBudget) {
+  const Dataset data = testing::TargetData(150);
+  for (const std::string& algorithm : NloptLearner::ValidAlgorithms()) {
+    FuzzySystem model = Perturbed();
+    NloptLearner::Options options;
+    options.algorithm = algorithm;
+    options.max_evaluations = 60;
+    const LearnerSummary summary = NloptLearner(options).Fit(data, &model);
+    ASSERT_TRUE(summary.IsSolutionUsable()) << algorithm << ": " << summary.message;
+    EXPECT_LT(summary.final_cost, summary.initial_cost) << algorithm;
+    EXPECT_LE(summary.iterations, 60 + 2) << algorithm;
+    for (const auto& p : model.inputs()) {
+      std::string error;
+      EXPECT_TRUE(p.IsValid(&error)) << algorithm << ": " << error;
+    }
+  }
+}
+
+class StopAfter : public LearnerCallback {
+ public:
+  explicit StopAfter(int n) : n_(n) {}
+  bool OnIteration(const IterationInfo& info) override { return info.iteration >= n_; }
+
+ private:
+  int n_;
+};
+
+TEST(NloptLearner, ForcedStopKeepsTheBestPoint) {
+  const Dataset data = testing::TargetData(100);
+  FuzzySystem model = Perturbed();
+  StopAfter stop(5);
+  const LearnerSummary summary = NloptLearner().Fit(data, &model, {&stop});
+  EXPECT_EQ(summary.termination_type, TerminationType::kUserSuccess) << summary.message;
+  EXPECT_EQ(summary.iterations, 5);
+  EXPECT_LE(summary.final_cost, summary.initial_cost);
+}
+
+TEST(NloptLearner, UnknownAlgorithmIsInvalid) {
+  NloptLearner::Options options;
+  options.algorithm = "LN_MAGIC";
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("LN_BOBYQA"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace nf
