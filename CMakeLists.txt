@@ -54,6 +54,11 @@ message(STATUS "nfdrive: MPI support ${NFDRIVE_HAVE_MPI}, sanitizers ${NFDRIVE_S
 # --- flags for project targets ------------------------------------------------------------------
 add_library(nfdrive_flags INTERFACE)
 target_compile_options(nfdrive_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 false positives inside libstdc++ and the AVX-512 intrinsics Eigen inlines (GCC PR105329,
+  # PR105593): they point into system headers, not at project code.
+  target_compile_options(nfdrive_flags INTERFACE -Wno-restrict -Wno-maybe-uninitialized)
+endif()
 if(NFDRIVE_WERROR)
   target_compile_options(nfdrive_flags INTERFACE -Werror)
 endif()

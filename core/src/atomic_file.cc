@@ -18,7 +18,9 @@ namespace {
 std::string TemporaryPathFor(const std::filesystem::path& path) {
   std::filesystem::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
-  std::string pattern = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  std::string name = ".";  // Built by append: GCC 12 warns falsely (-Wrestrict) on "." + string&&.
+  name.append(path.filename().string()).append(".tmp-XXXXXX");
+  std::string pattern = (dir / name).string();
   std::vector<char> buf(pattern.begin(), pattern.end());
   buf.push_back('\0');
   int fd = ::mkstemp(buf.data());

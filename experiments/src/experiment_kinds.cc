@@ -18,6 +18,10 @@ std::string RunContext::Output(const std::string& name) {
 const std::vector<ExperimentKind>& ExperimentKinds() {
   // Sorted by name; one line per kind (its function is in experiments/src/kinds/<area>_kinds.cc).
   static const std::vector<ExperimentKind> kinds = {
+      {"acquisition", "training and test data under P control with multi-sine references (Fig. 13)", RunAcquisition},
+      {"closed_loop", "P position control of the simulated rig with a reference (Figs. 10, 11)", RunClosedLoopExperiment},
+      {"open_loop", "open-loop motor-speed profile: drift to an end stop (Fig. 9)", RunOpenLoop},
+      {"pump_sweep", "slow up-down pump-speed sweep: dead zone, hysteresis, slopes (Fig. 8)", RunPumpSweep},
   };
   return kinds;
 }

@@ -40,6 +40,25 @@ int RunProcess(const std::vector<std::string>& argv, const std::string& log_file
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+std::string FindPythonAmong(const std::vector<std::string>& candidates, std::string* tried) {
+  std::ostringstream list;
+  std::string found;
+  for (const auto& python : candidates) {
+    list << (list.tellp() > 0 ? ", " : "") << python;
+    if (RunProcess({python, "-c", "import matplotlib, pandas"}, "/dev/null") == 0) {
+      found = python;
+      break;
+    }
+  }
+  if (tried) *tried = list.str();
+  return found;
+}
+
+std::string NoPythonMessage(const std::string& tried) {
+  return "no Python interpreter with matplotlib and pandas (tried " + tried +
+         "); install the Debian packages python3-matplotlib python3-pandas or set NFDRIVE_PYTHON";
+}
+
 std::string FindPlottingPython(std::string* tried) {
   static std::once_flag once;
   static std::string found, attempts;
@@ -48,15 +67,7 @@ std::string FindPlottingPython(std::string* tried) {
     if (const char* env = std::getenv("NFDRIVE_PYTHON"); env && *env) candidates.push_back(env);
     candidates.push_back("python3");
     candidates.push_back("/usr/bin/python3");
-    std::ostringstream list;
-    for (const auto& python : candidates) {
-      list << (list.tellp() > 0 ? ", " : "") << python;
-      if (RunProcess({python, "-c", "import matplotlib, pandas"}, "/dev/null") == 0) {
-        found = python;
-        break;
-      }
-    }
-    attempts = list.str();
+    found = FindPythonAmong(candidates, &attempts);
   });
   if (tried) *tried = attempts;
   return found;
@@ -74,8 +85,7 @@ FigureRendering RunScript(const std::vector<std::string>& script_args, const fs:
   std::string tried;
   out.python = FindPlottingPython(&tried);
   if (out.python.empty()) {
-    out.message = "no Python interpreter with matplotlib and pandas (tried " + tried +
-                  "); install the Debian packages python3-matplotlib python3-pandas or set NFDRIVE_PYTHON";
+    out.message = NoPythonMessage(tried);
     return out;
   }
   const fs::path script = ScriptsDir() / "figures.py";

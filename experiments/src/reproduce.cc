@@ -187,7 +187,7 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
      << "Costa Branco & Dente, *Design of an electro-hydraulic system using neuro-fuzzy techniques*, reproduced on "
         "a simulated rig by nfdrive "
      << NfdriveVersion() << " (commit " << NfdriveGitCommit() << ") on " << NowUtc() << ".\n\n"
-     << "- Configs: `" << configs_dir.string() << "` (" << result.runs.size() << " run";
+     << "- Configs: `" << configs_dir.string() << "` (" << result.runs.size() << (result.runs.size() == 1 ? " run" : " runs");
   if (!options.only.empty()) {
     md << ", only";
     for (const auto& o : options.only) md << " " << o;

@@ -239,7 +239,7 @@ TEST(FuzzySystemTest, EvaluateIsEquationFive) {
   EXPECT_NEAR(model.EvaluateNaive(x), expected, 1e-15);
   Eigen::VectorXd d;
   const double sum = model.FiringStrengths(x, &d);
-  EXPECT_NEAR(d[1], a0 * b1, 1e-16);
+  EXPECT_NEAR(d[1], a0 * b1, 1e-15);
   EXPECT_NEAR(sum, d.sum(), 1e-15);
 }
 

@@ -53,7 +53,7 @@ TEST(Reproduce, ReportSaysPlainlyWhichClaimsDoNotReproduce) {
   EXPECT_EQ(result.claims, 3);
   EXPECT_EQ(result.claims_holding, 2);
   const std::string report = Slurp(dir / "out" / "report.md");
-  EXPECT_THAT(report, HasSubstr("2 of 3 claims hold"));
+  EXPECT_THAT(report, HasSubstr("**2 of 3 hold**"));
   EXPECT_THAT(report, HasSubstr("## Claims that do not reproduce"));
   EXPECT_THAT(report, HasSubstr("“The error is below one millimetre.” does not reproduce"));
   EXPECT_THAT(report, HasSubstr("| The error is zero. | `rms_error_m` | ≤ 1e-12 | 0 | yes |"));

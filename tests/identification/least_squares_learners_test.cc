@@ -64,7 +64,7 @@ TEST(LsConclusions, RegularizationHoldsRulesWithoutData) {
   LsConclusionsLearner(LsConclusionsLearner::Options{}).Fit(data, &model);
   const int far_rule = model.RuleIndex(std::vector<int>{3, 1});
   EXPECT_NEAR(model.conclusions()[far_rule], 1.0, 0.5);
-  EXPECT_LT(model.conclusions().cwiseAbs().maxCoeff(), 20.0);
+  EXPECT_LT(model.conclusions().cwiseAbs().maxCoeff(), 20.0) << model.conclusions().transpose();
 }
 
 TEST(LsConclusions, RobustLossResistsOutliers) {

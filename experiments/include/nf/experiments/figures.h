@@ -22,6 +22,10 @@ struct FigureRendering {
 
 // The interpreter that has matplotlib and pandas ("" if none; *tried lists what was tried). Cached.
 std::string FindPlottingPython(std::string* tried = nullptr);
+// The first of `candidates` that can import matplotlib and pandas ("" if none); *tried lists them.
+std::string FindPythonAmong(const std::vector<std::string>& candidates, std::string* tried);
+// The message given when no interpreter has them (names what was tried and the Debian packages).
+std::string NoPythonMessage(const std::string& tried);
 std::filesystem::path ScriptsDir();
 
 // Runs `figures.py run DIR...`: each run folder gets its figure (<figure>.png, named by the

@@ -4,6 +4,23 @@
 // runs that config in-process with RunNestedExperiment (nf/experiments/run.h).
 //
 // Each kind owner may add declarations here for the kinds of its file.
+//
+// Conventions the runner, the figures (scripts/figures.py) and `reproduce` rely on:
+//  - Metrics: stable snake_case names with the unit in the name (`dead_zone_upper_rpm`), nested
+//    objects allowed (claims and `compare` address them with dotted paths, `fig.a.b`). No wall times in
+//    metrics (they must be byte-identical per seed): put them in context->timing (-> manifest.json).
+//  - Claims are written in the config, not in code (experiments/README.md, "Claims"):
+//      claims:
+//        - {claim: "dead zone between about -700 and +900 rpm", metric: dead_zone_upper_rpm, min: 800, max: 1000}
+//  - Data files the figure script reads (other files are kept, not drawn):
+//      trace.csv       t,y_ref,y,v,omega_ref,omega,omega_p,omega_comp,p_load   (closed/open loop)
+//      sweep.csv       omega, v [, branch]    (fig08; metrics dead_zone_lower_rpm / dead_zone_upper_rpm
+//                                              shade the dead zone in figs 8, 10, 11)
+//      train.csv, test.csv   t,y_ref,omega,v,y   (fig13)
+//      prediction.csv  t, omega, omega_hat    (figs 14, 15: measured and inferred on the test set)
+//      trace_<name>.csv  one per reference (generalisation)
+//  - Paths named in a config are relative to the config's folder: ResolveConfigPath(*context, path);
+//    another config's output: RunNestedExperiment(path, "subdir", context->seed, context).
 #ifndef NF_EXPERIMENTS_KINDS_H_
 #define NF_EXPERIMENTS_KINDS_H_
 

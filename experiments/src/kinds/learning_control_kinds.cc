@@ -1,0 +1,420 @@
+// kind: learning_control — the feedback-error-learning experiments of section 7 (Figs. 17, 18, 20, 21)
+// and the generalisation runs.
+//
+// Keys (besides the closed-loop keys duration, sampling_period, plant, sensors, reference read by
+// ReadClosedLoopConfig):
+//   controller:
+//     mode: p_only | model | learning       # P only (Fig. 17) / P + inverse model (Fig. 18) / + learning
+//     gain: 7.0e4                            # P [rpm/m]
+//     saturation_rpm: 3000                   # command limit [rpm]
+//     activation: previous | current         # which activation eq. (37) uses (see the controller header)
+//     freeze_when_saturated: true            # no adaptation while the command is clipped
+//     max_abs_conclusion_rpm: 30000          # divergence guard
+//     snapshot_period_steps: 1               # last-good-model snapshots
+//     learner: gd                            # any online learner of the registry
+//     learner_options: {alpha: 0.02}         # that learner's options (strict)
+//   model: {file: path.json} | {from: other_config.yaml, name: model.json}   # the initial inverse model
+//   p_only_reference: {run: true} | {upper_error_m: x, lower_error_m: y}      # the P-only figure
+//   analysis: {end_window_s: 0.05, step_threshold_m: 1e-6, offset_fraction: 0.1}
+//   generalisation:                          # optional: no square-wave analysis; instead, per reference,
+//     baseline_name: model_initial.json      #   P only / baseline model / the model (all without learning)
+//     references: [{name: sine, reference: {type: sine, ...}}, ...]
+// Files: trace.csv (the main run), trace_p_only.csv (the in-process P-only run), model_initial.json,
+// model_final.json (every run with a model), metrics.json (by the runner).
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "nf/control/closed_loop.h"
+#include "nf/control/feedback_error_learning_controller.h"
+#include "nf/control/learning_control_metrics.h"
+#include "nf/control/reference.h"
+#include "nf/core/check.h"
+#include "nf/core/model_io.h"
+#include "nf/experiments/kinds.h"
+#include "nf/experiments/run.h"
+#include "nf/identification/learner_registry.h"
+
+namespace nf {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct LearnerChoice {
+  std::string name = "gd";
+  YAML::Node options;  // null: defaults
+};
+
+struct FelSettings {
+  std::string mode = "learning";
+  FeedbackErrorLearningController::Options options;
+  LearnerChoice learner;
+  std::string where;  // file:line of `controller`
+};
+
+FelSettings ReadFelSettings(YamlReader* r) {
+  FelSettings s;
+  s.where = r->Where("");
+  r->ReadChoice("mode", {"learning", "model", "p_only"}, &s.mode);
+  r->Read("gain", &s.options.p_gain);
+  r->Read("saturation_rpm", &s.options.omega_max_rpm);
+  std::string activation = FelActivationToString(s.options.activation);
+  r->ReadChoice("activation", {"current", "previous"}, &activation);
+  StringToFelActivation(activation, &s.options.activation);
+  r->Read("freeze_when_saturated", &s.options.freeze_when_saturated);
+  r->Read("max_abs_conclusion_rpm", &s.options.max_abs_conclusion_rpm);
+  r->Read("snapshot_period_steps", &s.options.snapshot_period_steps);
+  r->Read("learner", &s.learner.name);
+  if (r->Has("learner_options")) s.learner.options = r->Node("learner_options");
+  s.options.compensation = s.mode != "p_only";
+  s.options.learning = s.mode == "learning";
+  std::string error;
+  if (!s.options.IsValid(&error)) {
+    const std::size_t eq = error.find(" = ");
+    r->Fail(eq == std::string::npos ? "mode" : error.substr(0, eq), error);
+  }
+  return s;
+}
+
+std::unique_ptr<Learner> MakeLearner(const LearnerChoice& choice, const std::string& file) {
+  YamlReader options(choice.options, file, "controller.learner_options");
+  return CreateLearner(choice.name, &options);
+}
+
+struct ModelSource {
+  FuzzySystem model;
+  std::string description;
+  fs::path folder;  // of a nested run (empty for a file)
+};
+
+ModelSource ReadModelSource(YamlReader* r, RunContext* context) {
+  ModelSource out;
+  const bool has_file = r->Has("file"), has_from = r->Has("from");
+  if (has_file == has_from) r->Fail("file", "expected exactly one of 'file' (a model file) or 'from' (a config)");
+  if (has_file) {
+    std::string file;
+    r->Read("file", &file);
+    fs::path path(file);
+    if (path.is_relative()) path = fs::path(r->file()).parent_path() / path;
+    out.model = LoadModel(path.string());
+    out.description = path.string();
+    return out;
+  }
+  std::string from, name = "model.json";
+  r->Read("from", &from);
+  r->Read("name", &name);
+  out.folder = RunNestedExperiment(from, "model_source", context->seed, context);
+  const fs::path path = out.folder / name;
+  NF_THROW_UNLESS(fs::is_regular_file(path), r->Where("name") << ": key 'model.name' = '" << name
+                                                              << "': the run of " << from
+                                                              << " wrote no such file (looked for " << path.string()
+                                                              << ")");
+  out.model = LoadModel(path.string());
+  out.description = from + " -> " + name;
+  return out;
+}
+
+struct AnalysisSettings {
+  SquareWaveMetricsOptions square;
+  double offset_fraction = 0.1;
+};
+
+json PlateauJson(const SquareWavePlateau& p) {
+  return {{"t_start_s", p.t_start},       {"t_end_s", p.t_end},          {"level_m", p.level_m},
+          {"upper", p.upper},             {"complete", p.complete},      {"end_error_m", p.end_error_m},
+          {"overshoot_m", p.overshoot_m}, {"overshoot_percent", p.overshoot_percent}};
+}
+
+json NumberOrNull(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+// Everything measured on one square-wave trace.
+json SquareWaveMetrics(const Trace& trace, const SquareWaveAnalysis& a) {
+  json m;
+  json plateaus = json::array(), upper = json::array(), lower = json::array(), overshoot = json::array();
+  double max_overshoot = 0.0;
+  for (const auto& p : a.plateaus) {
+    plateaus.push_back(PlateauJson(p));
+    if (!p.complete) continue;
+    (p.upper ? upper : lower).push_back(p.end_error_m);
+    if (p.after_step) {
+      overshoot.push_back(p.overshoot_percent);
+      max_overshoot = std::max(max_overshoot, p.overshoot_percent);
+    }
+  }
+  m["plateaus"] = plateaus;
+  m["upper_plateau_end_error_m"] = upper;
+  m["lower_plateau_end_error_m"] = lower;
+  m["overshoot_per_step_percent"] = overshoot;
+  m["max_overshoot_percent"] = max_overshoot;
+  auto edge = [&](const json& list, const char* first, const char* last) {
+    m[first] = list.empty() ? json(nullptr) : list.front();
+    m[last] = list.empty() ? json(nullptr) : list.back();
+  };
+  edge(upper, "first_upper_end_error_m", "last_upper_end_error_m");
+  edge(lower, "first_lower_end_error_m", "last_lower_end_error_m");
+  m["median_abs_upper_end_error_m"] = NumberOrNull(a.MedianAbsEndError(true));
+  m["median_abs_lower_end_error_m"] = NumberOrNull(a.MedianAbsEndError(false));
+  json rms = json::array(), ratio = json::array(), periods = json::array();
+  for (const auto& p : a.periods) {
+    rms.push_back(p.rms_error_m);
+    ratio.push_back(NumberOrNull(p.omega_p_rms_ratio));
+    periods.push_back({{"t_start_s", p.t_start},
+                       {"t_end_s", p.t_end},
+                       {"rms_error_m", p.rms_error_m},
+                       {"omega_p_rms_ratio", NumberOrNull(p.omega_p_rms_ratio)}});
+  }
+  m["periods"] = periods;
+  m["rms_error_per_period_m"] = rms;
+  m["omega_p_rms_ratio_per_period"] = ratio;
+  edge(rms, "first_period_rms_error_m", "last_period_rms_error_m");
+  edge(ratio, "first_period_omega_p_rms_ratio", "last_period_omega_p_rms_ratio");
+  m["rms_error_m"] = RmsOf(trace.y_ref, trace.y, 0, trace.size() - 1);
+  return m;
+}
+
+json LearningStatusJson(const FeedbackErrorLearningController& c) {
+  const FelLearningStatus& s = c.learning_status();
+  json j = {{"enabled_at_end", s.learning_enabled},
+            {"steps", s.steps},
+            {"updates", s.updates},
+            {"frozen_steps", s.frozen_steps},
+            {"diverged", s.diverged},
+            {"diverged_at_t_s", s.diverged ? json(s.diverged_at_t) : json(nullptr)},
+            {"message", s.message}};
+  if (c.learner() != nullptr) j["learner"] = c.learner()->name();
+  return j;
+}
+
+// Largest conclusion change [rpm] and the RMS change over all rules.
+json ModelChangeJson(const FuzzySystem& before, const FuzzySystem& after) {
+  const Eigen::VectorXd d = after.conclusions() - before.conclusions();
+  return {{"max_abs_conclusion_change_rpm", d.size() ? d.cwiseAbs().maxCoeff() : 0.0},
+          {"rms_conclusion_change_rpm", d.size() ? std::sqrt(d.squaredNorm() / d.size()) : 0.0}};
+}
+
+struct RunOutcome {
+  Trace trace;
+  double wall_seconds = 0.0;
+};
+
+RunOutcome Simulate(const ClosedLoopConfig& loop, Controller* controller, std::uint64_t seed) {
+  const auto start = std::chrono::steady_clock::now();
+  RunOutcome out;
+  out.trace = RunClosedLoop(loop, controller, seed);
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+// The generalisation runs: each reference with P only, the baseline model and the model, no learning.
+void RunGeneralisation(YamlReader* config, RunContext* context, const ClosedLoopConfig& base_loop,
+                       const FelSettings& settings, const ModelSource& source) {
+  YamlReader g = config->Child("generalisation");
+  std::string baseline_name;
+  g.Read("baseline_name", &baseline_name);
+  std::optional<FuzzySystem> baseline;
+  if (!baseline_name.empty()) {
+    NF_THROW_UNLESS(!source.folder.empty(), g.Where("baseline_name")
+                                                << ": key 'generalisation.baseline_name' needs model.from "
+                                                   "(a file of that nested run)");
+    const fs::path path = source.folder / baseline_name;
+    NF_THROW_UNLESS(fs::is_regular_file(path), g.Where("baseline_name") << ": no file " << path.string());
+    baseline = LoadModel(path.string());
+  }
+  const YAML::Node refs = g.Node("references");
+  NF_THROW_UNLESS(refs && refs.IsSequence() && refs.size() > 0,
+                  g.Where("references") << ": key 'generalisation.references': expected a non-empty list of "
+                                           "{name, reference}");
+  json results = json::object();
+  double worst_ratio = 0.0;
+  bool all_better = true;
+  for (std::size_t i = 0; i < refs.size(); ++i) {
+    YamlReader item(refs[i], config->file(), "generalisation.references[" + std::to_string(i) + "]");
+    std::string name;
+    item.Require("name", &name);
+    NF_THROW_UNLESS(!results.contains(name), item.Where("name") << ": reference name '" << name << "' repeats");
+    YamlReader ref_reader = item.Child("reference");
+    ClosedLoopConfig loop = base_loop;
+    loop.reference = ReadReferenceConfig(&ref_reader);
+    CheckReferenceInside(Reference(loop.reference, ReferenceSeed(context->seed)), 0.0, loop.plant.stroke(),
+                         loop.duration, loop.sampling_period, "the stroke [m]", &ref_reader);
+    item.Finish();
+    json r;
+    auto run = [&](const std::string& variant, bool compensation, const FuzzySystem& model) {
+      FeedbackErrorLearningController::Options o = settings.options;
+      o.compensation = compensation;
+      o.learning = false;
+      FeedbackErrorLearningController c(o, model, nullptr);
+      RunOutcome out = Simulate(loop, &c, context->seed);
+      out.trace.WriteCsv(context->Output("trace_" + name + "_" + variant + ".csv"));
+      if (i == 0 && variant == "model") out.trace.WriteCsv(context->Output("trace.csv"));
+      double max_abs = 0.0;
+      for (int k = 0; k < out.trace.size(); ++k) max_abs = std::max(max_abs, std::abs(out.trace.y_ref[k] - out.trace.y[k]));
+      r[variant] = {{"rms_error_m", RmsOf(out.trace.y_ref, out.trace.y, 0, out.trace.size() - 1)},
+                    {"max_abs_error_m", max_abs},
+                    {"rms_omega_p_over_omega_ref",
+                     NumberOrNull(RmsOf(out.trace.omega_p, {}, 0, out.trace.size() - 1) /
+                                  RmsOf(out.trace.omega_ref, {}, 0, out.trace.size() - 1))}};
+    };
+    run("p_only", false, source.model);
+    if (baseline) run("baseline", true, *baseline);
+    run("model", true, source.model);
+    const double ratio = r["model"]["rms_error_m"].get<double>() / r["p_only"]["rms_error_m"].get<double>();
+    r["model_over_p_only_rms_ratio"] = NumberOrNull(ratio);
+    if (baseline) {
+      r["model_over_baseline_rms_ratio"] =
+          NumberOrNull(r["model"]["rms_error_m"].get<double>() / r["baseline"]["rms_error_m"].get<double>());
+    }
+    worst_ratio = std::max(worst_ratio, ratio);
+    all_better = all_better && ratio < 1.0;
+    results[name] = r;
+  }
+  context->metrics["references"] = results;
+  context->metrics["worst_model_over_p_only_rms_ratio"] = worst_ratio;
+  context->metrics["model_beats_p_only_on_every_reference"] = all_better;
+}
+
+}  // namespace
+
+void RunLearningControl(YamlReader* config, RunContext* context) {
+  const ClosedLoopConfig loop = ReadClosedLoopConfig(config, context->seed);
+  YamlReader controller_reader = config->Child("controller");
+  const FelSettings settings = ReadFelSettings(&controller_reader);
+  controller_reader.Finish();
+
+  AnalysisSettings analysis;
+  YamlReader analysis_reader = config->Child("analysis");
+  analysis_reader.Read("end_window_s", &analysis.square.end_window_s);
+  analysis_reader.Read("step_threshold_m", &analysis.square.step_threshold_m);
+  analysis_reader.Read("offset_fraction", &analysis.offset_fraction);
+  std::string error;
+  if (!analysis.square.IsValid(&error)) analysis_reader.Fail(error.substr(0, error.find(" = ")), error);
+  if (!(analysis.offset_fraction > 0.0 && analysis.offset_fraction < 1.0)) {
+    analysis_reader.Fail("offset_fraction", "expected in (0, 1)");
+  }
+  analysis_reader.Finish();
+
+  // The model (not needed, and not allowed, for P only without a P-only comparison).
+  std::optional<ModelSource> source;
+  if (config->Has("model")) {
+    YamlReader model_reader = config->Child("model");
+    source = ReadModelSource(&model_reader, context);
+    model_reader.Finish();
+  }
+  NF_THROW_UNLESS(source || settings.mode == "p_only",
+                  settings.where << ": controller.mode = '" << settings.mode
+                                 << "' needs an initial inverse model: model: {file: x.json} or {from: x.yaml}");
+
+  context->metrics["controller_mode"] = settings.mode;
+  context->metrics["sampling_period_s"] = loop.sampling_period;
+  context->metrics["duration_s"] = loop.duration;
+  context->metrics["plant"] = loop.plant.model;
+  context->metrics["gain_rpm_per_m"] = settings.options.p_gain;
+  if (source) {
+    context->metrics["model_source"] = source->description;
+    context->metrics["model_rules"] = source->model.num_rules();
+    SaveModel(source->model, context->Output("model_initial.json"),
+              json{{"metadata", {{"source", source->description}}}});
+  }
+
+  if (config->Has("generalisation")) {
+    NF_THROW_UNLESS(source, config->Where("generalisation") << ": generalisation runs need a model");
+    RunGeneralisation(config, context, loop, settings, *source);
+    SaveModel(source->model, context->Output("model_final.json"),
+              json{{"metadata", {{"source", source->description}, {"learning", "none (generalisation)"}}}});
+    return;
+  }
+
+  // The main run.
+  FuzzySystem placeholder({Partition::Uniform("y_ref", 0.0, 1.0, 1), Partition::Uniform("y", 0.0, 1.0, 1),
+                           Partition::Uniform("v", -1.0, 1.0, 1)},
+                          "omega");
+  std::unique_ptr<Learner> learner;
+  if (settings.options.learning) learner = MakeLearner(settings.learner, config->file());
+  FeedbackErrorLearningController controller(settings.options, source ? source->model : placeholder,
+                                             std::move(learner));
+  const RunOutcome main = Simulate(loop, &controller, context->seed);
+  main.trace.WriteCsv(context->Output("trace.csv"));
+  context->metrics["controller"] = controller.name();
+  context->metrics["wall_time_s"] = main.wall_seconds;
+  context->metrics["real_time_factor"] = loop.duration / std::max(main.wall_seconds, 1e-9);
+  if (source) {
+    context->metrics["learning"] = LearningStatusJson(controller);
+    context->metrics["learning_diverged"] = controller.learning_status().diverged;
+    context->metrics["model_change"] = ModelChangeJson(source->model, controller.model());
+    json extra = {{"metadata",
+                   {{"source", source->description},
+                    {"controller", controller.name()},
+                    {"learning", LearningStatusJson(controller)}}}};
+    SaveModel(controller.model(), context->Output("model_final.json"), extra);
+    if (controller.learning_status().diverged && !context->quiet) {
+      std::cerr << "nfdrive: warning: " << context->config_file << ": " << controller.learning_status().message
+                << "\n";
+    }
+  }
+
+  const SquareWaveAnalysis a =
+      AnalyzeSquareWave(main.trace.t, main.trace.y_ref, main.trace.y, main.trace.omega_p, main.trace.omega_ref,
+                        analysis.square);
+  json m = SquareWaveMetrics(main.trace, a);
+  for (auto it = m.begin(); it != m.end(); ++it) context->metrics[it.key()] = it.value();
+
+  // The P-only figure: this run itself, a P-only run of the same scenario, or given.
+  double p_upper = a.MedianAbsEndError(true), p_lower = a.MedianAbsEndError(false);
+  std::string p_source = "this run";
+  YamlReader p_reader = config->Child("p_only_reference");
+  if (settings.mode != "p_only") {
+    bool run = true;
+    p_reader.Read("run", &run);
+    if (p_reader.Has("upper_error_m") || p_reader.Has("lower_error_m")) {
+      NF_THROW_UNLESS(!p_reader.Has("run") || !run,
+                      p_reader.Where("run") << ": give either run: true or upper_error_m/lower_error_m");
+      p_reader.Require("upper_error_m", &p_upper);
+      p_reader.Require("lower_error_m", &p_lower);
+      if (!(p_upper > 0.0)) p_reader.Fail("upper_error_m", "expected > 0");
+      if (!(p_lower > 0.0)) p_reader.Fail("lower_error_m", "expected > 0");
+      p_source = "given";
+    } else {
+      if (!run) p_reader.Fail("run", "expected true, or upper_error_m and lower_error_m");
+      FeedbackErrorLearningController::Options o = settings.options;
+      o.compensation = false;
+      o.learning = false;
+      FeedbackErrorLearningController p_only(o, placeholder, nullptr);
+      const RunOutcome p_run = Simulate(loop, &p_only, context->seed);
+      p_run.trace.WriteCsv(context->Output("trace_p_only.csv"));
+      const SquareWaveAnalysis pa = AnalyzeSquareWave(p_run.trace.t, p_run.trace.y_ref, p_run.trace.y,
+                                                      p_run.trace.omega_p, p_run.trace.omega_ref, analysis.square);
+      p_upper = pa.MedianAbsEndError(true);
+      p_lower = pa.MedianAbsEndError(false);
+      p_source = "P-only run of the same scenario";
+      context->metrics["p_only_rms_error_m"] = RmsOf(p_run.trace.y_ref, p_run.trace.y, 0, p_run.trace.size() - 1);
+    }
+  }
+  p_reader.Finish();
+  context->metrics["p_only_source"] = p_source;
+  context->metrics["p_only_upper_end_error_m"] = NumberOrNull(p_upper);
+  context->metrics["p_only_lower_end_error_m"] = NumberOrNull(p_lower);
+  context->metrics["p_only_error_asymmetry"] = NumberOrNull(p_upper / p_lower);
+  context->metrics["offset_fraction"] = analysis.offset_fraction;
+  const std::optional<double> removed = a.OffsetRemovedTime(main.trace.t, main.trace.y_ref, main.trace.y, p_upper,
+                                                            p_lower, analysis.offset_fraction);
+  context->metrics["offset_removed"] = removed.has_value();
+  context->metrics["offset_removed_time_s"] = removed ? json(*removed) : json(nullptr);
+  auto ratio = [&](const char* key, double ref) {
+    const json& v = context->metrics[key];
+    return v.is_number() && ref > 0.0 ? json(std::abs(v.get<double>()) / ref) : json(nullptr);
+  };
+  context->metrics["last_upper_error_over_p_only"] = ratio("last_upper_end_error_m", p_upper);
+  context->metrics["last_lower_error_over_p_only"] = ratio("last_lower_end_error_m", p_lower);
+}
+
+}  // namespace nf

@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""Writes the notebooks of this folder (run once after editing the cells below; the .ipynb files are
+committed). Each notebook reads its folder from an environment variable, so that the test suite
+(tests/experiments/notebooks_test.cc) executes it headless on a small run produced by the test."""
+import os
+
+import nbformat
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+SETUP = '''import json, os, sys
+import pandas as pd
+import matplotlib
+matplotlib.use("Agg")  # headless; in Jupyter, %matplotlib inline still shows the figures
+import matplotlib.pyplot as plt
+ROOT = os.path.abspath(os.path.join(os.getcwd(), ".."))
+sys.path.insert(0, os.path.join(ROOT, "experiments", "scripts"))
+import figures  # the same drawing code as `nfdrive run` / `nfdrive reproduce`'''
+
+RUN = new_notebook(cells=[
+    new_markdown_cell("# One run folder\n\nLoads a folder written by `nfdrive run CONFIG --out DIR` "
+                      "(manifest, metrics, claims, data CSVs) and redraws its figure.\n\n"
+                      "Set `NFDRIVE_RUN_DIR` (default `results/fig21_learning_fast`, relative to the "
+                      "repository root)."),
+    new_code_cell(SETUP),
+    new_code_cell('''RUN_DIR = os.environ.get("NFDRIVE_RUN_DIR", os.path.join(ROOT, "results", "fig21_learning_fast"))
+manifest = json.load(open(os.path.join(RUN_DIR, "manifest.json")))
+metrics = json.load(open(os.path.join(RUN_DIR, "metrics.json")))
+print(manifest["config"], "| kind", manifest["kind"], "| seed", manifest["seed"], "| nfdrive", manifest["nfdrive_version"])
+sorted(f for f in os.listdir(RUN_DIR))'''),
+    new_markdown_cell("## Claims of the chapter, as evaluated by the runner"),
+    new_code_cell('''claims = pd.DataFrame(metrics.get("claims", []), columns=["claim", "metric", "min", "max", "measured", "holds"])
+claims'''),
+    new_markdown_cell("## Scalar metrics"),
+    new_code_cell('''def flatten(obj, prefix=""):
+    for key, value in obj.items():
+        name = prefix + "." + key if prefix else key
+        if isinstance(value, dict):
+            yield from flatten(value, name)
+        elif isinstance(value, (int, float)) and key != "claims":
+            yield name, value
+pd.Series(dict(flatten({k: v for k, v in metrics.items() if k != "claims"})), dtype=float).to_frame("value")'''),
+    new_markdown_cell("## The figure, redrawn from the CSVs"),
+    new_code_cell('''fig = figures.draw_run(RUN_DIR)
+assert fig is not None, "nothing to draw in " + RUN_DIR
+fig'''),
+    new_markdown_cell("## The trace, if the run has one"),
+    new_code_cell('''trace_path = os.path.join(RUN_DIR, "trace.csv")
+if os.path.exists(trace_path):
+    trace = pd.read_csv(trace_path)
+    assert list(trace.columns) == ["t", "y_ref", "y", "v", "omega_ref", "omega", "omega_p", "omega_comp", "p_load"]
+    ax = trace.plot(x="t", y=["omega_p", "omega_comp", "omega_ref"], figsize=(8, 3), lw=0.8)
+    ax.set_ylabel("rpm")
+    display(trace.describe().T)'''),
+])
+
+COMPARE = new_notebook(cells=[
+    new_markdown_cell("# A comparison\n\nLoads a folder written by `nfdrive compare CONFIG --out DIR` "
+                      "(`summary.csv`: one row per variant × scenario × seed) and recomputes the summary.\n\n"
+                      "Set `NFDRIVE_COMPARE_DIR` (default `results/compare/feedback_error_learners`)."),
+    new_code_cell(SETUP),
+    new_code_cell('''COMPARE_DIR = os.environ.get("NFDRIVE_COMPARE_DIR",
+                             os.path.join(ROOT, "results", "compare", "feedback_error_learners"))
+summary = pd.read_csv(os.path.join(COMPARE_DIR, "summary.csv"))
+metrics = figures.metric_columns(summary)
+print(len(summary), "runs;", len(metrics), "metrics")
+summary.head()'''),
+    new_markdown_cell("## Mean, standard deviation and 95% interval (Student t) per variant and scenario"),
+    new_code_cell('''import math
+rows = []
+for (scenario, variant), group in summary.groupby(["scenario", "variant"], sort=False):
+    for metric in metrics:
+        values = group[metric].dropna()
+        n = len(values)
+        if n == 0:
+            continue
+        half = figures.t975(n - 1) * values.std(ddof=1) / math.sqrt(n) if n > 1 else float("nan")
+        rows.append(dict(scenario=scenario, variant=variant, metric=metric, n=n, mean=values.mean(),
+                         sd=values.std(ddof=1) if n > 1 else float("nan"),
+                         low=values.mean() - half, high=values.mean() + half))
+table = pd.DataFrame(rows)
+table'''),
+    new_markdown_cell("## One plot per metric (the first six here; `DIR/plots/` has them all)"),
+    new_code_cell('''for metric in metrics[:6]:
+    fig = figures.draw_compare(COMPARE_DIR, metric)
+    display(fig)
+    plt.close(fig)'''),
+])
+
+REPRODUCE = new_notebook(cells=[
+    new_markdown_cell("# The reproduction\n\nLoads the folder of `nfdrive reproduce --out DIR`: every figure's "
+                      "claims in one table, and every figure redrawn.\n\nSet `NFDRIVE_REPRODUCE_DIR` "
+                      "(default `results/reproduce`)."),
+    new_code_cell(SETUP),
+    new_code_cell('''REPRO_DIR = os.environ.get("NFDRIVE_REPRODUCE_DIR", os.path.join(ROOT, "results", "reproduce"))
+runs = sorted(d for d in os.listdir(REPRO_DIR) if os.path.exists(os.path.join(REPRO_DIR, d, "manifest.json")))
+rows = []
+for run in runs:
+    metrics = json.load(open(os.path.join(REPRO_DIR, run, "metrics.json")))
+    for claim in metrics.get("claims", []):
+        rows.append(dict(run=run, figure=figures.figure_id(os.path.join(REPRO_DIR, run)), **claim))
+claims = pd.DataFrame(rows)
+print(len(runs), "runs;", int(claims["holds"].sum()) if len(claims) else 0, "of", len(claims), "claims hold")
+claims'''),
+    new_code_cell('''for run in runs:
+    fig = figures.draw_run(os.path.join(REPRO_DIR, run))
+    if fig is not None:
+        display(fig)
+        plt.close(fig)'''),
+])
+
+for name, nb in [("run_folder.ipynb", RUN), ("comparison.ipynb", COMPARE), ("reproduction.ipynb", REPRODUCE)]:
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbformat.write(nb, os.path.join(HERE, name))
+    print("wrote", name)
