@@ -71,12 +71,6 @@ if(NFDRIVE_SANITIZE)
   target_link_options(nfdrive_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
-                OUTPUT_VARIABLE NFDRIVE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT NFDRIVE_GIT_COMMIT)
-  set(NFDRIVE_GIT_COMMIT "unknown")
-endif()
-
 include(NfdriveTargets)
 
 add_subdirectory(core)

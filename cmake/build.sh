@@ -63,7 +63,8 @@ case "$mode" in
     cmake --build "$here/build/release" -j"$jobs"
     (cd "$here/build/release" && ctest --output-on-failure -j"$jobs" --timeout 600)
     # 2. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer.
-    configure_and_build "$here/build/asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNFDRIVE_SANITIZE=ON \
+    configure_and_build "$here/build/asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+      -DNFDRIVE_SANITIZE=ON \
       -DNFDRIVE_BUILD_BENCHMARKS=OFF -DNFDRIVE_NATIVE_ARCH=OFF
     cmake --build "$here/build/asan" -j"$jobs"
     (cd "$here/build/asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -58,10 +58,10 @@ if os.path.exists(trace_path):
 COMPARE = new_notebook(cells=[
     new_markdown_cell("# A comparison\n\nLoads a folder written by `nfdrive compare CONFIG --out DIR` "
                       "(`summary.csv`: one row per variant × scenario × seed) and recomputes the summary.\n\n"
-                      "Set `NFDRIVE_COMPARE_DIR` (default `results/compare/feedback_error_learners`)."),
+                      "Set `NFDRIVE_COMPARE_DIR` (default `results/compare/online_learners_fel`)."),
     new_code_cell(SETUP),
     new_code_cell('''COMPARE_DIR = os.environ.get("NFDRIVE_COMPARE_DIR",
-                             os.path.join(ROOT, "results", "compare", "feedback_error_learners"))
+                             os.path.join(ROOT, "results", "compare", "online_learners_fel"))
 summary = pd.read_csv(os.path.join(COMPARE_DIR, "summary.csv"))
 metrics = figures.metric_columns(summary)
 print(len(summary), "runs;", len(metrics), "metrics")
@@ -81,8 +81,8 @@ for (scenario, variant), group in summary.groupby(["scenario", "variant"], sort=
                          low=values.mean() - half, high=values.mean() + half))
 table = pd.DataFrame(rows)
 table'''),
-    new_markdown_cell("## One plot per metric (the first six here; `DIR/plots/` has them all)"),
-    new_code_cell('''for metric in metrics[:6]:
+    new_markdown_cell("## One plot per metric (the first three here; `DIR/plots/` has them all)"),
+    new_code_cell('''for metric in metrics[:3]:
     fig = figures.draw_compare(COMPARE_DIR, metric)
     display(fig)
     plt.close(fig)'''),

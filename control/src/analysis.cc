@@ -1,11 +1,10 @@
 #include "nf/control/analysis.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
-
-#include <Eigen/Dense>
 
 #include "nf/core/check.h"
 
@@ -163,7 +162,8 @@ std::vector<StillInterval> FindStillIntervals(const Trace& trace, double turning
     s.t_begin = trace.t[i];
     s.omega_min = s.omega_max = trace.omega[i];
     int j = i;
-    while (j + 1 < n && std::abs(trace.omega[j + 1]) >= turning_rpm && std::abs(trace.v[j + 1]) <= still_speed) {
+    while (j + 1 < n && std::abs(trace.omega[j + 1]) >= turning_rpm &&
+           std::abs(trace.v[j + 1]) <= still_speed) {
       ++j;
       s.omega_min = std::min(s.omega_min, trace.omega[j]);
       s.omega_max = std::max(s.omega_max, trace.omega[j]);
@@ -209,8 +209,8 @@ TrackingErrors AnalyzeTracking(const Trace& trace, double stroke, double t_start
   return e;
 }
 
-double AmplitudeRatio(const std::vector<double>& t, const std::vector<double>& u, const std::vector<double>& y,
-                      double frequency, double t_start) {
+double AmplitudeRatio(const std::vector<double>& t, const std::vector<double>& u,
+                      const std::vector<double>& y, double frequency, double t_start) {
   NF_DEMAND(t.size() == u.size() && t.size() == y.size());
   std::vector<size_t> idx;
   for (size_t i = 0; i < t.size(); ++i) {
@@ -231,6 +231,21 @@ double AmplitudeRatio(const std::vector<double>& t, const std::vector<double>& u
   const Eigen::Vector3d cu = qr.solve(bu), cy = qr.solve(by);
   const double au = std::hypot(cu[0], cu[1]);
   return au > 0.0 ? std::hypot(cy[0], cy[1]) / au : 0.0;
+}
+
+double BandwidthFromResponse(const std::vector<double>& frequencies, const std::vector<double>& ratios) {
+  NF_DEMAND(frequencies.size() == ratios.size() && frequencies.size() >= 2 && ratios[0] > 0.0);
+  const double level = std::sqrt(0.5);
+  for (size_t i = 1; i < frequencies.size(); ++i) {
+    NF_DEMAND(frequencies[i] > frequencies[i - 1] && frequencies[i - 1] > 0.0);
+    const double r1 = ratios[i] / ratios[0];
+    if (r1 >= level) continue;
+    const double r0 = ratios[i - 1] / ratios[0];
+    const double w = r0 > r1 ? (r0 - level) / (r0 - r1) : 1.0;
+    return std::exp(std::log(frequencies[i - 1]) +
+                    w * (std::log(frequencies[i]) - std::log(frequencies[i - 1])));
+  }
+  return 0.0;
 }
 
 }  // namespace nf

@@ -1,12 +1,15 @@
 #include "nf/control/closed_loop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "config_util.h"
+#include "nf/control/analysis.h"
 #include "nf/control/electro_hydraulic_plant.h"
 #include "nf/control/open_loop_controller.h"
 #include "nf/core/check.h"
+#include "nf/core/options.h"
 
 namespace nf {
 namespace {
@@ -105,7 +108,8 @@ ControllerConfig ReadControllerConfig(YamlReader* reader) {
   } else {
     reader->Read("saturation_rpm", &c.open_loop_saturation_rpm);
     if (!(c.open_loop_saturation_rpm > 0.0)) reader->Fail("saturation_rpm", "expected > 0");
-    if (!reader->Has("profile")) reader->Fail("profile", "expected a motor-speed profile (a reference map in rpm)");
+    if (!reader->Has("profile"))
+      reader->Fail("profile", "expected a motor-speed profile (a reference map in rpm)");
     YamlReader profile = reader->Child("profile");
     c.profile = ReadReferenceConfig(&profile);
   }
@@ -125,7 +129,8 @@ ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed) {
   c.plant = ReadPlantConfig(&plant);
   if (!IsMultiple(c.sampling_period, c.plant.integration_step())) {
     std::ostringstream msg;
-    msg << "expected a positive multiple of the plant's integration step " << c.plant.integration_step() << " s";
+    msg << "expected a positive multiple of the plant's integration step " << c.plant.integration_step()
+        << " s";
     reader->Fail("sampling_period", msg.str());
   }
   YamlReader sensors = reader->Child("sensors");
@@ -135,7 +140,8 @@ ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed) {
   const Reference built(c.reference, ReferenceSeed(seed));
   std::ostringstream what;
   what << "the stroke";
-  CheckReferenceInside(built, 0.0, c.plant.stroke(), c.duration, c.sampling_period, what.str() + " [m]", &reference);
+  CheckReferenceInside(
+      built, 0.0, c.plant.stroke(), c.duration, c.sampling_period, what.str() + " [m]", &reference);
   return c;
 }
 
@@ -196,7 +202,8 @@ Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& refer
   return trace;
 }
 
-Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, const ClosedLoopOptions& options) {
+Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller,
+                    const ClosedLoopOptions& options) {
   NF_DEMAND(controller != nullptr);
   const std::unique_ptr<Plant> plant = MakePlant(config.plant);
   Sensors sensors(config.sensors, config.sampling_period, SensorSeed(options.seed));
@@ -204,12 +211,14 @@ Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, cons
   Eigen::VectorXd state = plant->InitialState();
   if (options.initial_state != nullptr) {
     NF_THROW_UNLESS(options.initial_state->size() == state.size(),
-                    "RunClosedLoop(): initial state has " << options.initial_state->size() << " entries, expected "
-                                                          << state.size() << " for plant " << plant->name());
+                    "RunClosedLoop(): initial state has " << options.initial_state->size()
+                                                          << " entries, expected " << state.size()
+                                                          << " for plant " << plant->name());
     state = *options.initial_state;
   }
   controller->Reset();
-  Trace trace = RunClosedLoop(*plant, &sensors, reference, controller, config.duration, config.sampling_period, &state);
+  Trace trace =
+      RunClosedLoop(*plant, &sensors, reference, controller, config.duration, config.sampling_period, &state);
   if (options.final_state != nullptr) *options.final_state = state;
   return trace;
 }
@@ -218,6 +227,57 @@ Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std:
   ClosedLoopOptions options;
   options.seed = seed;
   return RunClosedLoop(config, controller, options);
+}
+
+bool FrequencyResponseOptions::IsValid(std::string* error) const {
+  NF_OPTION_CHECK(frequencies.size() >= 2, "frequencies = [...], expected at least two frequencies [Hz]");
+  NF_OPTION_CHECK(frequencies[0] > 0.0 && std::is_sorted(frequencies.begin(), frequencies.end()) &&
+                      std::adjacent_find(frequencies.begin(), frequencies.end()) == frequencies.end(),
+                  "frequencies = [...], expected strictly ascending frequencies > 0 [Hz]");
+  NF_OPTION_GT(amplitude, 0.0);
+  NF_OPTION_GE(settle, 0.0);
+  NF_OPTION_GE(periods, 1);
+  return true;
+}
+
+FrequencyResponseOptions ReadFrequencyResponseOptions(YamlReader* reader) {
+  FrequencyResponseOptions o;
+  NF_READ_FIELD(reader, o, frequencies);
+  NF_READ_FIELD(reader, o, offset);
+  NF_READ_FIELD(reader, o, amplitude);
+  NF_READ_FIELD(reader, o, settle);
+  NF_READ_FIELD(reader, o, periods);
+  std::string error;
+  if (!o.IsValid(&error)) FailFromIsValid(reader, error);
+  return o;
+}
+
+FrequencyResponse MeasureFrequencyResponse(const ClosedLoopConfig& loop, const ControllerConfig& controller,
+                                           const FrequencyResponseOptions& options, std::uint64_t seed) {
+  std::string error;
+  NF_THROW_UNLESS(options.IsValid(&error), "MeasureFrequencyResponse(): " << error);
+  const double stroke = loop.plant.stroke();
+  NF_THROW_UNLESS(options.offset - options.amplitude >= 0.0 && options.offset + options.amplitude <= stroke,
+                  "MeasureFrequencyResponse(): the sine " << options.offset << " ± " << options.amplitude
+                                                          << " m leaves the stroke [0, " << stroke << "] m");
+  FrequencyResponse response;
+  const std::unique_ptr<Controller> c = MakeController(controller, seed);
+  for (double f : options.frequencies) {
+    ClosedLoopConfig run = loop;
+    run.reference = ReferenceConfig{};
+    run.reference.type = "sine";
+    run.reference.offset = options.offset;
+    run.reference.amplitude = options.amplitude;
+    run.reference.frequency = f;
+    run.duration = options.settle + options.periods / f;
+    const Trace trace = RunClosedLoop(run, c.get(), seed);
+    response.frequencies.push_back(f);
+    response.ratios.push_back(AmplitudeRatio(trace.t, trace.y_ref, trace.y, f, options.settle));
+  }
+  NF_THROW_UNLESS(response.ratios[0] > 0.0,
+                  "MeasureFrequencyResponse(): no response at " << options.frequencies[0] << " Hz");
+  response.bandwidth_hz = BandwidthFromResponse(response.frequencies, response.ratios);
+  return response;
 }
 
 }  // namespace nf

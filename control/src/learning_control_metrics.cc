@@ -12,6 +12,7 @@ namespace nf {
 bool SquareWaveMetricsOptions::IsValid(std::string* error) const {
   NF_OPTION_GT(step_threshold_m, 0.0);
   NF_OPTION_GE(end_window_s, 0.0);
+  NF_OPTION_GT(saturation_rpm, 0.0);
   return true;
 }
 
@@ -26,11 +27,13 @@ double RmsOf(std::span<const double> a, std::span<const double> b, int first, in
 
 SquareWaveAnalysis AnalyzeSquareWave(std::span<const double> t, std::span<const double> y_ref,
                                      std::span<const double> y, std::span<const double> omega_p,
-                                     std::span<const double> omega_ref, const SquareWaveMetricsOptions& options) {
+                                     std::span<const double> omega_ref, std::span<const double> omega,
+                                     const SquareWaveMetricsOptions& options) {
   std::string error;
   NF_THROW_UNLESS(options.IsValid(&error), "AnalyzeSquareWave(): " << error);
   const std::size_t n = t.size();
-  NF_THROW_UNLESS(n >= 2 && y_ref.size() == n && y.size() == n && omega_p.size() == n && omega_ref.size() == n,
+  NF_THROW_UNLESS(n >= 2 && y_ref.size() == n && y.size() == n && omega_p.size() == n && omega_ref.size() == n &&
+                      (omega.empty() || omega.size() == n),
                   "AnalyzeSquareWave(): columns of different lengths or fewer than 2 samples (t has " << n << ")");
   for (std::size_t i = 1; i < n; ++i) {
     NF_THROW_UNLESS(t[i] > t[i - 1], "AnalyzeSquareWave(): t does not increase at sample " << i);
@@ -67,13 +70,15 @@ SquareWaveAnalysis AnalyzeSquareWave(std::span<const double> t, std::span<const 
   for (std::size_t k = 0; k < out.plateaus.size(); ++k) {
     SquareWavePlateau& p = out.plateaus[k];
     p.upper = p.level_m > mid;
-    double sum = 0.0;
+    double sum = 0.0, sum_omega = 0.0;
     int count = 0;
     for (int i = p.last; i >= p.first && (count == 0 || t[p.last] - t[i] <= options.end_window_s); --i) {
       sum += y_ref[i] - y[i];
+      if (!omega.empty()) sum_omega += omega[i];
       ++count;
     }
     p.end_error_m = sum / count;
+    p.end_omega_rpm = omega.empty() ? std::numeric_limits<double>::quiet_NaN() : sum_omega / count;
     if (p.after_step) {
       const double a = out.plateaus[k - 1].level_m, b = p.level_m;
       const double s = b > a ? 1.0 : -1.0;
@@ -94,6 +99,18 @@ SquareWaveAnalysis AnalyzeSquareWave(std::span<const double> t, std::span<const 
     const double ref = RmsOf(omega_ref, {}, a.first, b.last);
     period.omega_p_rms_ratio =
         ref > 0.0 ? RmsOf(omega_p, {}, a.first, b.last) / ref : std::numeric_limits<double>::quiet_NaN();
+    const double clip = options.saturation_rpm * (1.0 - 1e-9);
+    double sum_p = 0.0, sum_ref = 0.0;
+    int count = 0;
+    for (int i = a.first; i <= b.last; ++i) {
+      if (std::abs(omega_ref[i]) >= clip) continue;
+      sum_p += omega_p[i] * omega_p[i];
+      sum_ref += omega_ref[i] * omega_ref[i];
+      ++count;
+    }
+    period.unsaturated_samples = count;
+    period.omega_p_rms_ratio_unsaturated =
+        sum_ref > 0.0 ? std::sqrt(sum_p / sum_ref) : std::numeric_limits<double>::quiet_NaN();
     out.periods.push_back(period);
   }
   return out;
@@ -118,7 +135,7 @@ std::optional<double> SquareWaveAnalysis::OffsetRemovedTime(std::span<const doub
   int first_good = -1;
   for (int k = static_cast<int>(plateaus.size()) - 1; k >= 0; --k) {
     const SquareWavePlateau& p = plateaus[k];
-    if (!p.complete) continue;
+    if (!p.complete || std::isinf(threshold(p))) continue;
     if (!(std::abs(p.end_error_m) < threshold(p))) break;
     first_good = k;
   }

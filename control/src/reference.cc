@@ -17,8 +17,8 @@ using control_internal::FailFromIsValid;
 using control_internal::SplitMix64;
 
 const std::vector<std::string>& Types() {
-  static const std::vector<std::string> types = {"constant", "csv",   "multi_sine", "prbs",
-                                                 "sine",     "square", "steps",     "triangle"};
+  static const std::vector<std::string> types = {
+      "constant", "csv", "multi_sine", "prbs", "sine", "square", "steps", "triangle"};
   return types;
 }
 
@@ -27,22 +27,26 @@ bool IsPeriodic(const std::string& type) { return type == "sine" || type == "squ
 
 bool ReferenceConfig::IsValid(std::string* error) const {
   NF_OPTION_CHECK(std::find(Types().begin(), Types().end(), type) != Types().end(),
-                  "type = '" + type + "', expected one of constant, csv, multi_sine, prbs, sine, square, steps, triangle");
+                  "type = '" + type +
+                      "', expected one of constant, csv, multi_sine, prbs, sine, square, steps, triangle");
   if (IsPeriodic(type) || type == "prbs") NF_OPTION_GE(amplitude, 0.0);
   if (IsPeriodic(type)) NF_OPTION_GT(frequency, 0.0);
   if (type == "prbs") NF_OPTION_GT(bit_period, 0.0);
   if (type == "multi_sine") {
     NF_OPTION_GE(components, 1);
-    NF_OPTION_CHECK(amplitude_range.size() == 2 && amplitude_range[0] >= 0.0 && amplitude_range[0] <= amplitude_range[1],
-                    "amplitude_range = [...], expected [lo, hi] with 0 <= lo <= hi");
-    NF_OPTION_CHECK(frequency_range.size() == 2 && frequency_range[0] >= 0.0 && frequency_range[0] <= frequency_range[1],
-                    "frequency_range = [...], expected [lo, hi] with 0 <= lo <= hi");
+    NF_OPTION_CHECK(
+        amplitude_range.size() == 2 && amplitude_range[0] >= 0.0 && amplitude_range[0] <= amplitude_range[1],
+        "amplitude_range = [...], expected [lo, hi] with 0 <= lo <= hi");
+    NF_OPTION_CHECK(
+        frequency_range.size() == 2 && frequency_range[0] >= 0.0 && frequency_range[0] <= frequency_range[1],
+        "frequency_range = [...], expected [lo, hi] with 0 <= lo <= hi");
     NF_OPTION_GE(max_total_amplitude, 0.0);
   }
   if (type == "steps") {
     NF_OPTION_CHECK(!values.empty() && values.size() == times.size(),
                     "values = [...], expected a non-empty list as long as times");
-    NF_OPTION_CHECK(std::is_sorted(times.begin(), times.end()), "times = [...], expected non-decreasing times");
+    NF_OPTION_CHECK(std::is_sorted(times.begin(), times.end()),
+                    "times = [...], expected non-decreasing times");
   }
   if (type == "csv") NF_OPTION_CHECK(!file.empty(), "file = '', expected a CSV file name");
   return true;
@@ -90,8 +94,9 @@ ReferenceConfig ReadReferenceConfig(YamlReader* reader) {
       table.ColumnIndex(c.time_column);
       table.ColumnIndex(c.column);
     } catch (const InputError& e) {
-      reader->Fail("file", std::string("expected a readable CSV with columns '") + c.time_column + "' and '" +
-                               c.column + "': " + e.what());
+      reader->Fail("file",
+                   std::string("expected a readable CSV with columns '") + c.time_column + "' and '" +
+                       c.column + "': " + e.what());
     }
   }
   std::string error;
@@ -103,6 +108,15 @@ Reference::Reference(const ReferenceConfig& config, std::uint64_t seed)
     : config_(config), seed_(config.seed.value_or(seed)) {
   std::string error;
   NF_THROW_UNLESS(config_.IsValid(&error), "Reference: invalid reference config: " << error);
+  const std::string& type = config_.type;
+  kind_ = type == "constant"     ? Kind::kConstant
+          : type == "sine"       ? Kind::kSine
+          : type == "square"     ? Kind::kSquare
+          : type == "triangle"   ? Kind::kTriangle
+          : type == "multi_sine" ? Kind::kMultiSine
+          : type == "steps"      ? Kind::kSteps
+          : type == "prbs"       ? Kind::kPrbs
+                                 : Kind::kCsv;
   if (config_.type == "multi_sine") {
     SplitMix64 rng(seed_);
     const auto& ar = config_.amplitude_range;
@@ -123,9 +137,10 @@ Reference::Reference(const ReferenceConfig& config, std::uint64_t seed)
     const Eigen::VectorXd y = table.Column(config_.column);
     NF_THROW_UNLESS(t.size() >= 1, "Reference: " << config_.file << ": no rows");
     for (int i = 1; i < t.size(); ++i) {
-      NF_THROW_UNLESS(t[i] >= t[i - 1], "Reference: " << config_.file << ": row " << i + 2 << ": column '"
-                                                      << config_.time_column << "' = " << t[i]
-                                                      << ", expected non-decreasing times");
+      NF_THROW_UNLESS(t[i] >= t[i - 1],
+                      "Reference: " << config_.file << ": row " << i + 2 << ": column '"
+                                    << config_.time_column << "' = " << t[i]
+                                    << ", expected non-decreasing times");
     }
     table_t_.assign(t.data(), t.data() + t.size());
     table_y_.assign(y.data(), y.data() + y.size());
@@ -134,29 +149,36 @@ Reference::Reference(const ReferenceConfig& config, std::uint64_t seed)
 
 double Reference::Value(double t) const {
   const ReferenceConfig& c = config_;
-  const std::string& type = c.type;
-  const double theta = 2.0 * std::numbers::pi * c.frequency * t + c.phase;
-  if (type == "constant") return c.value;
-  if (type == "sine") return c.offset + c.amplitude * std::sin(theta);
-  if (type == "square") return c.offset + (std::sin(theta) >= 0.0 ? c.amplitude : -c.amplitude);
-  if (type == "triangle") return c.offset + c.amplitude * (2.0 / std::numbers::pi) * std::asin(std::sin(theta));
-  if (type == "multi_sine") {
-    double y = c.offset;
-    for (size_t k = 0; k < amplitudes_.size(); ++k) {
-      y += amplitudes_[k] * std::sin(2.0 * std::numbers::pi * frequencies_[k] * t + phases_[k]);
+  switch (kind_) {
+    case Kind::kConstant:
+      return c.value;
+    case Kind::kSine:
+      return c.offset + c.amplitude * std::sin(2.0 * std::numbers::pi * c.frequency * t + c.phase);
+    case Kind::kSquare:
+      return c.offset + (std::sin(2.0 * std::numbers::pi * c.frequency * t + c.phase) >= 0.0 ? c.amplitude
+                                                                                             : -c.amplitude);
+    case Kind::kTriangle:
+      return c.offset + c.amplitude * (2.0 / std::numbers::pi) *
+                            std::asin(std::sin(2.0 * std::numbers::pi * c.frequency * t + c.phase));
+    case Kind::kMultiSine: {
+      double y = c.offset;
+      for (size_t k = 0; k < amplitudes_.size(); ++k) {
+        y += amplitudes_[k] * std::sin(2.0 * std::numbers::pi * frequencies_[k] * t + phases_[k]);
+      }
+      return y;
     }
-    return y;
+    case Kind::kSteps: {
+      const auto it = std::upper_bound(c.times.begin(), c.times.end(), t);
+      const size_t i = it == c.times.begin() ? 0 : static_cast<size_t>(it - c.times.begin()) - 1;
+      return c.values[i];
+    }
+    case Kind::kPrbs: {
+      const auto bit = static_cast<std::uint64_t>(std::max(0.0, std::floor(t / c.bit_period)));
+      return c.offset + ((control_internal::Mix(seed_, bit) & 1ULL) ? c.amplitude : -c.amplitude);
+    }
+    case Kind::kCsv:
+      break;
   }
-  if (type == "steps") {
-    const auto it = std::upper_bound(c.times.begin(), c.times.end(), t);
-    const size_t i = it == c.times.begin() ? 0 : static_cast<size_t>(it - c.times.begin()) - 1;
-    return c.values[i];
-  }
-  if (type == "prbs") {
-    const auto bit = static_cast<std::uint64_t>(std::max(0.0, std::floor(t / c.bit_period)));
-    return c.offset + ((control_internal::Mix(seed_, bit) & 1ULL) ? c.amplitude : -c.amplitude);
-  }
-  // csv
   if (t <= table_t_.front()) return table_y_.front();
   if (t >= table_t_.back()) return table_y_.back();
   const auto it = std::upper_bound(table_t_.begin(), table_t_.end(), t);

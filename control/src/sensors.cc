@@ -41,7 +41,9 @@ SensorReading Sensors::Measure(const PlantOutputs& truth) {
   SensorReading out;
   double y = truth.y;
   if (config_.position_noise_std > 0.0) y += config_.position_noise_std * normal_(rng_);
-  if (config_.position_resolution > 0.0) y = std::round(y / config_.position_resolution) * config_.position_resolution;
+  // nearbyint (one instruction) rather than round (a libm call): they differ only at exact ties.
+  if (config_.position_resolution > 0.0)
+    y = std::nearbyint(y / config_.position_resolution) * config_.position_resolution;
   out.y = y;
   if (derivative_) {
     if (!first_) {

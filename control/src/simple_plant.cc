@@ -43,8 +43,9 @@ void SimplePlant::Advance(double omega_ref, double dt, Eigen::VectorXd* state) c
   NF_DEMAND(state != nullptr && state->size() == kNumStates);
   const SimplePlantParams& q = params_;
   const double h = q.integration_step;
-  const long steps = std::lround(dt / h);
-  NF_DEMAND_MSG(std::abs(steps * h - dt) <= 1e-9 * std::max(dt, h),
+  // One step per call is the usual case (the default step equals the default sampling period).
+  const long steps = dt == h ? 1 : std::lround(dt / h);
+  NF_DEMAND_MSG(steps >= 0 && std::abs(steps * h - dt) <= 1e-9 * std::max(dt, h),
                 "SimplePlant::Advance(): dt = " << dt << " is not a multiple of h = " << h);
   const double w_ref = std::clamp(omega_ref, -q.speed_limit_rpm, q.speed_limit_rpm);
   const double half_play = 0.5 * q.backlash_width_rpm;

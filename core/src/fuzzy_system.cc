@@ -31,53 +31,53 @@ constexpr bool kUseVectorExp = true;
 inline int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
 
 // y[t] = exp(x[t]) for x[t] <= 0 and t < count (a multiple of kLanes); 0 below -708 (where exp is
-// subnormal). Branch-free so that the compiler vectorises it: exp(x) = 2^k exp(f), k = round(x / ln 2),
-// |f| <= ln(2) / 2 reduced in two parts (Cody-Waite), exp(f) by its Taylor polynomial of degree 13
-// (truncation < 5e-18 relative); 2^k assembled in the exponent bits. Relative error about 2 ulp.
-inline void ExpNonPositive(const double* x, double* y, int count) {
-  constexpr double kShift = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
-  constexpr double kLog2e = 1.4426950408889634;
-  constexpr double kLn2Hi = 6.93147180369123816490e-01;
-  constexpr double kLn2Lo = 1.90821492927058770002e-10;
-  for (int base = 0; base < count; base += kLanes) {
-    // Through a local block so that in-place use (x == y) still vectorises (no alias versioning).
-    double in[kLanes], out[kLanes];
-    for (int l = 0; l < kLanes; ++l) in[l] = x[base + l];
-    for (int l = 0; l < kLanes; ++l) {
-    const double v = in[l] < -708.0 ? -708.0 : in[l];
-    const double kd = v * kLog2e + kShift;
-    const double k = kd - kShift;
-    const double f = (v - k * kLn2Hi) - k * kLn2Lo;
-    // Estrin's scheme (short dependency chains) for sum_{k <= 13} f^k / k!.
-    const double f2 = f * f;
-    const double f4 = f2 * f2;
-    const double f8 = f4 * f4;
-    const double q0 = 1.0 + f;
-    const double q1 = 1.0 / 2 + f * (1.0 / 6);
-    const double q2 = 1.0 / 24 + f * (1.0 / 120);
-    const double q3 = 1.0 / 720 + f * (1.0 / 5040);
-    const double q4 = 1.0 / 40320 + f * (1.0 / 362880);
-    const double q5 = 1.0 / 3628800 + f * (1.0 / 39916800);
-    const double q6 = 1.0 / 479001600 + f * (1.0 / 6227020800.0);
-    const double r0 = q0 + f2 * q1;
-    const double r1 = q2 + f2 * q3;
-    const double r2 = q4 + f2 * q5;
-    const double p = (r0 + f4 * r1) + f8 * (r2 + f4 * q6);
-    const std::uint64_t bits = (std::bit_cast<std::uint64_t>(kd) + 1023) << 52;
-    const double r = p * std::bit_cast<double>(bits);
-    out[l] = in[l] < -708.0 ? 0.0 : r;
-    }
-    for (int l = 0; l < kLanes; ++l) y[base + l] = out[l];
-  }
+// subnormal). exp(x) = 2^k exp(f), k = round(x / ln 2), |f| <= ln(2) / 2 reduced in two parts
+// (Cody-Waite), exp(f) by its Taylor polynomial of degree 13 (truncation < 5e-18 relative); 2^k assembled
+// in the exponent bits. Relative error about 2 ulp. Written with GCC/Clang vector extensions (kLanes
+// doubles per operation): GCC 12 does not if-convert the scalar form, and a scalar exp per set would cost
+// most of an evaluation.
+typedef double VecD __attribute__((vector_size(kLanes * sizeof(double))));
+typedef std::int64_t VecI __attribute__((vector_size(kLanes * sizeof(double))));
+
+inline VecD Broadcast(double v) { return VecD{} + v; }
+
+inline VecD LoadV(const double* p) {
+  VecD v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+inline void StoreV(double* p, VecD v) { std::memcpy(p, &v, sizeof(v)); }
+inline double HorizontalSum(VecD v) { return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7])); }
+
+inline VecD ExpV(VecD in) {
+  const VecD floor = Broadcast(-708.0);
+  const VecI underflow = in < floor;
+  const VecD v = underflow ? floor : in;
+  const VecD kd = v * 1.4426950408889634 + 6755399441055744.0;  // + 1.5 * 2^52 rounds to an integer
+  const VecD k = kd - 6755399441055744.0;
+  const VecD f = (v - k * 6.93147180369123816490e-01) - k * 1.90821492927058770002e-10;
+  // Estrin's scheme (short dependency chains) for sum_{k <= 13} f^k / k!.
+  const VecD f2 = f * f;
+  const VecD f4 = f2 * f2;
+  const VecD f8 = f4 * f4;
+  const VecD q0 = 1.0 + f;
+  const VecD q1 = 1.0 / 2 + f * (1.0 / 6);
+  const VecD q2 = 1.0 / 24 + f * (1.0 / 120);
+  const VecD q3 = 1.0 / 720 + f * (1.0 / 5040);
+  const VecD q4 = 1.0 / 40320 + f * (1.0 / 362880);
+  const VecD q5 = 1.0 / 3628800 + f * (1.0 / 39916800);
+  const VecD q6 = 1.0 / 479001600 + f * (1.0 / 6227020800.0);
+  const VecD r0 = q0 + f2 * q1;
+  const VecD r1 = q2 + f2 * q3;
+  const VecD r2 = q4 + f2 * q5;
+  const VecD p = (r0 + f4 * r1) + f8 * (r2 + f4 * q6);
+  const VecI bits = ((VecI)kd + 1023) << 52;
+  const VecD r = p * (VecD)bits;
+  return underflow ? Broadcast(0.0) : r;
 }
 
-// Sum of count (a multiple of kLanes) values, in kLanes partial sums (vectorised).
-inline double SumLanes(const double* v, int count) {
-  double acc[kLanes] = {};
-  for (int t = 0; t < count; t += kLanes) {
-    for (int l = 0; l < kLanes; ++l) acc[l] += v[t + l];
-  }
-  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+inline void ExpNonPositive(const double* x, double* y, int count) {
+  for (int base = 0; base < count; base += kLanes) StoreV(y + base, ExpV(LoadV(x + base)));
 }
 
 struct Scratch {
@@ -168,13 +168,31 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
   for (int t = 0; t < kWidth; ++t) dst[t] = even[t] + odd[t];
 }
 
+// dst[k] = sum_i mu[i] src[i * r + k] for kBlocks * kLanes consecutive k, in kLanes-wide accumulators.
+template <int kBlocks>
+inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrdiff_t r, double* dst) {
+  VecD acc[kBlocks];
+  const VecD a0 = Broadcast(mu[0]);
+#pragma GCC unroll 8
+  for (int b = 0; b < kBlocks; ++b) acc[b] = a0 * LoadV(src + b * kLanes);
+  for (int i = 1; i < n; ++i) {
+    const VecD a = Broadcast(mu[i]);
+    const double* row = src + i * r;
+#pragma GCC unroll 8
+    for (int b = 0; b < kBlocks; ++b) acc[b] += a * LoadV(row + b * kLanes);
+  }
+#pragma GCC unroll 8
+  for (int b = 0; b < kBlocks; ++b) StoreV(dst + b * kLanes, acc[b]);
+}
+
 // The whole contraction of one axis, r outputs. If `may_overread`, src and dst may be read and written
 // up to the next multiple of kLanes past r (scratch buffers with room for it).
 inline void ContractLeadingAxis(const double* mu, int n, const double* src, int r, double* dst,
                                 bool may_overread) {
   const int end = may_overread ? Padded(r) : r;
   int k = 0;
-  for (; k + 32 <= end; k += 32) ContractBlock<32>(mu, n, src + k, r, dst + k);
+  for (; k + 4 * kLanes <= end; k += 4 * kLanes) ContractBlockV<4>(mu, n, src + k, r, dst + k);
+  for (; k + kLanes <= end; k += kLanes) ContractBlockV<1>(mu, n, src + k, r, dst + k);
   for (; k + 8 <= end; k += 8) ContractBlock<8>(mu, n, src + k, r, dst + k);
   for (; k + 4 <= end; k += 4) ContractBlock<4>(mu, n, src + k, r, dst + k);
   for (; k < end; ++k) ContractBlock<1>(mu, n, src + k, r, dst + k);
@@ -479,27 +497,22 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
     for (int j = 0; j < m; ++j) {
       const int o = set_offsets_[j];
       const int np = set_offsets_[j + 1] - o;
-      const double v = xc[j];
+      const VecD v = Broadcast(xc[j]);
       const double* b = gaussian_center_.data() + o;
       const double* ic = gaussian_inv_width_.data() + o;
       const double* lh = gaussian_log_height_.data() + o;
-      double* t = mu + o;
+      VecD sums = {};
       for (int base = 0; base < np; base += kLanes) {
-        double out[kLanes];  // local block: no alias versioning against mu
-        for (int l = 0; l < kLanes; ++l) {
-          const double z = (v - b[base + l]) * ic[base + l];
-          out[l] = lh[base + l] - 0.5 * z * z;
-        }
-        for (int l = 0; l < kLanes; ++l) t[base + l] = out[l];
+        const VecD z = (v - LoadV(b + base)) * LoadV(ic + base);
+        const VecD e = ExpV(LoadV(lh + base) - 0.5 * z * z);
+        StoreV(mu + o + base, e);
+        sums += e;
       }
-    }
-    ExpNonPositive(mu, mu, set_offsets_.back());
-    for (int j = 0; j < m; ++j) {
-      double sum = SumLanes(mu + set_offsets_[j], set_offsets_[j + 1] - set_offsets_[j]);
+      double sum = HorizontalSum(sums);
       if (sum < kTinyMembership) {
-        rescaled += InputMemberships(j, xc[j], true, mu + set_offsets_[j]);
+        rescaled += InputMemberships(j, xc[j], true, mu + o);
         sum = 0.0;
-        for (int i = 0; i < inputs_[j].size(); ++i) sum += mu[set_offsets_[j] + i];
+        for (int i = 0; i < inputs_[j].size(); ++i) sum += mu[o + i];
       }
       den *= sum;
     }
@@ -742,6 +755,52 @@ double FuzzySystem::EvaluateWithGradient(std::span<const double> x, ModelGradien
     stats->clamped_inputs += clamped;
     stats->rescaled_inputs += rescaled;
     stats->empty_firing += empty;
+  }
+  return y;
+}
+
+double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target, double alpha,
+                                       EvaluationStats* stats) {
+  NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
+  const int m = num_inputs();
+  Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
+  EvaluationStats local;
+  const double y = EvaluateKernel(x.data(), s.mu.data(), s.work.data(), &local);
+  if (stats != nullptr) stats->Merge(local);
+  const double step = alpha * (target - y);
+  if (!std::isfinite(step)) return y;
+  if (t_norm_ != TNorm::kProduct || local.empty_firing > 0) {
+    thread_local Eigen::VectorXd phi;
+    NormalizedBasis(x, &phi);
+    conclusions_.noalias() += step * phi;
+    return y;
+  }
+  // EvaluateKernel left the (possibly rescaled) memberships of every input in s.mu; phi is the Kronecker
+  // product of mu_j / sum_i mu_ji. tail = inputs 1..m-1 (last fastest), built in place in s.work.
+  double* tail = s.work.data();
+  tail[0] = 1.0;
+  int size = 1;
+  double scale = step;
+  for (int j = 0; j < m; ++j) {
+    const double* mu_j = s.mu.data() + set_offsets_[j];
+    const int n = inputs_[j].size();
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += mu_j[i];
+    scale /= sum;
+    if (j == 0) continue;
+    for (int a = size - 1; a >= 0; --a) {
+      const double pa = tail[a];
+      double* out = tail + a * n;
+      for (int b = n - 1; b >= 0; --b) out[b] = pa * mu_j[b];
+    }
+    size *= n;
+  }
+  const double* mu_0 = s.mu.data();
+  double* w = conclusions_.data();
+  for (int i = 0; i < inputs_[0].size(); ++i) {
+    const double f = scale * mu_0[i];
+    double* block = w + static_cast<std::ptrdiff_t>(i) * size;
+    for (int t = 0; t < size; ++t) block[t] += f * tail[t];
   }
   return y;
 }

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 
+#include "nf_git_commit.h"  // generated at build time (cmake/GitCommit.cmake)
+
 namespace nf {
 
 std::string NfdriveVersion() { return NFDRIVE_VERSION; }

@@ -12,7 +12,10 @@ captions. Data files a figure reads (written by the experiment kinds):
     train.csv        t,y_ref,omega,v,y  (fig13; test.csv likewise)
     prediction.csv   t, omega (measured), omega_hat (inferred) (fig14, fig15; other names for the
                      inferred column: omega_star, omega_pred, predicted, inferred)
-    trace_*.csv      several traces (generalisation): one row of panels each
+    learning_curve.csv  stage, iteration, cost (fig15: a third panel with the gd cost per epoch)
+    trace_p_only.csv the P-only run of the same scenario (figs 18-21): grey under position and error
+    trace_<ref>_<variant>.csv   generalisation: one row per reference <ref>, variants p_only, baseline
+                     (the initial model) and model (the learned one); trace_<ref>.csv also accepted
 
 A figure whose files are missing falls back to plotting every CSV of the folder against its first
 column. The notebooks import this module (draw_run, draw_compare) to redraw the same figures.
@@ -142,21 +145,35 @@ def draw_open_loop(run_dir, metrics):
 
 
 def draw_closed_loop(run_dir, metrics, panels):
-    """panels: a list of 'pos', 'err', 'omega', 'v', 'err_m'."""
+    """panels: a list of 'pos', 'err', 'omega', 'cmd', 'v'.
+
+    'cmd' is the pump speed with the two parts of the command (ω_ref = ω_p + ω_comp, section 7). A P-only
+    run of the same scenario (trace_p_only.csv, written by the learning-control runs) is drawn in grey
+    under the position and the error, and the time the offset was removed (metric offset_removed_time_s)
+    as a dotted line.
+    """
     trace = load_csv(run_dir, "trace.csv")
     if trace is None:
         return None
+    p_only = load_csv(run_dir, "trace_p_only.csv")
+    removed = metrics.get("offset_removed_time_s") if isinstance(metrics, dict) else None
     fig, axes = _panels(len(panels))
     for ax, (label, panel) in zip(axes, zip("abcdefg", panels)):
         if panel == "pos":
-            ax.plot(trace["t"], trace["y_ref"], lw=0.8, label="y_ref")
-            ax.plot(trace["t"], trace["y"], lw=0.8, label="y")
+            ax.plot(trace["t"], trace["y_ref"], lw=0.8, color="k", ls="--", label="y_ref")
+            if p_only is not None:
+                ax.plot(p_only["t"], p_only["y"], lw=0.8, color="0.6", label="y (P only)")
+            ax.plot(trace["t"], trace["y"], lw=0.9, color="tab:blue", label="y")
             ax.set_ylabel("(%s) position [m]" % label)
             ax.legend(loc="upper right", fontsize=8)
         elif panel == "err":
-            ax.plot(trace["t"], _error_pct(trace), lw=0.8, color="tab:red")
+            if p_only is not None:
+                ax.plot(p_only["t"], _error_pct(p_only), lw=0.8, color="0.6", label="P only")
+            ax.plot(trace["t"], _error_pct(trace), lw=0.8, color="tab:red", label="error")
             ax.axhline(0, color="k", lw=0.5)
             ax.set_ylabel("(%s) error [%% of stroke]" % label)
+            if p_only is not None:
+                ax.legend(loc="upper right", fontsize=8)
         elif panel == "omega":
             ax.plot(trace["t"], trace["omega"], lw=0.8, label="ω")
             if "omega_comp" in trace and trace["omega_comp"].abs().max() > 0:
@@ -164,10 +181,30 @@ def draw_closed_loop(run_dir, metrics, panels):
             _shade_dead_zone(ax, metrics)
             ax.set_ylabel("(%s) pump speed [rpm]" % label)
             ax.legend(loc="upper right", fontsize=8)
+        elif panel == "cmd":
+            # ω_p alone can be far beyond the ±3000 rpm the drive accepts (after a step): the axis
+            # follows the pump speed and the model part, and ω_p is clipped to it.
+            lim = 1.15 * max(trace["omega"].abs().max(), trace["omega_comp"].abs().max(), 1.0)
+            clipped = trace["omega_p"].abs().max() > lim
+            ax.plot(trace["t"], trace["omega"], lw=0.9, color="tab:blue", label="ω (pump)")
+            ax.plot(trace["t"], trace["omega_p"], lw=0.7, color="tab:orange",
+                    label="ω_p (P part%s)" % (", clipped" if clipped else ""))
+            if clipped:
+                ax.set_ylim(-lim, lim)
+            ax.plot(trace["t"], trace["omega_comp"], lw=0.7, color="tab:green", label="ω_comp (model part)")
+            ax.axhline(0, color="k", lw=0.5)
+            _shade_dead_zone(ax, metrics)
+            ax.set_ylabel("(%s) pump speed [rpm]" % label)
+            ax.legend(loc="upper right", fontsize=8, ncol=3)
         elif panel == "v":
             ax.plot(trace["t"], trace["v"], lw=0.8, color="tab:green")
             ax.axhline(0, color="k", lw=0.5)
             ax.set_ylabel("(%s) piston speed v [m/s]" % label)
+        if isinstance(removed, (int, float)) and panel in ("pos", "err"):
+            ax.axvline(removed, color="k", lw=0.8, ls=":")
+            if panel == "err":
+                ax.annotate("offset removed at %.1f s" % removed, (removed, 0), xytext=(4, 8),
+                            textcoords="offset points", fontsize=8)
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("t [s]")
     return fig
@@ -185,8 +222,10 @@ def draw_dead_zone_detail(run_dir, metrics):
     a.legend(loc="upper right", fontsize=8)
     b.plot(trace["t"], trace["v"], lw=0.8, color="tab:green")
     still = (trace["v"].abs() < 1e-3) & (trace["omega"].abs() > 50)
+    limits = b.get_ylim()  # the band spans the axes' height; it must not rescale the speed axis
     b.fill_between(trace["t"], 0, 1, where=still, transform=b.get_xaxis_transform(), color="tab:orange",
                    alpha=0.2, label="pump turns, piston still")
+    b.set_ylim(limits)
     b.set_ylabel("piston speed v [m/s]")
     b.set_xlabel("t [s]")
     b.legend(loc="upper right", fontsize=8)
@@ -217,8 +256,27 @@ def draw_acquisition(run_dir, metrics):
 INFERRED = ("omega_hat", "omega_star", "omega_pred", "predicted", "inferred", "omega_model")
 
 
+def _test_nrmse(metrics):
+    """The test-set NRMSE [%] of an identification run (metrics test.nrmse_percent, else the first
+    metric naming test and nrmse), if any."""
+    test = metrics.get("test") if isinstance(metrics, dict) else None
+    if isinstance(test, dict) and isinstance(test.get("nrmse_percent"), (int, float)):
+        return test["nrmse_percent"]
+    for patterns in (("test", "nrmse"), ("nrmse",)):
+        value = find_metric(metrics, *patterns)
+        if value is not None:
+            return value
+    return None
+
+
+def load_stage_names(run_dir):
+    """The learner of each stage of an identification run (metrics stages[i].learner)."""
+    stages = read_metrics(run_dir).get("stages", [])
+    return [st.get("learner", "stage %d" % i) for i, st in enumerate(stages) if isinstance(st, dict)]
+
+
 def draw_model(run_dir, metrics):
-    """Figs. 14-15: measured and inferred pump speed on the test set, and the error."""
+    """Figs. 14-15: measured (ω) and inferred (ω*) pump speed on the test set, and the error ω − ω*."""
     data = load_csv(run_dir, "prediction.csv")
     if data is None:
         for path in sorted(glob.glob(os.path.join(run_dir, "*.csv"))):
@@ -231,33 +289,99 @@ def draw_model(run_dir, metrics):
     inferred = next(c for c in INFERRED if c in data)
     measured = "omega" if "omega" in data else data.columns[1]
     x = data["t"] if "t" in data else pd.Series(range(len(data)), name="sample")
-    fig, (a, b) = _panels(2)
-    a.plot(x, data[measured], lw=0.8, label="ω (measured)")
-    a.plot(x, data[inferred], lw=0.8, label="ω* (inferred)")
+    # learning_curve.csv (stage, iteration, cost): a third panel when a learner iterated (gd in Fig. 15).
+    curve = load_csv(run_dir, "learning_curve.csv")
+    if curve is not None and not {"stage", "iteration", "cost"} <= set(curve.columns):
+        curve = None
+    if curve is not None and curve.groupby("stage")["iteration"].count().max() < 3:
+        curve = None
+    fig, a, b = None, None, None
+    if curve is None:
+        fig, (a, b) = _panels(2, height=2.6)
+    else:
+        fig = plt.figure(figsize=(8, 0.6 + 2.6 * 2 + 2.2))
+        grid = fig.add_gridspec(3, 1, height_ratios=[2.6, 2.6, 2.2])
+        a = fig.add_subplot(grid[0])
+        b = fig.add_subplot(grid[1], sharex=a)
+        c = fig.add_subplot(grid[2])
+        stages = load_stage_names(run_dir)
+        for stage, part in curve.groupby("stage"):
+            if len(part) >= 3:
+                name = stages[int(stage)] if int(stage) < len(stages) else "stage %d" % stage
+                c.semilogy(part["iteration"], part["cost"], ".-", ms=3, lw=0.8, label=name)
+        c.set_xlabel("iteration (epoch)")
+        c.set_ylabel("(c) training cost")
+        c.legend(loc="upper right", fontsize=8)
+        c.grid(alpha=0.3, which="both")
+    a.plot(x, data[measured], lw=1.0, color="k", label="ω (measured)")
+    a.plot(x, data[inferred], lw=0.7, color="tab:orange", alpha=0.9, label="ω* (inferred)")
     a.set_ylabel("(a) pump speed [rpm]")
     a.legend(loc="upper right", fontsize=8)
-    b.plot(x, data[measured] - data[inferred], lw=0.8, color="tab:red")
+    error = data[measured] - data[inferred]
+    b.plot(x, error, lw=0.8, color="tab:red")
+    b.axhline(0, color="k", lw=0.5)
     b.set_ylabel("(b) error ω − ω* [rpm]")
-    b.set_xlabel("t [s]" if "t" in data else "sample")
+    b.set_xlabel("t [s] (test set)" if "t" in data else "sample")
+    span = float(data[measured].max() - data[measured].min())
+    if span > 0:
+        right = b.secondary_yaxis("right", functions=(lambda e: 100.0 * e / span, lambda p: p * span / 100.0))
+        right.set_ylabel("[% of ω range]")
+    nrmse = _test_nrmse(metrics)
+    if nrmse is None and span > 0:
+        nrmse = 100.0 * math.sqrt(float((error ** 2).mean())) / span
+    if nrmse is not None:
+        b.set_title("test NRMSE %.1f %% of the measured range" % nrmse, fontsize=9)
     for ax in (a, b):
         ax.grid(alpha=0.3)
     return fig
 
 
+GENERALISATION_VARIANTS = ("p_only", "baseline", "model")
+VARIANT_STYLE = {"p_only": ("0.6", "P only"), "baseline": ("tab:purple", "initial model"),
+                 "model": ("tab:blue", "learned model"), "": ("tab:blue", "y")}
+
+
+def generalisation_traces(run_dir):
+    """{reference name: {variant: path}} from trace_<name>_<variant>.csv (variants p_only, baseline,
+    model), or trace_<name>.csv (variant "")."""
+    out = {}
+    for path in sorted(glob.glob(os.path.join(run_dir, "trace_*.csv"))):
+        stem = os.path.basename(path)[len("trace_"):-len(".csv")]
+        if stem == "p_only":
+            continue  # the P-only run of a square-wave experiment, not a reference
+        variant = next((v for v in GENERALISATION_VARIANTS if stem.endswith("_" + v)), "")
+        name = stem[:-len(variant) - 1] if variant else stem
+        out.setdefault(name, {})[variant] = path
+    return out
+
+
 def draw_generalisation(run_dir, metrics):
-    traces = sorted(glob.glob(os.path.join(run_dir, "trace_*.csv")))
+    """The learned model on references not used in learning: per reference, position and error for P
+    only, the initial model and the learned model (no learning during these runs)."""
+    traces = generalisation_traces(run_dir)
     if not traces:
         return draw_closed_loop(run_dir, metrics, ["pos", "err"])
-    fig, axes = plt.subplots(len(traces), 2, figsize=(11, 0.6 + 2.2 * len(traces)), squeeze=False)
-    for row, path in zip(axes, traces):
-        trace = pd.read_csv(path)
-        name = os.path.basename(path)[len("trace_"):-len(".csv")]
-        row[0].plot(trace["t"], trace["y_ref"], lw=0.8, label="y_ref")
-        row[0].plot(trace["t"], trace["y"], lw=0.8, label="y")
-        row[0].set_ylabel("%s: position [m]" % name)
-        row[0].legend(loc="upper right", fontsize=8)
-        row[1].plot(trace["t"], _error_pct(trace), lw=0.8, color="tab:red")
+    fig, axes = plt.subplots(len(traces), 2, figsize=(11, 0.8 + 2.4 * len(traces)), squeeze=False)
+    refs = metrics.get("references", {}) if isinstance(metrics, dict) else {}
+    for row, (name, variants) in zip(axes, traces.items()):
+        first = True
+        for variant in ("p_only", "baseline", "model", ""):
+            if variant not in variants:
+                continue
+            trace = pd.read_csv(variants[variant])
+            color, label = VARIANT_STYLE[variant]
+            if first:
+                row[0].plot(trace["t"], trace["y_ref"], lw=0.8, color="k", ls="--", label="y_ref")
+                first = False
+            rms = refs.get(name, {}).get(variant, {}).get("rms_error_m") if variant else None
+            suffix = " (RMS %.1f mm)" % (1000 * rms) if isinstance(rms, (int, float)) else ""
+            row[0].plot(trace["t"], trace["y"], lw=0.8, color=color, label=label)
+            row[1].plot(trace["t"], _error_pct(trace), lw=0.8, color=color, label=label + suffix)
+        row[0].set_ylabel("%s\nposition [m]" % name)
+        row[0].legend(loc="upper right", fontsize=7)
+        row[1].axhline(0, color="k", lw=0.5)
         row[1].set_ylabel("error [% of stroke]")
+        row[1].legend(loc="upper right", fontsize=7)
         for ax in row:
             ax.grid(alpha=0.3)
     for ax in axes[-1]:
@@ -288,10 +412,12 @@ DRAWERS = {
     "fig13": draw_acquisition,
     "fig14": draw_model,
     "fig15": draw_model,
-    "fig17": lambda d, m: draw_closed_loop(d, m, ["pos", "err"]),
-    "fig18": lambda d, m: draw_closed_loop(d, m, ["pos", "err"]),
-    "fig20": lambda d, m: draw_closed_loop(d, m, ["pos", "omega", "err"]),
-    "fig21": lambda d, m: draw_closed_loop(d, m, ["pos", "err"]),
+    # Section 7: the chapter's panels ((a) position, (b) error; Fig. 20: (b) pump speed, (c) error), plus
+    # the pump speed with its P and model parts where the chapter has no panel for it.
+    "fig17": lambda d, m: draw_closed_loop(d, m, ["pos", "err", "cmd"]),
+    "fig18": lambda d, m: draw_closed_loop(d, m, ["pos", "err", "cmd"]),
+    "fig20": lambda d, m: draw_closed_loop(d, m, ["pos", "cmd", "err"]),
+    "fig21": lambda d, m: draw_closed_loop(d, m, ["pos", "err", "cmd"]),
     "generalisation": draw_generalisation,
 }
 
@@ -341,7 +467,7 @@ def draw_compare(compare_dir, metric):
     summary = pd.read_csv(os.path.join(compare_dir, "summary.csv"))
     scenarios = list(dict.fromkeys(summary["scenario"]))
     variants = list(dict.fromkeys(summary["variant"]))
-    fig, axes = plt.subplots(1, len(scenarios), figsize=(max(4, 1.4 * len(variants)) * len(scenarios), 3.6),
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(max(5.5, 1.4 * len(variants) * len(scenarios)), 4.0),
                              squeeze=False)
     for ax, scenario in zip(axes[0], scenarios):
         part = summary[summary["scenario"] == scenario]
@@ -356,12 +482,13 @@ def draw_compare(compare_dir, metric):
             if n > 1:
                 half = t975(n - 1) * values.std(ddof=1) / math.sqrt(n)
             ax.errorbar([i + 0.15], [mean], yerr=[half], fmt="s", color="tab:red", capsize=4)
+        ax.set_xlim(-0.5, len(variants) - 0.3)
         ax.set_xticks(range(len(variants)))
         ax.set_xticklabels(variants, rotation=20)
         ax.set_title(scenario, fontsize=9)
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel(metric)
-    fig.suptitle("%s (mean and 95%% interval in red)" % metric, fontsize=10)
+    fig.suptitle("%s\nblue: one seed each; red: mean and 95%% interval (Student t)" % metric, fontsize=9)
     fig.tight_layout()
     return fig
 

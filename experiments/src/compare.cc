@@ -122,10 +122,11 @@ void WriteSummary(const fs::path& dir, const std::string& title, const std::stri
   }
   std::ostringstream md;
   md << "# " << (title.empty() ? config_path : title) << "\n\n"
-     << "Config `" << config_path << "`: " << variants.size() << " variant(s) × " << scenarios.size()
+     << "Config `" << DisplayPath(config_path) << "`: " << variants.size() << " variant(s) × " << scenarios.size()
      << " scenario(s), " << cells.size() << " runs. Per metric: mean, standard deviation (n − 1) and the 95% "
      << "interval of the mean (Student t, n − 1 degrees of freedom) over the seeds. Data: `summary.csv` "
-     << "(one row per run); wall times: `timing.csv`; plots: `plots/`.\n\n";
+     << "(one row per run); wall times: `timing.csv`; plots: `plots/`. n below the number of seeds: some runs "
+     << "had no finite value for that metric (e.g. a time that never came).\n\n";
   int failed = 0;
   for (const auto& cell : cells) failed += cell.error.empty() ? 0 : 1;
   if (failed > 0) {
@@ -140,7 +141,7 @@ void WriteSummary(const fs::path& dir, const std::string& title, const std::stri
     md << "## Scenario " << scenario << "\n\n| metric | variant | n | mean | sd | 95% interval |\n|---|---|---|---|---|---|\n";
     auto add_row = [&](const std::string& name, const std::string& variant, const std::vector<double>& values) {
       const SampleStats s = ComputeStats(values);
-      md << "| `" << name << "` | " << variant << " | " << s.n << " | " << Fixed(s.mean) << " | "
+      md << "| `" << name << "` | " << variant << " | " << s.n << " | " << (s.n > 0 ? Fixed(s.mean) : "–") << " | "
          << (s.n > 1 ? Fixed(s.sd) : "–") << " | "
          << (s.n > 1 ? "[" + Fixed(s.mean - s.half_width) + ", " + Fixed(s.mean + s.half_width) + "]" : "–")
          << " |\n";

@@ -64,9 +64,12 @@ std::string FindPlottingPython(std::string* tried) {
   static std::string found, attempts;
   std::call_once(once, [] {
     std::vector<std::string> candidates;
-    if (const char* env = std::getenv("NFDRIVE_PYTHON"); env && *env) candidates.push_back(env);
-    candidates.push_back("python3");
-    candidates.push_back("/usr/bin/python3");
+    if (const char* env = std::getenv("NFDRIVE_PYTHON"); env && *env) {
+      candidates.push_back(env);  // the user's choice: that one or none
+    } else {
+      candidates.push_back("python3");
+      candidates.push_back("/usr/bin/python3");
+    }
     found = FindPythonAmong(candidates, &attempts);
   });
   if (tried) *tried = attempts;

@@ -16,11 +16,12 @@ std::string Clock(double seconds) {
 }
 }  // namespace
 
-Progress::Progress(std::string label, int total, bool quiet)
+Progress::Progress(std::string label, int total, bool quiet, Style style, std::ostream* out)
     : label_(std::move(label)),
       total_(total),
       quiet_(quiet),
-      terminal_(isatty(STDERR_FILENO) != 0),
+      terminal_(style == Style::kBar || (style == Style::kAuto && isatty(STDERR_FILENO) != 0)),
+      out_(out != nullptr ? out : &std::cerr),
       start_(std::chrono::steady_clock::now()) {}
 
 void Progress::Done(const std::string& what) {
@@ -39,13 +40,13 @@ void Progress::Done(const std::string& what) {
     line << label_ << ": " << done_ << "/" << total_ << " done (" << what << "), " << Clock(elapsed)
          << " elapsed, ~" << Clock(left) << " left\n";
   }
-  std::cerr << line.str() << std::flush;
+  *out_ << line.str() << std::flush;
 }
 
 void Progress::Finish() {
   if (quiet_ || !terminal_) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  std::cerr << "\n";
+  *out_ << "\n" << std::flush;
 }
 
 }  // namespace nf

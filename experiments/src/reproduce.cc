@@ -187,7 +187,7 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
      << "Costa Branco & Dente, *Design of an electro-hydraulic system using neuro-fuzzy techniques*, reproduced on "
         "a simulated rig by nfdrive "
      << NfdriveVersion() << " (commit " << NfdriveGitCommit() << ") on " << NowUtc() << ".\n\n"
-     << "- Configs: `" << configs_dir.string() << "` (" << result.runs.size() << (result.runs.size() == 1 ? " run" : " runs");
+     << "- Configs: `" << DisplayPath(configs_dir) << "` (" << result.runs.size() << (result.runs.size() == 1 ? " run" : " runs");
   if (!options.only.empty()) {
     md << ", only";
     for (const auto& o : options.only) md << " " << o;
@@ -221,8 +221,8 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
     const ReproduceRun& run = result.runs[i];
     md << "## " << (run.figure.empty() ? run.stem : run.figure) << (run.title.empty() ? "" : " — " + run.title)
        << "\n\n"
-       << "Config `" << run.config << "`, run folder `" << run.stem << "/`. Command: `nfdrive run " << run.config
-       << "`.\n\n";
+       << "Config `" << DisplayPath(run.config) << "`, run folder `" << run.stem << "/`. Command: `nfdrive run "
+       << DisplayPath(run.config) << "`.\n\n";
     if (!run.error.empty()) {
       md << "**The run failed:** " << Cell(run.error) << "\n\n";
       continue;

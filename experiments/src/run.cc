@@ -172,6 +172,19 @@ nlohmann::json ClaimsJson(const std::vector<Claim>& claims, const nlohmann::json
   return out;
 }
 
+// The first metric (dotted name) that looks like a wall time ("" if none): those differ from run to run
+// and belong in RunContext::timing, or metrics.json would not be byte-identical per seed.
+std::string FindWallTimeMetric(const nlohmann::json& json, const std::string& prefix) {
+  if (!json.is_object()) return "";
+  for (auto it = json.begin(); it != json.end(); ++it) {
+    const std::string name = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it.key().find("wall_time") != std::string::npos || it.key().find("real_time_factor") != std::string::npos)
+      return name;
+    if (std::string inner = FindWallTimeMetric(it.value(), name); !inner.empty()) return inner;
+  }
+  return "";
+}
+
 const ExperimentKind& LookUpKind(const std::string& name, const std::string& where,
                                  const std::vector<ExperimentKind>* extra) {
   if (extra) {
@@ -204,6 +217,12 @@ nlohmann::json Execute(const YAML::Node& resolved, RunContext* context, std::opt
   reader.Finish();
   NF_DEMAND_MSG(context->metrics.is_object(), "kind " << kind_name << " left metrics that are not a JSON object");
   NF_DEMAND_MSG(!context->metrics.contains("claims"), "kind " << kind_name << " wrote a metric named 'claims'");
+  const std::string wall = FindWallTimeMetric(context->metrics, "");
+  if (!wall.empty()) {  // a bug of the kind, not of the config: fails the run (std::logic_error, exit 1)
+    throw std::logic_error("kind " + kind_name + " wrote the wall time '" + wall +
+                           "' into metrics.json, which must be byte-identical per seed; put it in "
+                           "RunContext::timing (-> manifest.json)");
+  }
   nlohmann::json metrics = context->metrics;
   metrics["claims"] = ClaimsJson(claims, context->metrics);
   context->metrics = metrics;
@@ -368,6 +387,13 @@ fs::path ResolveConfigPath(const RunContext& context, const std::string& path) {
 
 nlohmann::json EvaluateClaims(const YAML::Node& claims, const nlohmann::json& metrics, const std::string& where) {
   return ClaimsJson(ParseClaims(claims, where), metrics);
+}
+
+std::string DisplayPath(const fs::path& path) {
+  std::error_code error;
+  const fs::path relative = fs::relative(path, fs::current_path(error), error);
+  if (error || relative.empty() || relative.begin()->string() == "..") return path.string();
+  return relative.string();
 }
 
 fs::path DefaultOutDir(const std::string& config_path) {

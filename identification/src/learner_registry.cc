@@ -91,6 +91,7 @@ const std::vector<LearnerEntry>& Table() {
            y->Read("forgetting_factor", &o->forgetting_factor);
            y->Read("initial_covariance", &o->initial_covariance);
            y->Read("passes", &o->passes);
+           y->Read("max_mean_covariance", &o->max_mean_covariance);
          });
        }},
   };

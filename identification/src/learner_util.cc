@@ -95,6 +95,30 @@ BasisCache::BasisCache(const FuzzySystem& model, const RowMatrixXd& x)
   }
 }
 
+namespace {
+// out = m_from (x) ... (x) m_last (Kronecker product, last fastest), built from the last input backwards
+// so that every write is a forward, vectorisable loop: out <- m_j[a] * out for each set a of input j
+// (blocks a >= 1 first, then block 0 in place). Returns the size.
+int Kronecker(const double* m, const std::vector<int>& sizes, const std::vector<int>& offsets, size_t from,
+              double* out) {
+  const size_t last = sizes.size() - 1;
+  int size = sizes[last];
+  std::copy(m + offsets[last], m + offsets[last] + size, out);
+  for (size_t j = last; j-- > from;) {
+    const double* mj = m + offsets[j];
+    for (int a = sizes[j] - 1; a >= 1; --a) {
+      const double pa = mj[a];
+      double* dst = out + a * size;
+      for (int b = 0; b < size; ++b) dst[b] = pa * out[b];
+    }
+    const double p0 = mj[0];
+    for (int b = 0; b < size; ++b) out[b] *= p0;
+    size *= sizes[j];
+  }
+  return size;
+}
+}  // namespace
+
 void BasisCache::Basis(int k, double* phi) const {
   if (!separable_ || fallback_[k]) {
     Eigen::VectorXd tmp(num_rules_);
@@ -102,20 +126,19 @@ void BasisCache::Basis(int k, double* phi) const {
     std::copy(tmp.data(), tmp.data() + num_rules_, phi);
     return;
   }
+  Kronecker(&mu_(k, 0), sizes_, offsets_, 0, phi);
+}
+
+bool BasisCache::Factored(int k, const double** first, double* tail) const {
+  if (!separable_ || fallback_[k]) return false;
   const double* m = &mu_(k, 0);
-  // Kronecker product of the per-input membership vectors, last input fastest, built in place.
-  int size = sizes_[0];
-  for (int i = 0; i < size; ++i) phi[i] = m[i];
-  for (size_t j = 1; j < sizes_.size(); ++j) {
-    const int n = sizes_[j];
-    const double* mj = m + offsets_[j];
-    for (int a = size - 1; a >= 0; --a) {
-      const double pa = phi[a];
-      double* out = phi + a * n;
-      for (int b = n - 1; b >= 0; --b) out[b] = pa * mj[b];
-    }
-    size *= n;
+  *first = m;
+  if (sizes_.size() == 1) {
+    tail[0] = 1.0;
+  } else {
+    Kronecker(m, sizes_, offsets_, 1, tail);
   }
+  return true;
 }
 
 }  // namespace nf::internal

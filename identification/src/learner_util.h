@@ -44,6 +44,12 @@ class BasisCache {
   int num_rules() const { return num_rules_; }
   // phi of sample k; phi->size() must be num_rules().
   void Basis(int k, double* phi) const;
+  // The factored basis of sample k: phi = first (x) tail (Kronecker product, tail fastest), where
+  // `first` (first_size() values, a pointer into the cache) holds the normalised memberships of input 0
+  // and `tail` (num_rules() / first_size() values, written) the Kronecker product of the others. Returns
+  // false (nothing written) if sample k is not separable: use Basis() then.
+  bool Factored(int k, const double** first, double* tail) const;
+  int first_size() const { return sizes_.empty() ? num_rules_ : sizes_[0]; }
 
  private:
   const FuzzySystem* model_;

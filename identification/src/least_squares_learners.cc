@@ -45,7 +45,7 @@ bool SolveConclusionsNormalEquations(const FuzzySystem& model, const Dataset& da
                                      double lambda, const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega) {
   const int rules = model.num_rules(), n = data.num_samples();
   const internal::BasisCache basis(model, data.inputs);
-  constexpr int kBlock = 128;
+  constexpr int kBlock = 512;  // samples per rank update (Phi' Phi by SYRK on blocks)
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(rules, rules);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(rules);
   Eigen::MatrixXd block(rules, kBlock);  // columns = samples
@@ -236,17 +236,23 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   std::vector<double> omega(model->conclusions().data(), model->conclusions().data() + model->num_rules());
   std::vector<double> widths = FuzzyResidualBlock::Widths(*model), centers = FuzzyResidualBlock::Centers(*model);
   ceres::Problem::Options problem_options;
-  ceres::Problem problem(problem_options);
-  constexpr int kChunk = 500;
+  // Ceres applies a loss to the squared norm of a whole residual block: with a robust loss every sample
+  // is its own block (all sharing one structure), otherwise blocks of 500 samples.
+  const bool robust = options_.loss != "none";
+  const int chunk = robust ? 1 : 500;
+  const auto structure = std::make_shared<const FuzzySystem>(*model);
   std::vector<double*> blocks = {omega.data(), widths.data()};
   if (options_.tune_centers) blocks.push_back(centers.data());
   ceres::LossFunction* loss = nullptr;
   // Residuals are scaled by 1/sqrt(N); the robust scale is scaled likewise.
   const double scaled = options_.loss_scale / std::sqrt(static_cast<double>(n));
-  for (int begin = 0; begin < n; begin += kChunk) {
-    auto* cost = new FuzzyResidualBlock(*model, &data, begin, std::min(n, begin + kChunk), true, options_.tune_centers);
-    if (options_.loss == "huber") loss = new ceres::HuberLoss(scaled);
-    if (options_.loss == "cauchy") loss = new ceres::CauchyLoss(scaled);
+  if (options_.loss == "huber") loss = new ceres::HuberLoss(scaled);
+  if (options_.loss == "cauchy") loss = new ceres::CauchyLoss(scaled);
+  if (loss != nullptr) problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  std::unique_ptr<ceres::LossFunction> owned_loss(loss);  // one loss shared by every block
+  ceres::Problem problem(problem_options);
+  for (int begin = 0; begin < n; begin += chunk) {
+    auto* cost = new FuzzyResidualBlock(structure, &data, begin, std::min(n, begin + chunk), true, options_.tune_centers);
     problem.AddResidualBlock(cost, loss, blocks);
   }
   if (options_.regularization > 0.0) {

@@ -15,6 +15,7 @@ bool RlsLearner::Options::IsValid(std::string* error) const {
   NF_OPTION_LE(forgetting_factor, 1.0);
   NF_OPTION_GT(initial_covariance, 0.0);
   NF_OPTION_GE(passes, 1);
+  NF_OPTION_GE(max_mean_covariance, 0.0);
   return true;
 }
 
@@ -37,7 +38,12 @@ bool RlsLearner::Step(const Eigen::VectorXd& phi, double error, Eigen::VectorXd*
   *omega = next;
   // P <- (P - k phi' P) / lambda = (P - p_phi p_phi' / denominator) / lambda (lower triangle kept).
   covariance_.selfadjointView<Eigen::Lower>().rankUpdate(p_phi_, -1.0 / denominator);
-  if (options_.forgetting_factor < 1.0) covariance_ /= options_.forgetting_factor;
+  if (options_.forgetting_factor < 1.0) {
+    const double bound = options_.max_mean_covariance * static_cast<double>(r);
+    if (bound <= 0.0 || covariance_.diagonal().sum() <= bound * options_.forgetting_factor) {
+      covariance_ /= options_.forgetting_factor;
+    }
+  }
   return true;
 }
 

@@ -1,13 +1,16 @@
-// Closed-loop simulation speed: simulated seconds per wall second (counter `realtime_factor`) for the
-// P-controlled loop with the physical plant (target >= 1000x real time) and the simple plant (target
-// >= 20,000x), same reference, sensors and 1 ms sampling. There is no fuzzylite peer for a plant
-// simulation; the peer here is the simple plant, and the summary line prints the ratio of the two.
+// Closed-loop simulation speed: simulated seconds per wall second (counter `realtime_factor`) and per CPU
+// second of this thread (counter `cpu_realtime_factor`: the figure to quote on a shared machine, where
+// wall time includes the other processes) for the P-controlled loop with the physical plant (target
+// >= 1000x real time) and the simple plant (target >= 20,000x), same reference, sensors and 1 ms sampling,
+// recording the full trace. There is no fuzzylite peer for a plant simulation; the peer here is the simple
+// plant, and the summary line prints the ratio of the two.
+#include <benchmark/benchmark.h>
+#include <time.h>
+
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "nf/control/closed_loop.h"
 #include "nf/control/electro_hydraulic_plant.h"
@@ -15,9 +18,19 @@
 
 namespace {
 
-std::map<std::string, double>& Factors() {
-  static std::map<std::string, double> factors;
+struct Factor {
+  double wall = 0.0, cpu = 0.0;  // simulated s per wall s / per thread-CPU s
+};
+
+std::map<std::string, Factor>& Factors() {
+  static std::map<std::string, Factor> factors;
   return factors;
+}
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 nf::ClosedLoopConfig LoopConfig(const std::string& model, double duration) {
@@ -31,12 +44,18 @@ nf::ClosedLoopConfig LoopConfig(const std::string& model, double duration) {
   return c;
 }
 
-void RunLoop(benchmark::State& state, const std::string& model) {
+void RunLoop(benchmark::State& state, const std::string& model, bool noisy_sensors = true) {
   const double duration = 10.0;  // simulated seconds per iteration
-  const nf::ClosedLoopConfig config = LoopConfig(model, duration);
+  nf::ClosedLoopConfig config = LoopConfig(model, duration);
+  if (!noisy_sensors) {
+    config.sensors.position_noise_std = 0.0;
+    config.sensors.omega_noise_std = 0.0;
+  }
+  const std::string key = noisy_sensors ? model : model + " (noise-free sensors)";
   nf::ProportionalController controller{nf::ProportionalControllerConfig{}};
   double simulated = 0.0;
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuSeconds();
   for (auto _ : state) {
     nf::Trace trace = nf::RunClosedLoop(config, &controller, 1);
     benchmark::DoNotOptimize(trace.y.back());
@@ -44,12 +63,20 @@ void RunLoop(benchmark::State& state, const std::string& model) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   state.counters["simulated_s"] = simulated;
+  const double cpu = ThreadCpuSeconds() - cpu_start;
   state.counters["realtime_factor"] = simulated / wall;
-  Factors()[model] = simulated / wall;
+  state.counters["cpu_realtime_factor"] = simulated / cpu;
+  Factors()[key] = Factor{simulated / wall, simulated / cpu};
 }
 
 void BM_ClosedLoopElectroHydraulic(benchmark::State& state) { RunLoop(state, "electro_hydraulic"); }
 void BM_ClosedLoopSimple(benchmark::State& state) { RunLoop(state, "simple"); }
+// The same loops with noise-free sensors: how much of the time goes to drawing the Gaussian sensor noise
+// (std::normal_distribution, two draws per sample).
+void BM_ClosedLoopElectroHydraulicNoiseFree(benchmark::State& state) {
+  RunLoop(state, "electro_hydraulic", false);
+}
+void BM_ClosedLoopSimpleNoiseFree(benchmark::State& state) { RunLoop(state, "simple", false); }
 
 // The plant alone (no sensors, controller or trace): the integrator's share of the loop.
 void BM_ElectroHydraulicPlantAdvance(benchmark::State& state) {
@@ -60,12 +87,30 @@ void BM_ElectroHydraulicPlantAdvance(benchmark::State& state) {
     plant.Advance((k++ / 500) % 2 == 0 ? 2000.0 : -2000.0, 1e-3, &x);
     benchmark::DoNotOptimize(x.data());
   }
-  state.counters["realtime_factor"] = benchmark::Counter(1e-3 * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] =
+      benchmark::Counter(1e-3 * state.iterations(), benchmark::Counter::kIsRate);
+}
+
+// The simple plant alone: the loop's overhead (sensors, reference, controller, 12 recorded columns) is
+// most of the simple closed loop's time.
+void BM_SimplePlantAdvance(benchmark::State& state) {
+  const nf::SimplePlant plant{nf::SimplePlantParams{}};
+  Eigen::VectorXd x = plant.InitialState();
+  int k = 0;
+  for (auto _ : state) {
+    plant.Advance((k++ / 500) % 2 == 0 ? 2000.0 : -2000.0, 1e-3, &x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["realtime_factor"] =
+      benchmark::Counter(1e-3 * state.iterations(), benchmark::Counter::kIsRate);
 }
 
 BENCHMARK(BM_ClosedLoopElectroHydraulic)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ClosedLoopSimple)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ClosedLoopElectroHydraulicNoiseFree)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ClosedLoopSimpleNoiseFree)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ElectroHydraulicPlantAdvance)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimplePlantAdvance)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 
@@ -76,10 +121,21 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   const auto& f = Factors();
   if (f.count("electro_hydraulic") && f.count("simple")) {
-    const double eh = f.at("electro_hydraulic"), simple = f.at("simple");
-    std::printf("closed loop, simulated s per wall s: electro_hydraulic %.0fx (target >= 1000x: %s), simple %.0fx "
-                "(target >= 20000x: %s); simple/physical = %.1f\n",
-                eh, eh >= 1000.0 ? "met" : "MISSED", simple, simple >= 20000.0 ? "met" : "MISSED", simple / eh);
+    const Factor eh = f.at("electro_hydraulic"), simple = f.at("simple");
+    std::printf(
+        "closed loop, simulated s per CPU s (per wall s): electro_hydraulic %.0fx (%.0fx), target >= 1000x: "
+        "%s; simple %.0fx (%.0fx), target >= 20000x: %s; simple/physical = %.1f\n",
+        eh.cpu,
+        eh.wall,
+        eh.cpu >= 1000.0 ? "met" : "MISSED",
+        simple.cpu,
+        simple.wall,
+        simple.cpu >= 20000.0 ? "met" : "MISSED",
+        simple.cpu / eh.cpu);
+  }
+  for (const auto& [name, factor] : f) {
+    std::printf(
+        "  %-40s %8.0fx real time per CPU s, %8.0fx per wall s\n", name.c_str(), factor.cpu, factor.wall);
   }
   return 0;
 }

@@ -1,1 +1,1 @@
-nf_add_test_suite(NAME control DEPS nfdrive::control)
+nf_add_test_suite(NAME control DEPS nfdrive::control nfdrive::experiments)

@@ -1,11 +1,13 @@
 #include "nf/control/closed_loop.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
+#include <fstream>
+#include <memory>
 
 #include "nf/control/analysis.h"
 #include "nf/control/open_loop_controller.h"
@@ -48,8 +50,9 @@ TEST(ClosedLoopTest, TraceHasExactlyTheContractColumns) {
   ProportionalController p{ProportionalControllerConfig{}};
   const Trace trace = RunClosedLoop(c, &p, 1);
   EXPECT_EQ(trace.size(), 500);
-  EXPECT_THAT(trace.ToTable().columns(), ::testing::ElementsAre("t", "y_ref", "y", "v", "omega_ref", "omega",
-                                                                "omega_p", "omega_comp", "p_load"));
+  EXPECT_THAT(trace.ToTable().columns(),
+              ::testing::ElementsAre(
+                  "t", "y_ref", "y", "v", "omega_ref", "omega", "omega_p", "omega_comp", "p_load"));
   EXPECT_THAT(trace.SensorTable().columns(), ::testing::ElementsAre("t", "y_ref", "omega", "v", "y"));
   EXPECT_DOUBLE_EQ(trace.t[1] - trace.t[0], 1e-3);
   for (int i = 0; i < trace.size(); ++i) {
@@ -93,22 +96,6 @@ TEST(ClosedLoopTest, PumpTurnsWhilePistonStandsStillInsideTheDeadZone) {
   }
 }
 
-TEST(ClosedLoopTest, ClosedLoopBandwidthIsNearOneHertz) {
-  // Amplitude ratio relative to the low-frequency ratio (the dead zone lowers the gain at every
-  // frequency); the -3 dB point is the bandwidth.
-  auto ratio = [](double f) {
-    ClosedLoopConfig c = SineConfig(0.05, f, 2.0 / f + 3.0);
-    c.sensors.position_noise_std = 0.0;
-    ProportionalController p{ProportionalControllerConfig{}};
-    const Trace t = RunClosedLoop(c, &p, 1);
-    return AmplitudeRatio(t.t, t.y_ref, t.y, f, 3.0);
-  };
-  const double low = ratio(0.1);
-  EXPECT_GT(low, 0.7);
-  EXPECT_GT(ratio(0.5) / low, std::sqrt(0.5));
-  EXPECT_LT(ratio(2.0) / low, std::sqrt(0.5));
-}
-
 TEST(ClosedLoopTest, OpenLoopSineDriftsToOneEndOfTheStroke) {
   ClosedLoopConfig c;
   c.duration = 16.0;
@@ -121,7 +108,7 @@ TEST(ClosedLoopTest, OpenLoopSineDriftsToOneEndOfTheStroke) {
   const Trace trace = RunClosedLoop(c, &controller, 1);
   // Net displacement per 2 s period, measured over the first two periods.
   const double drift = (trace.y[4000] - trace.y[0]) / 2.0;
-  EXPECT_LT(drift, -5e-3);  // retraction wins: smaller negative dead zone, larger rod-side slope
+  EXPECT_LT(drift, -5e-3);          // retraction wins: smaller negative dead zone, larger rod-side slope
   EXPECT_LT(trace.y.back(), 1e-3);  // ends at the lower end stop
   // The piston does move both ways within a period.
   const auto [lo, hi] = std::minmax_element(trace.y.begin(), trace.y.begin() + 2000);
@@ -178,8 +165,9 @@ TEST(ClosedLoopTest, ControllerConfigs) {
   const ControllerConfig pc = ReadControllerConfig(&p);
   p.Finish();
   EXPECT_DOUBLE_EQ(pc.proportional.gain, 5.0e4);
-  YamlReader o(YAML::Load("{type: open_loop, profile: {type: sine, offset: 0, amplitude: 5000, frequency: 1}}"),
-               "c.yaml");
+  YamlReader o(
+      YAML::Load("{type: open_loop, profile: {type: sine, offset: 0, amplitude: 5000, frequency: 1}}"),
+      "c.yaml");
   const ControllerConfig oc = ReadControllerConfig(&o);
   o.Finish();
   auto controller = MakeController(oc, 0);
@@ -214,6 +202,199 @@ TEST(ClosedLoopTest, ConfigErrorsNameFileLineKeyValueAndExpectation) {
   // Bad choice.
   ExpectConfigError("plant: {model: tank}\n", {"plant.model", "tank"});
   ExpectConfigError("duration: -1\n", {"duration", "-1"});
+}
+
+// Records what the controller is given, and answers as a P controller.
+class SpyController final : public Controller {
+ public:
+  std::string name() const override { return "spy"; }
+  void Reset() override { inputs.clear(); }
+  ControllerOutput Step(const ControllerInput& input) override {
+    inputs.push_back(input);
+    ControllerOutput out;
+    out.omega_ref = std::clamp(7.0e4 * (input.y_ref - input.y), -3000.0, 3000.0);
+    out.omega_p = out.omega_ref;
+    return out;
+  }
+  std::vector<ControllerInput> inputs;
+};
+
+TEST(ClosedLoopTest, ControllerSeesOnlySensorValues) {
+  ClosedLoopConfig c = SineConfig(0.08, 0.25, 3.0);
+  c.sensors.position_noise_std = 2e-4;  // large enough to tell sensor from truth at every sample
+  c.sensors.omega_noise_std = 5.0;
+  SpyController spy;
+  const Trace trace = RunClosedLoop(c, &spy, 4);
+  ASSERT_EQ(static_cast<int>(spy.inputs.size()), trace.size());
+  int y_differs = 0, omega_differs = 0;
+  for (int i = 0; i < trace.size(); ++i) {
+    const ControllerInput& in = spy.inputs[i];
+    ASSERT_EQ(in.t, trace.t[i]);
+    ASSERT_EQ(in.y_ref, trace.y_ref[i]);
+    ASSERT_EQ(in.y, trace.y_sensor[i]);
+    ASSERT_EQ(in.v, trace.v_sensor[i]);
+    ASSERT_EQ(in.omega, trace.omega_sensor[i]);
+    y_differs += in.y != trace.y[i];
+    omega_differs += in.omega != trace.omega[i];
+  }
+  // The trace's y / omega are the true values, which the controller never saw.
+  EXPECT_GT(y_differs, 0.99 * trace.size());
+  EXPECT_GT(omega_differs, 0.99 * trace.size());
+  // Velocity by filtered differentiation of the noisy position: not the true speed either.
+  EXPECT_NE(spy.inputs[1500].v, trace.v[1500]);
+}
+
+// Halving the integration step (1e-4 -> 5e-5 s) changes a P-controlled closed-loop trajectory with
+// dead-zone crossings, stick-slip and speed reversals by less than kClosedLoopStepTolerance in position
+// and kSpeedTolerance in speed.
+TEST(ClosedLoopTest, HalvingTheIntegrationStepChangesTheClosedLoopTrajectoryLittle) {
+  // Measured: 4.6e-8 m and 3.6e-6 m/s (RK4: the coarse run's own error, 16x the fine one's). The
+  // tolerances leave a factor ~20-30 and stay far below the 5 µm position sensor resolution.
+  constexpr double kClosedLoopStepTolerance = 1e-6;  // [m], 0.0005 % of the 0.2 m stroke
+  constexpr double kSpeedTolerance = 1e-4;           // [m/s], 0.05 % of the 0.2 m/s top speed
+  ClosedLoopConfig coarse = SineConfig(0.08, 0.5, 6.0);
+  coarse.sensors.position_noise_std = 0.0;
+  coarse.sensors.omega_noise_std = 0.0;
+  ClosedLoopConfig fine = coarse;
+  fine.plant.electro_hydraulic.integration_step = coarse.plant.electro_hydraulic.integration_step / 2.0;
+  ProportionalController p{ProportionalControllerConfig{}};
+  const Trace a = RunClosedLoop(coarse, &p, 1), b = RunClosedLoop(fine, &p, 1);
+  ASSERT_EQ(a.size(), b.size());
+  double max_dy = 0.0, max_dv = 0.0, travel = 0.0;
+  for (int i = 0; i < a.size(); ++i) {
+    max_dy = std::max(max_dy, std::abs(a.y[i] - b.y[i]));
+    max_dv = std::max(max_dv, std::abs(a.v[i] - b.v[i]));
+    if (i > 0) travel += std::abs(b.y[i] - b.y[i - 1]);
+  }
+  EXPECT_LT(max_dy, kClosedLoopStepTolerance);
+  EXPECT_LT(max_dv, kSpeedTolerance);
+  EXPECT_GT(travel, 0.5);  // the piston did move: about 6 half-periods of 0.16 m minus the lag
+}
+
+TEST(ClosedLoopTest, TraceCsvHeaderIsExactlyTheContract) {
+  ClosedLoopConfig c = SineConfig(0.05, 0.5, 0.05);
+  ProportionalController p{ProportionalControllerConfig{}};
+  const std::string path = (std::filesystem::temp_directory_path() / "nf_trace_header_test.csv").string();
+  RunClosedLoop(c, &p, 1).WriteCsv(path);
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,y_ref,y,v,omega_ref,omega,omega_p,omega_comp,p_load");
+  std::filesystem::remove(path);
+}
+
+// Both plants behind the Plant interface: the same contract, the same runner.
+class PlantContractTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlantContractTest, HonoursThePlantInterface) {
+  PlantConfig config;
+  config.model = GetParam();
+  const std::unique_ptr<Plant> plant = MakePlant(config);
+  EXPECT_EQ(plant->name(), GetParam());
+  Eigen::VectorXd x = plant->InitialState();
+  EXPECT_EQ(static_cast<size_t>(x.size()), plant->state_names().size());
+  EXPECT_DOUBLE_EQ(plant->stroke(), config.stroke());
+  EXPECT_DOUBLE_EQ(plant->integration_step(), config.integration_step());
+  EXPECT_DOUBLE_EQ(plant->Outputs(x).y, config.initial_position());
+  // Zero input from rest: nothing moves.
+  plant->Advance(0.0, 0.1, &x);
+  EXPECT_DOUBLE_EQ(plant->Outputs(x).y, config.initial_position());
+  // Full speed both ways: the motor follows, the piston moves in the commanded direction, and the speed
+  // reference is clamped to ±3000 rpm.
+  plant->Advance(5000.0, 0.3, &x);
+  EXPECT_NEAR(plant->Outputs(x).omega, 3000.0, 30.0);
+  EXPECT_GT(plant->Outputs(x).v, 0.15);
+  const double y_up = plant->Outputs(x).y;
+  EXPECT_GT(y_up, config.initial_position() + 0.02);
+  plant->Advance(-5000.0, 0.4, &x);
+  EXPECT_NEAR(plant->Outputs(x).omega, -3000.0, 30.0);
+  EXPECT_LT(plant->Outputs(x).v, -0.15);
+  EXPECT_LT(plant->Outputs(x).y, y_up - 0.02);
+  // The runner drives either through the interface.
+  ClosedLoopConfig loop = SineConfig(0.05, 0.5, 4.0);
+  loop.plant = config;
+  ProportionalController p{ProportionalControllerConfig{}};
+  const Trace trace = RunClosedLoop(loop, &p, 2);
+  const auto [lo, hi] = std::minmax_element(trace.y.begin() + 2000, trace.y.end());
+  EXPECT_GT(*hi - *lo, 0.03);
+  EXPECT_GE(*lo, 0.0);
+  EXPECT_LE(*hi, config.stroke());
+}
+
+INSTANTIATE_TEST_SUITE_P(BothPlants, PlantContractTest, ::testing::Values("electro_hydraulic", "simple"));
+
+TEST(FrequencyResponseTest, BandwidthOfAFirstOrderResponseIsItsCornerFrequency) {
+  const std::vector<double> f = {0.1, 0.2, 0.5, 0.8, 1.0, 1.25, 2.0, 4.0};
+  std::vector<double> r;
+  for (double x : f) r.push_back(0.6 / std::sqrt(1.0 + x * x));  // corner at 1 Hz, static loss 0.6
+  EXPECT_NEAR(BandwidthFromResponse(f, r), 1.0, 0.01);
+  // Flat on the grid: no bandwidth.
+  EXPECT_EQ(BandwidthFromResponse({0.1, 0.2}, {0.5, 0.49}), 0.0);
+}
+
+// Section 5.1: "for higher frequency values [than 1 Hz], the actuator begins filtering the reference
+// signal"; the prototype's closed-loop bandwidth was near 1 Hz with the gain 7.0e4 rpm/m.
+TEST(FrequencyResponseTest, PControlledRigHasABandwidthNearOneHertz) {
+  ClosedLoopConfig loop;
+  loop.sensors.position_noise_std = 0.0;
+  ControllerConfig controller;  // proportional, 7.0e4 rpm/m
+  FrequencyResponseOptions options;
+  options.frequencies = {0.1, 0.5, 0.7, 1.0, 1.4, 2.0};
+  const FrequencyResponse r = MeasureFrequencyResponse(loop, controller, options, 1);
+  ASSERT_EQ(r.ratios.size(), 6u);
+  EXPECT_GT(r.bandwidth_hz, 0.7);
+  EXPECT_LT(r.bandwidth_hz, 1.4);
+  // Low-pass: the ratio falls with frequency beyond 0.5 Hz.
+  for (size_t i = 2; i < r.ratios.size(); ++i) EXPECT_LT(r.ratios[i], r.ratios[i - 1]);
+  // A softer P gain lowers the bandwidth (the loop's velocity gain K_v ∝ gain).
+  controller.proportional.gain = 3.5e4;
+  EXPECT_LT(MeasureFrequencyResponse(loop, controller, options, 1).bandwidth_hz, 0.8 * r.bandwidth_hz);
+  // Bad options are input errors.
+  options.amplitude = 0.15;
+  EXPECT_THROW(MeasureFrequencyResponse(loop, controller, options, 1), InputError);
+  options = FrequencyResponseOptions{};
+  options.frequencies = {1.0, 0.5};
+  EXPECT_THROW(MeasureFrequencyResponse(loop, controller, options, 1), InputError);
+}
+
+// The exact shape of a config error: "file:line:col: key 'path' = 'value': expected ...".
+TEST(ClosedLoopTest, ConfigErrorsHaveTheDocumentedShape) {
+  auto error_of = [](const std::string& yaml) -> std::string {
+    try {
+      ReadConfig(yaml);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  using ::testing::MatchesRegex;
+  EXPECT_THAT(error_of("duration: -1\n"),
+              MatchesRegex("loop\\.yaml:1:11: key 'duration' = '-1': expected > 0.*"));
+  EXPECT_THAT(error_of("sampling_period: 0\n"),
+              MatchesRegex("loop\\.yaml:1:18: key 'sampling_period' = '0': expected > 0.*"));
+  EXPECT_THAT(
+      error_of("reference:\n  type: wobble\n"),
+      MatchesRegex("loop\\.yaml:2:9: key 'reference\\.type' = 'wobble': expected one of: .*multi_sine.*"));
+  EXPECT_THAT(
+      error_of("sampling_period: 0.00015\n"),
+      MatchesRegex("loop\\.yaml:1:18: key 'sampling_period' = '0\\.00015': expected a positive multiple of "
+                   "the plant's integration step 0\\.0001 s"));
+  EXPECT_THAT(
+      error_of("plant:\n  model: simple\n  integration_step: 0.002\nsampling_period: 0.001\n"),
+      MatchesRegex(
+          "loop\\.yaml:4:18: key 'sampling_period' = '0\\.001': expected a positive multiple .*0\\.002 s"));
+  EXPECT_THAT(error_of("plant:\n  load_mass: -30\n"),
+              MatchesRegex("loop\\.yaml:2:14: key 'plant\\.load_mass' = '-30': expected >= 0.*"));
+  EXPECT_THAT(
+      error_of("sensors:\n  velocity_mode: psychic\n"),
+      MatchesRegex("loop\\.yaml:2:18: key 'sensors\\.velocity_mode' = 'psychic': expected one of: .*"));
+  EXPECT_THAT(
+      error_of("sensors:\n  position_noise_std: -1.0e-5\n"),
+      MatchesRegex("loop\\.yaml:2:23: key 'sensors\\.position_noise_std' = '-1\\.0e-5': expected >= 0.*"));
+  EXPECT_THAT(
+      error_of("reference: {type: square, offset: 0.15, amplitude: 0.06, frequency: 1}\n"),
+      MatchesRegex("loop\\.yaml:1:[0-9]+: key 'reference\\.amplitude' = '0\\.06': expected the reference "
+                   "to stay inside the stroke \\[m\\] \\[0, 0\\.2\\]; it reaches 0\\.21 at t = 0 s"));
 }
 
 TEST(ClosedLoopTest, RunnerRejectsAPeriodThatIsNotAMultipleOfTheStep) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -111,32 +113,108 @@ TEST(FeedbackErrorLearningControllerTest, POnlyAndNoLearningLeaveTheModelAlone) 
 }
 
 TEST(FeedbackErrorLearningControllerTest, DivergenceGuardKeepsTheLastGoodModel) {
-  FeedbackErrorLearningController::Options o = HandOptions();
-  o.max_abs_conclusion_rpm = 1000.0;
-  o.freeze_when_saturated = false;
-  FeedbackErrorLearningController c(o, HandModel(), MakeLearner("gd", "{alpha: 1.5}"));
-  // A steady error of +0.5 m -> omega_p = 500 rpm per step (y_ref is clamped to 0.2 in the model):
-  // every update adds 1.5 * 500 * phi_l; rule 1 (phi = 0.75, from 200 rpm) passes 1000 rpm on the 2nd.
-  Eigen::VectorXd before_trip;
-  for (int k = 0; k < 20 && !c.learning_status().diverged; ++k) {
-    before_trip = c.model().conclusions();
-    c.Step({0.001 * k, 0.55, 0.05, 0.0, 0.0});
+  for (const bool fused : {true, false}) {
+    SCOPED_TRACE(fused ? "fused gd step" : "generic learner path");
+    FeedbackErrorLearningController::Options o = HandOptions();
+    o.max_abs_conclusion_rpm = 1000.0;
+    o.freeze_when_saturated = false;
+    o.fused_gradient_step = fused;
+    FeedbackErrorLearningController c(o, HandModel(), MakeLearner("gd", "{alpha: 1.5}"));
+    EXPECT_EQ(c.fused(), fused);
+    // A steady error of +0.5 m -> omega_p = 500 rpm per step (y_ref is clamped to 0.2 in the model):
+    // every update adds 1.5 * 500 * phi_l; rule 1 (phi = 0.75, from 200 rpm) passes 1000 rpm on the 2nd.
+    Eigen::VectorXd before_trip;
+    for (int k = 0; k < 20 && !c.learning_status().diverged; ++k) {
+      before_trip = c.model().conclusions();
+      c.Step({0.001 * k, 0.55, 0.05, 0.0, 0.0});
+    }
+    const FelLearningStatus& s = c.learning_status();
+    ASSERT_TRUE(s.diverged);
+    EXPECT_FALSE(s.learning_enabled);
+    EXPECT_NE(s.message.find("max_abs_conclusion_rpm"), std::string::npos) << s.message;
+    EXPECT_EQ(c.model().conclusions(), before_trip);  // the model before the step that diverged
+    EXPECT_TRUE((c.model().conclusions().array().abs() <= 1000.0).all());
+    // Learning stays off; control continues with the kept model.
+    const Eigen::VectorXd kept = c.model().conclusions();
+    c.Step({1.0, 0.55, 0.05, 0.0, 0.0});
+    EXPECT_EQ(c.model().conclusions(), kept);
+    // Reset restores the initial model and learning.
+    c.Reset();
+    EXPECT_EQ(c.model().conclusions(), HandModel().conclusions());
+    EXPECT_TRUE(c.learning_status().learning_enabled);
+    EXPECT_FALSE(c.learning_status().diverged);
   }
-  const FelLearningStatus& s = c.learning_status();
-  ASSERT_TRUE(s.diverged);
-  EXPECT_FALSE(s.learning_enabled);
-  EXPECT_NE(s.message.find("max_abs_conclusion_rpm"), std::string::npos) << s.message;
-  EXPECT_EQ(c.model().conclusions(), before_trip);  // the model before the step that diverged
-  EXPECT_TRUE((c.model().conclusions().array().abs() <= 1000.0).all());
-  // Learning stays off; control continues with the kept model.
-  const Eigen::VectorXd kept = c.model().conclusions();
-  c.Step({1.0, 0.55, 0.05, 0.0, 0.0});
-  EXPECT_EQ(c.model().conclusions(), kept);
-  // Reset restores the initial model and learning.
-  c.Reset();
-  EXPECT_EQ(c.model().conclusions(), HandModel().conclusions());
-  EXPECT_TRUE(c.learning_status().learning_enabled);
-  EXPECT_FALSE(c.learning_status().diverged);
+}
+
+// The chapter's structure (7 x 11 x 7 Gaussian sets, 539 rules) with random conclusions.
+FuzzySystem ChapterLikeModel() {
+  FuzzySystem model({Partition::Uniform("y_ref", 0.0, 0.2, 7), Partition::Uniform("y", 0.0, 0.2, 11),
+                     Partition::Uniform("v", -0.25, 0.25, 7)},
+                    "omega");
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
+  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = omega(rng);
+  return model;
+}
+
+TEST(FeedbackErrorLearningControllerTest, FusedStepEqualsTheGenericPath) {
+  FeedbackErrorLearningController::Options o;
+  FeedbackErrorLearningController fused(o, ChapterLikeModel(), MakeLearner("gd", "{alpha: 0.02}"));
+  o.fused_gradient_step = false;
+  FeedbackErrorLearningController generic(o, ChapterLikeModel(), MakeLearner("gd", "{alpha: 0.02}"));
+  ASSERT_TRUE(fused.fused());
+  ASSERT_FALSE(generic.fused());
+  std::mt19937_64 rng(4);
+  // Positions inside and outside the universes (clamping), errors up to 0.1 m (saturated steps too).
+  std::uniform_real_distribution<double> pos(-0.02, 0.22), err(-0.1, 0.1), speed(-0.3, 0.3);
+  for (int k = 0; k < 3000; ++k) {
+    const double y_ref = pos(rng);
+    const ControllerInput in{1e-3 * k, y_ref, y_ref + (k % 3 == 0 ? err(rng) : 0.01 * err(rng)), speed(rng), 0.0};
+    const ControllerOutput a = fused.Step(in), b = generic.Step(in);
+    ASSERT_NEAR(a.omega_comp, b.omega_comp, 1e-7) << "step " << k;
+    ASSERT_NEAR(a.omega_ref, b.omega_ref, 1e-7) << "step " << k;
+  }
+  EXPECT_EQ(fused.learning_status().updates, generic.learning_status().updates);
+  EXPECT_EQ(fused.learning_status().frozen_steps, generic.learning_status().frozen_steps);
+  EXPECT_GT(fused.learning_status().updates, 1000);
+  EXPECT_GT(fused.learning_status().frozen_steps, 100);
+  EXPECT_LT((fused.model().conclusions() - generic.model().conclusions()).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_GT((fused.model().conclusions() - ChapterLikeModel().conclusions()).cwiseAbs().maxCoeff(), 1.0);
+}
+
+TEST(FeedbackErrorLearningControllerTest, OnlyGdWithTheDefaultsTakesTheFusedPath) {
+  FeedbackErrorLearningController::Options o;
+  EXPECT_TRUE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("gd", "{}")).fused());
+  EXPECT_FALSE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("rls", "{}")).fused());
+  o.activation = FelActivation::kCurrent;
+  EXPECT_FALSE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("gd", "{}")).fused());
+  o = FeedbackErrorLearningController::Options{};
+  o.snapshot_period_steps = 10;
+  EXPECT_FALSE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("gd", "{}")).fused());
+  o = FeedbackErrorLearningController::Options{};
+  FuzzySystem min_model = HandModel();
+  min_model.set_t_norm(TNorm::kMinimum);
+  EXPECT_FALSE(FeedbackErrorLearningController(o, min_model, MakeLearner("gd", "{}")).fused());
+}
+
+TEST(FeedbackErrorLearningControllerTest, BoundedCovarianceRlsDoesNotWindUpOnAPlateau) {
+  // The same input for 5000 steps (a plateau), then a new one: with plain forgetting the covariance along
+  // every unexcited direction has grown by lambda^-5000 = e^5 and the first step at the new input moves
+  // the model far more than the same step does with bounded-trace forgetting.
+  auto jump = [](const std::string& options) {
+    FeedbackErrorLearningController::Options o = HandOptions();
+    o.freeze_when_saturated = false;
+    FeedbackErrorLearningController c(o, HandModel(), MakeLearner("rls", options));
+    for (int k = 0; k < 5000; ++k) c.Step({1e-3 * k, 0.05, 0.05, 0.0, 0.0});  // omega_p = 0: no change
+    c.Step({5.0, 0.15, 0.14, 0.0, 0.0});                                      // new input, omega_p = 10
+    const Eigen::VectorXd before = c.model().conclusions();
+    c.Step({5.001, 0.15, 0.14, 0.0, 0.0});  // the update at the new input
+    return (c.model().conclusions() - before).cwiseAbs().maxCoeff();
+  };
+  const double plain = jump("{forgetting_factor: 0.999, initial_covariance: 0.1}");
+  const double bounded = jump("{forgetting_factor: 0.999, initial_covariance: 0.1, max_mean_covariance: 0.1}");
+  EXPECT_GT(bounded, 0.0);
+  EXPECT_GT(plain, 10.0 * bounded);
 }
 
 TEST(FeedbackErrorLearningControllerTest, RejectsModelsWithOtherInputsAndBadOptions) {

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -32,6 +33,9 @@ ClosedLoopConfig SquareWaveLoop(double duration) {
   c.reference.frequency = 0.25;
   c.duration = duration;
   c.sampling_period = 1e-3;
+  // Start at rest on the lower level, so that every step of the square wave (which starts upper) has the
+  // same size and the periods compare.
+  c.plant.simple.initial_position = 0.05;
   return c;
 }
 
@@ -48,7 +52,7 @@ std::unique_ptr<Learner> Make(const std::string& name, const std::string& option
 }
 
 SquareWaveAnalysis Analyze(const Trace& t) {
-  return AnalyzeSquareWave(t.t, t.y_ref, t.y, t.omega_p, t.omega_ref, SquareWaveMetricsOptions{});
+  return AnalyzeSquareWave(t.t, t.y_ref, t.y, t.omega_p, t.omega_ref, t.omega, SquareWaveMetricsOptions{});
 }
 
 double LastEndError(const SquareWaveAnalysis& a, bool upper) {
@@ -100,21 +104,65 @@ TEST(LearningControlClosedLoopTest, GradientLearningRemovesTheOffset) {
     EXPECT_LT(learned, 0.5 * p_only) << (upper ? "upper" : "lower") << " plateau: " << learned << " vs P only "
                                      << p_only;
   }
-  // The feedforward takes over: omega_p's share of the command falls from the first to the last period.
+  // The feedforward takes over: omega_p's share of the unclipped command falls from the first to the
+  // last period (under P only it is exactly 1). The whole-period ratio is dominated by the saturated
+  // steps, where omega_p is up to 2.3 x the command limit whatever the model does (see
+  // learning_control_metrics.h), so it is not the measure of the takeover.
   ASSERT_GE(fel.analysis.periods.size(), 3u);
-  EXPECT_LT(fel.analysis.periods.back().omega_p_rms_ratio, fel.analysis.periods.front().omega_p_rms_ratio);
+  EXPECT_NEAR(p.analysis.periods.back().omega_p_rms_ratio_unsaturated, 1.0, 1e-12);
+  EXPECT_LT(fel.analysis.periods.back().omega_p_rms_ratio_unsaturated,
+            0.7 * fel.analysis.periods.front().omega_p_rms_ratio_unsaturated);
+}
+
+TEST(LearningControlClosedLoopTest, SlowerLearningRemovesTheOffsetGradually) {
+  // alpha = 0.002: the conclusions integrate omega_p ten times more slowly; the end errors fall plateau
+  // after plateau on both sides instead of vanishing within the first ones.
+  const ClosedLoopConfig loop = SquareWaveLoop(24.0);
+  const LoopResult fel = RunFel(loop, true, Make("gd", "{alpha: 0.002}"));
+  std::vector<double> upper, lower;
+  for (const auto& q : fel.analysis.plateaus) {
+    if (q.complete) (q.upper ? upper : lower).push_back(std::abs(q.end_error_m));
+  }
+  ASSERT_GE(upper.size(), 4u);
+  ASSERT_GE(lower.size(), 4u);
+  for (std::size_t k = 1; k < upper.size(); ++k) EXPECT_LT(upper[k], upper[k - 1]) << "upper plateau " << k;
+  for (std::size_t k = 1; k < lower.size(); ++k) EXPECT_LT(lower[k], lower[k - 1]) << "lower plateau " << k;
+  EXPECT_LT(upper.back(), 0.3 * upper.front());
+  EXPECT_LT(lower.back(), 0.3 * lower.front());
 }
 
 TEST(LearningControlClosedLoopTest, RecursiveLeastSquaresAlsoDrivesTheLoop) {
+  // RLS with an initial covariance equal to gd's alpha (so its first steps are gd's), a 1 s forgetting
+  // time and bounded-trace forgetting (max_mean_covariance, see rls_learner.h).
   const ClosedLoopConfig loop = SquareWaveLoop(24.0);
   const LoopResult p = RunFel(loop, false, nullptr);
-  const LoopResult fel = RunFel(loop, true, Make("rls", "{forgetting_factor: 0.9995, initial_covariance: 1.0}"));
+  const LoopResult fel = RunFel(
+      loop, true, Make("rls", "{forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}"));
   EXPECT_GT(fel.status.updates, 1000);
   EXPECT_FALSE(fel.status.diverged) << fel.status.message;
   EXPECT_NE(fel.model.conclusions(), BlankModel(3).conclusions());
-  const double p_rms = RmsOf(p.trace.y_ref, p.trace.y, 0, p.trace.size() - 1);
-  const double f_rms = RmsOf(fel.trace.y_ref, fel.trace.y, 0, fel.trace.size() - 1);
-  EXPECT_LT(f_rms, p_rms);
+  for (bool upper : {true, false}) {
+    const double p_only = p.analysis.MedianAbsEndError(upper);
+    const double learned = LastEndError(fel.analysis, upper);
+    EXPECT_LT(learned, 0.2 * p_only) << (upper ? "upper" : "lower") << " plateau: " << learned << " vs P only "
+                                     << p_only;
+  }
+  ASSERT_GE(fel.analysis.periods.size(), 3u);
+  EXPECT_LT(fel.analysis.periods.back().omega_p_rms_ratio_unsaturated,
+            0.7 * fel.analysis.periods.front().omega_p_rms_ratio_unsaturated);
+}
+
+TEST(LearningControlClosedLoopTest, UnboundedRlsWindsUpOnThePlateausAndTripsTheGuard) {
+  // Plain exponential forgetting: on each 2 s plateau the input is constant, every other direction of
+  // the covariance grows as lambda^-k (e^1 per plateau here), the gain grows with it and the conclusions
+  // run away. The guard stops learning and keeps the last good model.
+  const ClosedLoopConfig loop = SquareWaveLoop(24.0);
+  const LoopResult fel = RunFel(loop, true, Make("rls", "{forgetting_factor: 0.9995, initial_covariance: 1.0}"));
+  ASSERT_TRUE(fel.status.diverged);
+  EXPECT_NE(fel.status.message.find("max_abs_conclusion_rpm"), std::string::npos) << fel.status.message;
+  EXPECT_TRUE(fel.model.conclusions().allFinite());
+  EXPECT_LE(fel.model.conclusions().cwiseAbs().maxCoeff(), 30000.0);
+  EXPECT_FALSE(fel.status.learning_enabled);
 }
 
 TEST(LearningControlClosedLoopTest, HugeLearningRateTripsTheGuardAndKeepsAFiniteModel) {

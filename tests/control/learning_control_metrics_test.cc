@@ -1,6 +1,7 @@
 #include "nf/control/learning_control_metrics.h"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -51,7 +52,7 @@ Synthetic MakeRun(int pairs, double upper_offset, int upper_clean_from, double l
 
 TEST(LearningControlMetricsTest, FindsPlateausEndErrorsAndSides) {
   const Synthetic s = MakeRun(2, 0.02, 2, 0.01, 2);
-  const SquareWaveAnalysis a = AnalyzeSquareWave(s.t, s.y_ref, s.y, s.omega_p, s.omega_ref, {});
+  const SquareWaveAnalysis a = AnalyzeSquareWave(s.t, s.y_ref, s.y, s.omega_p, s.omega_ref, {}, {});
   ASSERT_EQ(a.plateaus.size(), 4u);
   for (const auto& p : a.plateaus) EXPECT_TRUE(p.complete);
   EXPECT_FALSE(a.plateaus[0].upper);
@@ -75,8 +76,8 @@ TEST(LearningControlMetricsTest, FindsPlateausEndErrorsAndSides) {
 TEST(LearningControlMetricsTest, MeasuresOvershootOnlyBeyondTheLevel) {
   const Synthetic none = MakeRun(2, 0.0, 0, 0.0, 0);
   const Synthetic some = MakeRun(2, 0.0, 0, 0.0, 0, 0.5);  // way beyond 0.15 at sample 10
-  const auto a = AnalyzeSquareWave(none.t, none.y_ref, none.y, none.omega_p, none.omega_ref, {});
-  const auto b = AnalyzeSquareWave(some.t, some.y_ref, some.y, some.omega_p, some.omega_ref, {});
+  const auto a = AnalyzeSquareWave(none.t, none.y_ref, none.y, none.omega_p, none.omega_ref, {}, {});
+  const auto b = AnalyzeSquareWave(some.t, some.y_ref, some.y, some.omega_p, some.omega_ref, {}, {});
   EXPECT_NEAR(a.plateaus[1].overshoot_m, 0.0, 1e-12);
   EXPECT_GT(b.plateaus[1].overshoot_m, 0.3);
   EXPECT_NEAR(b.plateaus[1].overshoot_percent, 100.0 * b.plateaus[1].overshoot_m / 0.1, 1e-9);
@@ -85,21 +86,70 @@ TEST(LearningControlMetricsTest, MeasuresOvershootOnlyBeyondTheLevel) {
 TEST(LearningControlMetricsTest, OffsetRemovedTimeIsWhenTheErrorStaysSmall) {
   // Offsets vanish from the third upper plateau (index 5, t in [5, 6) s) on.
   const Synthetic s = MakeRun(4, 0.02, 2, 0.01, 3);
-  const auto a = AnalyzeSquareWave(s.t, s.y_ref, s.y, s.omega_p, s.omega_ref, {});
+  const auto a = AnalyzeSquareWave(s.t, s.y_ref, s.y, s.omega_p, s.omega_ref, {}, {});
   // The lower plateau index 4 still has its offset, so the good tail starts at plateau 5.
   auto t = a.OffsetRemovedTime(s.t, s.y_ref, s.y, 0.02, 0.01, 0.1);
   ASSERT_TRUE(t.has_value());
   EXPECT_GE(*t, 5.0);
   EXPECT_LT(*t, 6.0);
+  // Each side alone: the upper offset is gone from plateau 5 (index 5 is upper), the lower from plateau 6.
+  const double inf = std::numeric_limits<double>::infinity();
+  auto upper = a.OffsetRemovedTime(s.t, s.y_ref, s.y, 0.02, inf, 0.1);
+  auto lower = a.OffsetRemovedTime(s.t, s.y_ref, s.y, inf, 0.01, 0.1);
+  ASSERT_TRUE(upper.has_value());
+  ASSERT_TRUE(lower.has_value());
+  EXPECT_GE(*upper, 5.0);
+  EXPECT_LT(*upper, 6.0);
+  EXPECT_GE(*lower, 6.0);
+  EXPECT_LT(*lower, 7.0);
   // A threshold nobody meets: never.
   EXPECT_FALSE(a.OffsetRemovedTime(s.t, s.y_ref, s.y, 1e-13, 1e-13, 0.1).has_value());
 }
 
+TEST(LearningControlMetricsTest, UnsaturatedRatioLeavesClippedSamplesOut) {
+  Synthetic s = MakeRun(2, 0.02, 2, 0.01, 2);
+  // Clip the command at 1000 rpm, as a saturated drive would.
+  SquareWaveMetricsOptions o;
+  o.saturation_rpm = 1000.0;
+  int clipped = 0;
+  for (double& w : s.omega_ref) {
+    if (std::abs(w) >= 1000.0) {
+      w = std::copysign(1000.0, w);
+      ++clipped;
+    }
+  }
+  ASSERT_GT(clipped, 0);
+  const auto a = AnalyzeSquareWave(s.t, s.y_ref, s.y, s.omega_p, s.omega_ref, {}, o);
+  ASSERT_EQ(a.periods.size(), 2u);
+  // By hand over period 1 (samples 200 .. 399).
+  double sp = 0.0, sr = 0.0;
+  int n = 0;
+  for (int i = 200; i <= 399; ++i) {
+    if (std::abs(s.omega_ref[i]) >= 1000.0) continue;
+    sp += s.omega_p[i] * s.omega_p[i];
+    sr += s.omega_ref[i] * s.omega_ref[i];
+    ++n;
+  }
+  ASSERT_GT(n, 0);
+  ASSERT_LT(n, 200);
+  EXPECT_EQ(a.periods[1].unsaturated_samples, n);
+  EXPECT_NEAR(a.periods[1].omega_p_rms_ratio_unsaturated, std::sqrt(sp / sr), 1e-12);
+  // The whole-period ratio includes the clipped samples and differs.
+  EXPECT_GT(std::abs(a.periods[1].omega_p_rms_ratio - a.periods[1].omega_p_rms_ratio_unsaturated), 1e-3);
+  // No omega column: the end pump speed is NaN; with one, it is the end-window mean.
+  EXPECT_TRUE(std::isnan(a.plateaus[1].end_omega_rpm));
+  std::vector<double> omega(s.t.size());
+  for (std::size_t i = 0; i < omega.size(); ++i) omega[i] = s.y_ref[i] > 0.1 ? 900.0 : -700.0;
+  const auto b = AnalyzeSquareWave(s.t, s.y_ref, s.y, s.omega_p, s.omega_ref, omega, o);
+  EXPECT_DOUBLE_EQ(b.plateaus[1].end_omega_rpm, 900.0);
+  EXPECT_DOUBLE_EQ(b.plateaus[2].end_omega_rpm, -700.0);
+}
+
 TEST(LearningControlMetricsTest, RejectsBadColumns) {
   std::vector<double> t = {0.0, 0.0}, z = {0.0, 0.0};
-  EXPECT_THROW(AnalyzeSquareWave(t, z, z, z, z, {}), InputError);
+  EXPECT_THROW(AnalyzeSquareWave(t, z, z, z, z, {}, {}), InputError);
   std::vector<double> one = {0.0};
-  EXPECT_THROW(AnalyzeSquareWave(one, one, one, one, one, {}), InputError);
+  EXPECT_THROW(AnalyzeSquareWave(one, one, one, one, one, {}, {}), InputError);
 }
 
 }  // namespace

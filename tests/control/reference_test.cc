@@ -1,12 +1,12 @@
 #include "nf/control/reference.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "nf/core/check.h"
 
@@ -40,7 +40,8 @@ TEST(ReferenceTest, PeriodicShapes) {
 
 TEST(ReferenceTest, MultiSineDrawsInTheRangesAndIsSeeded) {
   const ReferenceConfig c = Read(
-      "{type: multi_sine, offset: 0.1, components: 4, amplitude_range: [0.01, 0.02], frequency_range: [0.1, 1.0]}");
+      "{type: multi_sine, offset: 0.1, components: 4, amplitude_range: [0.01, 0.02], frequency_range: [0.1, "
+      "1.0]}");
   const Reference a(c, 1), b(c, 1), other(c, 2);
   ASSERT_EQ(a.amplitudes().size(), 4u);
   for (size_t k = 0; k < 4; ++k) {
@@ -53,7 +54,8 @@ TEST(ReferenceTest, MultiSineDrawsInTheRangesAndIsSeeded) {
   EXPECT_NE(a.Value(3.3), other.Value(3.3));
   // An explicit seed wins over the run's seed.
   const ReferenceConfig seeded = Read(
-      "{type: multi_sine, seed: 9, offset: 0.1, components: 2, amplitude_range: [0.01, 0.02], frequency_range: [0.1, 1.0]}");
+      "{type: multi_sine, seed: 9, offset: 0.1, components: 2, amplitude_range: [0.01, 0.02], "
+      "frequency_range: [0.1, 1.0]}");
   EXPECT_EQ(Reference(seeded, 1).Value(2.0), Reference(seeded, 5).Value(2.0));
 }
 
@@ -127,7 +129,8 @@ TEST(ReferenceTest, BadKeysAndValuesAreErrorsNamingTheKey) {
 }
 
 TEST(ReferenceTest, LeavingTheStrokeIsAnErrorNamingKeyAndValue) {
-  YamlReader reader(YAML::Load("type: sine\noffset: 0.1\namplitude: 0.15\nfrequency: 0.5\n"), "cfg.yaml", "reference");
+  YamlReader reader(
+      YAML::Load("type: sine\noffset: 0.1\namplitude: 0.15\nfrequency: 0.5\n"), "cfg.yaml", "reference");
   const Reference r(ReadReferenceConfig(&reader), 0);
   try {
     CheckReferenceInside(r, 0.0, 0.2, 4.0, 1e-3, "the stroke [m]", &reader);
@@ -141,6 +144,80 @@ TEST(ReferenceTest, LeavingTheStrokeIsAnErrorNamingKeyAndValue) {
   YamlReader ok(YAML::Load("{type: sine, offset: 0.1, amplitude: 0.09, frequency: 0.5}"), "cfg.yaml");
   const Reference inside(ReadReferenceConfig(&ok), 0);
   EXPECT_NO_THROW(CheckReferenceInside(inside, 0.0, 0.2, 4.0, 1e-3, "the stroke [m]", &ok));
+}
+
+// Every generator is checked against the stroke before a run: inside passes, outside is an error naming the
+// key that puts it there.
+TEST(ReferenceTest, EveryTypeIsKeptInsideTheStroke) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "nf_reference_stroke_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "in.csv") << "t,y_ref\n0,0.05\n1,0.15\n";
+  std::ofstream(dir / "out.csv") << "t,y_ref\n0,0.05\n1,0.25\n";
+  const std::string config = (dir / "config.yaml").string();
+  struct Case {
+    std::string inside, outside, key;
+  };
+  const std::vector<Case> cases = {
+      {"{type: constant, value: 0.2}", "{type: constant, value: -0.001}", "value"},
+      {"{type: sine, offset: 0.1, amplitude: 0.1, frequency: 0.5}",
+       "{type: sine, offset: 0.1, amplitude: 0.11, frequency: 0.5}",
+       "amplitude"},
+      {"{type: square, offset: 0.1, amplitude: 0.09, frequency: 1}",
+       "{type: square, offset: 0.12, amplitude: 0.09, frequency: 1}",
+       "amplitude"},
+      {"{type: triangle, offset: 0.1, amplitude: 0.09, frequency: 1}",
+       "{type: triangle, offset: 0.25, amplitude: 0.01, frequency: 1}",
+       "offset"},
+      {"{type: multi_sine, offset: 0.1, components: 4, amplitude_range: [0.02, 0.05], frequency_range: [0, "
+       "1], "
+       "max_total_amplitude: 0.095}",
+       "{type: multi_sine, offset: 0.1, components: 4, amplitude_range: [0.04, 0.05], frequency_range: [0, "
+       "1]}",
+       "amplitude_range"},
+      {"{type: steps, times: [0, 1, 2], values: [0.0, 0.2, 0.1]}",
+       "{type: steps, times: [0, 1], values: [0.1, 0.21]}",
+       "values"},
+      {"{type: prbs, offset: 0.1, amplitude: 0.1, bit_period: 0.2}",
+       "{type: prbs, offset: 0.1, amplitude: 0.101, bit_period: 0.2}",
+       "amplitude"},
+      {"{type: csv, file: in.csv}", "{type: csv, file: out.csv}", "file"},
+  };
+  for (const Case& c : cases) {
+    YamlReader in_reader(YAML::Load(c.inside), config, "reference");
+    const Reference inside(ReadReferenceConfig(&in_reader), 3);
+    EXPECT_NO_THROW(CheckReferenceInside(inside, 0.0, 0.2, 10.0, 1e-3, "the stroke [m]", &in_reader))
+        << c.inside;
+    YamlReader out_reader(YAML::Load(c.outside), config, "reference");
+    const Reference outside(ReadReferenceConfig(&out_reader), 3);
+    try {
+      CheckReferenceInside(outside, 0.0, 0.2, 10.0, 1e-3, "the stroke [m]", &out_reader);
+      ADD_FAILURE() << "expected an error for " << c.outside;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("key 'reference." + c.key + "'")) << c.outside;
+      EXPECT_THAT(e.what(), HasSubstr("expected the reference to stay inside the stroke [m] [0, 0.2]"))
+          << c.outside;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReferenceTest, RandomGeneratorsAreSeeded) {
+  const ReferenceConfig prbs = Read("{type: prbs, offset: 0.1, amplitude: 0.04, bit_period: 0.1}");
+  const ReferenceConfig multi = Read("{type: multi_sine, offset: 0.1, components: 3}");
+  for (const ReferenceConfig& c : {prbs, multi}) {
+    const Reference a(c, 21), b(c, 21), other(c, 22);
+    int differs = 0;
+    for (int k = 0; k < 200; ++k) {
+      ASSERT_EQ(a.Value(k * 0.05), b.Value(k * 0.05)) << c.type;
+      differs += a.Value(k * 0.05) != other.Value(k * 0.05);
+    }
+    EXPECT_GT(differs, 20) << c.type;
+  }
+  // PRBS: a fair coin per bit (about half the bits high over 2000 bits).
+  const Reference r(prbs, 5);
+  int high = 0;
+  for (int k = 0; k < 2000; ++k) high += r.Value((k + 0.5) * 0.1) > 0.1;
+  EXPECT_NEAR(high, 1000, 100);
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 #include "nf/control/sensors.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "nf/core/check.h"
 
@@ -75,6 +75,53 @@ TEST(SensorsTest, MeasuredModeAddsNoiseToTheTrueSpeed) {
   PlantOutputs truth;
   truth.v = -0.17;
   EXPECT_DOUBLE_EQ(s.Measure(truth).v, -0.17);
+}
+
+TEST(SensorsTest, MeasuredSpeedNoiseHasTheConfiguredSpread) {
+  SensorConfig c;
+  c.velocity_mode = "measured";
+  c.velocity_noise_std = 2e-3;
+  Sensors s(c, 1e-3, 3);
+  PlantOutputs truth;
+  truth.v = 0.05;
+  double sum = 0, sum2 = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double e = s.Measure(truth).v - 0.05;
+    sum += e;
+    sum2 += e * e;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 1e-4);
+  EXPECT_NEAR(std::sqrt(sum2 / n), 2e-3, 6e-5);
+}
+
+// Filtered differentiation of a quantised, noisy position: unbiased on a ramp, and the filter cut-off
+// sets how much of the position noise reaches the speed (lower cut-off, less noise).
+TEST(SensorsTest, DerivativeModeFiltersQuantisedNoisyPosition) {
+  auto speed_spread = [](double cutoff_hz) {
+    SensorConfig c;
+    c.position_resolution = 5e-6;
+    c.position_noise_std = 1e-5;
+    c.velocity_mode = "derivative";
+    c.velocity_filter_cutoff_hz = cutoff_hz;
+    Sensors s(c, 1e-3, 9);
+    PlantOutputs truth;
+    double sum = 0, sum2 = 0;
+    int n = 0;
+    for (int k = 0; k < 20000; ++k) {
+      truth.y = 0.02 + 0.05 * k * 1e-3;  // 0.05 m/s
+      const double v = s.Measure(truth).v;
+      if (k < 1000) continue;  // filter start-up
+      sum += v - 0.05;
+      sum2 += (v - 0.05) * (v - 0.05);
+      ++n;
+    }
+    EXPECT_NEAR(sum / n, 0.0, 1e-3) << cutoff_hz;
+    return std::sqrt(sum2 / n);
+  };
+  const double wide = speed_spread(100.0), narrow = speed_spread(10.0);
+  EXPECT_GT(wide, 1e-3);  // 1e-5 m noise differentiated at 1 kHz is ~1.4e-2 m/s before the filter
+  EXPECT_LT(narrow, 0.5 * wide);
 }
 
 TEST(SensorsTest, InvalidConfigThrows) {

@@ -484,6 +484,47 @@ TEST(FuzzySystemPolicyTest, FarOutInputsOnRandomModelsAreFinite) {
   }
 }
 
+// Eq. (35) one sample at a time: the separable rank-1 update equals omega += alpha e phi with the dense
+// normalised basis, for every t-norm and shape, inside and outside the universe and with underflow.
+TEST(FuzzySystemTest, OnlineGradientStepIsEquationThirtyFive) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 48; ++trial) {
+    RandomModelOptions o;
+    o.t_norm = static_cast<TNorm>(trial % 3);
+    o.shape = trial % 2 == 0 ? MembershipShape::kGaussian : MembershipShape::kTriangular;
+    o.uniform = trial % 4 < 2;
+    o.num_inputs = 1 + trial % 4;
+    o.width_fraction = trial % 6 == 5 ? 1e-3 : 0.6;
+    FuzzySystem model = RandomModel(o, &rng);
+    FuzzySystem reference = model;
+    const double scale = model.conclusions().cwiseAbs().maxCoeff();
+    for (int k = 0; k < 10; ++k) {
+      std::vector<double> x(model.num_inputs());
+      for (int j = 0; j < model.num_inputs(); ++j) {
+        const Partition& in = model.input(j);
+        x[j] = in.lo + (in.hi - in.lo) * (1.4 * unit(rng) - 0.2);
+      }
+      const double target = scale * (2.0 * unit(rng) - 1.0);
+      Eigen::VectorXd phi;
+      const double y_ref = reference.NormalizedBasis(x, &phi);
+      reference.mutable_conclusions() += 0.5 * (target - y_ref) * phi;
+      EvaluationStats stats;
+      const double y = model.OnlineGradientStep(x, target, 0.5, &stats);
+      EXPECT_NEAR(y, y_ref, 1e-12 * scale) << "trial " << trial;
+      EXPECT_EQ(stats.evaluations, 1);
+      const double drift = (model.conclusions() - reference.conclusions()).cwiseAbs().maxCoeff();
+      EXPECT_LE(drift, 1e-12 * scale) << "trial " << trial << " sample " << k;
+    }
+  }
+  // A non-finite step changes nothing.
+  FuzzySystem model({Partition::Uniform("a", 0, 1, 3)}, "y");
+  const Eigen::VectorXd before = model.conclusions();
+  const double x[] = {0.5};
+  model.OnlineGradientStep(x, std::numeric_limits<double>::infinity(), 0.5);
+  EXPECT_EQ(model.conclusions(), before);
+}
+
 TEST(FuzzySystemTest, EqualityIsBitwise) {
   std::mt19937_64 rng(3);
   RandomModelOptions o;

@@ -22,11 +22,17 @@ namespace fs = std::filesystem;
 
 constexpr const char* kPython = "/usr/bin/python3";
 
-// A reproduce folder (two runs, one figure each) and a compare folder in `dir`.
-void MakeFolders(const TempDir& dir) {
+// A reproduce folder (runs shaped like the chapter's figures, one figure each; only two unless `all`,
+// to keep the notebook test short) and a compare folder in `dir`.
+void MakeFolders(const TempDir& dir, bool all) {
   dir.Write("paper/fig21_test.yaml", "kind: test_trace\nfigure: fig21\ntitle: Learning\nduration: 2\nclaims:\n"
                                      "  - {claim: small error, metric: rms_error_m, max: 0.05}\n");
-  dir.Write("paper/fig10_test.yaml", "kind: test_trace\nfigure: fig10\nduration: 1\n");
+  dir.Write("paper/fig14_test.yaml", "kind: test_prediction\nfigure: fig14\ntitle: Cluster model\n");
+  if (all) {
+    dir.Write("paper/fig10_test.yaml", "kind: test_trace\nfigure: fig10\nduration: 1\n");
+    dir.Write("paper/fig20_test.yaml", "kind: test_generalisation\nfigure: fig20\ntitle: Slow learning\n");
+    dir.Write("paper/generalisation_test.yaml", "kind: test_generalisation\nfigure: generalisation\n");
+  }
   ReproduceOptions repro;
   repro.configs_dir = dir / "paper";
   repro.out_dir = dir / "repro";
@@ -58,11 +64,17 @@ TEST(Figures, NoInterpreterGivesAClearMessage) {
 
 TEST(Figures, RendersRunFoldersAndComparisonPlots) {
   TempDir dir;
-  MakeFolders(dir);
-  const FigureRendering runs = RenderFigures({dir / "repro" / "fig10_test", dir / "repro" / "fig21_test"});
+  MakeFolders(dir, true);
+  const std::vector<std::pair<std::string, std::string>> expected = {{"fig10_test", "fig10.png"},
+                                                                      {"fig14_test", "fig14.png"},
+                                                                      {"fig20_test", "fig20.png"},
+                                                                      {"fig21_test", "fig21.png"},
+                                                                      {"generalisation_test", "generalisation.png"}};
+  std::vector<fs::path> folders;
+  for (const auto& [folder, png] : expected) folders.push_back(dir / "repro" / folder);
+  const FigureRendering runs = RenderFigures(folders);
   ASSERT_TRUE(runs.rendered) << runs.message;
-  EXPECT_TRUE(IsPng(dir / "repro" / "fig10_test" / "fig10.png"));
-  EXPECT_TRUE(IsPng(dir / "repro" / "fig21_test" / "fig21.png"));
+  for (const auto& [folder, png] : expected) EXPECT_TRUE(IsPng(dir / "repro" / folder / png)) << folder;
   EXPECT_FALSE(fs::exists(dir / "repro" / "figures.log"));
   const FigureRendering plots = RenderComparisonPlots(dir / "compare");
   ASSERT_TRUE(plots.rendered) << plots.message;
@@ -71,7 +83,7 @@ TEST(Figures, RendersRunFoldersAndComparisonPlots) {
 
 TEST(Notebooks, ExecuteHeadlessOnSmallRunFolders) {
   TempDir dir;
-  MakeFolders(dir);
+  MakeFolders(dir, false);
   const fs::path notebooks = fs::path(NFDRIVE_SOURCE_DIR) / "notebooks";
   int count = 0;
   for (const auto& entry : fs::directory_iterator(notebooks)) {

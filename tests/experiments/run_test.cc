@@ -187,6 +187,19 @@ TEST(Run, FailedRunLeavesAnEarlierRunUntouched) {
   EXPECT_EQ(testing::CountEntriesContaining(dir.path(), ".partial-"), 0);
 }
 
+TEST(Run, AWallTimeInTheMetricsIsRefused) {
+  TempDir dir;
+  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\nwall_metric: true\n");
+  try {
+    RunExperiment(config, Options(dir / "out"));
+    ADD_FAILURE() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("solver.wall_time_s"));
+    EXPECT_THAT(e.what(), HasSubstr("timing"));
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 TEST(Run, NeverReplacesAFolderThatIsNotARunFolder) {
   TempDir dir;
   dir.Write("mine/notes.txt", "my notes");

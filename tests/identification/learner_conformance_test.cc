@@ -2,6 +2,7 @@
 // a known optimum, is reproducible when it says it is deterministic, rejects invalid options, and (if
 // online) lowers the error by repeated Update steps on one sample.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
+#include <algorithm>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -53,9 +54,12 @@ TEST_P(LearnerConformance, LowersTheCostOnAProblemWithAKnownOptimum) {
   EXPECT_TRUE(model.conclusions().allFinite());
 }
 
-TEST_P(LearnerConformance, SecondFitFromTheSameStartIsIdentical) {
+// Learners that declare themselves deterministic (instantiated only over those, below).
+class DeterministicLearnerConformance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DeterministicLearnerConformance, SecondFitFromTheSameStartIsIdentical) {
   auto learner = Make(GetParam());
-  if (!learner->specs().deterministic) GTEST_SKIP() << "declares itself non-deterministic";
+  ASSERT_TRUE(learner->specs().deterministic);
   const Dataset data = testing::TargetData(120);
   FuzzySystem a = testing::StartSystem(), b = testing::StartSystem();
   learner->Fit(data, &a);
@@ -91,9 +95,12 @@ TEST_P(LearnerConformance, CallbacksSeeEveryIterationAndCanStop) {
   EXPECT_GE(static_cast<int>(summary.cost_history.size()), 1);
 }
 
-TEST_P(LearnerConformance, OnlineUpdateLowersTheErrorOnARepeatedSample) {
+// Learners that declare online capability (instantiated only over those, below).
+class OnlineLearnerConformance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(OnlineLearnerConformance, OnlineUpdateLowersTheErrorOnARepeatedSample) {
   auto learner = Make(GetParam());
-  if (!learner->specs().online) GTEST_SKIP() << "not an online learner";
+  ASSERT_TRUE(learner->specs().online);
   FuzzySystem model = testing::StartSystem();
   const std::vector<double> x = {-0.3, 1.4};
   const double target = 2.0;
@@ -102,14 +109,36 @@ TEST_P(LearnerConformance, OnlineUpdateLowersTheErrorOnARepeatedSample) {
   EXPECT_LT(std::abs(target - model.Evaluate(x)), 0.1 * before);
 }
 
-std::vector<std::string> Names() {
+// The registered learners whose declared capabilities satisfy `keep`.
+template <typename Predicate>
+std::vector<std::string> Names(Predicate keep) {
   std::vector<std::string> names;
-  for (const auto& e : AvailableLearners()) names.push_back(e.name);
+  for (const auto& e : AvailableLearners()) {
+    if (keep(CreateLearner(e.name)->specs())) names.push_back(e.name);
+  }
   return names;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllLearners, LearnerConformance, ::testing::ValuesIn(Names()),
-                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+std::string ParamName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
+
+INSTANTIATE_TEST_SUITE_P(AllLearners, LearnerConformance,
+                         ::testing::ValuesIn(Names([](const LearnerSpecs&) { return true; })), ParamName);
+INSTANTIATE_TEST_SUITE_P(DeterministicLearners, DeterministicLearnerConformance,
+                         ::testing::ValuesIn(Names([](const LearnerSpecs& s) { return s.deterministic; })),
+                         ParamName);
+INSTANTIATE_TEST_SUITE_P(OnlineLearners, OnlineLearnerConformance,
+                         ::testing::ValuesIn(Names([](const LearnerSpecs& s) { return s.online; })), ParamName);
+
+// The capability split above is not empty: the feedback-error loop needs online learners, and every
+// learner of the chapter's pipeline is deterministic.
+TEST(LearnerRegistry, CapabilitiesAsDeclared) {
+  const auto online = Names([](const LearnerSpecs& s) { return s.online; });
+  EXPECT_NE(std::find(online.begin(), online.end(), "gd"), online.end());
+  EXPECT_EQ(std::find(online.begin(), online.end(), "cluster"), online.end());
+  const auto deterministic = Names([](const LearnerSpecs& s) { return s.deterministic; });
+  EXPECT_NE(std::find(deterministic.begin(), deterministic.end(), "cluster"), deterministic.end());
+  EXPECT_NE(std::find(deterministic.begin(), deterministic.end(), "gd"), deterministic.end());
+}
 
 TEST(LearnerRegistry, SortedUniqueAndDescribed) {
   const auto& table = AvailableLearners();

@@ -56,9 +56,15 @@ TEST(LsConclusions, RecoversTheKnownOptimum) {
 }
 
 TEST(LsConclusions, RegularizationHoldsRulesWithoutData) {
-  // Data only in a < -0.5: the rules of the sets centred at a = 1/3 and 1 see (almost) nothing.
+  // Data only in a < -0.5: the rules of the sets centred at a = 1/3 and 1 see (almost) nothing. The
+  // outputs are the target's at the moved inputs (moving the inputs alone would ask for a function four
+  // times steeper than the target, which the weakly-fired rules then chase with large values).
   Dataset data = testing::TargetData(300);
-  for (int k = 0; k < data.num_samples(); ++k) data.inputs(k, 0) = -1.0 + 0.5 * (data.inputs(k, 0) + 1.0) / 2.0;
+  const FuzzySystem target = testing::TargetSystem();
+  for (int k = 0; k < data.num_samples(); ++k) {
+    data.inputs(k, 0) = -1.0 + 0.5 * (data.inputs(k, 0) + 1.0) / 2.0;
+    data.outputs[k] = target.Evaluate(std::vector<double>{data.inputs(k, 0), data.inputs(k, 1)});
+  }
   FuzzySystem model = testing::StartSystem();
   model.mutable_conclusions().setConstant(1.0);
   LsConclusionsLearner(LsConclusionsLearner::Options{}).Fit(data, &model);
@@ -174,6 +180,70 @@ TEST(LsWidths, TunesWidthsTowardsTheTarget) {
   for (const auto& p : model.inputs()) {
     for (const auto& s : p.sets) EXPECT_GT(s.width, 0.0);
   }
+}
+
+TEST(LsWidths, WidthsStayAboveTheirBound) {
+  // The data come from sets a fifth as wide: the fit pushes every width down onto its lower bound.
+  FuzzySystem narrow = testing::TargetSystem();
+  for (int j = 0; j < 2; ++j) {
+    Partition p = narrow.input(j);
+    for (auto& s : p.sets) s.width *= 0.2;
+    narrow.SetPartition(j, p);
+  }
+  Dataset data = testing::TargetData(300);
+  for (int k = 0; k < data.num_samples(); ++k) {
+    data.outputs[k] = narrow.Evaluate(std::vector<double>{data.inputs(k, 0), data.inputs(k, 1)});
+  }
+  FuzzySystem model = testing::TargetSystem();
+  LsWidthsLearner::Options options;
+  options.min_width_fraction = 0.4;  // of the spacing; the start is at 0.6, the data want 0.12
+  const LearnerSummary summary = LsWidthsLearner(options).Fit(data, &model);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
+  EXPECT_LT(summary.final_cost, summary.initial_cost);
+  int at_bound = 0;
+  for (const auto& p : model.inputs()) {
+    const double spacing = (p.hi - p.lo) / (p.size() - 1);
+    for (const auto& s : p.sets) {
+      EXPECT_GE(s.width, 0.4 * spacing * (1.0 - 1e-12));
+      if (s.width < 0.4 * spacing * 1.001) ++at_bound;
+    }
+  }
+  EXPECT_GT(at_bound, 0);
+}
+
+TEST(LsWidths, RobustLossResistsOutliers) {
+  Dataset data = testing::TargetData(300);
+  for (int k = 0; k < 300; k += 15) data.outputs[k] += 40.0;
+  const Dataset clean = testing::TargetData(300);
+  // Both start from the (outlier-biased) linear least-squares conclusions: robust refinement of a
+  // contaminated start, where every residual is not yet in Huber's linear regime.
+  FuzzySystem plain = testing::StartSystem();
+  LsConclusionsLearner(LsConclusionsLearner::Options{}).Fit(data, &plain);
+  FuzzySystem robust = plain;
+  LsWidthsLearner::Options options;
+  options.max_iterations = 50;
+  ASSERT_TRUE(LsWidthsLearner(options).Fit(data, &plain).IsSolutionUsable());
+  options.loss = "huber";
+  options.loss_scale = 0.5;
+  const LearnerSummary summary = LsWidthsLearner(options).Fit(data, &robust);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
+  EXPECT_LT(EvaluateModel(robust, clean).rmse, 0.5 * EvaluateModel(plain, clean).rmse);
+}
+
+TEST(LsConclusions, DefaultRegularizationIsDocumentedAndRelative) {
+  // The header documents regularization = 1e-3 of the mean basis energy, towards the initial model.
+  const LsConclusionsLearner::Options options;
+  EXPECT_EQ(options.regularization, 1e-3);
+  EXPECT_EQ(options.regularize_to, "initial");
+  // Relative: scaling the outputs (and the start) by 1000 scales the solution by 1000.
+  Dataset data = testing::TargetData(80);
+  FuzzySystem a = testing::StartSystem(), b = testing::StartSystem();
+  a.mutable_conclusions().setConstant(1.0);
+  b.mutable_conclusions().setConstant(1000.0);
+  LsConclusionsLearner(options).Fit(data, &a);
+  data.outputs *= 1000.0;
+  LsConclusionsLearner(options).Fit(data, &b);
+  EXPECT_LT((b.conclusions() - 1000.0 * a.conclusions()).cwiseAbs().maxCoeff(), 1e-8 * 1000.0 * a.conclusions().cwiseAbs().maxCoeff());
 }
 
 }  // namespace

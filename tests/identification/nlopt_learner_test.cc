@@ -1,10 +1,14 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
 #include "nf/identification/nlopt_learner.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
+#include <nlopt.hpp>
 
 #include "identification/test_problems.h"
 #include "nf/identification/callbacks.h"
+#include "nf/identification/least_squares_learners.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
@@ -110,6 +114,51 @@ TEST(NloptLearner, ForcedStopKeepsTheBestPoint) {
   const LearnerSummary summary = NloptLearner().Fit(data, &model, {&stop});
   EXPECT_EQ(summary.termination_type, TerminationType::kUserSuccess) << summary.message;
   EXPECT_EQ(summary.iterations, 5);
+  EXPECT_LE(summary.final_cost, summary.initial_cost);
+}
+
+// NLopt reports a roundoff-limited run by throwing nlopt::roundoff_limited out of optimize(); a callback
+// raising it inside the objective produces exactly that outcome.
+class RoundoffAfter : public LearnerCallback {
+ public:
+  explicit RoundoffAfter(int n) : n_(n) {}
+  bool OnIteration(const IterationInfo& info) override {
+    if (info.iteration >= n_) throw nlopt::roundoff_limited();
+    return false;
+  }
+
+ private:
+  int n_;
+};
+
+TEST(NloptLearner, RoundoffLimitedKeepsTheBestPoint) {
+  const Dataset data = testing::TargetData(100);
+  FuzzySystem model = Perturbed();
+  RoundoffAfter roundoff(8);
+  const LearnerSummary summary = NloptLearner().Fit(data, &model, {&roundoff});
+  EXPECT_EQ(summary.termination_type, TerminationType::kNoConvergence) << summary.message;
+  EXPECT_NE(summary.message.find("roundoff"), std::string::npos) << summary.message;
+  ASSERT_EQ(summary.cost_history.size(), 8u);
+  // The model is the best of the 8 evaluated points.
+  const double best = *std::min_element(summary.cost_history.begin(), summary.cost_history.end());
+  NloptLearner learner;
+  const double lambda = NloptLearner::Options{}.regularization * MeanBasisEnergy(Perturbed(), data);
+  FuzzySystem check = model;
+  EXPECT_NEAR(learner.Objective(learner.Encode(model), data, Perturbed().conclusions(), lambda, &check, nullptr),
+              best, 1e-9 * best);
+}
+
+TEST(NloptLearner, TimeBudgetStopsWithTheBestPoint) {
+  const Dataset data = testing::TargetData(200);
+  FuzzySystem model = Perturbed();
+  NloptLearner::Options options;
+  options.max_evaluations = 1000000;
+  options.relative_tolerance = 0.0;
+  options.max_seconds = 0.05;
+  const LearnerSummary summary = NloptLearner(options).Fit(data, &model);
+  EXPECT_EQ(summary.termination_type, TerminationType::kNoConvergence) << summary.message;
+  EXPECT_EQ(summary.message, "time budget reached");
+  EXPECT_LT(summary.iterations, 1000000);
   EXPECT_LE(summary.final_cost, summary.initial_cost);
 }
 

@@ -29,7 +29,7 @@ hold:
 claims:
   - {claim: "asymmetric dead-zone localized between the pump speed values of -700 r.p.m.", metric: dead_zone_lower_rpm, min: -760, max: -640}
   - {claim: "... and +900 r.p.m.", metric: dead_zone_upper_rpm, min: 840, max: 960}
-  - {claim: "the dead zone is asymmetric: larger for positive speeds", metric: dead_zone_asymmetry_rpm, min: 100}
+  - {claim: "the dead zone is asymmetric: larger for positive speeds (900 - 700 = 200 rpm in the chapter) [rpm]", metric: dead_zone_asymmetry_rpm, min: 100, max: 300}
   - {claim: "it displays a hysteresis effect (upper edge)", metric: hysteresis_upper_rpm, min: 20}
   - {claim: "it displays a hysteresis effect (lower edge)", metric: hysteresis_lower_rpm, min: 20}
   - {claim: "the pump debits slightly more hydraulic fluid when rotating in one direction than rotating to the other", metric: slope_ratio_negative_to_positive, min: 1.02, max: 1.3}

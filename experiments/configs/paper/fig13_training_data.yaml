@@ -38,7 +38,8 @@ test:
     max_total_amplitude: 0.095       # [m]
 claims:
   - {claim: "amplitude ranging from 0 to 0.2m (the piston course limits): the training reference spans [m]", metric: train_y_ref_span_m, min: 0.08, max: 0.2}
-  - {claim: "frequencies among 0 and 1Hz", metric: reference_max_frequency_hz, max: 1.0}
+  - {claim: "frequencies among 0 and 1Hz (share of the acquired training reference's power at or below 1 Hz, measured by DFT)", metric: train_y_ref_power_fraction_below_1hz, min: 0.98}
+  - {claim: "... and the same for the test reference", metric: test_y_ref_power_fraction_below_1hz, min: 0.98}
   - {claim: "the training data span a significant part of the operating domain (pump speed up to) [rpm]", metric: train_omega_max_rpm, min: 1500}
   - {claim: "... and down to [rpm]", metric: train_omega_min_rpm, max: -1500}
   - {claim: "two different sets of experimental values, one for training and the other for testing", metric: train_test_reference_max_difference_m, min: 0.01}

@@ -1,8 +1,27 @@
 // Experiment kinds of the simulated rig (chapter section 5, Figs. 8-11 and 13): pump_sweep, open_loop,
 // closed_loop, acquisition. Every number in the metrics is measured on the simulated outputs.
+//
+// Keys besides those of ReadClosedLoopConfig (duration, sampling_period, plant, sensors, reference; see
+// nf/control/closed_loop.h), all optional unless said otherwise:
+//   pump_sweep   profile: {reference map in rpm}            the open-loop speed sweep (default ±3000 rpm
+//                                                           triangle, 16 s period)
+//                analysis: {still_speed [m/s], sweep_min_rpm, slope_margin_rpm}
+//                hold: {speeds_rpm: [...], duration [s]}    constant speeds held from rest
+//                -> sweep.csv (t, omega_ref, omega, v, branch), trace.csv
+//   open_loop    profile: {reference map in rpm} (required), saturation_rpm   -> trace.csv
+//   closed_loop  controller: {type: proportional | open_loop, ...} (ReadControllerConfig)
+//                analysis: {t_start [s], still_speed [m/s], turning_rpm, min_still_duration [s],
+//                           dead_zone_margin_rpm, sweep_duration [s] >= 20}
+//                trace_window: [t_begin, t_end]             trace.csv holds this window only
+//                bandwidth: {frequencies [Hz], offset [m], amplitude [m], settle [s], periods}
+//                           -> metric bandwidth_hz, frequency_response.csv (MeasureFrequencyResponse)
+//   acquisition  controller (proportional only), plant, sensors, sampling_period, and
+//                train / test: {duration [s], reference: {...}} (required)  -> train.csv, test.csv
+//                (t, y_ref, omega, v, y as the controller saw them), trace_train.csv, trace_test.csv
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,8 +37,8 @@ namespace nf {
 namespace {
 
 struct SweepOptions {
-  double still_speed = 1e-4;       // [m/s] |v| at or below: the piston stands still
-  double sweep_min_rpm = 2000.0;   // a branch counts if it spans ±this
+  double still_speed = 1e-4;        // [m/s] |v| at or below: the piston stands still
+  double sweep_min_rpm = 2000.0;    // a branch counts if it spans ±this
   double slope_margin_rpm = 300.0;  // slopes fitted beyond the edges + this
 };
 
@@ -36,8 +55,8 @@ SweepOptions ReadSweepOptions(YamlReader* reader) {
 
 // A sweep of the given plant with a long stroke (away from the stops the dynamics do not depend on the
 // position, and a slow sweep needs more travel than 0.2 m).
-Trace SimulateSweep(PlantConfig plant, const SensorConfig& sensors, const ReferenceConfig& profile, double duration,
-                    double period, std::uint64_t seed) {
+Trace SimulateSweep(PlantConfig plant, const SensorConfig& sensors, const ReferenceConfig& profile,
+                    double duration, double period, std::uint64_t seed) {
   if (plant.model == "simple") {
     plant.simple.stroke = 20.0;
     plant.simple.initial_position = 10.0;
@@ -57,7 +76,8 @@ Trace SimulateSweep(PlantConfig plant, const SensorConfig& sensors, const Refere
 }
 
 SweepCharacteristic MeasureSweep(const Trace& trace, const SweepOptions& o) {
-  return AnalyzeSweep(trace.omega, trace.omega_ref, trace.v, o.still_speed, o.sweep_min_rpm, o.slope_margin_rpm);
+  return AnalyzeSweep(
+      trace.omega, trace.omega_ref, trace.v, o.still_speed, o.sweep_min_rpm, o.slope_margin_rpm);
 }
 
 void PutSweepMetrics(const SweepCharacteristic& s, nlohmann::json* m) {
@@ -129,8 +149,9 @@ void RunPumpSweep(YamlReader* config, RunContext* context) {
   const Trace trace =
       SimulateSweep(loop.plant, loop.sensors, profile, loop.duration, loop.sampling_period, context->seed);
   const SweepCharacteristic s = MeasureSweep(trace, options);
-  NF_THROW_UNLESS(s.valid, context->config_file << ": pump_sweep: " << s.message
-                                                << " (sweep longer or wider: duration, profile.amplitude)");
+  NF_THROW_UNLESS(s.valid,
+                  context->config_file << ": pump_sweep: " << s.message
+                                       << " (sweep longer or wider: duration, profile.amplitude)");
   // sweep.csv: the characteristic of Fig. 8 (measured pump speed vs true piston speed, with the branch).
   Eigen::MatrixXd rows(trace.size(), 5);
   for (int i = 0; i < trace.size(); ++i) {
@@ -177,7 +198,8 @@ void RunOpenLoop(YamlReader* config, RunContext* context) {
   double saturation = 3000.0;
   config->Read("saturation_rpm", &saturation);
   if (!(saturation > 0.0)) config->Fail("saturation_rpm", "expected > 0 rpm");
-  if (!config->Has("profile")) config->Fail("profile", "expected a motor-speed profile (a reference map in rpm)");
+  if (!config->Has("profile"))
+    config->Fail("profile", "expected a motor-speed profile (a reference map in rpm)");
   YamlReader profile_reader = config->Child("profile");
   const ReferenceConfig profile = ReadReferenceConfig(&profile_reader);
   OpenLoopController controller(Reference(profile, ReferenceSeed(context->seed)), saturation);
@@ -229,12 +251,12 @@ void RunOpenLoop(YamlReader* config, RunContext* context) {
 namespace {
 
 struct LoopAnalysisOptions {
-  double t_start = 4.0;              // [s] analyse from here on (after the start-up transient)
-  double still_speed = 1e-4;         // [m/s]
-  double turning_rpm = 50.0;         // [rpm] |ω| from which the pump counts as turning
-  double min_still_duration = 0.01;  // [s]
+  double t_start = 4.0;                // [s] analyse from here on (after the start-up transient)
+  double still_speed = 1e-4;           // [m/s]
+  double turning_rpm = 50.0;           // [rpm] |ω| from which the pump counts as turning
+  double min_still_duration = 0.01;    // [s]
   double dead_zone_margin_rpm = 60.0;  // [rpm] tolerance on "inside the dead zone"
-  double sweep_duration = 32.0;      // [s] the sweep that measures the dead zone of the same plant
+  double sweep_duration = 32.0;        // [s] the sweep that measures the dead zone of the same plant
 };
 
 LoopAnalysisOptions ReadLoopAnalysis(YamlReader* r) {
@@ -250,7 +272,11 @@ LoopAnalysisOptions ReadLoopAnalysis(YamlReader* r) {
   r->Read("dead_zone_margin_rpm", &o.dead_zone_margin_rpm);
   if (!(o.dead_zone_margin_rpm >= 0.0)) r->Fail("dead_zone_margin_rpm", "expected >= 0 rpm");
   r->Read("sweep_duration", &o.sweep_duration);
-  if (!(o.sweep_duration >= 16.0)) r->Fail("sweep_duration", "expected >= 16 s (one full ±3000 rpm cycle)");
+  if (!(o.sweep_duration >= 20.0)) {
+    r->Fail("sweep_duration",
+            "expected >= 20 s (the ±3000 rpm triangle, 16 s period, starts at 0 rpm: its first "
+            "complete falling and rising branches end at 20 s)");
+  }
   return o;
 }
 
@@ -262,7 +288,8 @@ void PutTrackingMetrics(const TrackingErrors& e, const std::string& prefix, nloh
   j[prefix + "error_max_negative_percent"] = e.max_negative_percent;
   j[prefix + "error_rising_rms_percent"] = e.rising_rms_percent;
   j[prefix + "error_falling_rms_percent"] = e.falling_rms_percent;
-  j[prefix + "error_asymmetry_ratio"] = e.max_negative_percent > 0 ? e.max_positive_percent / e.max_negative_percent : 0.0;
+  j[prefix + "error_asymmetry_ratio"] =
+      e.max_negative_percent > 0 ? e.max_positive_percent / e.max_negative_percent : 0.0;
   j[prefix + "error_rms_asymmetry_ratio"] =
       e.falling_rms_percent > 0 ? e.rising_rms_percent / e.falling_rms_percent : 0.0;
 }
@@ -277,6 +304,19 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
   const LoopAnalysisOptions o = ReadLoopAnalysis(&analysis_reader);
   const std::vector<double> window = ReadWindow(config);
   if (o.t_start >= loop.duration) analysis_reader.Fail("t_start", "expected < duration");
+  // Optional: the closed-loop frequency response and its -3 dB bandwidth (MeasureFrequencyResponse).
+  const bool measure_bandwidth = config->Has("bandwidth");
+  FrequencyResponseOptions bandwidth_options;
+  if (measure_bandwidth) {
+    YamlReader bandwidth_reader = config->Child("bandwidth");
+    bandwidth_options = ReadFrequencyResponseOptions(&bandwidth_reader);
+    if (bandwidth_options.offset - bandwidth_options.amplitude < 0.0 ||
+        bandwidth_options.offset + bandwidth_options.amplitude > loop.plant.stroke()) {
+      std::ostringstream msg;
+      msg << "expected offset ± amplitude inside the stroke [0, " << loop.plant.stroke() << "] m";
+      bandwidth_reader.Fail("amplitude", msg.str());
+    }
+  }
 
   const std::unique_ptr<Controller> controller = MakeController(controller_config, context->seed);
   const Trace trace = RunClosedLoop(loop, controller.get(), context->seed);
@@ -288,10 +328,11 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
   sweep_profile.offset = 0.0;
   sweep_profile.amplitude = 3000.0;
   sweep_profile.frequency = 1.0 / 16.0;
-  const Trace sweep =
-      SimulateSweep(loop.plant, loop.sensors, sweep_profile, o.sweep_duration, loop.sampling_period, context->seed);
+  const Trace sweep = SimulateSweep(
+      loop.plant, loop.sensors, sweep_profile, o.sweep_duration, loop.sampling_period, context->seed);
   const SweepCharacteristic dz = MeasureSweep(sweep, SweepOptions{});
-  NF_THROW_UNLESS(dz.valid, context->config_file << ": closed_loop: could not measure the dead zone: " << dz.message);
+  NF_THROW_UNLESS(dz.valid,
+                  context->config_file << ": closed_loop: could not measure the dead zone: " << dz.message);
 
   nlohmann::json& m = context->metrics;
   PutSweepMetrics(dz, &m);
@@ -302,7 +343,8 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
       FindStillIntervals(trace, o.turning_rpm, o.still_speed, o.min_still_duration, o.t_start);
   double still_time = 0.0, inside_time = 0.0, w_min = 0.0, w_max = 0.0;
   int inside = 0;
-  const double lo = dz.falling_lower_rpm - o.dead_zone_margin_rpm, hi = dz.rising_upper_rpm + o.dead_zone_margin_rpm;
+  const double lo = dz.falling_lower_rpm - o.dead_zone_margin_rpm,
+               hi = dz.rising_upper_rpm + o.dead_zone_margin_rpm;
   for (const StillInterval& s : still) {
     const double d = s.t_end - s.t_begin;
     still_time += d;
@@ -316,7 +358,8 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
   // Pump speeds of the samples where the piston moves, to show that motion happens outside the dead zone.
   double moving_abs_min = 1e9;
   for (int i = 0; i < trace.size(); ++i) {
-    if (trace.t[i] >= o.t_start && std::abs(trace.v[i]) > 1e-3) moving_abs_min = std::min(moving_abs_min, std::abs(trace.omega[i]));
+    if (trace.t[i] >= o.t_start && std::abs(trace.v[i]) > 1e-3)
+      moving_abs_min = std::min(moving_abs_min, std::abs(trace.omega[i]));
   }
   const double analysed = loop.duration - o.t_start;
   m["still_intervals_count"] = static_cast<int>(still.size());
@@ -333,11 +376,68 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
   m["moving_omega_abs_min_rpm"] = moving_abs_min;
   nlohmann::json intervals = nlohmann::json::array();
   for (const StillInterval& s : still) {
-    intervals.push_back({{"t_begin_s", s.t_begin}, {"t_end_s", s.t_end}, {"omega_min_rpm", s.omega_min},
+    intervals.push_back({{"t_begin_s", s.t_begin},
+                         {"t_end_s", s.t_end},
+                         {"omega_min_rpm", s.omega_min},
                          {"omega_max_rpm", s.omega_max}});
   }
   m["still_intervals"] = intervals;
+
+  if (measure_bandwidth) {
+    const FrequencyResponse response =
+        MeasureFrequencyResponse(loop, controller_config, bandwidth_options, context->seed);
+    Eigen::MatrixXd rows(static_cast<int>(response.frequencies.size()), 3);
+    for (int i = 0; i < rows.rows(); ++i) {
+      rows.row(i) << response.frequencies[i], response.ratios[i], response.ratios[i] / response.ratios[0];
+    }
+    CsvTable({"frequency_hz", "amplitude_ratio", "normalised_ratio"}, rows)
+        .Write(context->Output("frequency_response.csv"));
+    m["bandwidth_hz"] = response.bandwidth_hz;
+    m["bandwidth_low_frequency_ratio"] = response.ratios[0];
+    nlohmann::json fr = nlohmann::json::array();
+    for (int i = 0; i < rows.rows(); ++i) {
+      fr.push_back(
+          {{"frequency_hz", rows(i, 0)}, {"amplitude_ratio", rows(i, 1)}, {"normalised_ratio", rows(i, 2)}});
+    }
+    m["frequency_response"] = fr;
+  }
 }
+
+namespace {
+
+// Share of the power of `x` (sampled every `dt` seconds, mean removed, Hann window) in the DFT bins at or
+// below `f_cut` [Hz], from the signal alone (Parseval). Decimated to <= 100 Hz first: the references of
+// section 5.1 live below a few Hz.
+double PowerFractionBelow(const std::vector<double>& x, double dt, double f_cut) {
+  const int step = std::max(1, static_cast<int>(std::floor(0.01 / dt + 1e-9)));
+  std::vector<double> d;
+  for (size_t i = 0; i < x.size(); i += step) d.push_back(x[i]);
+  const int n = static_cast<int>(d.size());
+  if (n < 4) return 0.0;
+  double mean = 0.0;
+  for (double v : d) mean += v / n;
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double w = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * i / (n - 1));
+    d[i] = w * (d[i] - mean);
+    total += d[i] * d[i];
+  }
+  if (total <= 0.0) return 0.0;
+  const double df = 1.0 / (n * dt * step);
+  double below = 0.0;
+  for (int k = 1; k <= n / 2 && k * df <= f_cut; ++k) {
+    double re = 0.0, im = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double th = 2.0 * std::numbers::pi * k * i / n;
+      re += d[i] * std::cos(th);
+      im -= d[i] * std::sin(th);
+    }
+    below += (2 * k == n ? 1.0 : 2.0) * (re * re + im * im);
+  }
+  return below / (n * total);
+}
+
+}  // namespace
 
 void RunAcquisition(YamlReader* config, RunContext* context) {
   // Common parts: plant, sensors, sampling_period (duration and reference come per set).
@@ -364,11 +464,12 @@ void RunAcquisition(YamlReader* config, RunContext* context) {
   nlohmann::json& m = context->metrics;
   const double stroke = plant.stroke();
   const std::vector<std::pair<std::string, std::uint64_t>> sets = {{"train", context->seed},
-                                                                    {"test", context->seed + 0x9E3779B9ULL}};
+                                                                   {"test", context->seed + 0x9E3779B9ULL}};
   double max_frequency = 0.0;
   std::vector<double> first_values;
   for (const auto& [name, seed] : sets) {
-    if (!config->Has(name)) config->Fail(name, "expected a map with duration and reference for the " + name + " set");
+    if (!config->Has(name))
+      config->Fail(name, "expected a map with duration and reference for the " + name + " set");
     YamlReader set = config->Child(name);
     double duration = 60.0;
     set.Read("duration", &duration);
@@ -397,6 +498,9 @@ void RunAcquisition(YamlReader* config, RunContext* context) {
     m[name + "_y_ref_span_m"] = *rhi - *rlo;
     m[name + "_omega_min_rpm"] = *wlo;
     m[name + "_omega_max_rpm"] = *whi;
+    // Measured on the acquired reference signal: its power at or below 1 Hz (section 5.1, "frequencies
+    // among 0 and 1Hz").
+    m[name + "_y_ref_power_fraction_below_1hz"] = PowerFractionBelow(trace.y_ref, period, 1.0);
     PutTrackingMetrics(AnalyzeTracking(trace, stroke, 0.0), name + "_", &m);
     if (first_values.empty()) {
       first_values = trace.y_ref;

@@ -132,7 +132,8 @@ struct AnalysisSettings {
 json PlateauJson(const SquareWavePlateau& p) {
   return {{"t_start_s", p.t_start},       {"t_end_s", p.t_end},          {"level_m", p.level_m},
           {"upper", p.upper},             {"complete", p.complete},      {"end_error_m", p.end_error_m},
-          {"overshoot_m", p.overshoot_m}, {"overshoot_percent", p.overshoot_percent}};
+          {"overshoot_m", p.overshoot_m}, {"overshoot_percent", p.overshoot_percent},
+          {"end_omega_rpm", std::isfinite(p.end_omega_rpm) ? json(p.end_omega_rpm) : json(nullptr)}};
 }
 
 json NumberOrNull(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
@@ -141,11 +142,13 @@ json NumberOrNull(double x) { return std::isfinite(x) ? json(x) : json(nullptr);
 json SquareWaveMetrics(const Trace& trace, const SquareWaveAnalysis& a) {
   json m;
   json plateaus = json::array(), upper = json::array(), lower = json::array(), overshoot = json::array();
+  json upper_omega = json::array(), lower_omega = json::array();
   double max_overshoot = 0.0;
   for (const auto& p : a.plateaus) {
     plateaus.push_back(PlateauJson(p));
     if (!p.complete) continue;
     (p.upper ? upper : lower).push_back(p.end_error_m);
+    (p.upper ? upper_omega : lower_omega).push_back(NumberOrNull(p.end_omega_rpm));
     if (p.after_step) {
       overshoot.push_back(p.overshoot_percent);
       max_overshoot = std::max(max_overshoot, p.overshoot_percent);
@@ -162,22 +165,55 @@ json SquareWaveMetrics(const Trace& trace, const SquareWaveAnalysis& a) {
   };
   edge(upper, "first_upper_end_error_m", "last_upper_end_error_m");
   edge(lower, "first_lower_end_error_m", "last_lower_end_error_m");
+  m["upper_plateau_end_omega_rpm"] = upper_omega;
+  m["lower_plateau_end_omega_rpm"] = lower_omega;
+  edge(upper_omega, "first_upper_end_omega_rpm", "last_upper_end_omega_rpm");
+  edge(lower_omega, "first_lower_end_omega_rpm", "last_lower_end_omega_rpm");
+  // How the end-of-plateau error and pump speed evolve from the first to the last plateau of each side
+  // (Fig. 20: the pump speed rises until the piston leaves the dead zone; the error falls). The pump
+  // speed is taken along the direction the first plateau's offset needs, s = sign(first end error)
+  // (s = +1: the piston is below the level and must rise): rise = s (omega_last - omega_first) > 0 when
+  // the pump pushes harder towards the reference at the end than at the start.
+  auto numbers = [](const json& list) {
+    return list.size() >= 2 && list.front().is_number() && list.back().is_number();
+  };
+  for (const bool up : {true, false}) {
+    const json& errors = up ? upper : lower;
+    const json& omegas = up ? upper_omega : lower_omega;
+    const std::string side = up ? "upper" : "lower";
+    json ratio = nullptr, rise = nullptr;
+    if (numbers(errors)) {
+      const double first = errors.front().get<double>(), last = errors.back().get<double>();
+      if (first != 0.0) ratio = NumberOrNull(std::abs(last) / std::abs(first));
+      if (numbers(omegas)) {
+        const double s = first >= 0.0 ? 1.0 : -1.0;
+        rise = NumberOrNull(s * (omegas.back().get<double>() - omegas.front().get<double>()));
+      }
+    }
+    m[side + "_end_error_last_over_first"] = ratio;
+    m[side + "_end_omega_rise_towards_reference_rpm"] = rise;
+  }
   m["median_abs_upper_end_error_m"] = NumberOrNull(a.MedianAbsEndError(true));
   m["median_abs_lower_end_error_m"] = NumberOrNull(a.MedianAbsEndError(false));
-  json rms = json::array(), ratio = json::array(), periods = json::array();
+  json rms = json::array(), ratio = json::array(), ratio_unsat = json::array(), periods = json::array();
   for (const auto& p : a.periods) {
     rms.push_back(p.rms_error_m);
     ratio.push_back(NumberOrNull(p.omega_p_rms_ratio));
+    ratio_unsat.push_back(NumberOrNull(p.omega_p_rms_ratio_unsaturated));
     periods.push_back({{"t_start_s", p.t_start},
                        {"t_end_s", p.t_end},
                        {"rms_error_m", p.rms_error_m},
-                       {"omega_p_rms_ratio", NumberOrNull(p.omega_p_rms_ratio)}});
+                       {"omega_p_rms_ratio", NumberOrNull(p.omega_p_rms_ratio)},
+                       {"omega_p_rms_ratio_unsaturated", NumberOrNull(p.omega_p_rms_ratio_unsaturated)},
+                       {"unsaturated_samples", p.unsaturated_samples}});
   }
   m["periods"] = periods;
   m["rms_error_per_period_m"] = rms;
   m["omega_p_rms_ratio_per_period"] = ratio;
+  m["omega_p_rms_ratio_unsaturated_per_period"] = ratio_unsat;
   edge(rms, "first_period_rms_error_m", "last_period_rms_error_m");
   edge(ratio, "first_period_omega_p_rms_ratio", "last_period_omega_p_rms_ratio");
+  edge(ratio_unsat, "first_period_omega_p_rms_ratio_unsaturated", "last_period_omega_p_rms_ratio_unsaturated");
   m["rms_error_m"] = RmsOf(trace.y_ref, trace.y, 0, trace.size() - 1);
   return m;
 }
@@ -296,6 +332,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
   analysis_reader.Read("end_window_s", &analysis.square.end_window_s);
   analysis_reader.Read("step_threshold_m", &analysis.square.step_threshold_m);
   analysis_reader.Read("offset_fraction", &analysis.offset_fraction);
+  analysis.square.saturation_rpm = settings.options.omega_max_rpm;
   std::string error;
   if (!analysis.square.IsValid(&error)) analysis_reader.Fail(error.substr(0, error.find(" = ")), error);
   if (!(analysis.offset_fraction > 0.0 && analysis.offset_fraction < 1.0)) {
@@ -345,8 +382,8 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
   const RunOutcome main = Simulate(loop, &controller, context->seed);
   main.trace.WriteCsv(context->Output("trace.csv"));
   context->metrics["controller"] = controller.name();
-  context->metrics["wall_time_s"] = main.wall_seconds;
-  context->metrics["real_time_factor"] = loop.duration / std::max(main.wall_seconds, 1e-9);
+  context->timing["wall_time_s"] = main.wall_seconds;  // timings go to the manifest, not metrics.json
+  context->timing["real_time_factor"] = loop.duration / std::max(main.wall_seconds, 1e-9);
   if (source) {
     context->metrics["learning"] = LearningStatusJson(controller);
     context->metrics["learning_diverged"] = controller.learning_status().diverged;
@@ -364,7 +401,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
 
   const SquareWaveAnalysis a =
       AnalyzeSquareWave(main.trace.t, main.trace.y_ref, main.trace.y, main.trace.omega_p, main.trace.omega_ref,
-                        analysis.square);
+                        main.trace.omega, analysis.square);
   json m = SquareWaveMetrics(main.trace, a);
   for (auto it = m.begin(); it != m.end(); ++it) context->metrics[it.key()] = it.value();
 
@@ -392,7 +429,8 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
       const RunOutcome p_run = Simulate(loop, &p_only, context->seed);
       p_run.trace.WriteCsv(context->Output("trace_p_only.csv"));
       const SquareWaveAnalysis pa = AnalyzeSquareWave(p_run.trace.t, p_run.trace.y_ref, p_run.trace.y,
-                                                      p_run.trace.omega_p, p_run.trace.omega_ref, analysis.square);
+                                                      p_run.trace.omega_p, p_run.trace.omega_ref, p_run.trace.omega,
+                                                      analysis.square);
       p_upper = pa.MedianAbsEndError(true);
       p_lower = pa.MedianAbsEndError(false);
       p_source = "P-only run of the same scenario";
@@ -409,6 +447,14 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
                                                             p_lower, analysis.offset_fraction);
   context->metrics["offset_removed"] = removed.has_value();
   context->metrics["offset_removed_time_s"] = removed ? json(*removed) : json(nullptr);
+  // The same for each side alone (the other side's threshold infinite).
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::optional<double> removed_upper =
+      a.OffsetRemovedTime(main.trace.t, main.trace.y_ref, main.trace.y, p_upper, inf, analysis.offset_fraction);
+  const std::optional<double> removed_lower =
+      a.OffsetRemovedTime(main.trace.t, main.trace.y_ref, main.trace.y, inf, p_lower, analysis.offset_fraction);
+  context->metrics["offset_removed_time_upper_s"] = removed_upper ? json(*removed_upper) : json(nullptr);
+  context->metrics["offset_removed_time_lower_s"] = removed_lower ? json(*removed_lower) : json(nullptr);
   auto ratio = [&](const char* key, double ref) {
     const json& v = context->metrics[key];
     return v.is_number() && ref > 0.0 ? json(std::abs(v.get<double>()) / ref) : json(nullptr);

@@ -17,7 +17,7 @@ namespace nf {
 // samples with |v| <= still_speed around ω = 0; only branches that cross from below -sweep_min_rpm to
 // above +sweep_min_rpm (or back) are used, and the edges are averaged over them.
 struct SweepCharacteristic {
-  bool valid = false;       // false if no complete branch of either kind was found (see message)
+  bool valid = false;  // false if no complete branch of either kind was found (see message)
   std::string message;
   int rising_branches = 0, falling_branches = 0;
   double rising_lower_rpm = 0.0;   // rising branch: speed where the retracting piston stops [rpm]
@@ -69,8 +69,15 @@ TrackingErrors AnalyzeTracking(const Trace& trace, double stroke, double t_start
 
 // Amplitude ratio |Y|/|U| at `frequency` [Hz] of two signals sampled at `t`, from least-squares fits of
 // a·sin + b·cos + c over t >= t_start.
-double AmplitudeRatio(const std::vector<double>& t, const std::vector<double>& u, const std::vector<double>& y,
-                      double frequency, double t_start);
+double AmplitudeRatio(const std::vector<double>& t, const std::vector<double>& u,
+                      const std::vector<double>& y, double frequency, double t_start);
+
+// The -3 dB bandwidth [Hz] of a measured amplitude response: the lowest frequency where
+// ratios[i] / ratios[0] falls below 1/√2, interpolated linearly in log-frequency between the two grid
+// points around the crossing. Normalising by the lowest-frequency ratio removes the static loss of
+// the dead zone (which lowers the gain at every frequency). `frequencies` ascending, > 0, same size as
+// `ratios` (>= 2); ratios[0] > 0. Returns 0 if the response never falls below -3 dB on the grid.
+double BandwidthFromResponse(const std::vector<double>& frequencies, const std::vector<double>& ratios);
 
 }  // namespace nf
 

@@ -18,18 +18,19 @@
 //   reference: {type: sine, offset: 0.1, amplitude: 0.08, frequency: 0.25}   # ReadReferenceConfig
 // and, read separately by ReadControllerConfig (so that other controllers can use their own keys):
 //   controller: {type: proportional, gain: 7.0e4, saturation_rpm: 3000}
-//   controller: {type: open_loop, saturation_rpm: 3000, profile: {type: sine, offset: 0, amplitude: 2000, ...}}
+//   controller: {type: open_loop, saturation_rpm: 3000, profile: {type: sine, offset: 0, amplitude: 2000,
+//   ...}}
 //
 // Errors are InputError naming file:line, the key, the value and the expectation: unknown keys, negative
 // masses or areas, stroke <= 0, a period that is not a multiple of the step, a reference leaving the stroke.
 #ifndef NF_CONTROL_CLOSED_LOOP_H_
 #define NF_CONTROL_CLOSED_LOOP_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <string>
-
-#include <Eigen/Core>
+#include <vector>
 
 #include "nf/control/controller.h"
 #include "nf/control/electro_hydraulic_params.h"
@@ -112,6 +113,38 @@ Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std:
 // The same with prebuilt parts (the plant state starts at *state and ends there).
 Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& reference, Controller* controller,
                     double duration, double sampling_period, Eigen::VectorXd* state);
+
+// Closed-loop frequency response: one run per frequency with the sine reference
+// offset + amplitude·sin(2π f t) (everything else as in `loop`), the amplitude ratio |Y|/|Y_ref| of the
+// TRUE position fitted over the last `periods` periods after `settle` seconds (AmplitudeRatio), and the
+// -3 dB bandwidth from those ratios (BandwidthFromResponse). Section 5.1: "for higher frequency values
+// [than 1 Hz], the actuator begins filtering the reference signal".
+struct FrequencyResponseOptions {
+  // Reference frequencies [Hz], ascending, > 0, at least two. The lowest one normalises the ratios.
+  std::vector<double> frequencies = {0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8};
+  // Sine centre [m] and amplitude [m], > 0: the reference must stay inside the stroke. 20 mm keeps the
+  // speed 2π f A below the 0.2 m/s the pump gives at 3000 rpm up to about 1.6 Hz, so the loop is not
+  // rate-limited near its bandwidth.
+  double offset = 0.10;
+  double amplitude = 0.02;
+  // Transient left out before the fit [s], >= 0, and number of fitted periods, >= 1.
+  double settle = 3.0;
+  int periods = 2;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct FrequencyResponse {
+  std::vector<double> frequencies;  // [Hz]
+  std::vector<double> ratios;       // |Y| / |Y_ref| at each frequency
+  double bandwidth_hz = 0.0;        // -3 dB point relative to ratios[0]; 0 if not reached on the grid
+};
+
+// Reads the FrequencyResponseOptions keys of `reader` (frequencies, offset, amplitude, settle, periods).
+FrequencyResponseOptions ReadFrequencyResponseOptions(YamlReader* reader);
+// Throws InputError for invalid options or a sine that leaves the stroke.
+FrequencyResponse MeasureFrequencyResponse(const ClosedLoopConfig& loop, const ControllerConfig& controller,
+                                           const FrequencyResponseOptions& options, std::uint64_t seed = 0);
 
 }  // namespace nf
 

@@ -18,6 +18,26 @@
 // level, so the piston stops only at a smaller |ω| (about +790 / -577 rpm): the hysteresis. Above the
 // dead zone v ≈ (D·ω - C_L·p(v)) / A, with a different area per direction: the per-direction slopes.
 //
+// Provenance. Every value marked "(issue 3)" below is the prototype's starting set from the issue,
+// kept unchanged: J, B_m, τ_i, K_p, K_i, D, η_hm, C_L, bore, rod, V, β, M, load mass, gravity load, F_s,
+// F_c, v_s, b, end-stop stiffness and damping (and the position gain 7.0e4 rpm/m, which lives in
+// ProportionalControllerConfig). The chapter's own figures are the torque limit, the speed limit, the
+// 40 bar circuit pressure and the 0.20 m stroke. The issue leaves open, and this file adds:
+//   - anti_windup_time_constant (5 ms), relief_conductance (1e-10 m³/(s·Pa)), stick_velocity (1e-6 m/s),
+//     initial_position (mid-stroke) and integration_step (1e-4 s, RK4), each with its reason below;
+//   - the Stribeck curve's shape, F_c + (F_s - F_c) exp(-(v/v_s)²) (Gaussian; the issue gives v_s only);
+//   - the load pressure is one state p = p_A - p_B over the two line volumes (V/2β per side in series),
+//     not two chamber pressures: the pump is a closed circuit and the rod-side area difference enters only
+//     through A(v) (bore extending, annulus retracting).
+//   - The gravity load (63 N) is a constant force opposing extension, with or without the inertial load.
+// Verification (measured on the outputs, experiments/configs/paper/fig08_dead_zone.yaml, seed 1): dead
+// zone -710 / +911 rpm at breakaway, edge hysteresis 69 / 54 rpm, holds from rest: no motion at -700 and
+// +900 rpm, 32 mm and 28 mm in 2 s at -750 and +950 rpm; -0.230 / +0.196 m/s at ∓3000 rpm; slope ratio
+// retracting/extending 1.07. Fig. 9 drift 19 mm per 2 s period, lower end stop after 5.8 periods
+// (fig09_open_loop_drift.yaml). Closed-loop bandwidth with the P gain 7.0e4 rpm/m: 0.91 Hz
+// (fig10_p_control_sine.yaml, bandwidth:). Deviation from the prototype: +0.196 m/s instead of
+// "about +0.20" (2 % low), within the claim's range; no value needed retuning.
+//
 // Units are SI unless the field name says otherwise (rpm for the speed limit).
 #ifndef NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
 #define NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
@@ -65,7 +85,9 @@ struct ElectroHydraulicParams {
   double relief_conductance = 1e-10;
 
   // ---- Lines and oil ----------------------------------------------------------------------------
-  // Oil and hose volume on each side of the piston V [m³], > 0. 20 cm³ per side.
+  // Oil and hose volume on each side of the piston V [m³], > 0. 20 cm³ per side: about 1 m of 5 mm hose
+  // plus the pump and cylinder dead volumes. With β it sets the hydraulic stiffness 2βA²/V ≈ 7.9e6 N/m,
+  // i.e. the resonance near 78 Hz with the 33 kg moving mass, and the leakage pole 2βC_L/V ≈ 1760 1/s.
   double line_volume = 20e-6;
   // Effective bulk modulus β [Pa], > 0. 0.8 GPa: mineral oil with some air and hose compliance.
   // The load pressure obeys (V / 2β) dp/dt = D·ω/(2π) - C_L·p - q_relief - A(v)·v.
@@ -77,25 +99,32 @@ struct ElectroHydraulicParams {
   // Rod diameter [m], in [0, bore). Retracting (v < 0) the pressure acts on the annulus: 9 % smaller area,
   // hence faster retraction for the same flow (the two slopes of Fig. 8).
   double rod_diameter = 0.006;
-  // Moving mass of piston and rod [kg], > 0.
+  // Moving mass of piston and rod [kg], > 0. 3 kg: a 20 mm steel cylinder's piston, rod and carriage.
   double piston_mass = 3.0;
-  // Inertial load connected to the piston (the chapter's F_x) [kg], >= 0.
+  // Inertial load connected to the piston (the chapter's F_x, "an inertial variable load") [kg], >= 0.
+  // 30 kg: ten times the piston, so that the load (not the piston) dominates the mechanical dynamics.
   double load_mass = 30.0;
   // Constant external load force opposing extension [N] (e.g. a vertical load's weight), any sign.
   // 63 N shifts the breakaway pressures apart: it widens the positive side of the dead zone and
   // narrows the negative side, making the dead zone asymmetric (-700 / +900 rpm).
   double gravity_load = 63.0;
-  // Static (breakaway) friction F_s [N], >= coulomb_friction. Seal friction of a small cylinder.
+  // Static (breakaway) friction F_s [N], >= coulomb_friction. Seal friction of a small cylinder; with
+  // C_L, D and the areas it places the dead-zone edges (formula above): 369 N gives -706 / +907 rpm.
   double static_friction = 369.0;
-  // Coulomb (sliding) friction F_c [N], >= 0. The drop F_s - F_c makes the edge hysteresis.
+  // Coulomb (sliding) friction F_c [N], >= 0. The drop F_s - F_c = 56 N makes the edge hysteresis
+  // (about 55-70 rpm measured, fig08).
   double coulomb_friction = 313.0;
-  // Stribeck velocity v_s [m/s], > 0: friction F_c + (F_s - F_c) exp(-(v/v_s)²) + b·v.
+  // Stribeck velocity v_s [m/s], > 0: friction F_c + (F_s - F_c) exp(-(v/v_s)²) + b·v. 5 mm/s: the
+  // breakaway peak is gone within 1 % of the top speed, typical of lip seals.
   double stribeck_velocity = 5e-3;
-  // Viscous friction b [N·s/m], >= 0. 160 N at 0.2 m/s.
+  // Viscous friction b [N·s/m], >= 0. 160 N at 0.2 m/s: it damps the hydraulic resonance and bends the
+  // speed-vs-pump-speed lines slightly (the pressure, hence the leakage, grows with speed).
   double viscous_friction = 800.0;
   // Stroke [m], > 0: end stops at 0 and `stroke` (chapter: the piston course of 0.20 m).
   double stroke = 0.20;
-  // End-stop stiffness [N/m], > 0, and damping [N·s/m], >= 0 (a spring-damper that only pushes).
+  // End-stop stiffness [N/m], > 0, and damping [N·s/m], >= 0 (a spring-damper that only pushes). 1e7 N/m:
+  // 0.13 mm of penetration at the 1250 N of 40 bar on the bore; contact mode sqrt(k/m) ≈ 550 rad/s and
+  // damping ratio ≈ 0.27, both resolved by the 1e-4 s step.
   double end_stop_stiffness = 1e7;
   double end_stop_damping = 1e4;
   // Speed below which a piston crossing zero speed is caught by stiction [m/s], > 0 (stick-slip scheme:

@@ -50,6 +50,18 @@
 // default 1 keeps the model exactly as it was before the step that diverged) and learning_status()
 // carries a message naming the time, the rule and the value. Control continues with that model.
 //
+// Speed (Options::fused_gradient_step). With the product t-norm, `gd`, activation kPrevious and
+// snapshot_period_steps = 1 (all defaults), Step() fuses the work into one pass over the conclusions: the
+// normalised basis is separable (phi_l = prod_j mu_j,i_j / sum_i mu_j,i), the per-input memberships of
+// x_{k-1} are kept from the previous step's inference, and one loop applies eq. (37) with them and
+// accumulates omega_comp(k) from the memberships of x_k. The guard stays exact without scanning the
+// conclusions on every step: a gd step moves each conclusion by at most |alpha omega_p| (phi_l <= 1), so
+// a running bound on max |omega_l| grows by that much; only when the bound would pass
+// max_abs_conclusion_rpm are the candidate conclusions checked one by one, before they are applied, so
+// that a refused step leaves the model exactly as it was (what snapshot_period_steps = 1 promises).
+// Results equal the generic path (Learner::Update, then FuzzySystem::Evaluate) up to rounding; a point
+// where an input's memberships all underflow takes the generic path.
+//
 // Reset() restores the initial model, forgets the learner's online state and re-enables learning.
 // Deterministic: the same inputs give bit-identical outputs and models.
 #ifndef NF_CONTROL_FEEDBACK_ERROR_LEARNING_CONTROLLER_H_
@@ -59,6 +71,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -108,6 +121,8 @@ class FeedbackErrorLearningController final : public Controller {
     double max_abs_conclusion_rpm = 30000.0;
     // Snapshot of the last good conclusions every this many accepted updates, >= 1.
     int snapshot_period_steps = 1;
+    // Use the fused gd step where it applies (see the header comment); false: always the generic path.
+    bool fused_gradient_step = true;
 
     bool IsValid(std::string* error) const;
   };
@@ -128,10 +143,18 @@ class FeedbackErrorLearningController final : public Controller {
   const FelLearningStatus& learning_status() const { return status_; }
   // The learner (null if none), e.g. for its name in reports.
   const Learner* learner() const { return learner_.get(); }
+  // Whether Step() takes the fused gd path (see the header comment).
+  bool fused() const { return fused_; }
 
  private:
   bool UpdateModel(const double* x, double omega_p, double t);
-  void Trip(double t, const std::string& what);
+  void Trip(double t, const std::string& what, bool restore_snapshot = true);
+  // Normalised per-input memberships of x into mu (offsets mu_offset_); false if an input's sum underflows.
+  bool Memberships(const double* x, double* mu) const;
+  // The fused path of Step(): the pending eq. (37) step `step` = alpha omega_p with mu_prev_ (if `update`),
+  // and omega_comp from mu_cur_. Returns omega_comp.
+  double FusedStep(bool update, double step, double t);
+  double ExactMaxAbsConclusion() const;
 
   Options options_;
   FuzzySystem initial_model_;
@@ -146,6 +169,13 @@ class FeedbackErrorLearningController final : public Controller {
   Eigen::VectorXd snapshot_;
   int since_snapshot_ = 0;
   FelLearningStatus status_;
+  // Fused path.
+  bool fused_ = false;
+  double fused_alpha_ = 0.0;
+  std::array<int, 4> mu_offset_{};  // input j's memberships at [mu_offset_[j], mu_offset_[j + 1])
+  std::vector<double> mu_prev_, mu_cur_;
+  bool mu_prev_valid_ = false;
+  double max_abs_bound_ = 0.0;  // >= max_l |omega_l|
 };
 
 }  // namespace nf

@@ -10,10 +10,21 @@
 //   end_error_m   the signed error e = y_ref - y averaged over the last end_window_s of the plateau (the
 //                 offset the chapter's Fig. 17b / 18b / 21b show at the end of each half-period);
 //   overshoot_m   for a plateau entered by a step from level a to level b: max(0, max s (y - b)) over the
-//                 plateau with s = sign(b - a); overshoot_percent = 100 overshoot_m / |b - a|.
+//                 plateau with s = sign(b - a); overshoot_percent = 100 overshoot_m / |b - a|;
+//   end_omega_rpm the pump speed averaged over the same end window (NaN if no omega column is given):
+//                 what holds the piston at the end of the plateau (Fig. 20b).
 // Per period (plateaus 2k and 2k+1, i.e. from the start of every other plateau, both complete):
-//   rms_error_m, and omega_p_rms_ratio = RMS(omega_p) / RMS(omega_ref) (falls as the feedforward takes
-//   over the command; NaN if RMS(omega_ref) = 0).
+//   rms_error_m;
+//   omega_p_rms_ratio = RMS(omega_p) / RMS(omega_ref) over the whole period (NaN if RMS(omega_ref) = 0);
+//   omega_p_rms_ratio_unsaturated = the same over the samples whose command is not clipped
+//                 (|omega_ref| < saturation_rpm; NaN if there are none).
+// Why two ratios. Every step of a large square wave drives omega_p = P (y_ref - y) far beyond the
+// command limit (0.14 m x 7e4 rpm/m = 9800 rpm against 3000), so the saturated transients dominate both
+// RMS values of the whole period and the whole-period ratio is > 1 whatever the feedforward does; it even
+// rises when learning removes the plateau offsets, because those plateaus (where omega_p = omega_ref
+// under P only) stop contributing to the denominator. The share of the command the feedforward takes
+// over (Fig. 19) is visible where the command is not clipped: there the P-only ratio is exactly 1 and
+// it falls towards 0 as omega_comp replaces omega_p.
 #ifndef NF_CONTROL_LEARNING_CONTROL_METRICS_H_
 #define NF_CONTROL_LEARNING_CONTROL_METRICS_H_
 
@@ -30,6 +41,9 @@ struct SquareWaveMetricsOptions {
   // The end-of-plateau error is the mean error over this last part of the plateau [s], >= 0 (0: the
   // last sample only). Averaging removes the stick-slip hunting around the end value.
   double end_window_s = 0.05;
+  // The command limit [rpm], > 0: samples with |omega_ref| >= saturation_rpm (1e-9 relative) are
+  // clipped and left out of omega_p_rms_ratio_unsaturated.
+  double saturation_rpm = 3000.0;
 
   bool IsValid(std::string* error) const;
 };
@@ -44,6 +58,7 @@ struct SquareWavePlateau {
   double end_error_m = 0.0;
   double overshoot_m = 0.0;
   double overshoot_percent = 0.0;
+  double end_omega_rpm = 0.0;
   int first = 0, last = 0;  // sample indices, inclusive
 };
 
@@ -51,6 +66,8 @@ struct SquareWavePeriod {
   double t_start = 0.0, t_end = 0.0;  // [s]
   double rms_error_m = 0.0;
   double omega_p_rms_ratio = 0.0;
+  double omega_p_rms_ratio_unsaturated = 0.0;
+  int unsaturated_samples = 0;
 };
 
 struct SquareWaveAnalysis {
@@ -64,15 +81,18 @@ struct SquareWaveAnalysis {
   // plateau from p on has |end_error_m| < fraction x reference of its side (upper_ref / lower_ref); the
   // result is the last time inside p at which |e| >= that threshold (p's start if there is none).
   // nullopt if no such plateau exists (the offset never stays removed) or there are no complete plateaus.
+  // An infinite upper_ref or lower_ref leaves that side out (the time for the other side alone).
   std::optional<double> OffsetRemovedTime(std::span<const double> t, std::span<const double> y_ref,
                                           std::span<const double> y, double upper_ref, double lower_ref,
                                           double fraction) const;
 };
 
-// All spans have the same length >= 2 and t increases. Throws InputError otherwise.
+// All spans have the same length >= 2 (omega may be empty: end_omega_rpm is then NaN) and t increases.
+// Throws InputError otherwise.
 SquareWaveAnalysis AnalyzeSquareWave(std::span<const double> t, std::span<const double> y_ref,
                                      std::span<const double> y, std::span<const double> omega_p,
-                                     std::span<const double> omega_ref, const SquareWaveMetricsOptions& options);
+                                     std::span<const double> omega_ref, std::span<const double> omega,
+                                     const SquareWaveMetricsOptions& options);
 
 // RMS of a - b over [first, last] (b may be empty: RMS of a).
 double RmsOf(std::span<const double> a, std::span<const double> b, int first, int last);

@@ -87,10 +87,12 @@ class Reference {
   const std::vector<double>& phases() const { return phases_; }
 
  private:
+  enum class Kind { kConstant, kSine, kSquare, kTriangle, kMultiSine, kSteps, kPrbs, kCsv };
   ReferenceConfig config_;
+  Kind kind_;  // config_.type, resolved once (Value() is called every sample)
   std::uint64_t seed_;
   std::vector<double> amplitudes_, frequencies_, phases_;  // multi_sine
-  std::vector<double> table_t_, table_y_;                   // csv
+  std::vector<double> table_t_, table_y_;                  // csv
 };
 
 // Checks that `reference` stays inside [lo, hi] over [0, duration] (grid `dt`); otherwise throws through

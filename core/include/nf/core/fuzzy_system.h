@@ -109,6 +109,14 @@ class FuzzySystem {
   double EvaluateWithGradient(std::span<const double> x, ModelGradient* gradient,
                               EvaluationStats* stats = nullptr) const;
 
+  // One online gradient step on the conclusions, eq. (35), for E = 0.5 (target - Y(x))^2:
+  //   omega_l <- omega_l + alpha (target - Y(x)) phi_l(x),   phi_l = d_l / sum d  (= dY/d omega_l).
+  // Returns Y(x) before the step. With the product t-norm phi is the Kronecker product of the per-input
+  // normalised memberships, so the update is one rank-1 pass (no dense phi is formed). Leaves the
+  // conclusions unchanged (and returns Y) if alpha (target - Y) is not finite.
+  double OnlineGradientStep(std::span<const double> x, double target, double alpha,
+                            EvaluationStats* stats = nullptr);
+
   // The reference implementation: loops over rules one by one with no separability tricks. For tests.
   double EvaluateNaive(std::span<const double> x) const;
 

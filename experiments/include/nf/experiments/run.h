@@ -58,6 +58,10 @@ void ApplyOverride(const std::string& assignment, YAML::Node* config);
 void SetConfigValue(const std::string& dotted_key, const YAML::Node& value, YAML::Node* config,
                     const std::string& where);
 
+// `path` relative to the working folder when it lies below it (reports then show paths and commands as
+// the user types them from the repository root), else as given.
+std::string DisplayPath(const std::filesystem::path& path);
+
 // results/<config stem>.
 std::filesystem::path DefaultOutDir(const std::string& config_path);
 

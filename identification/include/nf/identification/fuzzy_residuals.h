@@ -10,6 +10,7 @@
 #ifndef NF_IDENTIFICATION_FUZZY_RESIDUALS_H_
 #define NF_IDENTIFICATION_FUZZY_RESIDUALS_H_
 
+#include <memory>
 #include <vector>
 
 #include <ceres/cost_function.h>
@@ -24,6 +25,10 @@ class FuzzyResidualBlock : public ceres::CostFunction {
   // `data` must outlive the block. `structure` supplies shapes, heights and the parameters not tuned.
   FuzzyResidualBlock(const FuzzySystem& structure, const Dataset* data, int begin, int end, bool widths,
                      bool centers);
+  // The same, sharing one copy of the structure between many blocks (e.g. one block per sample, as a
+  // robust loss needs: Ceres applies a loss to the squared norm of a whole block).
+  FuzzyResidualBlock(std::shared_ptr<const FuzzySystem> structure, const Dataset* data, int begin, int end,
+                     bool widths, bool centers);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
   // Flattened widths / centres of every set of `model`.
@@ -34,7 +39,7 @@ class FuzzyResidualBlock : public ceres::CostFunction {
   static bool Apply(const double* conclusions, const double* widths, const double* centers, FuzzySystem* model);
 
  private:
-  FuzzySystem structure_;
+  std::shared_ptr<const FuzzySystem> structure_;
   const Dataset* data_;
   int begin_, end_;
   bool widths_, centers_;

@@ -15,7 +15,9 @@
 // `ls_widths`: conclusions and every set's width (and centres with tune_centers), by Ceres
 // (Levenberg-Marquardt, dense normal Cholesky) with the analytic Jacobians of FuzzySystem::
 // EvaluateWithGradient; widths bounded below by min_width_fraction x (uniform spacing of the input's
-// universe); centres bounded to the universe (a step that would unorder them is rejected).
+// universe); centres bounded to the universe (a step that would unorder them is rejected). With a robust
+// loss every sample is its own Ceres residual block (Ceres applies the loss per block), which costs a
+// model copy per sample and evaluation: slower than the plain fit, which uses blocks of 500 samples.
 #ifndef NF_IDENTIFICATION_LEAST_SQUARES_LEARNERS_H_
 #define NF_IDENTIFICATION_LEAST_SQUARES_LEARNERS_H_
 

@@ -26,6 +26,13 @@ class RlsLearner : public Learner {
     double initial_covariance = 1000.0;
     // Passes over the data in Fit, >= 1.
     int passes = 1;
+    // Bounded-trace forgetting [(output units)^2], >= 0; 0 = no bound (plain exponential forgetting).
+    // With lambda < 1 the directions the data do not excite grow as lambda^-k: after a long constant
+    // input (a plateau of a square wave inside the feedback-error loop) the gain along every other
+    // direction is huge and the next new input makes a dead-beat jump (covariance windup). With a bound,
+    // the division by lambda is skipped whenever it would take trace(P) / num_rules above this value, so
+    // the mean gain never exceeds that of P = max_mean_covariance * I.
+    double max_mean_covariance = 0.0;
     bool IsValid(std::string* error) const;
   };
   RlsLearner() = default;

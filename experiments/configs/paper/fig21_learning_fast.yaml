@@ -1,0 +1,54 @@
+# Fig. 21 (section 7.1): the Fig. 18 loop with the learning mechanism at alpha = 0.02. The chapter: real-time
+# tuning until about 16 s, where the compensation has gradually eliminated the offset, without overshoot.
+# Writes model_final.json (the learned model of the generalisation runs).
+kind: learning_control      # experiment kind (experiments/src/kinds/learning_control_kinds.cc)
+figure: fig21               # which chapter figure this run draws
+title: "Fig. 21: learning with a higher rate (alpha = 0.02)"
+duration: 40.0              # [s] simulated
+seed: 1                     # run seed (sensor noise; passed to the nested fig15 -> fig13 runs); --seed overrides
+sampling_period: 0.001      # control period T [s] (the PC with A/D and D/A), a multiple of the plant's 1e-4 s step.
+                            # With eq. (37) the conclusions integrate alpha * omega_p once per period, so the
+                            # learning speed per second is alpha / T: the chapter does not state its T
+plant:
+  model: electro_hydraulic  # the physical plant with its default parameters (nf/control/electro_hydraulic_params.h)
+  initial_position: 0.03    # [m] at rest on the lower level, so that every step of the square wave has the same size
+sensors:
+  position_resolution: 5.0e-6  # [m] position quantisation
+  position_noise_std: 1.0e-5   # [m] position noise (Gaussian)
+  velocity_mode: derivative    # piston speed by filtered differentiation of the measured position
+  velocity_filter_cutoff_hz: 30.0  # [Hz]
+  omega_noise_std: 1.0         # [rpm] motor-speed noise
+reference:
+  type: square              # the square-wave position reference of section 7.1, inside the 0.2 m stroke
+  offset: 0.10              # [m] centre
+  amplitude: 0.07           # [m] levels 0.03 and 0.17 m (70% of the stroke)
+  frequency: 0.125          # [Hz] 4 s plateaus: long enough for the piston to settle (or stick) on each
+controller:
+  mode: learning            # omega_ref = sat(omega_p + omega_comp) and eq. (37) after every control step
+  gain: 7.0e4               # P [rpm/m], the rig's proportional gain (as in figs. 10, 11, 13)
+  saturation_rpm: 3000.0    # [rpm] command limit, the motor's +-3000 rpm
+  learner: gd               # the online learner: gd = eq. (37), omega_l += alpha omega_p d_l / sum d
+  learner_options:
+    alpha: 0.02            # learning rate alpha (dimensionless, > 0)
+  activation: previous      # eq. (37) pairs omega_p(k) with the activation of the rules that produced the
+                            # compensation being judged (the "anterior activation degree"): previous | current
+  freeze_when_saturated: true  # no adaptation on steps whose command was clipped at +-saturation_rpm (anti-windup)
+  max_abs_conclusion_rpm: 30000.0  # [rpm] divergence guard: a conclusion beyond this (or NaN) stops learning
+                            # and the last good model is kept (10x the command range), > 0
+  snapshot_period_steps: 1  # last-good-model snapshot after every accepted update, >= 1
+model:
+  from: fig15_gd_tuning.yaml  # the identification run (in-process) whose model.json is the initial inverse model
+  name: model.json          # that run's model file
+p_only_reference:
+  run: true                 # also run P only on the same scenario: the reference offsets for the metrics
+analysis:
+  end_window_s: 0.05        # [s] the plateau end error is the mean error over the plateau's last 50 ms, >= 0
+  step_threshold_m: 1.0e-6  # [m] a change of y_ref larger than this between samples is a step, > 0
+  offset_fraction: 0.1      # the offset is gone when every later plateau end error is below 10% of P only, (0, 1)
+claims:
+  - {claim: "real-time tuning until about 16 seconds where the compensation signal gradually eliminates the error offset (every later plateau end error below 10% of P only from) [s]", metric: offset_removed_time_s, max: 20}
+  - {claim: "... on the upper plateaus [s]", metric: offset_removed_time_upper_s, max: 20}
+  - {claim: "... on the lower plateaus [s]", metric: offset_removed_time_lower_s, max: 20}
+  - {claim: "a higher learning rate for a fast transient but without overshoots (largest overshoot over all steps) [%]", metric: max_overshoot_percent, max: 1.0}
+  - {claim: "approximating the piston to the reference signal (last upper end error / P only)", metric: last_upper_error_over_p_only, max: 0.1}
+  - {claim: "... (last lower end error / P only)", metric: last_lower_error_over_p_only, max: 0.1}

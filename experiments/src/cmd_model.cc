@@ -1,0 +1,84 @@
+// nfdrive export / nfdrive import: model files to and from fuzzylite FLL and MATLAB FIS
+// (core/include/nf/core/fll_format.h, fis_format.h).
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "nf/core/check.h"
+#include "nf/core/fis_format.h"
+#include "nf/core/fll_format.h"
+#include "nf/core/model_io.h"
+#include "nf/experiments/commands.h"
+
+namespace nf {
+namespace {
+
+// "fll" or "fis": `format` if given, else from the extension of `path` (`what` names the option).
+std::string ResolveFormat(const std::string& format, const std::string& path, const std::string& what) {
+  if (!format.empty()) {
+    NF_THROW_UNLESS(format == "fll" || format == "fis", "--format: found '" << format << "', expected fll or fis");
+    return format;
+  }
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".fll" || ext == ".FLL") return "fll";
+  if (ext == ".fis" || ext == ".FIS") return "fis";
+  throw InputError(what + " " + path + ": cannot tell the format from the extension '" + ext +
+                   "', expected .fll or .fis, or give --format fll|fis");
+}
+
+std::string Describe(const FuzzySystem& model) {
+  std::string sets;
+  for (const Partition& p : model.inputs()) sets += (sets.empty() ? "" : "x") + std::to_string(p.size());
+  return std::to_string(model.num_inputs()) + " inputs (" + sets + " sets), " + std::to_string(model.num_rules()) +
+         " rules, t-norm " + TNormToString(model.t_norm());
+}
+
+}  // namespace
+
+void AddExportCommand(CLI::App* app) {
+  auto* cmd = app->add_subcommand(
+      "export", "Write a model (JSON) as a fuzzylite FLL or MATLAB FIS file (Sugeno, constant outputs, wtaver).");
+  struct Args {
+    std::string model, format, out;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("--model", args->model, "Model file to export (nfdrive JSON, see core/README.md)")->required();
+  cmd->add_option("--format", args->format, "fll (fuzzylite Language) or fis (MATLAB); default: from --out's extension");
+  cmd->add_option("--out", args->out, "File to write (written atomically: nothing is left behind on error)")
+      ->required();
+  cmd->callback([args] {
+    const std::string format = ResolveFormat(args->format, args->out, "--out");
+    const FuzzySystem model = LoadModel(args->model);
+    if (format == "fll") {
+      ExportFll(model, args->out);
+    } else {
+      ExportFis(model, args->out);
+    }
+    std::cout << "nfdrive export: " << args->model << " (" << Describe(model) << ") -> " << args->out << " ("
+              << format << ")\n";
+  });
+}
+
+void AddImportCommand(CLI::App* app) {
+  auto* cmd = app->add_subcommand(
+      "import", "Read a fuzzylite FLL or MATLAB FIS zero-order Takagi-Sugeno grid model into a model file (JSON).");
+  struct Args {
+    std::string in, format, out;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("in,--in", args->in, "FLL or FIS file to import (positional or --in)")->required();
+  cmd->add_option("--format", args->format, "fll or fis; default: from the input's extension");
+  cmd->add_option("--out", args->out, "Model file to write (nfdrive JSON; written atomically)")->required();
+  cmd->callback([args] {
+    const std::string format = ResolveFormat(args->format, args->in, "--in");
+    const FuzzySystem model = format == "fll" ? ImportFll(args->in) : ImportFis(args->in);
+    const nlohmann::json extra = {{"metadata", {{"imported_from", args->in}, {"imported_format", format}}}};
+    SaveModel(model, args->out, extra);
+    std::cout << "nfdrive import: " << args->in << " (" << Describe(model) << ") -> " << args->out << "\n";
+  });
+}
+
+}  // namespace nf

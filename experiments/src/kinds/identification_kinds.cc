@@ -1,0 +1,283 @@
+// kind: identification — a fuzzy model identified from a dataset by a chain of learners (section 6 of
+// the chapter: the inverse model omega = h(y_ref, y, v), Figs. 14 and 15).
+//
+// Keys:
+//   data:
+//     from: fig13_training_data.yaml   # optional: a config whose run writes the files below (run nested,
+//                                      # files relative to its run folder); without it, paths are
+//                                      # relative to this config's folder
+//     train: train.csv                 # training table (CSV with named columns)
+//     test: test.csv                   # optional test table; without it the training table is split
+//     train_fraction: 0.7              # (only without `test`) share of samples that train, (0, 1)
+//     shuffle: false                   # (only without `test`) shuffle before splitting (run seed)
+//     decimation: 1                    # use every k-th training sample, >= 1 (1: all)
+//   inputs: [y_ref, y, v]              # input columns; `name@k` = column `name` k rows earlier
+//   output: omega                      # output column
+//   output_unit: rpm                   # suffix of the error metrics' names ("" for none)
+//   model:
+//     sets: [7, 11, 7]                 # sets per input, each >= 1
+//     shape: gaussian                  # gaussian | triangular
+//     width_fraction: 0.6              # Gaussian width / set spacing, > 0 ("60%")
+//     t_norm: product                  # product | minimum | bounded_difference
+//     universes: [[lo, hi], ...]       # optional, one per input; default: the training data's ranges
+//   learners:                          # the chain, in order (each starts from the previous model)
+//     - {name: cluster}
+//     - {name: gd, options: {alpha: 0.8, max_epochs: 50}}   # options: the learner's (strict)
+// Files: model.json (with coverage diagnostics), prediction.csv (t, <output>, <output>_hat on the test
+// set; t is the row number if the table has no `t`), learning_curve.csv (learner, iteration, cost).
+// Metrics: train / test {samples, rmse_<unit>, nrmse_percent, max_abs_error_<unit>,
+// max_error_percent_of_range, r2}, per stage the
+// same on the test set, rules, parameters_tuned (the most of any stage), coverage (num_sparse_rules,
+// num_empty_rules) and, with several stages,
+// test_nrmse_last_over_first_stage.
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "nf/core/check.h"
+#include "nf/core/csv_table.h"
+#include "nf/core/model_io.h"
+#include "nf/experiments/kinds.h"
+#include "nf/experiments/run.h"
+#include "nf/identification/dataset_io.h"
+#include "nf/identification/identification_pipeline.h"
+
+namespace nf {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct DataSettings {
+  fs::path train, test;  // resolved
+  double train_fraction = 0.7;
+  bool shuffle = false;
+  int decimation = 1;
+  std::string description;
+};
+
+DataSettings ReadDataSettings(YamlReader* r, RunContext* context) {
+  DataSettings s;
+  std::string from, train, test;
+  r->Read("from", &from);
+  r->Require("train", &train);
+  r->Read("test", &test);
+  r->Read("train_fraction", &s.train_fraction);
+  if (!(s.train_fraction > 0.0 && s.train_fraction < 1.0)) r->Fail("train_fraction", "expected in (0, 1)");
+  r->Read("shuffle", &s.shuffle);
+  r->Read("decimation", &s.decimation);
+  if (s.decimation < 1) r->Fail("decimation", "expected an integer >= 1");
+  if (!test.empty() && (r->Has("train_fraction") || r->Has("shuffle"))) {
+    r->Fail(r->Has("train_fraction") ? "train_fraction" : "shuffle",
+            "expected no split settings when a separate 'test' table is given");
+  }
+  fs::path folder;
+  if (!from.empty()) {
+    folder = RunNestedExperiment(from, "data_source", context->seed, context);
+    s.description = from;
+  }
+  auto resolve = [&](const std::string& name, const char* key) {
+    fs::path p = from.empty() ? ResolveConfigPath(*context, name) : folder / name;
+    NF_THROW_UNLESS(fs::is_regular_file(p), r->Where(key) << ": key 'data." << key << "' = '" << name << "': no such file ("
+                                                          << p.string() << (from.empty() ? "" : ", in the run of " + from)
+                                                          << ")");
+    return p;
+  };
+  s.train = resolve(train, "train");
+  if (!test.empty()) s.test = resolve(test, "test");
+  return s;
+}
+
+ModelStructure ReadStructure(YamlReader* r, int num_inputs) {
+  ModelStructure s;
+  r->Require("sets", &s.set_counts);
+  if (static_cast<int>(s.set_counts.size()) != num_inputs) {
+    r->Fail("sets", "expected one set count per input (" + std::to_string(num_inputs) + ")");
+  }
+  for (int n : s.set_counts) {
+    if (n < 1) r->Fail("sets", "expected every count >= 1");
+  }
+  std::string shape = "gaussian", t_norm = "product";
+  r->ReadChoice("shape", {"gaussian", "triangular"}, &shape);
+  StringToMembershipShape(shape, &s.shape);
+  r->Read("width_fraction", &s.width_fraction);
+  if (!(s.width_fraction > 0.0)) r->Fail("width_fraction", "expected > 0");
+  r->ReadChoice("t_norm", {"bounded_difference", "minimum", "product"}, &t_norm);
+  StringToTNorm(t_norm, &s.t_norm);
+  if (r->Has("universes")) {
+    const YAML::Node u = r->Node("universes");
+    bool ok = u.IsSequence() && static_cast<int>(u.size()) == num_inputs;
+    for (std::size_t j = 0; ok && j < u.size(); ++j) {
+      ok = u[j].IsSequence() && u[j].size() == 2;
+      if (!ok) break;
+      try {
+        s.universes.emplace_back(u[j][0].as<double>(), u[j][1].as<double>());
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+      ok = ok && s.universes.back().first < s.universes.back().second;
+    }
+    if (!ok) r->Fail("universes", "expected one [lo, hi] pair with lo < hi per input");
+  }
+  return s;
+}
+
+Dataset Decimate(const Dataset& data, int k) {
+  if (k == 1) return data;
+  Dataset out = data;
+  const int n = (data.num_samples() + k - 1) / k;
+  out.inputs.resize(n, data.num_inputs());
+  out.outputs.resize(n);
+  for (int i = 0; i < n; ++i) {
+    out.inputs.row(i) = data.inputs.row(i * k);
+    out.outputs[i] = data.outputs[i * k];
+  }
+  return out;
+}
+
+// `range`: max - min of the measured output (for the max error in % of it).
+json MetricsJson(const FitMetrics& m, const std::string& unit, double range) {
+  const std::string suffix = unit.empty() ? "" : "_" + unit;
+  return {{"samples", m.samples},
+          {"rmse" + suffix, m.rmse},
+          {"nrmse_percent", m.nrmse_percent},
+          {"max_abs_error" + suffix, m.max_abs_error},
+          {"max_error_percent_of_range", range > 0.0 ? 100.0 * m.max_abs_error / range : 0.0},
+          {"r2", m.r2}};
+}
+
+double Range(const Eigen::VectorXd& y) { return y.maxCoeff() - y.minCoeff(); }
+
+int MaxLag(const std::vector<std::string>& inputs) {
+  int lag = 0;
+  for (const auto& name : inputs) lag = std::max(lag, ParseLaggedName(name).lag);
+  return lag;
+}
+
+}  // namespace
+
+void RunIdentification(YamlReader* config, RunContext* context) {
+  std::vector<std::string> inputs;
+  std::string output, unit;
+  config->Require("inputs", &inputs);
+  if (inputs.empty()) config->Fail("inputs", "expected at least one input column");
+  config->Require("output", &output);
+  config->Read("output_unit", &unit);
+  YamlReader model_reader = config->Child("model");
+  const ModelStructure structure = ReadStructure(&model_reader, static_cast<int>(inputs.size()));
+  model_reader.Finish();
+  std::vector<LearnerStep> steps;
+  for (YamlReader& item : config->ChildList("learners")) {
+    LearnerStep step;
+    item.Require("name", &step.name);
+    if (item.Has("options")) step.options = item.Node("options");
+    step.where = item.Where("options");
+    item.Finish();
+    steps.push_back(std::move(step));
+  }
+  if (steps.empty()) config->Fail("learners", "expected a list of at least one learner ({name: cluster})");
+  YamlReader data_reader = config->Child("data");
+  const DataSettings data = ReadDataSettings(&data_reader, context);
+  data_reader.Finish();
+
+  const CsvTable train_table = CsvTable::Read(data.train.string());
+  Dataset train = MakeDataset(train_table, inputs, output);
+  Dataset test;
+  CsvTable test_table;
+  int test_row_offset = MaxLag(inputs);  // table row of test sample 0
+  if (!data.test.empty()) {
+    test_table = CsvTable::Read(data.test.string());
+    test = MakeDataset(test_table, inputs, output);
+  } else {
+    auto [a, b] = SplitDataset(train, data.train_fraction, context->seed, data.shuffle);
+    NF_THROW_UNLESS(b.num_samples() >= 1 && a.num_samples() >= 1,
+                    data_reader.Where("train_fraction") << ": the split leaves an empty training or test set ("
+                                                        << train.num_samples() << " samples)");
+    if (!data.shuffle) test_row_offset += a.num_samples();
+    test_table = train_table;
+    train = std::move(a);
+    test = std::move(b);
+  }
+  train = Decimate(train, data.decimation);
+
+  FuzzySystem model = BuildInitialModel(train, structure);
+  const PipelineResult result = RunLearnerPipeline(train, &test, steps, &model);
+  NF_THROW_UNLESS(result.ok, config->Where("learners") << ": the learner chain failed: " << result.message);
+
+  // Files.
+  json metadata = {{"created_by", "nfdrive run " + context->config_file},
+                   {"train", data.train.filename().string()},
+                   {"test", data.test.empty() ? "split of train" : data.test.filename().string()}};
+  if (!data.description.empty()) metadata["data_from"] = data.description;
+  json learner_names = json::array();
+  for (const auto& step : steps) learner_names.push_back(step.name);
+  metadata["learners"] = learner_names;
+  SaveModel(model, context->Output("model.json"), PipelineModelExtra(result, metadata));
+
+  Eigen::VectorXd predicted(test.num_samples());
+  model.EvaluateBatch(test.inputs, predicted);
+  const bool has_t = test_table.HasColumn("t") && (!data.test.empty() || !data.shuffle);
+  Eigen::MatrixXd values(test.num_samples(), 3);
+  for (int i = 0; i < test.num_samples(); ++i) {
+    const int row = test_row_offset + i;
+    values(i, 0) = has_t ? test_table.values()(row, test_table.ColumnIndex("t")) : static_cast<double>(i);
+    values(i, 1) = test.outputs[i];
+    values(i, 2) = predicted[i];
+  }
+  CsvTable({"t", output, output + "_hat"}, values).Write(context->Output("prediction.csv"));
+
+  int curve_rows = 0;
+  for (const auto& stage : result.stages) curve_rows += static_cast<int>(stage.summary.cost_history.size()) + 1;
+  Eigen::MatrixXd curve(curve_rows, 3);
+  int row = 0;
+  for (std::size_t s = 0; s < result.stages.size(); ++s) {
+    const LearnerSummary& summary = result.stages[s].summary;
+    curve.row(row++) << static_cast<double>(s), 0.0, summary.initial_cost;
+    for (std::size_t i = 0; i < summary.cost_history.size(); ++i) {
+      curve.row(row++) << static_cast<double>(s), static_cast<double>(i + 1), summary.cost_history[i];
+    }
+  }
+  CsvTable({"stage", "iteration", "cost"}, curve).Write(context->Output("learning_curve.csv"));
+
+  // Metrics (no wall times: those go to the manifest).
+  json& m = context->metrics;
+  m["inputs"] = inputs;
+  m["output"] = output;
+  m["rules"] = model.num_rules();
+  m["train"] = MetricsJson(result.train, unit, Range(train.outputs));
+  m["test"] = MetricsJson(*result.test, unit, Range(test.outputs));
+  m["num_sparse_rules"] = result.coverage.num_sparse_rules;
+  m["num_empty_rules"] = result.coverage.num_empty_rules;
+  m["sparse_rule_fraction"] = static_cast<double>(result.coverage.num_sparse_rules) / model.num_rules();
+  m["sparse_threshold"] = CoverageDiagnostics::kSparseThreshold;
+  json stages = json::array();
+  json timing = json::object();
+  for (const auto& stage : result.stages) {
+    const LearnerSummary& s = stage.summary;
+    stages.push_back({{"learner", s.learner},
+                      {"termination", TerminationTypeToString(s.termination_type)},
+                      {"iterations", s.iterations},
+                      {"parameters_tuned", s.num_parameters_tuned},
+                      {"initial_cost", s.initial_cost},
+                      {"final_cost", s.final_cost},
+                      {"train", MetricsJson(stage.train, unit, Range(train.outputs))},
+                      {"test", MetricsJson(*stage.test, unit, Range(test.outputs))}});
+    timing[s.learner + "_s"] = s.wall_time_seconds;
+  }
+  m["stages"] = stages;
+  int tuned = 0;  // the most parameters any stage tuned (the chain re-tunes the same conclusions)
+  for (const auto& stage : result.stages) tuned = std::max(tuned, stage.summary.num_parameters_tuned);
+  m["parameters_tuned"] = tuned;
+  if (result.stages.size() >= 2) {
+    const double first = result.stages.front().test->nrmse_percent;
+    m["test_nrmse_last_over_first_stage"] = first > 0.0 ? result.stages.back().test->nrmse_percent / first : 1.0;
+  }
+  timing["learners_s"] = result.seconds;
+  context->timing["identification"] = timing;
+}
+
+}  // namespace nf

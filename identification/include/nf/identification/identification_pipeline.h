@@ -1,0 +1,81 @@
+// One identification run, shared by the `identification` experiment kind and `nfdrive fit`: build the
+// initial grid model on the training data, run a chain of learners (each starting from the model the
+// previous one left; the chapter's pipeline is `cluster` then `gd`), and measure every stage on the
+// training and (optional) test sets, with coverage diagnostics for the model file.
+//
+//   nf::ModelStructure structure;               // 7, 11, 7 Gaussian sets at 60% width
+//   structure.set_counts = {7, 11, 7};
+//   nf::FuzzySystem model = nf::BuildInitialModel(train, structure);
+//   std::vector<nf::LearnerStep> steps = {{"cluster", {}}, {"gd", YAML::Load("{alpha: 0.8}")}};
+//   nf::PipelineResult result = nf::RunLearnerPipeline(train, &test, steps, "--learner", &model);
+#ifndef NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_
+#define NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "nf/core/fuzzy_system.h"
+#include "nf/core/membership_function.h"
+#include "nf/core/t_norm.h"
+#include "nf/identification/dataset.h"
+#include "nf/identification/learner.h"
+#include "nf/identification/metrics.h"
+
+namespace nf {
+
+// The grid structure of the model to identify.
+struct ModelStructure {
+  std::vector<int> set_counts;                         // sets per input (one count per input), each >= 1
+  MembershipShape shape = MembershipShape::kGaussian;  // of every set
+  double width_fraction = 0.6;                         // Gaussian width / spacing ("60%", section 6), > 0
+  TNorm t_norm = TNorm::kProduct;
+  // [lo, hi] per input; empty: the range of each input in the training data (UniversesFromData).
+  std::vector<std::pair<double, double>> universes;
+};
+
+// Uniform partitions named after train.input_names, all conclusions 0, output train.output_name.
+// Throws InputError if the counts or universes do not match the inputs.
+FuzzySystem BuildInitialModel(const Dataset& train, const ModelStructure& structure);
+
+// One learner of the chain: its registry name and its options (a YAML map; null: defaults).
+struct LearnerStep {
+  std::string name;
+  YAML::Node options;
+  std::string where;  // where the options come from, for messages ("--set", "config.yaml: learners[1]")
+};
+
+struct PipelineStage {
+  LearnerSummary summary;
+  FitMetrics train;
+  std::optional<FitMetrics> test;
+};
+
+struct PipelineResult {
+  std::vector<PipelineStage> stages;  // one per learner, in order
+  FitMetrics initial_train;           // the model before the first learner
+  FitMetrics train;                   // the final model
+  std::optional<FitMetrics> test;
+  CoverageDiagnostics coverage;       // of the final model on the training data
+  bool ok = true;                     // false if a learner returned an unusable solution (chain stopped)
+  std::string message;                // why not ok
+  double seconds = 0.0;               // wall time of all learners
+};
+
+// Builds every learner first (throws InputError for an unknown name or bad options, before any fit),
+// then runs them in order on `train`. `test` may be null. Stops at the first learner whose summary is
+// not usable (the model is then what the previous learners left; result.ok = false).
+// `callbacks` are passed to every learner.
+PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test, const std::vector<LearnerStep>& steps,
+                                  FuzzySystem* model, const std::vector<LearnerCallback*>& callbacks = {});
+
+// {"metadata": {...}, "diagnostics": {coverage, train/test metrics, learner reports}} for SaveModel.
+nlohmann::json PipelineModelExtra(const PipelineResult& result, const nlohmann::json& metadata);
+
+}  // namespace nf
+
+#endif  // NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_

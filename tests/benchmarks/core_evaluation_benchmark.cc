@@ -1,0 +1,246 @@
+// Inference speed of the chapter's inverse model (3 inputs y_ref, y, v with 7, 11 and 7 Gaussian sets,
+// 539 rules, product t-norm, section 6) next to fuzzylite's engine on the same model (imported from the
+// FLL nfdrive exports, default settings), in the same run:
+//  - single-point evaluation (target <= 40 ns and >= 800x faster than fuzzylite),
+//  - batched evaluation of 10,000 points (target <= 25 ns per point),
+//  - one online gradient epoch of eq. (35) over 20,000 samples (target <= 2.5 ms; fuzzylite's peer
+//    evaluates, reads each rule's activation degree and updates its Constant term),
+//  - Y with its gradient with respect to every parameter (conclusions, centres, widths, heights).
+// The summary printed after the table gives the measured figures, the ratios and whether each target
+// is met. Times are CPU time of the benchmark thread (the machine is shared).
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <fl/Headers.h>
+
+#include "nf/core/fll_format.h"
+#include "nf/core/fuzzy_system.h"
+
+namespace {
+
+constexpr int kPoints = 4096;         // distinct points cycled through by the single-point benchmarks
+constexpr int kBatch = 10000;         // points per batched evaluation
+constexpr int kEpochSamples = 20000;  // samples per gradient epoch
+
+nf::FuzzySystem ChapterModel() {
+  nf::FuzzySystem model({nf::Partition::Uniform("y_ref", 0.0, 0.2, 7), nf::Partition::Uniform("y", 0.0, 0.2, 11),
+                         nf::Partition::Uniform("v", -0.5, 0.5, 7)},
+                        "omega");
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
+  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = omega(rng);
+  return model;
+}
+
+nf::RowMatrixXd RandomPoints(const nf::FuzzySystem& model, int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  nf::RowMatrixXd x(n, model.num_inputs());
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j < model.num_inputs(); ++j) {
+      x(k, j) = model.input(j).lo + (model.input(j).hi - model.input(j).lo) * unit(rng);
+    }
+  }
+  return x;
+}
+
+// Targets of a sample: a smooth function of the inputs, in rpm.
+double Target(const double* x) { return 1e4 * (x[0] - x[1]) + 500.0 * x[2]; }
+
+std::unique_ptr<fl::Engine> FuzzyliteEngine(const nf::FuzzySystem& model) {
+  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(nf::ModelToFll(model)));
+  std::string status;
+  if (!engine->isReady(&status)) std::fprintf(stderr, "fuzzylite engine not ready: %s\n", status.c_str());
+  return engine;
+}
+
+double FuzzyliteEvaluate(fl::Engine* engine, const double* x) {
+  for (int j = 0; j < 3; ++j) engine->getInputVariable(j)->setValue(x[j]);
+  engine->process();
+  return engine->getOutputVariable(0)->getValue();
+}
+
+// Nanoseconds per unit of work (point, epoch, ...) of each benchmark, for the summary.
+std::map<std::string, double>& Times() {
+  static std::map<std::string, double> times;
+  return times;
+}
+
+void Record(benchmark::State& state, const std::string& key, double units_per_iteration) {
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * units_per_iteration));
+  // Filled in by the reporter below (CPU time per iteration is known only after the run).
+  state.counters["units_per_iteration"] = units_per_iteration;
+  state.SetLabel(key);
+}
+
+void BM_NfdriveSinglePoint(benchmark::State& state) {
+  const nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kPoints, 2);
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(model.Evaluate(std::span<const double>(x.row(k).data(), 3)));
+    k = (k + 1) & (kPoints - 1);
+  }
+  Record(state, "nfdrive single", 1);
+}
+
+void BM_FuzzyliteSinglePoint(benchmark::State& state) {
+  const nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kPoints, 2);
+  auto engine = FuzzyliteEngine(model);
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(FuzzyliteEvaluate(engine.get(), x.row(k).data()));
+    k = (k + 1) & (kPoints - 1);
+  }
+  Record(state, "fuzzylite single", 1);
+}
+
+void BM_NfdriveBatch(benchmark::State& state) {
+  const nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kBatch, 3);
+  Eigen::VectorXd y(kBatch);
+  for (auto _ : state) {
+    model.EvaluateBatch(x, y);
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  Record(state, "nfdrive batch", kBatch);
+}
+
+void BM_FuzzyliteBatch(benchmark::State& state) {
+  const nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kBatch, 3);
+  auto engine = FuzzyliteEngine(model);
+  std::vector<double> y(kBatch);
+  for (auto _ : state) {
+    for (int k = 0; k < kBatch; ++k) y[k] = FuzzyliteEvaluate(engine.get(), x.row(k).data());
+    benchmark::DoNotOptimize(y.data());
+  }
+  Record(state, "fuzzylite batch", kBatch);
+}
+
+void BM_NfdriveGradientEpoch(benchmark::State& state) {
+  nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kEpochSamples, 4);
+  std::vector<double> target(kEpochSamples);
+  for (int k = 0; k < kEpochSamples; ++k) target[k] = Target(x.row(k).data());
+  for (auto _ : state) {
+    for (int k = 0; k < kEpochSamples; ++k) {
+      model.OnlineGradientStep(std::span<const double>(x.row(k).data(), 3), target[k], 0.8);
+    }
+    benchmark::DoNotOptimize(model.conclusions().data());
+  }
+  Record(state, "nfdrive epoch", 1);
+}
+
+// The same epoch with fuzzylite: evaluate, then omega_l += alpha e d_l / sum d on each rule's Constant.
+void BM_FuzzyliteGradientEpoch(benchmark::State& state) {
+  const nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kEpochSamples, 4);
+  auto engine = FuzzyliteEngine(model);
+  fl::RuleBlock* block = engine->getRuleBlock(0);
+  const int rules = static_cast<int>(block->numberOfRules());
+  std::vector<fl::Constant*> constants(rules);
+  for (int l = 0; l < rules; ++l) {
+    constants[l] = dynamic_cast<fl::Constant*>(engine->getOutputVariable(0)->getTerm(l));
+  }
+  for (auto _ : state) {
+    for (int k = 0; k < kEpochSamples; ++k) {
+      const double y = FuzzyliteEvaluate(engine.get(), x.row(k).data());
+      const double e = Target(x.row(k).data()) - y;
+      double sum = 0.0;
+      for (int l = 0; l < rules; ++l) sum += block->getRule(l)->getActivationDegree();
+      const double step = 0.8 * e / sum;
+      for (int l = 0; l < rules; ++l) {
+        constants[l]->setValue(constants[l]->getValue() + step * block->getRule(l)->getActivationDegree());
+      }
+    }
+  }
+  Record(state, "fuzzylite epoch", 1);
+}
+
+void BM_NfdriveEvaluateWithGradient(benchmark::State& state) {
+  const nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kPoints, 5);
+  nf::ModelGradient g;
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(model.EvaluateWithGradient(std::span<const double>(x.row(k).data(), 3), &g));
+    k = (k + 1) & (kPoints - 1);
+  }
+  Record(state, "nfdrive gradient", 1);
+}
+
+BENCHMARK(BM_NfdriveSinglePoint);
+BENCHMARK(BM_FuzzyliteSinglePoint)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NfdriveBatch)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FuzzyliteBatch)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_NfdriveGradientEpoch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FuzzyliteGradientEpoch)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_NfdriveEvaluateWithGradient)->Unit(benchmark::kMicrosecond);
+
+// Collects CPU nanoseconds per unit for the summary, and prints the usual table.
+class SummaryReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      const auto units = run.counters.find("units_per_iteration");
+      if (units == run.counters.end() || run.iterations == 0) continue;
+      const double ns = run.GetAdjustedCPUTime() * NanosPer(run.time_unit) / units->second.value;
+      Times()[run.report_label] = ns;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+
+ private:
+  static double NanosPer(benchmark::TimeUnit unit) {
+    switch (unit) {
+      case benchmark::kNanosecond: return 1.0;
+      case benchmark::kMicrosecond: return 1e3;
+      case benchmark::kMillisecond: return 1e6;
+      case benchmark::kSecond: return 1e9;
+    }
+    return 1.0;
+  }
+};
+
+const char* Verdict(bool met) { return met ? "met" : "MISSED"; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  SummaryReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  const auto& t = Times();
+  auto has = [&](const char* key) { return t.count(key) != 0; };
+  std::printf("\nchapter model, 7 x 11 x 7 = 539 Gaussian rules, CPU time per unit:\n");
+  if (has("nfdrive single") && has("fuzzylite single")) {
+    const double ours = t.at("nfdrive single"), theirs = t.at("fuzzylite single");
+    std::printf("  single point: nfdrive %.1f ns (target <= 40: %s), fuzzylite %.0f ns, ratio %.0fx (target >= 800x: %s)\n",
+                ours, Verdict(ours <= 40.0), theirs, theirs / ours, Verdict(theirs / ours >= 800.0));
+  }
+  if (has("nfdrive batch") && has("fuzzylite batch")) {
+    const double ours = t.at("nfdrive batch"), theirs = t.at("fuzzylite batch");
+    std::printf("  batch of %d: nfdrive %.1f ns per point (target <= 25: %s), fuzzylite %.0f ns, ratio %.0fx\n", kBatch,
+                ours, Verdict(ours <= 25.0), theirs, theirs / ours);
+  }
+  if (has("nfdrive epoch") && has("fuzzylite epoch")) {
+    const double ours = t.at("nfdrive epoch"), theirs = t.at("fuzzylite epoch");
+    std::printf("  gradient epoch (eq. 35) over %d samples: nfdrive %.2f ms (target <= 2.5: %s), fuzzylite %.0f ms, "
+                "ratio %.0fx\n",
+                kEpochSamples, ours * 1e-6, Verdict(ours * 1e-6 <= 2.5), theirs * 1e-6, theirs / ours);
+  }
+  if (has("nfdrive gradient")) {
+    std::printf("  Y and dY/d(every parameter) at one point: nfdrive %.0f ns\n", t.at("nfdrive gradient"));
+  }
+  return 0;
+}

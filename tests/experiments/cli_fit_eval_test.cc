@@ -1,0 +1,238 @@
+// The `nfdrive fit`, `nfdrive learners` and `nfdrive eval` commands through the binary: what they
+// print and write, lagged inputs and free runs, seeded splits, given universes, and bad input ->
+// exit status 2, "nfdrive: error: ..." naming what is wrong, and no file written.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "experiments/test_util.h"
+#include "nf/core/csv_table.h"
+#include "nf/core/model_io.h"
+#include "nf/identification/learner_registry.h"
+
+namespace nf {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::Slurp;
+using testing::TempDir;
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+Outcome Nfdrive(const TempDir& dir, const std::string& args) {
+  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " + args +
+                              " > '" + out + "' 2> '" + err + "'";
+  const int raw = std::system(command.c_str());
+  Outcome o;
+  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  o.out = Slurp(out);
+  o.err = Slurp(err);
+  fs::remove(out);
+  fs::remove(err);
+  return o;
+}
+
+// A static map y = sin(2a) + b^2 on [-1, 1] x [0, 1], `rows` random rows (columns t, a, b, y).
+std::string WriteStatic(const TempDir& dir, const std::string& name, int rows, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ua(-1.0, 1.0), ub(0.0, 1.0);
+  std::ostringstream csv;
+  csv << "t,a,b,y\n";
+  csv.precision(17);
+  for (int k = 0; k < rows; ++k) {
+    const double a = ua(rng), b = ub(rng);
+    csv << 0.01 * k << "," << a << "," << b << "," << std::sin(2.0 * a) + b * b << "\n";
+  }
+  return dir.Write(name, csv.str());
+}
+
+// A first-order time series y(k) = 0.6 y(k-1) + 0.5 tanh(u(k)), u random in [-1, 1].
+std::string WriteSeries(const TempDir& dir, const std::string& name, int rows) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> uu(-1.0, 1.0);
+  std::ostringstream csv;
+  csv << "u,y\n";
+  csv.precision(17);
+  double y = 0.0;
+  for (int k = 0; k < rows; ++k) {
+    const double u = uu(rng);
+    y = 0.6 * y + 0.5 * std::tanh(u);
+    csv << u << "," << y << "\n";
+  }
+  return dir.Write(name, csv.str());
+}
+
+const char* kFitStatic = "fit --data train.csv --test test.csv --inputs a,b --output y --mfs 5,4";
+
+TEST(CliFit, PrintsReportsAndMetricsAndEvalReproducesTheTestError) {
+  TempDir dir;
+  WriteStatic(dir, "train.csv", 400, 1);
+  WriteStatic(dir, "test.csv", 200, 2);
+  const Outcome fit =
+      Nfdrive(dir, std::string(kFitStatic) + " --learner cluster --learner gd --set gd.max_epochs=5 --out m.json");
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  EXPECT_THAT(fit.out, HasSubstr("cluster: CONVERGENCE"));
+  EXPECT_THAT(fit.out, HasSubstr("gd: NO_CONVERGENCE, 5 epochs"));
+  EXPECT_THAT(fit.out, HasSubstr("train: 400 samples, RMSE "));
+  EXPECT_THAT(fit.out, HasSubstr("test: 200 samples, RMSE "));
+  EXPECT_THAT(fit.out, HasSubstr("rules with almost no data"));
+  nlohmann::json extra;
+  const FuzzySystem model = LoadModel((dir / "m.json").string(), &extra);
+  EXPECT_EQ(model.num_rules(), 20);
+  EXPECT_EQ(model.input_names(), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(extra["diagnostics"]["coverage"]["rule_firing_sums"].size(), 20u);
+  EXPECT_EQ(extra["diagnostics"]["learners"].size(), 2u);
+
+  const Outcome eval = Nfdrive(dir, "eval --model m.json --data test.csv --out p.csv");
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  // The same RMSE, printed by both with the same format.
+  const auto rmse = [](const std::string& text, const std::string& key) {
+    const auto at = text.find(key);
+    return at == std::string::npos ? std::string() : text.substr(at + key.size(), text.find(',', at + key.size()) - at - key.size());
+  };
+  const std::string fit_rmse = rmse(fit.out.substr(fit.out.find("test: ")), "RMSE ");
+  ASSERT_FALSE(fit_rmse.empty()) << fit.out;
+  EXPECT_EQ(rmse(eval.out, "RMSE "), fit_rmse) << eval.out;
+  EXPECT_THAT(eval.out, HasSubstr("NRMSE"));
+  EXPECT_THAT(eval.out, HasSubstr("max error"));
+  const CsvTable p = CsvTable::Read((dir / "p.csv").string());
+  EXPECT_EQ(p.columns(), (std::vector<std::string>{"a", "b", "prediction"}));
+  ASSERT_EQ(p.num_rows(), 200);
+  const CsvTable test = CsvTable::Read((dir / "test.csv").string());
+  for (int r = 0; r < 200; r += 37) {
+    EXPECT_EQ(p.values()(r, 2), model.Evaluate(std::vector<double>{test.values()(r, 1), test.values()(r, 2)}));
+  }
+}
+
+TEST(CliFit, LearnersListsEveryRegisteredLearnerOnePerLine) {
+  TempDir dir;
+  const Outcome o = Nfdrive(dir, "learners");
+  ASSERT_EQ(o.status, 0) << o.err;
+  std::istringstream lines(o.out);
+  std::string line;
+  std::size_t i = 0;
+  const auto& table = AvailableLearners();
+  while (std::getline(lines, line)) {
+    ASSERT_LT(i, table.size()) << line;
+    EXPECT_EQ(line.rfind(table[i].name + " ", 0), 0u) << line;
+    EXPECT_THAT(line, HasSubstr(table[i].description));
+    ++i;
+  }
+  EXPECT_EQ(i, table.size());
+}
+
+TEST(CliFit, SplitByFractionIsSeededAndUniversesCanBeGiven) {
+  TempDir dir;
+  WriteStatic(dir, "all.csv", 300, 3);
+  const std::string fit = "fit --data all.csv --inputs a,b --output y --mfs 4,3 --learner cluster --train-fraction 0.7";
+  ASSERT_EQ(Nfdrive(dir, fit + " --seed 4 --out s4a.json").status, 0);
+  ASSERT_EQ(Nfdrive(dir, fit + " --seed 4 --out s4b.json").status, 0);
+  const Outcome other = Nfdrive(dir, fit + " --seed 5 --universe a=-2,2 --universe b=0,1.5 --out s5.json");
+  ASSERT_EQ(other.status, 0) << other.err;
+  EXPECT_THAT(other.out, HasSubstr("210 training samples, 90 test samples"));
+  EXPECT_TRUE(LoadModel((dir / "s4a.json").string()) == LoadModel((dir / "s4b.json").string()));
+  const FuzzySystem s5 = LoadModel((dir / "s5.json").string());
+  EXPECT_FALSE(LoadModel((dir / "s4a.json").string()).conclusions() == s5.conclusions());
+  EXPECT_EQ(s5.input(0).lo, -2.0);
+  EXPECT_EQ(s5.input(0).hi, 2.0);
+  EXPECT_EQ(s5.input(1).hi, 1.5);
+}
+
+TEST(CliFit, LaggedInputsAndFreeRunSimulation) {
+  TempDir dir;
+  WriteSeries(dir, "series.csv", 600);
+  const Outcome fit = Nfdrive(dir,
+                              "fit --data series.csv --inputs y@1,u --output y --mfs 7,7 --learner cluster "
+                              "--learner ls_conclusions --out ts.json");
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  EXPECT_THAT(fit.out, HasSubstr("599 training samples"));  // the first row lacks its lag
+  const FuzzySystem model = LoadModel((dir / "ts.json").string());
+  EXPECT_EQ(model.input_names(), (std::vector<std::string>{"y_lag1", "u"}));
+
+  ASSERT_EQ(Nfdrive(dir, "eval --model ts.json --data series.csv --out one.csv").status, 0);
+  const Outcome sim = Nfdrive(dir, "eval --model ts.json --data series.csv --simulate --out free.csv");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  EXPECT_THAT(sim.out, HasSubstr("free run"));
+  const CsvTable one = CsvTable::Read((dir / "one.csv").string()), free = CsvTable::Read((dir / "free.csv").string());
+  const CsvTable data = CsvTable::Read((dir / "series.csv").string());
+  ASSERT_EQ(free.num_rows(), 599);
+  EXPECT_EQ(free.columns(), (std::vector<std::string>{"y_lag1", "u", "prediction"}));
+  // One-step: the lag is the measurement. Free run: the first predicted row uses the measured history,
+  // every later row the model's own previous prediction.
+  for (int r = 0; r < 599; r += 50) {
+    EXPECT_EQ(one.values()(r, 0), data.values()(r, 1));
+    EXPECT_EQ(one.values()(r, 2), model.Evaluate(std::vector<double>{data.values()(r, 1), data.values()(r + 1, 0)}));
+  }
+  EXPECT_EQ(free.values()(0, 2), one.values()(0, 2));
+  for (int r = 1; r < 599; r += 41) {
+    EXPECT_EQ(free.values()(r, 2),
+              model.Evaluate(std::vector<double>{free.values()(r - 1, 2), data.values()(r + 1, 0)}));
+  }
+  EXPECT_NE(free.values()(598, 2), one.values()(598, 2));
+}
+
+struct BadCase {
+  std::string args, message1, message2;
+};
+
+TEST(CliFit, BadInputExitsWithStatusTwoNamingTheProblemAndWritesNothing) {
+  TempDir dir;
+  WriteStatic(dir, "train.csv", 100, 1);
+  WriteStatic(dir, "test.csv", 50, 2);
+  dir.Write("bad.json", "{\"format\": \"nfdrive-model\"");
+  std::string all_names;
+  for (const auto& e : AvailableLearners()) all_names += (all_names.empty() ? "" : ", ") + e.name;
+  const std::string fit = std::string(kFitStatic);
+  const std::vector<BadCase> cases = {
+      {fit + " --learner annealing --out m.json", "unknown learner", all_names},
+      {fit + " --learner gd --set gd.alpha --out m.json", "--set 'gd.alpha'", "LEARNER.OPTION=VALUE"},
+      {fit + " --learner gd --set rls.passes=2 --out m.json", "'rls' is not in the chain", "gd"},
+      {fit + " --learner gd --set gd.beta=1 --out m.json", "beta", "alpha"},
+      {fit + " --learner gd --set gd.alpha=-1 --out m.json", "alpha", "expected > 0"},
+      {"fit --data train.csv --inputs a,c --output y --mfs 5,4 --learner cluster --out m.json", "train.csv",
+       "no column 'c'"},
+      {"fit --data train.csv --inputs a,b --output z --mfs 5,4 --learner cluster --out m.json", "train.csv",
+       "no column 'z'"},
+      {"fit --data nothere.csv --inputs a,b --output y --mfs 5,4 --learner cluster --out m.json", "nothere.csv",
+       ""},
+      {fit.substr(0, fit.size() - 3) + "5 --learner cluster --out m.json", "--mfs '5'", "one count per input"},
+      {fit.substr(0, fit.size() - 3) + "5,x --learner cluster --out m.json", "'x'", "not a number"},
+      {fit + " --learner cluster --width 0 --out m.json", "--width", "> 0"},
+      {fit + " --learner cluster --universe q=0,1 --out m.json", "'q'", "--inputs"},
+      {fit + " --learner cluster --train-fraction 0.5 --out m.json", "--train-fraction", "--test"},
+      {"eval --model nothere.json --data test.csv --out p.csv", "nothere.json", ""},
+      {"eval --model bad.json --data test.csv --out p.csv", "bad.json", ""},
+  };
+  for (const auto& c : cases) {
+    const Outcome o = Nfdrive(dir, c.args);
+    EXPECT_EQ(o.status, 2) << c.args << "\n" << o.out << o.err;
+    EXPECT_THAT(o.err, HasSubstr("nfdrive: error: ")) << c.args;
+    EXPECT_THAT(o.err, HasSubstr(c.message1)) << c.args;
+    EXPECT_THAT(o.err, HasSubstr(c.message2)) << c.args;
+    EXPECT_FALSE(fs::exists(dir / "m.json")) << c.args;
+    EXPECT_FALSE(fs::exists(dir / "p.csv")) << c.args;
+  }
+  // A model whose input is missing from the table: eval names the table and the column.
+  ASSERT_EQ(Nfdrive(dir, fit + " --learner cluster --out m.json").status, 0);
+  dir.Write("other.csv", "a,q\n0.1,0.2\n");
+  const Outcome o = Nfdrive(dir, "eval --model m.json --data other.csv --out p.csv");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, HasSubstr("other.csv"));
+  EXPECT_THAT(o.err, HasSubstr("'b'"));
+  EXPECT_FALSE(fs::exists(dir / "p.csv"));
+}
+
+}  // namespace
+}  // namespace nf

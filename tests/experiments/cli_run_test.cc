@@ -1,0 +1,171 @@
+// The `nfdrive` binary itself: help texts, and bad configs for `run`, `reproduce` and `compare` -> exit
+// status 2, "nfdrive: error: ..." naming the file, line and key, and nothing written.
+#include <sys/wait.h>
+
+#include <cstdlib>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "experiments/test_util.h"
+
+namespace nf {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+using testing::Slurp;
+using testing::TempDir;
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs `nfdrive ARGS` (ARGS already shell-quoted) with stdout and stderr captured in `dir`.
+Outcome Nfdrive(const TempDir& dir, const std::string& args) {
+  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+  const std::string command =
+      "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " + args + " > '" + out +
+      "' 2> '" + err + "'";
+  const int raw = std::system(command.c_str());
+  Outcome o;
+  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  o.out = Slurp(out);
+  o.err = Slurp(err);
+  fs::remove(out);
+  fs::remove(err);
+  return o;
+}
+
+// Everything in `dir` except the configs the test wrote.
+std::vector<std::string> Written(const TempDir& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir.path())) {
+    if (e.path().extension() != ".yaml") names.push_back(e.path().filename().string());
+  }
+  return names;
+}
+
+// A short open-loop config of the real rig (the binary has only the built-in kinds); `extra` is
+// appended as line 8 on.
+std::string ShortConfig(const std::string& extra) {
+  return "kind: open_loop\nfigure: fig09\nseed: 1\nduration: 1.0\n"
+         "plant: {model: electro_hydraulic, initial_position: 0.1}\n"
+         "profile: {type: sine, offset: 0.0, amplitude: 2000.0, frequency: 0.5}\n"
+         "saturation_rpm: 3000.0\n" +
+         extra;
+}
+
+TEST(Cli, HelpListsEverySubcommand) {
+  TempDir dir;
+  const Outcome o = Nfdrive(dir, "--help");
+  EXPECT_EQ(o.status, 0) << o.err;
+  for (const char* sub : {"reproduce", "run", "compare", "fit", "learners", "eval", "export", "import"}) {
+    EXPECT_THAT(o.out, HasSubstr(sub)) << sub;
+  }
+  EXPECT_EQ(Nfdrive(dir, "").status, 106);  // CLI11: a subcommand is required
+}
+
+TEST(Cli, EverySubcommandHasHelp) {
+  TempDir dir;
+  const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
+      {"run", {"--out", "--seed", "--set", "--no-figures"}},
+      {"reproduce", {"--out", "--only", "--jobs", "--configs"}},
+      {"compare", {"--out", "--jobs", "--no-plots"}},
+      {"fit", {}}, {"learners", {}}, {"eval", {}}, {"export", {}}, {"import", {}}};
+  for (const auto& [sub, options] : expected) {
+    SCOPED_TRACE(sub);
+    const Outcome o = Nfdrive(dir, sub + " --help");
+    EXPECT_EQ(o.status, 0) << o.err;
+    EXPECT_THAT(o.out, HasSubstr(sub));
+    for (const auto& option : options) EXPECT_THAT(o.out, HasSubstr(option));
+  }
+  EXPECT_TRUE(Written(dir).empty());
+}
+
+TEST(Cli, UnknownKeyExitsTwoNamingFileLineAndKeyAndWritesNothing) {
+  TempDir dir;
+  dir.Write("typo.yaml", ShortConfig("duraton: 3\n"));
+  const Outcome o = Nfdrive(dir, "run typo.yaml --out out --no-figures");
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("nfdrive: error: "));
+  EXPECT_THAT(o.err, HasSubstr("typo.yaml:8"));
+  EXPECT_THAT(o.err, HasSubstr("'duraton'"));
+  EXPECT_THAT(o.err, HasSubstr("unknown key"));
+  EXPECT_TRUE(Written(dir).empty()) << ::testing::PrintToString(Written(dir));
+}
+
+TEST(Cli, BadValueExitsTwoNamingFileLineKeyAndValue) {
+  TempDir dir;
+  dir.Write("bad.yaml", ShortConfig("").replace(ShortConfig("").find("duration: 1.0"), 13, "duration: fast"));
+  const Outcome o = Nfdrive(dir, "run bad.yaml --out out --no-figures");
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("bad.yaml:4"));
+  EXPECT_THAT(o.err, HasSubstr("'duration'"));
+  EXPECT_THAT(o.err, HasSubstr("fast"));
+  EXPECT_TRUE(Written(dir).empty());
+  // A bad --set value: the override is named.
+  dir.Write("good.yaml", ShortConfig(""));
+  const Outcome s = Nfdrive(dir, "run good.yaml --out out --no-figures --set duration=-1");
+  EXPECT_EQ(s.status, 2) << s.err;
+  EXPECT_THAT(s.err, HasSubstr("duration"));
+  EXPECT_TRUE(Written(dir).empty());
+}
+
+TEST(Cli, MissingFilesExitTwo) {
+  TempDir dir;
+  for (const std::string args : {"run missing.yaml --out out", "compare missing.yaml --out out",
+                                 "reproduce --configs no-such-folder --out out"}) {
+    SCOPED_TRACE(args);
+    const Outcome o = Nfdrive(dir, args);
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_THAT(o.err, HasSubstr("nfdrive: error: "));
+    EXPECT_THAT(o.err, ::testing::AnyOf(HasSubstr("missing.yaml"), HasSubstr("no-such-folder")));
+  }
+  EXPECT_TRUE(Written(dir).empty());
+}
+
+TEST(Cli, RunWritesTheFolderWithSetAndSeed) {
+  TempDir dir;
+  dir.Write("good.yaml", ShortConfig(""));
+  const Outcome o = Nfdrive(dir, "run good.yaml --out out --no-figures --seed 9 --set duration=0.8");
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("nfdrive run: good.yaml -> out"));
+  const auto manifest = nlohmann::json::parse(Slurp(dir / "out" / "manifest.json"));
+  EXPECT_EQ(manifest["seed"], 9);
+  EXPECT_EQ(manifest["overrides"][0], "duration=0.8");
+  EXPECT_DOUBLE_EQ(manifest["resolved_config"]["duration"].get<double>(), 0.8);
+  EXPECT_THAT(Slurp(dir / "out" / "resolved_config.yaml"), HasSubstr("duration: 0.8"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "trace.csv"));
+  // The same config and seed again: byte-identical data and metrics.
+  ASSERT_EQ(Nfdrive(dir, "run good.yaml --out again --no-figures --seed 9 --set duration=0.8").status, 0);
+  EXPECT_EQ(Slurp(dir / "out" / "metrics.json"), Slurp(dir / "again" / "metrics.json"));
+  EXPECT_EQ(Slurp(dir / "out" / "trace.csv"), Slurp(dir / "again" / "trace.csv"));
+  EXPECT_THAT(Written(dir), Not(::testing::Contains(HasSubstr(".partial-"))));
+}
+
+TEST(Cli, WithoutMatplotlibRunsSucceedAndSaySoClearly) {
+  TempDir dir;
+  dir.Write("paper/fig09_short.yaml", ShortConfig(""));
+  // The child inherits the variable (the test process renders nothing itself).
+  setenv("NFDRIVE_PYTHON", "/nonexistent/python3", 1);
+  const Outcome run = Nfdrive(dir, "run paper/fig09_short.yaml --out out");
+  const Outcome reproduce = Nfdrive(dir, "reproduce --configs paper --out repro --quiet");
+  unsetenv("NFDRIVE_PYTHON");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("figures: not rendered: no Python interpreter with matplotlib and pandas "
+                                 "(tried /nonexistent/python3); install the Debian packages "
+                                 "python3-matplotlib python3-pandas"));
+  const auto manifest = nlohmann::json::parse(Slurp(dir / "out" / "manifest.json"));
+  EXPECT_FALSE(manifest["figures"]["rendered"].get<bool>());
+  EXPECT_FALSE(fs::exists(dir / "out" / "fig09.png"));
+  ASSERT_EQ(reproduce.status, 0) << reproduce.err;
+  EXPECT_THAT(Slurp(dir / "repro" / "report.md"), HasSubstr("- Figures: NOT rendered — no Python interpreter"));
+  EXPECT_THAT(reproduce.out, HasSubstr("figures: no Python interpreter"));
+}
+
+}  // namespace
+}  // namespace nf

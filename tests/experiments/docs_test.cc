@@ -1,0 +1,78 @@
+// The docs cannot go stale: experiments/README.md names every paper and compare config (and only configs
+// that exist), and README.md names every subcommand of `nfdrive --help`.
+#include <cstdlib>
+#include <regex>
+#include <set>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "experiments/test_util.h"
+
+namespace nf {
+namespace {
+
+using testing::Slurp;
+using testing::TempDir;
+namespace fs = std::filesystem;
+
+const fs::path kSource = NFDRIVE_SOURCE_DIR;
+
+std::vector<std::string> ConfigsIn(const std::string& folder) {
+  std::vector<std::string> out;
+  const fs::path dir = kSource / "experiments" / "configs" / folder;
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".yaml" && !name.starts_with("_")) out.push_back("configs/" + folder + "/" + name);
+  }
+  return out;
+}
+
+TEST(Docs, ExperimentsReadmeNamesEveryConfigAndOnlyExistingOnes) {
+  const std::string readme = Slurp(kSource / "experiments" / "README.md");
+  ASSERT_FALSE(readme.empty());
+  int count = 0;
+  for (const char* folder : {"paper", "compare"}) {
+    for (const auto& config : ConfigsIn(folder)) {
+      ++count;
+      EXPECT_NE(readme.find("`" + config + "`"), std::string::npos) << config << " is not in experiments/README.md";
+    }
+  }
+  EXPECT_GE(count, 5);
+  const std::regex named(R"(`configs/(paper|compare)/([a-z0-9_]+\.yaml)`)");
+  std::set<std::string> seen;
+  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), named); it != std::sregex_iterator(); ++it) {
+    seen.insert((*it)[0].str());
+    const fs::path path = kSource / "experiments" / "configs" / (*it)[1].str() / (*it)[2].str();
+    EXPECT_TRUE(fs::is_regular_file(path)) << "experiments/README.md names " << path.string()
+                                           << ", which does not exist";
+  }
+  EXPECT_GE(seen.size(), 12u);  // figures 8, 9, 10, 11, 13, 14, 15, 17, 18, 20, 21, generalisation
+}
+
+TEST(Docs, ReadmeNamesEverySubcommand) {
+  TempDir dir;
+  const std::string out = (dir / "help.txt").string();
+  ASSERT_EQ(std::system(("'" + std::string(NFDRIVE_BINARY) + "' --help > '" + out + "' 2>&1").c_str()), 0);
+  const std::string help = Slurp(out);
+  const std::string readme = Slurp(kSource / "README.md");
+  // CLI11 lists subcommands under "Subcommands:", one per line, name first.
+  const auto start = help.find("Subcommands:");
+  ASSERT_NE(start, std::string::npos) << help;
+  std::stringstream lines(help.substr(start));
+  std::string line;
+  std::getline(lines, line);
+  int count = 0;
+  while (std::getline(lines, line)) {
+    std::stringstream words(line);
+    std::string name;
+    if (!(words >> name)) continue;
+    ++count;
+    EXPECT_NE(readme.find("nfdrive " + name), std::string::npos) << "README.md does not mention nfdrive " << name;
+  }
+  EXPECT_GE(count, 8);
+}
+
+}  // namespace
+}  // namespace nf
