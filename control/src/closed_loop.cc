@@ -274,8 +274,14 @@ FrequencyResponse MeasureFrequencyResponse(const ClosedLoopConfig& loop, const C
     response.frequencies.push_back(f);
     response.ratios.push_back(AmplitudeRatio(trace.t, trace.y_ref, trace.y, f, options.settle));
   }
-  NF_THROW_UNLESS(response.ratios[0] > 0.0,
-                  "MeasureFrequencyResponse(): no response at " << options.frequencies[0] << " Hz");
+  // Below this the piston hardly leaves the dead zone at the lowest frequency and the normalisation (hence
+  // the bandwidth) would be meaningless.
+  constexpr double kMinLowFrequencyRatio = 0.2;
+  NF_THROW_UNLESS(response.ratios[0] >= kMinLowFrequencyRatio,
+                  "MeasureFrequencyResponse(): amplitude ratio "
+                      << response.ratios[0] << " at " << options.frequencies[0] << " Hz, expected >= "
+                      << kMinLowFrequencyRatio << ": with amplitude = " << options.amplitude
+                      << " m the piston hardly leaves the dead zone; use a larger amplitude");
   response.bandwidth_hz = BandwidthFromResponse(response.frequencies, response.ratios);
   return response;
 }

@@ -80,8 +80,23 @@ FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& 
     fused_alpha_ = gd->options().alpha;
     mu_offset_[0] = 0;
     for (int j = 0; j < 3; ++j) mu_offset_[j + 1] = mu_offset_[j] + initial_model_.input(j).size();
-    mu_prev_.assign(mu_offset_[3], 0.0);
     mu_cur_.assign(mu_offset_[3], 0.0);
+    phi_prev_.setZero(initial_model_.num_rules());
+    phi_cur_.setZero(initial_model_.num_rules());
+    for (int j = 0; j < 3; ++j) {
+      const Partition& p = initial_model_.input(j);
+      UniformGaussian& u = uniform_[j];
+      u.enabled = p.size() >= 2 && p.IsUniformGrid() && p.sets[0].shape == MembershipShape::kGaussian;
+      if (!u.enabled) continue;
+      u.b0 = p.sets[0].center;
+      u.inv_c = 1.0 / p.sets[0].width;
+      u.delta = (p.sets[1].center - p.sets[0].center) * u.inv_c;
+      // Relative to the nearest centre k, the step from k + s to k + s + 1 (s >= 0) multiplies by
+      // e exp(-delta^2 (s + 1/2)) and the step from k - s to k - s - 1 by exp(-delta^2 (s + 1/2)) / e.
+      u.q_up.resize(p.size());
+      u.q_down.resize(p.size());
+      for (int i = 0; i < p.size(); ++i) u.q_up[i] = u.q_down[i] = std::exp(-u.delta * u.delta * (i + 0.5));
+    }
   }
   Reset();
 }
@@ -116,7 +131,22 @@ bool FeedbackErrorLearningController::Memberships(const double* x, double* mu) c
     const double xc = std::clamp(x[j], p.lo, p.hi);
     double* m = mu + mu_offset_[j];
     double sum = 0.0;
-    for (int i = 0; i < p.size(); ++i) sum += m[i] = p.sets[i].Value(xc);
+    const UniformGaussian& u = uniform_[j];
+    if (u.enabled) {
+      // mu_i = h_i exp(-0.5 (z - i delta)^2), z = (x - b_0) / c: from the nearest centre k outwards with
+      // mu_{i+1} / mu_i = e q_up[i] and mu_{i-1} / mu_i = q_down[i] / e, e = exp(delta z) (2 exp calls).
+      const int n = p.size();
+      const double z = (xc - u.b0) * u.inv_c;
+      const int k = std::clamp(static_cast<int>(std::lround(z / u.delta)), 0, n - 1);
+      const double dz = z - k * u.delta;
+      const double e = std::exp(u.delta * dz), inv_e = 1.0 / e;
+      m[k] = std::exp(-0.5 * dz * dz);
+      for (int i = k; i + 1 < n; ++i) m[i + 1] = m[i] * e * u.q_up[i - k];
+      for (int i = k; i > 0; --i) m[i - 1] = m[i] * inv_e * u.q_down[k - i];
+      for (int i = 0; i < n; ++i) sum += m[i] *= p.sets[i].height;
+    } else {
+      for (int i = 0; i < p.size(); ++i) sum += m[i] = p.sets[i].Value(xc);
+    }
     if (!(sum > 1e-300) || !std::isfinite(sum)) return false;
     const double inv = 1.0 / sum;
     for (int i = 0; i < p.size(); ++i) m[i] *= inv;
@@ -126,14 +156,19 @@ bool FeedbackErrorLearningController::Memberships(const double* x, double* mu) c
 
 double FeedbackErrorLearningController::FusedStep(bool update, double step, double t) {
   Eigen::VectorXd& w = model_.mutable_conclusions();
+  // The current point's normalised basis, flat: phi_l = c0[i0] c1[i1] c2[i2], rule l = (i0 n1 + i1) n2 + i2.
   const int n0 = mu_offset_[1] - mu_offset_[0], n1 = mu_offset_[2] - mu_offset_[1];
   const int n2 = mu_offset_[3] - mu_offset_[2];
-  const double* p0 = mu_prev_.data();
-  const double* p1 = p0 + mu_offset_[1];
-  const double* p2 = p0 + mu_offset_[2];
   const double* c0 = mu_cur_.data();
   const double* c1 = c0 + mu_offset_[1];
   const double* c2 = c0 + mu_offset_[2];
+  double* phi = phi_cur_.data();
+  for (int i0 = 0; i0 < n0; ++i0) {
+    for (int i1 = 0; i1 < n1; ++i1, phi += n2) {
+      const double b = c0[i0] * c1[i1];
+      for (int i2 = 0; i2 < n2; ++i2) phi[i2] = b * c2[i2];
+    }
+  }
   if (update) {
     const double limit = options_.max_abs_conclusion_rpm;
     if (!std::isfinite(step)) {
@@ -144,20 +179,8 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
       update = false;
     } else if (max_abs_bound_ + std::abs(step) > limit) {
       // Check the candidate conclusions exactly before applying them.
-      double worst = 0.0;
-      int worst_rule = 0;
-      for (int i0 = 0, l = 0; i0 < n0; ++i0) {
-        for (int i1 = 0; i1 < n1; ++i1) {
-          const double a = step * p0[i0] * p1[i1];
-          for (int i2 = 0; i2 < n2; ++i2, ++l) {
-            const double c = std::abs(w[l] + a * p2[i2]);
-            if (!(c <= worst)) {
-              worst = c;
-              worst_rule = l;
-            }
-          }
-        }
-      }
+      Eigen::Index worst_rule = 0;
+      const double worst = (w + step * phi_prev_).cwiseAbs().maxCoeff(&worst_rule);
       if (!(worst <= limit)) {
         std::ostringstream os;
         os << "conclusion omega_" << worst_rule << " would reach |omega_" << worst_rule << "| = " << worst
@@ -171,33 +194,11 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
       max_abs_bound_ += std::abs(step);
     }
   }
-  double y = 0.0;
   if (update) {
-    for (int i0 = 0, l = 0; i0 < n0; ++i0) {
-      for (int i1 = 0; i1 < n1; ++i1) {
-        const double a = step * p0[i0] * p1[i1];
-        const double b = c0[i0] * c1[i1];
-        double acc = 0.0;
-        for (int i2 = 0; i2 < n2; ++i2, ++l) {
-          const double v = w[l] + a * p2[i2];
-          w[l] = v;
-          acc += c2[i2] * v;
-        }
-        y += b * acc;
-      }
-    }
+    w.noalias() += step * phi_prev_;  // eq. (37) with the anterior activation
     ++status_.updates;
-  } else {
-    for (int i0 = 0, l = 0; i0 < n0; ++i0) {
-      for (int i1 = 0; i1 < n1; ++i1) {
-        const double b = c0[i0] * c1[i1];
-        double acc = 0.0;
-        for (int i2 = 0; i2 < n2; ++i2, ++l) acc += c2[i2] * w[l];
-        y += b * acc;
-      }
-    }
   }
-  return y;
+  return phi_cur_.dot(w);
 }
 
 void FeedbackErrorLearningController::Trip(double t, const std::string& what, bool restore_snapshot) {
@@ -282,7 +283,7 @@ ControllerOutput FeedbackErrorLearningController::Step(const ControllerInput& in
       }
       out.omega_comp = model_.Evaluate(std::span<const double>(x, 3));
     }
-    mu_prev_.swap(mu_cur_);
+    phi_prev_.swap(phi_cur_);
     mu_prev_valid_ = cur_valid;
   } else if (status_.learning_enabled && previous && have_prev_) {
     if (options_.freeze_when_saturated && prev_saturated_) {

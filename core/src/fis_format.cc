@@ -23,9 +23,12 @@ using internal::Trim;
 
 const char* AndMethodName(TNorm t) {
   switch (t) {
-    case TNorm::kProduct: return "prod";
-    case TNorm::kMinimum: return "min";
-    case TNorm::kBoundedDifference: return "bounded_difference";
+    case TNorm::kProduct:
+      return "prod";
+    case TNorm::kMinimum:
+      return "min";
+    case TNorm::kBoundedDifference:
+      return "bounded_difference";
   }
   return "prod";
 }
@@ -109,24 +112,39 @@ class FisParser {
     const std::string key(Trim(line.substr(0, eq)));
     const std::string value(Trim(line.substr(eq + 1)));
     switch (section_) {
-      case Section::kNone: Fail("'" + key + "' before any section, expected [System] first");
+      case Section::kNone:
+        Fail("'" + key + "' before any section, expected [System] first");
       case Section::kSystem: {
-        static const char* const kKeys[] = {"Name",     "Type",      "Version",   "NumInputs",
-                                            "NumOutputs", "NumRules", "AndMethod", "OrMethod",
-                                            "ImpMethod", "AggMethod", "DefuzzMethod"};
+        static const char* const kKeys[] = {"Name",
+                                            "Type",
+                                            "Version",
+                                            "NumInputs",
+                                            "NumOutputs",
+                                            "NumRules",
+                                            "AndMethod",
+                                            "OrMethod",
+                                            "ImpMethod",
+                                            "AggMethod",
+                                            "DefuzzMethod"};
         bool known = false;
         for (const char* k : kKeys) known = known || key == k;
         if (!known) {
-          Fail("unknown key '" + key + "' in [System], expected Name, Type, Version, NumInputs, NumOutputs, "
+          Fail("unknown key '" + key +
+               "' in [System], expected Name, Type, Version, NumInputs, NumOutputs, "
                "NumRules, AndMethod, OrMethod, ImpMethod, AggMethod or DefuzzMethod");
         }
         if (system_.count(key) != 0) Fail("'" + key + "' repeats in [System]");
         system_[key] = {value, line_};
         return;
       }
-      case Section::kInput: InputKey(key, value); return;
-      case Section::kOutput: OutputKey(key, value); return;
-      case Section::kRules: return;
+      case Section::kInput:
+        InputKey(key, value);
+        return;
+      case Section::kOutput:
+        OutputKey(key, value);
+        return;
+      case Section::kRules:
+        return;
     }
   }
 
@@ -136,8 +154,8 @@ class FisParser {
       if (w.size() > 2 && w.rfind("MF", 0) == 0) {
         double k = 0.0;
         ImportedInput& in = model_.inputs.back();
-        if (ParseDouble(std::string_view(w).substr(2), &k) && k >= 1 && k <= static_cast<double>(in.terms.size()) &&
-            k == std::floor(k)) {
+        if (ParseDouble(std::string_view(w).substr(2), &k) && k >= 1 &&
+            k <= static_cast<double>(in.terms.size()) && k == std::floor(k)) {
           internal::ApplyTriangleNote(comment, &in.terms[static_cast<int>(k) - 1].function);
         }
         return;
@@ -192,7 +210,8 @@ class FisParser {
 
   int MfIndex(const std::string& key) const {
     double k = 0.0;
-    if (key.size() < 3 || !ParseDouble(std::string_view(key).substr(2), &k) || k != std::floor(k) || k < 1) return 0;
+    if (key.size() < 3 || !ParseDouble(std::string_view(key).substr(2), &k) || k != std::floor(k) || k < 1)
+      return 0;
     return static_cast<int>(k);
   }
 
@@ -211,7 +230,8 @@ class FisParser {
     } else if (key.rfind("MF", 0) == 0 && MfIndex(key) > 0) {
       const int k = MfIndex(key);
       if (k != static_cast<int>(in.terms.size()) + 1) {
-        Fail(key + " in " + where + ", expected MF" + std::to_string(in.terms.size() + 1) + " (MFs in order)");
+        Fail(key + " in " + where + ", expected MF" + std::to_string(in.terms.size() + 1) +
+             " (MFs in order)");
       }
       std::string type;
       std::vector<double> p;
@@ -221,8 +241,9 @@ class FisParser {
       const std::string what = key + " '" + t.name + "' of " + where;
       if (type == "gaussmf") {
         if (p.size() != 2 && p.size() != 3) {
-          Fail(what + ": gaussmf with " + std::to_string(p.size()) + " parameters, expected [sigma c] or "
-                                                                       "[sigma c height]");
+          Fail(what + ": gaussmf with " + std::to_string(p.size()) +
+               " parameters, expected [sigma c] or "
+               "[sigma c height]");
         }
         t.function.shape = MembershipShape::kGaussian;
         t.function.width = p[0];
@@ -231,7 +252,8 @@ class FisParser {
         t.function.height = p.size() == 3 ? p[2] : 1.0;
       } else if (type == "trimf") {
         if (p.size() != 3 && p.size() != 4) {
-          Fail(what + ": trimf with " + std::to_string(p.size()) + " parameters, expected [a b c] or [a b c height]");
+          Fail(what + ": trimf with " + std::to_string(p.size()) +
+               " parameters, expected [a b c] or [a b c height]");
         }
         if (!(p[0] < p[1] && p[1] < p[2])) {
           Fail(what + ": trimf [" + FormatDouble(p[0]) + " " + FormatDouble(p[1]) + " " + FormatDouble(p[2]) +
@@ -261,7 +283,8 @@ class FisParser {
       output_mfs_ = {value, line_};
     } else if (key.rfind("MF", 0) == 0 && MfIndex(key) > 0) {
       if (MfIndex(key) != static_cast<int>(model_.output_values.size()) + 1) {
-        Fail(key + " in [Output1], expected MF" + std::to_string(model_.output_values.size() + 1) + " (MFs in order)");
+        Fail(key + " in [Output1], expected MF" + std::to_string(model_.output_values.size() + 1) +
+             " (MFs in order)");
       }
       std::string name, type;
       std::vector<double> p;
@@ -269,7 +292,8 @@ class FisParser {
       const std::string what = key + " '" + name + "' of the output";
       double constant = 0.0;
       if (type == "constant") {
-        if (p.size() != 1) Fail(what + ": constant with " + std::to_string(p.size()) + " parameters, expected [value]");
+        if (p.size() != 1)
+          Fail(what + ": constant with " + std::to_string(p.size()) + " parameters, expected [value]");
         constant = p[0];
       } else if (type == "linear") {
         if (p.size() != model_.inputs.size() + 1) {
@@ -278,7 +302,8 @@ class FisParser {
         }
         for (std::size_t j = 0; j + 1 < p.size(); ++j) {
           if (p[j] != 0.0) {
-            Fail(what + ": linear with coefficient " + FormatDouble(p[j]) + " for input " + std::to_string(j + 1) +
+            Fail(what + ": linear with coefficient " + FormatDouble(p[j]) + " for input " +
+                 std::to_string(j + 1) +
                  ", expected 0 (nfdrive reads zero-order Sugeno systems: constant conclusions)");
           }
         }
@@ -301,8 +326,8 @@ class FisParser {
     const std::vector<std::string> left = SplitWords(std::string_view(text).substr(0, comma));
     const std::vector<std::string> right = SplitWords(std::string_view(text).substr(comma + 1), "():");
     const std::size_t open = text.find('('), close = text.find(')'), colon = text.find(':');
-    if (right.size() != 3 || open == std::string::npos || close == std::string::npos || colon == std::string::npos ||
-        !(open < close && close < colon)) {
+    if (right.size() != 3 || open == std::string::npos || close == std::string::npos ||
+        colon == std::string::npos || !(open < close && close < colon)) {
       Fail("rule '" + text + "': " + expected + " (nfdrive reads one output)");
     }
     const int m = static_cast<int>(model_.inputs.size());
@@ -319,8 +344,9 @@ class FisParser {
         Fail("rule '" + text + "' does not use input " + std::to_string(j + 1) +
              " (index 0), expected every input in every rule (nfdrive models are complete grids)");
       }
-      if (k < 0) Fail("rule '" + text + "': negated MF " + left[j] + " (NOT) of input " + std::to_string(j + 1) +
-                      ", expected 1.." + std::to_string(n));
+      if (k < 0)
+        Fail("rule '" + text + "': negated MF " + left[j] + " (NOT) of input " + std::to_string(j + 1) +
+             ", expected 1.." + std::to_string(n));
       if (k > n) {
         Fail("rule '" + text + "': MF " + left[j] + " of input " + std::to_string(j + 1) + ", expected 1.." +
              std::to_string(n));
@@ -354,7 +380,8 @@ class FisParser {
     if (system_line_ == 0) Fail("no [System] section");
     const Entry& type = System("Type");
     if (Quoted("Type", type.value) != "sugeno") {
-      Fail(type.line, "Type=" + type.value + ", expected Type='sugeno' (zero-order Sugeno, constant outputs)");
+      Fail(type.line,
+           "Type=" + type.value + ", expected Type='sugeno' (zero-order Sugeno, constant outputs)");
     }
     const Entry& defuzz = System("DefuzzMethod");
     if (Quoted("DefuzzMethod", defuzz.value) != "wtaver") {
@@ -363,8 +390,9 @@ class FisParser {
     const int m = static_cast<int>(model_.inputs.size());
     const Entry& num_inputs = System("NumInputs");
     if (Integer(num_inputs.value, "NumInputs", num_inputs.line) != m) {
-      Fail(num_inputs.line, "NumInputs=" + num_inputs.value + " but the file has " + std::to_string(m) +
-                                " [Input] sections, expected them to agree");
+      Fail(num_inputs.line,
+           "NumInputs=" + num_inputs.value + " but the file has " + std::to_string(m) +
+               " [Input] sections, expected them to agree");
     }
     const Entry& num_outputs = System("NumOutputs");
     if (Integer(num_outputs.value, "NumOutputs", num_outputs.line) != 1) {
@@ -382,7 +410,8 @@ class FisParser {
     } else if (m == 1) {
       model_.t_norm = TNorm::kProduct;
     } else {
-      Fail(and_method.line, "AndMethod=" + and_method.value + ", expected 'prod', 'min' or 'bounded_difference'");
+      Fail(and_method.line,
+           "AndMethod=" + and_method.value + ", expected 'prod', 'min' or 'bounded_difference'");
     }
     for (int j = 0; j < m; ++j) {
       const ImportedInput& in = model_.inputs[j];
@@ -393,21 +422,25 @@ class FisParser {
       const Entry& mfs = declared_mfs_[j];
       if (mfs.line == 0) Fail(in.line, "[Input" + std::to_string(j + 1) + "] has no NumMFs");
       if (Integer(mfs.value, "NumMFs", mfs.line) != static_cast<int>(in.terms.size())) {
-        Fail(mfs.line, "NumMFs=" + mfs.value + " but input '" + in.name + "' has " + std::to_string(in.terms.size()) +
-                           " MFs, expected them to agree");
+        Fail(mfs.line,
+             "NumMFs=" + mfs.value + " but input '" + in.name + "' has " + std::to_string(in.terms.size()) +
+                 " MFs, expected them to agree");
       }
     }
     if (model_.output_name.empty()) Fail(output_line_, "[Output1] has no Name");
     if (output_mfs_.line == 0) Fail(output_line_, "[Output1] has no NumMFs");
-    if (Integer(output_mfs_.value, "NumMFs", output_mfs_.line) != static_cast<int>(model_.output_values.size())) {
-      Fail(output_mfs_.line, "NumMFs=" + output_mfs_.value + " but the output has " +
-                                 std::to_string(model_.output_values.size()) + " MFs, expected them to agree");
+    if (Integer(output_mfs_.value, "NumMFs", output_mfs_.line) !=
+        static_cast<int>(model_.output_values.size())) {
+      Fail(output_mfs_.line,
+           "NumMFs=" + output_mfs_.value + " but the output has " +
+               std::to_string(model_.output_values.size()) + " MFs, expected them to agree");
     }
     if (rules_line_ == 0) Fail("no [Rules] section");
     const Entry& num_rules = System("NumRules");
     if (Integer(num_rules.value, "NumRules", num_rules.line) != static_cast<int>(model_.rules.size())) {
-      Fail(num_rules.line, "NumRules=" + num_rules.value + " but [Rules] has " + std::to_string(model_.rules.size()) +
-                               " rules, expected them to agree");
+      Fail(num_rules.line,
+           "NumRules=" + num_rules.value + " but [Rules] has " + std::to_string(model_.rules.size()) +
+               " rules, expected them to agree");
     }
   }
 
@@ -458,7 +491,8 @@ std::string ModelToFis(const FuzzySystem& model) {
       }
       if (f.height != 1.0) os << " " << FormatDouble(f.height);
       os << "]\n";
-      if (internal::TriangleNeedsNote(f)) os << "% nfdrive: MF" << i + 1 << " " << internal::TriangleNote(f).substr(9) << "\n";
+      if (internal::TriangleNeedsNote(f))
+        os << "% nfdrive: MF" << i + 1 << " " << internal::TriangleNote(f).substr(9) << "\n";
     }
   }
   const Eigen::VectorXd& w = model.conclusions();
@@ -482,9 +516,13 @@ std::string ModelToFis(const FuzzySystem& model) {
   return os.str();
 }
 
-void ExportFis(const FuzzySystem& model, const std::string& path) { WriteFileAtomically(path, ModelToFis(model)); }
+void ExportFis(const FuzzySystem& model, const std::string& path) {
+  WriteFileAtomically(path, ModelToFis(model));
+}
 
-FuzzySystem ModelFromFis(std::string_view text, const std::string& source) { return FisParser(text, source).Parse(); }
+FuzzySystem ModelFromFis(std::string_view text, const std::string& source) {
+  return FisParser(text, source).Parse();
+}
 
 FuzzySystem ImportFis(const std::string& path) {
   const std::string text = ReadFile(path);

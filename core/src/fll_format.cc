@@ -25,9 +25,12 @@ using internal::Trim;
 
 const char* ConjunctionName(TNorm t) {
   switch (t) {
-    case TNorm::kProduct: return "AlgebraicProduct";
-    case TNorm::kMinimum: return "Minimum";
-    case TNorm::kBoundedDifference: return "BoundedDifference";
+    case TNorm::kProduct:
+      return "AlgebraicProduct";
+    case TNorm::kMinimum:
+      return "Minimum";
+    case TNorm::kBoundedDifference:
+      return "BoundedDifference";
   }
   return "AlgebraicProduct";
 }
@@ -102,7 +105,8 @@ class FllParser {
       if (value.empty()) Fail("OutputVariable without a name, expected 'OutputVariable: <name>'");
     } else if (key == "RuleBlock") {
       if (rule_block_line_ != 0) {
-        Fail("a second RuleBlock, expected one (the first is at line " + std::to_string(rule_block_line_) + ")");
+        Fail("a second RuleBlock, expected one (the first is at line " + std::to_string(rule_block_line_) +
+             ")");
       }
       section_ = Section::kRuleBlock;
       rule_block_line_ = line_;
@@ -145,16 +149,18 @@ class FllParser {
       const std::size_t np = w.size() - 2;
       const std::string what = "term '" + t.name + "' of input '" + in.name + "'";
       if (type == "Gaussian") {
-        if (np != 2 && np != 3) Fail(what + ": Gaussian with " + std::to_string(np) +
-                                     " parameters, expected 'Gaussian <mean> <standard deviation> [<height>]'");
+        if (np != 2 && np != 3)
+          Fail(what + ": Gaussian with " + std::to_string(np) +
+               " parameters, expected 'Gaussian <mean> <standard deviation> [<height>]'");
         t.function.shape = MembershipShape::kGaussian;
         t.function.center = Number(w[2], "the Gaussian's mean");
         t.function.width = Number(w[3], "the Gaussian's standard deviation");
         t.function.width_right = t.function.width;
         t.function.height = np == 3 ? Number(w[4], "the Gaussian's height") : 1.0;
       } else if (type == "Triangle") {
-        if (np != 3 && np != 4) Fail(what + ": Triangle with " + std::to_string(np) +
-                                     " parameters, expected 'Triangle <left foot> <peak> <right foot> [<height>]'");
+        if (np != 3 && np != 4)
+          Fail(what + ": Triangle with " + std::to_string(np) +
+               " parameters, expected 'Triangle <left foot> <peak> <right foot> [<height>]'");
         const double a = Number(w[2], "the triangle's left foot");
         const double b = Number(w[3], "the triangle's peak");
         const double c = Number(w[4], "the triangle's right foot");
@@ -198,7 +204,8 @@ class FllParser {
       const std::vector<std::string> w = SplitWords(value);
       if (w.empty() || w[0] != "WeightedAverage" ||
           (w.size() == 2 && w[1] != "TakagiSugeno" && w[1] != "Automatic") || w.size() > 2) {
-        Fail("defuzzifier: " + value + ", expected 'WeightedAverage' [TakagiSugeno | Automatic] (zero-order "
+        Fail("defuzzifier: " + value +
+             ", expected 'WeightedAverage' [TakagiSugeno | Automatic] (zero-order "
              "Takagi-Sugeno, eq. 5)");
       }
       have_defuzzifier_ = true;
@@ -209,7 +216,8 @@ class FllParser {
              "', expected 'term: <name> Constant <value>' (zero-order Takagi-Sugeno conclusions)");
       }
       if (output_index_.count(w[0]) != 0) {
-        Fail("term '" + w[0] + "' of output '" + model_.output_name + "' repeats, expected unique term names");
+        Fail("term '" + w[0] + "' of output '" + model_.output_name +
+             "' repeats, expected unique term names");
       }
       output_index_[w[0]] = static_cast<int>(model_.output_values.size());
       model_.output_terms.push_back(w[0]);
@@ -237,7 +245,8 @@ class FllParser {
       rules_.push_back({value, line_});
     } else {
       Fail("unknown key '" + key +
-           "' in RuleBlock, expected description, enabled, conjunction, disjunction, implication, activation or "
+           "' in RuleBlock, expected description, enabled, conjunction, disjunction, implication, activation "
+           "or "
            "rule");
     }
   }
@@ -247,8 +256,10 @@ class FllParser {
     if (model_.inputs.empty()) Fail(line_, "no InputVariable, expected at least one");
     if (model_.output_name.empty()) Fail(line_, "no OutputVariable, expected exactly one");
     if (!have_defuzzifier_) {
-      Fail(model_.output_line, "output '" + model_.output_name + "' has no defuzzifier, expected 'defuzzifier: "
-                               "WeightedAverage TakagiSugeno'");
+      Fail(model_.output_line,
+           "output '" + model_.output_name +
+               "' has no defuzzifier, expected 'defuzzifier: "
+               "WeightedAverage TakagiSugeno'");
     }
     if (locked_output_line_ != 0) {
       Fail(locked_output_line_, "lock-range: true on the output, expected false (nfdrive does not clamp Y)");
@@ -277,9 +288,10 @@ class FllParser {
     }
     const bool shared = std::any_of(uses.begin(), uses.end(), [](int u) { return u > 1; });
     if (shared && !aggregation_.empty() && aggregation_ != "none" && aggregation_ != "UnboundedSum") {
-      Fail(aggregation_line_, "aggregation: " + aggregation_ +
-                                  " with output terms shared by several rules, expected none or UnboundedSum "
-                                  "(fuzzylite would aggregate the degrees of rules sharing a term)");
+      Fail(aggregation_line_,
+           "aggregation: " + aggregation_ +
+               " with output terms shared by several rules, expected none or UnboundedSum "
+               "(fuzzylite would aggregate the degrees of rules sharing a term)");
     }
   }
 
@@ -301,15 +313,17 @@ class FllParser {
         Fail(line, "rule '" + text + "': unknown input variable '" + w[k] + "', " + expected);
       }
       const int j = it->second;
-      if (rule.terms[j] >= 0) Fail(line, "rule '" + text + "': input '" + w[k] + "' appears twice, " + expected);
+      if (rule.terms[j] >= 0)
+        Fail(line, "rule '" + text + "': input '" + w[k] + "' appears twice, " + expected);
       const ImportedInput& in = model_.inputs[j];
       int term = -1;
       for (std::size_t i = 0; i < in.terms.size(); ++i) {
         if (in.terms[i].name == w[k + 2]) term = static_cast<int>(i);
       }
       if (term < 0) {
-        Fail(line, "rule '" + text + "': '" + w[k + 2] + "' is not a term of input '" + in.name + "', " + expected +
-                       " (hedges, 'not' and 'any' are not supported)");
+        Fail(line,
+             "rule '" + text + "': '" + w[k + 2] + "' is not a term of input '" + in.name + "', " + expected +
+                 " (hedges, 'not' and 'any' are not supported)");
       }
       rule.terms[j] = term;
       k += 3;
@@ -325,21 +339,25 @@ class FllParser {
     if (k + 3 >= w.size()) Fail(line, "rule '" + text + "': " + expected);
     const auto out = output_index_.find(w[k + 3]);
     if (out == output_index_.end()) {
-      Fail(line, "rule '" + text + "': '" + w[k + 3] + "' is not a term of output '" + model_.output_name + "'");
+      Fail(line,
+           "rule '" + text + "': '" + w[k + 3] + "' is not a term of output '" + model_.output_name + "'");
     }
     rule.output_term = out->second;
     k += 4;
     if (k < w.size()) {
       double weight = 0.0;
       if (w[k] != "with" || k + 2 != w.size() || !ParseDouble(w[k + 1], &weight) || weight != 1.0) {
-        Fail(line, "rule '" + text + "': " + expected + " (a single output; rule weights other than 1 are not "
-                                                        "supported)");
+        Fail(line,
+             "rule '" + text + "': " + expected +
+                 " (a single output; rule weights other than 1 are not "
+                 "supported)");
       }
     }
     for (int j = 0; j < m; ++j) {
       if (rule.terms[j] < 0) {
-        Fail(line, "rule '" + text + "' does not mention input '" + model_.inputs[j].name +
-                       "', expected every input in every rule (nfdrive models are complete grids)");
+        Fail(line,
+             "rule '" + text + "' does not mention input '" + model_.inputs[j].name +
+                 "', expected every input in every rule (nfdrive models are complete grids)");
       }
     }
     return rule;
@@ -364,8 +382,8 @@ class FllParser {
 
 std::string ModelToFll(const FuzzySystem& model) {
   std::ostringstream os;
-  os << "# Zero-order Takagi-Sugeno model exported by nfdrive " << NfdriveVersion() << ": " << model.num_inputs()
-     << " inputs, " << model.num_rules() << " rules.\n";
+  os << "# Zero-order Takagi-Sugeno model exported by nfdrive " << NfdriveVersion() << ": "
+     << model.num_inputs() << " inputs, " << model.num_rules() << " rules.\n";
   os << "Engine: nfdrive\n";
   for (const Partition& p : model.inputs()) {
     os << "InputVariable: " << p.name << "\n";
@@ -400,7 +418,8 @@ std::string ModelToFll(const FuzzySystem& model) {
   os << "  defuzzifier: WeightedAverage TakagiSugeno\n";
   os << "  default: nan\n";
   os << "  lock-previous: false\n";
-  for (int l = 0; l < model.num_rules(); ++l) os << "  term: w" << l << " Constant " << FormatDouble(w[l]) << "\n";
+  for (int l = 0; l < model.num_rules(); ++l)
+    os << "  term: w" << l << " Constant " << FormatDouble(w[l]) << "\n";
   os << "RuleBlock: rules\n";
   os << "  enabled: true\n";
   os << "  conjunction: " << ConjunctionName(model.t_norm()) << "\n";
@@ -417,9 +436,13 @@ std::string ModelToFll(const FuzzySystem& model) {
   return os.str();
 }
 
-void ExportFll(const FuzzySystem& model, const std::string& path) { WriteFileAtomically(path, ModelToFll(model)); }
+void ExportFll(const FuzzySystem& model, const std::string& path) {
+  WriteFileAtomically(path, ModelToFll(model));
+}
 
-FuzzySystem ModelFromFll(std::string_view text, const std::string& source) { return FllParser(text, source).Parse(); }
+FuzzySystem ModelFromFll(std::string_view text, const std::string& source) {
+  return FllParser(text, source).Parse();
+}
 
 FuzzySystem ImportFll(const std::string& path) {
   const std::string text = ReadFile(path);

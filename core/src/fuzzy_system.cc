@@ -21,7 +21,8 @@ constexpr int kMaxInputs = 64;
 constexpr double kTinyMembership = 1e-300;
 // 0.5 z^2 above which exp(-0.5 z^2) < kTinyMembership: -log(1e-300).
 constexpr double kTinyHalfSquare = 690.77552789821368;
-// The uniform-grid recurrence multiplies by exp(+-s delta); beyond this the factor could overflow (inf * 0 = NaN), so the per-set log-domain path is used instead.
+// The uniform-grid recurrence multiplies by exp(+-s delta); beyond this the factor could overflow (inf * 0 =
+// NaN), so the per-set log-domain path is used instead.
 constexpr double kMaxRecurrenceExponent = 600.0;
 
 // Sets of one input are stored from a multiple of kLanes in flat membership arrays, so that whole
@@ -38,6 +39,7 @@ inline int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
 // most of an evaluation.
 typedef double VecD __attribute__((vector_size(kLanes * sizeof(double))));
 typedef std::int64_t VecI __attribute__((vector_size(kLanes * sizeof(double))));
+typedef std::uint64_t VecU __attribute__((vector_size(kLanes * sizeof(double))));
 
 inline VecD Broadcast(double v) { return VecD{} + v; }
 
@@ -47,7 +49,9 @@ inline VecD LoadV(const double* p) {
   return v;
 }
 inline void StoreV(double* p, VecD v) { std::memcpy(p, &v, sizeof(v)); }
-inline double HorizontalSum(VecD v) { return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7])); }
+inline double HorizontalSum(VecD v) {
+  return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
+}
 
 inline VecD ExpV(VecD in) {
   const VecD floor = Broadcast(-708.0);
@@ -71,7 +75,7 @@ inline VecD ExpV(VecD in) {
   const VecD r1 = q2 + f2 * q3;
   const VecD r2 = q4 + f2 * q5;
   const VecD p = (r0 + f4 * r1) + f8 * (r2 + f4 * q6);
-  const VecI bits = ((VecI)kd + 1023) << 52;
+  const VecU bits = ((VecU)kd + 1023) << 52;  // unsigned: the shift wraps by definition
   const VecD r = p * (VecD)bits;
   return underflow ? Broadcast(0.0) : r;
 }
@@ -81,8 +85,8 @@ inline void ExpNonPositive(const double* x, double* y, int count) {
 }
 
 struct Scratch {
-  std::vector<double> mu;
-  std::vector<double> work;
+  internal::AlignedDoubles mu;
+  internal::AlignedDoubles work;
   std::vector<double> aux;
   std::vector<int> index;
 };
@@ -104,8 +108,8 @@ bool SameBits(const MembershipFunction& a, const MembershipFunction& b) {
 
 // Walks the rule grid for min / bounded difference, skipping sub-grids whose prefix strength is 0
 // (T(0, u) = 0 for both). Accumulates sum d_l w_l and sum d_l.
-void WalkGrid(TNorm t_norm, const double* mu, const int* offsets, const int* sizes, const int* strides,
-              int m, int level, double prefix, int base, const double* w, double* num, double* den) {
+void WalkGrid(TNorm t_norm, const double* mu, const int* offsets, const int* sizes, const int* strides, int m,
+              int level, double prefix, int base, const double* w, double* num, double* den) {
   const double* mu_j = mu + offsets[level];
   const int n = sizes[level];
   for (int i = 0; i < n; ++i) {
@@ -168,21 +172,37 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
   for (int t = 0; t < kWidth; ++t) dst[t] = even[t] + odd[t];
 }
 
-// dst[k] = sum_i mu[i] src[i * r + k] for kBlocks * kLanes consecutive k, in kLanes-wide accumulators.
+// dst[k] = sum_i mu[i] src[i * r + k] for kBlocks * kLanes consecutive k, in kLanes-wide accumulators;
+// even and odd rows go to separate accumulators to halve the dependency chains (evaluation of one point
+// is latency-bound).
 template <int kBlocks>
 inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrdiff_t r, double* dst) {
-  VecD acc[kBlocks];
+  VecD even[kBlocks], odd[kBlocks];
   const VecD a0 = Broadcast(mu[0]);
 #pragma GCC unroll 8
-  for (int b = 0; b < kBlocks; ++b) acc[b] = a0 * LoadV(src + b * kLanes);
-  for (int i = 1; i < n; ++i) {
-    const VecD a = Broadcast(mu[i]);
-    const double* row = src + i * r;
+  for (int b = 0; b < kBlocks; ++b) {
+    even[b] = a0 * LoadV(src + b * kLanes);
+    odd[b] = VecD{};
+  }
+  int i = 1;
+  for (; i + 1 < n; i += 2) {
+    const VecD a = Broadcast(mu[i]), c = Broadcast(mu[i + 1]);
+    const double* row_a = src + i * r;
+    const double* row_c = row_a + r;
 #pragma GCC unroll 8
-    for (int b = 0; b < kBlocks; ++b) acc[b] += a * LoadV(row + b * kLanes);
+    for (int b = 0; b < kBlocks; ++b) {
+      odd[b] += a * LoadV(row_a + b * kLanes);
+      even[b] += c * LoadV(row_c + b * kLanes);
+    }
+  }
+  if (i < n) {
+    const VecD a = Broadcast(mu[i]);
+    const double* row_a = src + i * r;
+#pragma GCC unroll 8
+    for (int b = 0; b < kBlocks; ++b) odd[b] += a * LoadV(row_a + b * kLanes);
   }
 #pragma GCC unroll 8
-  for (int b = 0; b < kBlocks; ++b) StoreV(dst + b * kLanes, acc[b]);
+  for (int b = 0; b < kBlocks; ++b) StoreV(dst + b * kLanes, even[b] + odd[b]);
 }
 
 // The whole contraction of one axis, r outputs. If `may_overread`, src and dst may be read and written
@@ -223,8 +243,9 @@ void EvaluationStats::Merge(const EvaluationStats& other) {
 FuzzySystem::FuzzySystem(std::vector<Partition> inputs, std::string output_name, TNorm t_norm)
     : inputs_(std::move(inputs)), output_name_(std::move(output_name)), t_norm_(t_norm) {
   NF_THROW_UNLESS(!inputs_.empty(), "FuzzySystem::FuzzySystem(): no inputs, expected at least one");
-  NF_THROW_UNLESS(num_inputs() <= kMaxInputs,
-                  "FuzzySystem::FuzzySystem(): " << num_inputs() << " inputs, expected at most " << kMaxInputs);
+  NF_THROW_UNLESS(
+      num_inputs() <= kMaxInputs,
+      "FuzzySystem::FuzzySystem(): " << num_inputs() << " inputs, expected at most " << kMaxInputs);
   NF_THROW_UNLESS(!output_name_.empty(), "FuzzySystem::FuzzySystem(): empty output name");
   std::set<std::string> names;
   std::int64_t rules = 1;
@@ -234,9 +255,9 @@ FuzzySystem::FuzzySystem(std::vector<Partition> inputs, std::string output_name,
     NF_THROW_UNLESS(names.insert(inputs_[j].name).second,
                     "FuzzySystem::FuzzySystem(): input name '" << inputs_[j].name << "' repeats");
     rules *= inputs_[j].size();
-    NF_THROW_UNLESS(rules <= kMaxRules, "FuzzySystem::FuzzySystem(): more than 2^26 rules (" << rules
-                                                                                            << " after input " << j
-                                                                                            << ")");
+    NF_THROW_UNLESS(
+        rules <= kMaxRules,
+        "FuzzySystem::FuzzySystem(): more than 2^26 rules (" << rules << " after input " << j << ")");
   }
   conclusions_ = Eigen::VectorXd::Zero(rules);
   RebuildCache();
@@ -253,7 +274,7 @@ void FuzzySystem::SetPartition(int j, Partition partition) {
                   "FuzzySystem::SetPartition(): input index " << j << ", expected 0.." << num_inputs() - 1);
   NF_THROW_UNLESS(partition.size() == inputs_[j].size(),
                   "FuzzySystem::SetPartition(): input '" << partition.name << "' has " << partition.size()
-                                                          << " sets, expected " << inputs_[j].size());
+                                                         << " sets, expected " << inputs_[j].size());
   std::string error;
   NF_THROW_UNLESS(partition.IsValid(&error), "FuzzySystem::SetPartition(): input " << j << ": " << error);
   for (int k = 0; k < num_inputs(); ++k) {
@@ -322,14 +343,14 @@ void FuzzySystem::RebuildCache() {
   // Contraction buffers: level j leaves prod_{k > j} n_k values; two of them in turn.
   contraction_size_ = 0;
   for (int j = 0; j < m; ++j) contraction_size_ = std::max(contraction_size_, strides_[j]);
-  contraction_size_ = 2 * (contraction_size_ + 2 * kLanes);  // room to over-read past each level
+  // Room to over-read past each level; each half starts on a cache line.
+  contraction_size_ = 2 * Padded(contraction_size_ + 2 * kLanes);
   uniform_.assign(m, UniformGaussianCache{});
   for (int j = 0; j < m; ++j) {
     const Partition& p = inputs_[j];
     UniformGaussianCache& u = uniform_[j];
-    u.unit_height = std::all_of(p.sets.begin(), p.sets.end(), [](const MembershipFunction& s) {
-      return s.height == 1.0;
-    });
+    u.unit_height = std::all_of(
+        p.sets.begin(), p.sets.end(), [](const MembershipFunction& s) { return s.height == 1.0; });
     if (p.sets[0].shape != MembershipShape::kGaussian || !p.IsUniformGrid()) continue;
     const int n = p.size();
     const double c = p.sets[0].width;
@@ -377,7 +398,8 @@ bool FuzzySystem::InputMemberships(int j, double x, bool scalable, double* mu) c
   int k = 0;
   double s = 0.0;
   if (u.enabled) {
-    k = std::clamp(static_cast<int>(std::lround(std::clamp((x - u.b0) * u.inv_spacing, -1.0, n + 1.0))), 0, n - 1);
+    k = std::clamp(
+        static_cast<int>(std::lround(std::clamp((x - u.b0) * u.inv_spacing, -1.0, n + 1.0))), 0, n - 1);
     s = (x - u.b0) * u.inv_c - k * u.delta;
   }
   if (u.enabled && std::abs(s * u.delta) < kMaxRecurrenceExponent) {
@@ -467,7 +489,8 @@ int FuzzySystem::FallbackRule(const double* x_clamped) const {
   return rule;
 }
 
-double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work, EvaluationStats* stats) const {
+double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
+                                   EvaluationStats* stats) const {
   const int m = num_inputs();
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
   double xc[kMaxInputs];
@@ -546,7 +569,17 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
     den = 0.0;
     int sizes[kMaxInputs];
     for (int j = 0; j < m; ++j) sizes[j] = inputs_[j].size();
-    WalkGrid(t_norm_, mu, set_offsets_.data(), sizes, strides_.data(), m, 0, 1.0, 0, conclusions_.data(), &num,
+    WalkGrid(t_norm_,
+             mu,
+             set_offsets_.data(),
+             sizes,
+             strides_.data(),
+             m,
+             0,
+             1.0,
+             0,
+             conclusions_.data(),
+             &num,
              &den);
     if (den > 0.0) {
       y = num / den;
@@ -595,7 +628,8 @@ double FuzzySystem::FiringStrengths(std::span<const double> x, Eigen::VectorXd* 
   return d->sum();
 }
 
-double FuzzySystem::NormalizedBasis(std::span<const double> x, Eigen::VectorXd* phi, EvaluationStats* stats) const {
+double FuzzySystem::NormalizedBasis(std::span<const double> x, Eigen::VectorXd* phi,
+                                    EvaluationStats* stats) const {
   NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
   const int m = num_inputs();
   Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
@@ -710,16 +744,39 @@ double FuzzySystem::EvaluateWithGradient(std::span<const double> x, ModelGradien
     // G[j][i] = sum over rules using set i of input j of (d d_l / d mu_ji) (omega_l - Y).
     std::vector<double> g(num_sets, 0.0);
     std::vector<int> idx(m, 0);
-    std::vector<double> prefix(m + 1), suffix(m + 1);
-    for (int l = 0; l < num_rules_local; ++l) {
+    if (product) {
+      // Separable: with E = omega - Y as an n_0 x ... x n_{m-1} tensor, F_0 = E and F_{j+1} = sum_i
+      // mu_j[i] F_j[i, :], G_j[i] = F_j[i, :] . T_{j+1}, where T_{j+1} is the Kronecker product of the
+      // memberships of inputs j+1 .. m-1 (T_m = [1]). About 2 x num_rules multiply-adds in all.
+      std::vector<std::vector<double>> tails(m + 1);
+      tails[m] = {1.0};
+      for (int j = m - 1; j >= 1; --j) {
+        const double* mu_j = mu.data() + set_offsets_[j];
+        const std::vector<double>& next = tails[j + 1];
+        tails[j].resize(static_cast<std::size_t>(sizes[j]) * next.size());
+        for (int i = 0; i < sizes[j]; ++i) {
+          for (std::size_t t = 0; t < next.size(); ++t) tails[j][i * next.size() + t] = mu_j[i] * next[t];
+        }
+      }
+      std::vector<double> f(conclusions_.data(), conclusions_.data() + num_rules_local), f_next;
+      for (double& v : f) v -= y;
+      for (int j = 0; j < m; ++j) {
+        const int r = strides_[j];
+        const double* mu_j = mu.data() + set_offsets_[j];
+        for (int i = 0; i < sizes[j]; ++i)
+          g[set_offsets_[j] + i] = Dot(f.data() + i * r, tails[j + 1].data(), r);
+        if (j == m - 1) break;
+        f_next.assign(r, 0.0);
+        for (int i = 0; i < sizes[j]; ++i) {
+          const double* row = f.data() + static_cast<std::ptrdiff_t>(i) * r;
+          for (int t = 0; t < r; ++t) f_next[t] += mu_j[i] * row[t];
+        }
+        f.swap(f_next);
+      }
+    }
+    for (int l = 0; l < num_rules_local && !product; ++l) {  // min / bounded difference: rule by rule
       const double e = conclusions_[l] - y;
-      if (product) {
-        prefix[0] = 1.0;
-        for (int j = 0; j < m; ++j) prefix[j + 1] = prefix[j] * mu[set_offsets_[j] + idx[j]];
-        suffix[m] = 1.0;
-        for (int j = m - 1; j >= 0; --j) suffix[j] = suffix[j + 1] * mu[set_offsets_[j] + idx[j]];
-        for (int j = 0; j < m; ++j) g[set_offsets_[j] + idx[j]] += prefix[j] * suffix[j + 1] * e;
-      } else if (t_norm_ == TNorm::kMinimum) {
+      if (t_norm_ == TNorm::kMinimum) {
         int arg = 0;
         for (int j = 1; j < m; ++j) {
           if (mu[set_offsets_[j] + idx[j]] < mu[set_offsets_[arg] + idx[arg]]) arg = j;
@@ -826,14 +883,15 @@ double FuzzySystem::EvaluateNaive(std::span<const double> x) const {
 }
 
 bool FuzzySystem::operator==(const FuzzySystem& other) const {
-  if (output_name_ != other.output_name_ || t_norm_ != other.t_norm_ || inputs_.size() != other.inputs_.size() ||
-      conclusions_.size() != other.conclusions_.size()) {
+  if (output_name_ != other.output_name_ || t_norm_ != other.t_norm_ ||
+      inputs_.size() != other.inputs_.size() || conclusions_.size() != other.conclusions_.size()) {
     return false;
   }
   for (std::size_t j = 0; j < inputs_.size(); ++j) {
     const Partition& a = inputs_[j];
     const Partition& b = other.inputs_[j];
-    if (a.name != b.name || !SameBits(a.lo, b.lo) || !SameBits(a.hi, b.hi) || a.sets.size() != b.sets.size()) {
+    if (a.name != b.name || !SameBits(a.lo, b.lo) || !SameBits(a.hi, b.hi) ||
+        a.sets.size() != b.sets.size()) {
       return false;
     }
     for (std::size_t i = 0; i < a.sets.size(); ++i) {

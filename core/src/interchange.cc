@@ -81,7 +81,8 @@ namespace {
 
 bool IsIdentifier(const std::string& s) {
   if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  return std::all_of(
+      s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
 }  // namespace
@@ -100,25 +101,31 @@ FuzzySystem BuildGridModel(const ImportedModel& imported) {
   std::int64_t num_rules = 1;
   for (std::size_t j = 0; j < imported.inputs.size(); ++j) {
     const ImportedInput& in = imported.inputs[j];
-    NF_THROW_UNLESS(names.insert(in.name).second,
-                    src << ":" << in.line << ": input variable '" << in.name << "' repeats, expected unique names");
+    NF_THROW_UNLESS(
+        names.insert(in.name).second,
+        src << ":" << in.line << ": input variable '" << in.name << "' repeats, expected unique names");
     NF_THROW_UNLESS(std::isfinite(in.lo) && std::isfinite(in.hi) && in.lo < in.hi,
-                    src << ":" << in.line << ": input '" << in.name << "': range " << FormatDouble(in.lo) << " "
-                        << FormatDouble(in.hi) << ", expected a finite range lo < hi (nfdrive clamps inputs to it)");
-    NF_THROW_UNLESS(!in.terms.empty(), src << ":" << in.line << ": input '" << in.name
-                                           << "' has no terms, expected at least one");
+                    src << ":" << in.line << ": input '" << in.name << "': range " << FormatDouble(in.lo)
+                        << " " << FormatDouble(in.hi)
+                        << ", expected a finite range lo < hi (nfdrive clamps inputs to it)");
+    NF_THROW_UNLESS(
+        !in.terms.empty(),
+        src << ":" << in.line << ": input '" << in.name << "' has no terms, expected at least one");
     std::set<std::string> term_names;
     for (const ImportedTerm& t : in.terms) {
-      NF_THROW_UNLESS(term_names.insert(t.name).second, src << ":" << t.line << ": term '" << t.name << "' of input '"
-                                                            << in.name << "' repeats, expected unique term names");
+      NF_THROW_UNLESS(term_names.insert(t.name).second,
+                      src << ":" << t.line << ": term '" << t.name << "' of input '" << in.name
+                          << "' repeats, expected unique term names");
       std::string error;
-      NF_THROW_UNLESS(t.function.IsValid(&error),
-                      src << ":" << t.line << ": term '" << t.name << "' of input '" << in.name << "': " << error);
+      NF_THROW_UNLESS(
+          t.function.IsValid(&error),
+          src << ":" << t.line << ": term '" << t.name << "' of input '" << in.name << "': " << error);
     }
     std::vector<int> order(in.terms.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return in.terms[a].function.center < in.terms[b].function.center; });
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return in.terms[a].function.center < in.terms[b].function.center;
+    });
     position[j].assign(in.terms.size(), 0);
     Partition p;
     p.name = in.name;
@@ -131,7 +138,8 @@ FuzzySystem BuildGridModel(const ImportedModel& imported) {
     std::string error;
     NF_THROW_UNLESS(p.IsValid(&error), src << ":" << in.line << ": " << error);
     num_rules *= p.size();
-    NF_THROW_UNLESS(num_rules <= (1 << 26), src << ":" << in.line << ": more than 2^26 combinations of terms");
+    NF_THROW_UNLESS(num_rules <= (1 << 26),
+                    src << ":" << in.line << ": more than 2^26 combinations of terms");
     partitions.push_back(std::move(p));
   }
   std::vector<int> strides(partitions.size(), 1);
@@ -144,13 +152,15 @@ FuzzySystem BuildGridModel(const ImportedModel& imported) {
     NF_DEMAND(rule.terms.size() == imported.inputs.size());
     int l = 0;
     for (std::size_t j = 0; j < rule.terms.size(); ++j) l += position[j][rule.terms[j]] * strides[j];
-    NF_THROW_UNLESS(rule_line[l] == 0, src << ":" << rule.line << ": this rule has the same antecedent as the rule at line "
-                                           << rule_line[l] << ", expected one rule per combination of input terms");
+    NF_THROW_UNLESS(rule_line[l] == 0,
+                    src << ":" << rule.line << ": this rule has the same antecedent as the rule at line "
+                        << rule_line[l] << ", expected one rule per combination of input terms");
     rule_line[l] = rule.line;
     const double w = imported.output_values[rule.output_term];
-    NF_THROW_UNLESS(std::isfinite(w), src << ":" << rule.line << ": the rule's output term '"
-                                          << imported.output_terms[rule.output_term] << "' = " << FormatDouble(w)
-                                          << ", expected a finite constant");
+    NF_THROW_UNLESS(std::isfinite(w),
+                    src << ":" << rule.line << ": the rule's output term '"
+                        << imported.output_terms[rule.output_term] << "' = " << FormatDouble(w)
+                        << ", expected a finite constant");
     conclusions[l] = w;
   }
   for (std::int64_t l = 0; l < num_rules; ++l) {
@@ -161,11 +171,13 @@ FuzzySystem BuildGridModel(const ImportedModel& imported) {
       // The file term at sorted place i.
       int k = 0;
       while (position[j][k] != i) ++k;
-      missing << (j == 0 ? "if " : " and ") << partitions[j].name << " is " << imported.inputs[j].terms[k].name;
+      missing << (j == 0 ? "if " : " and ") << partitions[j].name << " is "
+              << imported.inputs[j].terms[k].name;
     }
     throw InputError(src + ": the rules cover " + std::to_string(imported.rules.size()) + " of the " +
                      std::to_string(num_rules) + " combinations of input terms; missing for example '" +
-                     missing.str() + "'; expected one rule per combination (nfdrive models are complete grids)");
+                     missing.str() +
+                     "'; expected one rule per combination (nfdrive models are complete grids)");
   }
   FuzzySystem model(std::move(partitions), imported.output_name, imported.t_norm);
   model.set_conclusions(conclusions);

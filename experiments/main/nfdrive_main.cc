@@ -1,20 +1,18 @@
 // nfdrive: reproduce, fit, evaluate and compare neuro-fuzzy models of drive systems.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 
 #include "nf/core/check.h"
 #include "nf/core/version.h"
 #include "nf/experiments/commands.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "nfdrive " + nf::NfdriveVersion() +
-      ": neuro-fuzzy identification and learning control of drive systems.\n"
-      "Reproduces Costa Branco & Dente, 'Design of an electro-hydraulic system using neuro-fuzzy "
-      "techniques', and compares learners through one simulated plant and controller."};
+  CLI::App app{"nfdrive " + nf::NfdriveVersion() +
+               ": neuro-fuzzy identification and learning control of drive systems.\n"
+               "Reproduces Costa Branco & Dente, 'Design of an electro-hydraulic system using neuro-fuzzy "
+               "techniques', and compares learners through one simulated plant and controller."};
   app.require_subcommand(1);
   app.set_version_flag("--version", nf::NfdriveVersion() + " (" + nf::NfdriveGitCommit() + ")");
   nf::AddReproduceCommand(&app);

@@ -1,11 +1,11 @@
 #include "nf/experiments/build_info.h"
 
-#include <string>
+#include <ceres/version.h>
 
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
-#include <ceres/version.h>
 #include <nlopt.hpp>
+#include <string>
 
 #ifdef NFDRIVE_HAVE_MPI
 #include <mpi.h>
@@ -24,29 +24,30 @@ nlohmann::json DependencyVersions() {
   int major = 0, minor = 0, bugfix = 0;
   nlopt::version(major, minor, bugfix);
   nlohmann::json out = {
-      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                    std::to_string(EIGEN_MINOR_VERSION)},
-      {"ceres", CERES_VERSION_STRING},
-      {"nlopt", std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix)},
-      {"yaml-cpp", NFDRIVE_YAML_CPP_VERSION},
-      {"fuzzylite", NFDRIVE_FUZZYLITE_VERSION},
-      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
-                            std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                            std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
-      {"cli11", CLI11_VERSION},
+    {"eigen",
+     std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+         std::to_string(EIGEN_MINOR_VERSION)},
+    {"ceres", CERES_VERSION_STRING},
+    {"nlopt", std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix)},
+    {"yaml-cpp", NFDRIVE_YAML_CPP_VERSION},
+    {"fuzzylite", NFDRIVE_FUZZYLITE_VERSION},
+    {"nlohmann_json",
+     std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+         std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+    {"cli11", CLI11_VERSION},
 #if defined(__clang__)
-      {"compiler", std::string("Clang ") + __clang_version__},
+    {"compiler", std::string("Clang ") + __clang_version__},
 #elif defined(__GNUC__)
-      {"compiler", std::string("GCC ") + __VERSION__},
+    {"compiler", std::string("GCC ") + __VERSION__},
 #else
-      {"compiler", "unknown"},
+    {"compiler", "unknown"},
 #endif
   };
 #ifdef NFDRIVE_HAVE_MPI
   out["mpi"] = std::to_string(MPI_VERSION) + "." + std::to_string(MPI_SUBVERSION);
 #ifdef OMPI_MAJOR_VERSION
-  out["mpi"] = "Open MPI " + std::to_string(OMPI_MAJOR_VERSION) + "." + std::to_string(OMPI_MINOR_VERSION) + "." +
-               std::to_string(OMPI_RELEASE_VERSION) + " (MPI " + out["mpi"].get<std::string>() + ")";
+  out["mpi"] = "Open MPI " + std::to_string(OMPI_MAJOR_VERSION) + "." + std::to_string(OMPI_MINOR_VERSION) +
+               "." + std::to_string(OMPI_RELEASE_VERSION) + " (MPI " + out["mpi"].get<std::string>() + ")";
 #endif
 #else
   out["mpi"] = "not built";

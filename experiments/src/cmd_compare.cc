@@ -1,7 +1,6 @@
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <stdexcept>
-
-#include <CLI/CLI.hpp>
 
 #include "nf/experiments/commands.h"
 #include "nf/experiments/compare.h"
@@ -10,15 +9,18 @@ namespace nf {
 
 void AddCompareCommand(CLI::App* app) {
   auto* cmd = app->add_subcommand(
-      "compare", "Run a matrix of variants x scenarios x seeds and summarise every metric (local threads or MPI).");
+      "compare",
+      "Run a matrix of variants x scenarios x seeds and summarise every metric (local threads or MPI).");
   auto options = std::make_shared<CompareOptions>();
   auto config = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto no_plots = std::make_shared<bool>(false);
-  cmd->add_option("config", *config, "Compare config, e.g. experiments/configs/compare/feedback_error_learners.yaml")
+  cmd->add_option(
+         "config", *config, "Compare config, e.g. experiments/configs/compare/feedback_error_learners.yaml")
       ->required();
   cmd->add_option("--out", *out, "Output folder (default results/compare/<config stem>)");
-  cmd->add_option("--jobs", options->jobs, "Runs in parallel on local threads per process (default: every core)");
+  cmd->add_option(
+      "--jobs", options->jobs, "Runs in parallel on local threads per process (default: every core)");
   cmd->add_flag("--no-plots", *no_plots, "Do not render the per-metric plots");
   cmd->add_flag("--quiet", options->quiet, "No progress output");
   cmd->callback([options, config, out, no_plots] {
@@ -26,8 +28,8 @@ void AddCompareCommand(CLI::App* app) {
     options->render_plots = !*no_plots;
     const CompareResult result = RunComparison(*config, *options);
     if (!result.wrote_summary) return;  // an MPI rank other than 0
-    std::cout << "nfdrive compare: " << result.cells.size() << " runs -> " << (result.out_dir / "summary.md").string()
-              << "\n";
+    std::cout << "nfdrive compare: " << result.cells.size() << " runs -> "
+              << (result.out_dir / "summary.md").string() << "\n";
     if (options->render_plots) std::cout << "  plots: " << result.plots_message << "\n";
     if (result.failed > 0) {
       throw std::runtime_error(std::to_string(result.failed) + " of " + std::to_string(result.cells.size()) +

@@ -9,7 +9,6 @@
 // --simulate runs the model freely: lagged inputs of the output column take the model's own earlier
 // predictions (the first rows, which need real history, use the data).
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -34,10 +33,12 @@ void RunEval(const EvalArgs& a) {
   const FuzzySystem model = LoadModel(a.model);
   const CsvTable table = CsvTable::Read(a.data);
   int first = 0;
-  const Eigen::VectorXd y = a.simulate ? SimulateFreeRun(model, table, &first) : PredictOnTable(model, table, &first);
+  const Eigen::VectorXd y =
+      a.simulate ? SimulateFreeRun(model, table, &first) : PredictOnTable(model, table, &first);
   const int rows = table.num_rows() - first;
-  NF_THROW_UNLESS(rows >= 1, a.data << ": " << table.num_rows() << " rows leave none to predict after the lags of "
-                                    << a.model << " (" << first << " rows)");
+  NF_THROW_UNLESS(rows >= 1,
+                  a.data << ": " << table.num_rows() << " rows leave none to predict after the lags of "
+                         << a.model << " (" << first << " rows)");
   const std::vector<std::string> names = model.input_names();
   std::vector<std::string> columns = names;
   columns.push_back("prediction");
@@ -45,16 +46,24 @@ void RunEval(const EvalArgs& a) {
   for (std::size_t j = 0; j < names.size(); ++j) {
     const LaggedName source = ResolveModelInput(names[j], table);
     const int c = table.ColumnIndex(source.column);
-    for (int r = 0; r < rows; ++r) values(r, static_cast<Eigen::Index>(j)) = table.values()(first + r - source.lag, c);
+    for (int r = 0; r < rows; ++r)
+      values(r, static_cast<Eigen::Index>(j)) = table.values()(first + r - source.lag, c);
   }
   values.col(static_cast<Eigen::Index>(names.size())) = y.tail(rows);
-  std::printf("%s on %s: %d rows predicted%s\n", a.model.c_str(), a.data.c_str(), rows,
+  std::printf("%s on %s: %d rows predicted%s\n",
+              a.model.c_str(),
+              a.data.c_str(),
+              rows,
               a.simulate ? " (free run)" : "");
   if (table.HasColumn(model.output_name())) {
     const Eigen::VectorXd measured = table.Column(model.output_name()).tail(rows);
     const FitMetrics m = ComputeMetrics(measured, y.tail(rows));
     std::printf("%s: RMSE %.6g, NRMSE %.4g %% (of the range in the data), max error %.6g, R^2 %.6g\n",
-                model.output_name().c_str(), m.rmse, m.nrmse_percent, m.max_abs_error, m.r2);
+                model.output_name().c_str(),
+                m.rmse,
+                m.nrmse_percent,
+                m.max_abs_error,
+                m.r2);
   }
   if (!a.out.empty()) {
     CsvTable(columns, values).Write(a.out);
@@ -67,10 +76,12 @@ void RunEval(const EvalArgs& a) {
 void AddEvalCommand(CLI::App* app) {
   auto* cmd = app->add_subcommand("eval", "Evaluate a model file on a CSV table (predictions and errors).");
   auto a = std::make_shared<EvalArgs>();
-  cmd->add_option("--model", a->model, "Model file (JSON, written by nfdrive fit / run / import)")->required();
+  cmd->add_option("--model", a->model, "Model file (JSON, written by nfdrive fit / run / import)")
+      ->required();
   cmd->add_option("--data", a->data, "Table with the model's input columns (CSV with a header)")->required();
   cmd->add_option("--out", a->out, "Predictions to write: every input column plus `prediction` (CSV)");
-  cmd->add_flag("--simulate", a->simulate,
+  cmd->add_flag("--simulate",
+                a->simulate,
                 "Free run: lagged inputs of the output column take the model's own earlier predictions");
   cmd->callback([a] { RunEval(*a); });
 }

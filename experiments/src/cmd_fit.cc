@@ -6,8 +6,9 @@
 //
 // Prints the data and model sizes, each learner's brief report, the train and test metrics and the
 // coverage; writes the model file (with coverage diagnostics) only when everything succeeded.
-#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -16,8 +17,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "nf/core/check.h"
 #include "nf/core/csv_table.h"
@@ -57,8 +56,9 @@ std::vector<int> ParseCounts(const std::string& text) {
   std::vector<int> counts;
   for (const auto& item : SplitList(text)) {
     const double v = ParseNumber(item, "--mfs '" + text + "'");
-    NF_THROW_UNLESS(v >= 1 && v == static_cast<int>(v),
-                    "--mfs '" << text << "': '" << item << "' is not an integer >= 1 (one set count per input)");
+    NF_THROW_UNLESS(
+        v >= 1 && v == static_cast<int>(v),
+        "--mfs '" << text << "': '" << item << "' is not an integer >= 1 (one set count per input)");
     counts.push_back(static_cast<int>(v));
   }
   return counts;
@@ -80,17 +80,17 @@ std::map<std::string, YAML::Node> ParseSets(const std::vector<std::string>& sets
   std::map<std::string, YAML::Node> options;
   for (const auto& set : sets) {
     const auto eq = set.find('='), dot = set.find('.');
-    NF_THROW_UNLESS(eq != std::string::npos && dot != std::string::npos && dot < eq && dot > 0 && dot + 1 < eq,
-                    "--set '" << set << "': expected LEARNER.OPTION=VALUE (e.g. gd.alpha=0.8)");
+    NF_THROW_UNLESS(
+        eq != std::string::npos && dot != std::string::npos && dot < eq && dot > 0 && dot + 1 < eq,
+        "--set '" << set << "': expected LEARNER.OPTION=VALUE (e.g. gd.alpha=0.8)");
     const std::string learner = set.substr(0, dot), key = set.substr(dot + 1, eq - dot - 1);
-    NF_THROW_UNLESS(std::find(learners.begin(), learners.end(), learner) != learners.end(),
-                    "--set '" << set << "': learner '" << learner << "' is not in the chain (--learner given: "
-                              << [&] {
-                                   std::string s;
-                                   for (const auto& l : learners) s += (s.empty() ? "" : ", ") + l;
-                                   return s;
-                                 }()
-                              << ")");
+    NF_THROW_UNLESS(
+        std::find(learners.begin(), learners.end(), learner) != learners.end(),
+        "--set '" << set << "': learner '" << learner << "' is not in the chain (--learner given: " << [&] {
+          std::string s;
+          for (const auto& l : learners) s += (s.empty() ? "" : ", ") + l;
+          return s;
+        }() << ")");
     YAML::Node value;
     try {
       value = YAML::Load(set.substr(eq + 1));
@@ -106,31 +106,40 @@ std::map<std::string, YAML::Node> ParseSets(const std::vector<std::string>& sets
 }
 
 void PrintMetrics(const char* label, const FitMetrics& m) {
-  std::printf("%s: %d samples, RMSE %.6g, NRMSE %.4g %%, max error %.6g, R^2 %.6g\n", label, m.samples, m.rmse,
-              m.nrmse_percent, m.max_abs_error, m.r2);
+  std::printf("%s: %d samples, RMSE %.6g, NRMSE %.4g %%, max error %.6g, R^2 %.6g\n",
+              label,
+              m.samples,
+              m.rmse,
+              m.nrmse_percent,
+              m.max_abs_error,
+              m.r2);
 }
 
 void RunFit(const FitArgs& a) {
   NF_THROW_UNLESS(!a.learners.empty(), "--learner: give at least one (valid: " << LearnerNamesList() << ")");
   for (const auto& name : a.learners) {
     const auto& table = AvailableLearners();
-    NF_THROW_UNLESS(std::any_of(table.begin(), table.end(), [&](const LearnerEntry& e) { return e.name == name; }),
-                    "--learner '" << name << "': unknown learner; valid learners: " << LearnerNamesList());
+    NF_THROW_UNLESS(
+        std::any_of(table.begin(), table.end(), [&](const LearnerEntry& e) { return e.name == name; }),
+        "--learner '" << name << "': unknown learner; valid learners: " << LearnerNamesList());
   }
   const auto options = ParseSets(a.sets, a.learners);
   const std::vector<std::string> inputs = SplitList(a.inputs);
-  for (const auto& in : inputs) NF_THROW_UNLESS(!in.empty(), "--inputs '" << a.inputs << "': empty input name");
+  for (const auto& in : inputs)
+    NF_THROW_UNLESS(!in.empty(), "--inputs '" << a.inputs << "': empty input name");
   ModelStructure structure;
   structure.set_counts = ParseCounts(a.mfs);
   NF_THROW_UNLESS(structure.set_counts.size() == inputs.size(),
-                  "--mfs '" << a.mfs << "': " << structure.set_counts.size() << " counts for " << inputs.size()
-                            << " inputs (--inputs " << a.inputs << "); expected one count per input");
+                  "--mfs '" << a.mfs << "': " << structure.set_counts.size() << " counts for "
+                            << inputs.size() << " inputs (--inputs " << a.inputs
+                            << "); expected one count per input");
   NF_THROW_UNLESS(StringToMembershipShape(a.shape, &structure.shape),
                   "--shape '" << a.shape << "': expected gaussian or triangular");
   NF_THROW_UNLESS(StringToTNorm(a.t_norm, &structure.t_norm),
                   "--t-norm '" << a.t_norm << "': expected product, minimum or bounded_difference");
   NF_THROW_UNLESS(a.width > 0.0, "--width " << a.width << ": expected > 0 (fraction of the set spacing)");
-  NF_THROW_UNLESS(a.test.empty() || a.train_fraction == 0.0, "--train-fraction: not with --test (give one of them)");
+  NF_THROW_UNLESS(a.test.empty() || a.train_fraction == 0.0,
+                  "--train-fraction: not with --test (give one of them)");
   NF_THROW_UNLESS(a.train_fraction == 0.0 || (a.train_fraction > 0.0 && a.train_fraction < 1.0),
                   "--train-fraction " << a.train_fraction << ": expected in (0, 1)");
   NF_THROW_UNLESS(!a.out.empty(), "--out: the model file to write is required");
@@ -160,7 +169,8 @@ void RunFit(const FitArgs& a) {
       for (std::size_t i = 0; i < inputs.size(); ++i) {
         if (inputs[i] == name || train.input_names[i] == name) j = static_cast<int>(i);
       }
-      NF_THROW_UNLESS(j >= 0, "--universe '" << u << "': '" << name << "' is not one of --inputs " << a.inputs);
+      NF_THROW_UNLESS(j >= 0,
+                      "--universe '" << u << "': '" << name << "' is not one of --inputs " << a.inputs);
       const double lo = ParseNumber(range[0], "--universe '" + u + "'");
       const double hi = ParseNumber(range[1], "--universe '" + u + "'");
       NF_THROW_UNLESS(lo < hi, "--universe '" << u << "': expected LO < HI");
@@ -177,17 +187,22 @@ void RunFit(const FitArgs& a) {
   }
   FuzzySystem model = BuildInitialModel(train, structure);
   std::ostringstream counts;
-  for (std::size_t j = 0; j < structure.set_counts.size(); ++j) counts << (j ? ", " : "") << structure.set_counts[j];
+  for (std::size_t j = 0; j < structure.set_counts.size(); ++j)
+    counts << (j ? ", " : "") << structure.set_counts[j];
   std::printf("data: %s, %d training samples", a.data.c_str(), train.num_samples());
-  if (test) std::printf(", %d test samples (%s)", test->num_samples(), a.test.empty() ? "split" : a.test.c_str());
-  std::printf("\nmodel: %zu inputs (%s sets), %d rules\n", inputs.size(), counts.str().c_str(), model.num_rules());
+  if (test)
+    std::printf(", %d test samples (%s)", test->num_samples(), a.test.empty() ? "split" : a.test.c_str());
+  std::printf(
+      "\nmodel: %zu inputs (%s sets), %d rules\n", inputs.size(), counts.str().c_str(), model.num_rules());
   const PipelineResult result = RunLearnerPipeline(train, test ? &*test : nullptr, steps, &model);
   for (const auto& stage : result.stages) std::printf("%s\n", stage.summary.BriefReport().c_str());
   NF_THROW_UNLESS(result.ok, "the learner chain failed: " << result.message << "; no model written");
   PrintMetrics("train", result.train);
   if (result.test) PrintMetrics("test", *result.test);
   std::printf("coverage: %d of %d rules with almost no data (sum of firing strengths < %g), %d with none\n",
-              result.coverage.num_sparse_rules, model.num_rules(), CoverageDiagnostics::kSparseThreshold,
+              result.coverage.num_sparse_rules,
+              model.num_rules(),
+              CoverageDiagnostics::kSparseThreshold,
               result.coverage.num_empty_rules);
   nlohmann::json metadata = {{"created_by", "nfdrive fit"}, {"train", a.data}};
   if (!a.test.empty()) metadata["test"] = a.test;
@@ -203,20 +218,25 @@ void AddFitCommand(CLI::App* app) {
   auto a = std::make_shared<FitArgs>();
   cmd->add_option("--data", a->data, "Training table (CSV with a header of column names)")->required();
   cmd->add_option("--test", a->test, "Test table (same columns); metrics are printed for it");
-  cmd->add_option("--train-fraction", a->train_fraction,
+  cmd->add_option("--train-fraction",
+                  a->train_fraction,
                   "Without --test: split --data, this fraction trains and the rest tests, in (0, 1)");
   cmd->add_option("--seed", a->seed, "Seed of the --train-fraction shuffle (default 1)");
   cmd->add_flag("--no-shuffle", a->no_shuffle, "Split in row order: first rows train, last rows test");
-  cmd->add_option("--inputs", a->inputs, "Input columns, comma-separated; NAME@K is column NAME K rows earlier")
+  cmd->add_option(
+         "--inputs", a->inputs, "Input columns, comma-separated; NAME@K is column NAME K rows earlier")
       ->required();
   cmd->add_option("--output", a->output, "Output column")->required();
-  cmd->add_option("--mfs", a->mfs, "Sets per input, comma-separated, one count per input (e.g. 7,11,7)")->required();
+  cmd->add_option("--mfs", a->mfs, "Sets per input, comma-separated, one count per input (e.g. 7,11,7)")
+      ->required();
   cmd->add_option("--width", a->width, "Gaussian width as a fraction of the set spacing, > 0 (default 0.6)");
   cmd->add_option("--shape", a->shape, "gaussian (default) or triangular");
   cmd->add_option("--t-norm", a->t_norm, "product (default), minimum or bounded_difference");
-  cmd->add_option("--universe", a->universes,
+  cmd->add_option("--universe",
+                  a->universes,
                   "Universe of one input, NAME=LO,HI (repeatable); default: the training data's range");
-  cmd->add_option("--learner", a->learners,
+  cmd->add_option("--learner",
+                  a->learners,
                   "Learner, repeatable; they run in order, each from the previous model (nfdrive learners)");
   cmd->add_option("--set", a->sets, "A learner option, LEARNER.OPTION=VALUE (YAML value), repeatable");
   cmd->add_option("--out", a->out, "Model file to write (JSON)")->required();
@@ -224,7 +244,8 @@ void AddFitCommand(CLI::App* app) {
 }
 
 void AddLearnersCommand(CLI::App* app) {
-  auto* cmd = app->add_subcommand("learners", "List the learners: one per line, its name, then a description.");
+  auto* cmd =
+      app->add_subcommand("learners", "List the learners: one per line, its name, then a description.");
   cmd->callback([] {
     std::size_t width = 0;
     for (const auto& e : AvailableLearners()) width = std::max(width, e.name.size());

@@ -1,11 +1,10 @@
 // nfdrive export / nfdrive import: model files to and from fuzzylite FLL and MATLAB FIS
 // (core/include/nf/core/fll_format.h, fis_format.h).
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "nf/core/check.h"
 #include "nf/core/fis_format.h"
@@ -19,7 +18,8 @@ namespace {
 // "fll" or "fis": `format` if given, else from the extension of `path` (`what` names the option).
 std::string ResolveFormat(const std::string& format, const std::string& path, const std::string& what) {
   if (!format.empty()) {
-    NF_THROW_UNLESS(format == "fll" || format == "fis", "--format: found '" << format << "', expected fll or fis");
+    NF_THROW_UNLESS(format == "fll" || format == "fis",
+                    "--format: found '" << format << "', expected fll or fis");
     return format;
   }
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -32,21 +32,24 @@ std::string ResolveFormat(const std::string& format, const std::string& path, co
 std::string Describe(const FuzzySystem& model) {
   std::string sets;
   for (const Partition& p : model.inputs()) sets += (sets.empty() ? "" : "x") + std::to_string(p.size());
-  return std::to_string(model.num_inputs()) + " inputs (" + sets + " sets), " + std::to_string(model.num_rules()) +
-         " rules, t-norm " + TNormToString(model.t_norm());
+  return std::to_string(model.num_inputs()) + " inputs (" + sets + " sets), " +
+         std::to_string(model.num_rules()) + " rules, t-norm " + TNormToString(model.t_norm());
 }
 
 }  // namespace
 
 void AddExportCommand(CLI::App* app) {
   auto* cmd = app->add_subcommand(
-      "export", "Write a model (JSON) as a fuzzylite FLL or MATLAB FIS file (Sugeno, constant outputs, wtaver).");
+      "export",
+      "Write a model (JSON) as a fuzzylite FLL or MATLAB FIS file (Sugeno, constant outputs, wtaver).");
   struct Args {
     std::string model, format, out;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("--model", args->model, "Model file to export (nfdrive JSON, see core/README.md)")->required();
-  cmd->add_option("--format", args->format, "fll (fuzzylite Language) or fis (MATLAB); default: from --out's extension");
+  cmd->add_option("--model", args->model, "Model file to export (nfdrive JSON, see core/README.md)")
+      ->required();
+  cmd->add_option(
+      "--format", args->format, "fll (fuzzylite Language) or fis (MATLAB); default: from --out's extension");
   cmd->add_option("--out", args->out, "File to write (written atomically: nothing is left behind on error)")
       ->required();
   cmd->callback([args] {
@@ -64,7 +67,8 @@ void AddExportCommand(CLI::App* app) {
 
 void AddImportCommand(CLI::App* app) {
   auto* cmd = app->add_subcommand(
-      "import", "Read a fuzzylite FLL or MATLAB FIS zero-order Takagi-Sugeno grid model into a model file (JSON).");
+      "import",
+      "Read a fuzzylite FLL or MATLAB FIS zero-order Takagi-Sugeno grid model into a model file (JSON).");
   struct Args {
     std::string in, format, out;
   };

@@ -1,9 +1,8 @@
+#include <CLI/CLI.hpp>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
-
-#include <CLI/CLI.hpp>
 
 #include "nf/experiments/commands.h"
 #include "nf/experiments/reproduce.h"
@@ -18,7 +17,8 @@ void AddReproduceCommand(CLI::App* app) {
   auto out = std::make_shared<std::string>("results/reproduce");
   auto configs = std::make_shared<std::string>();
   auto no_figures = std::make_shared<bool>(false);
-  cmd->add_option("--out", *out, "Output folder (one run folder per config, report.md)")->capture_default_str();
+  cmd->add_option("--out", *out, "Output folder (one run folder per config, report.md)")
+      ->capture_default_str();
   cmd->add_option("--only", *only, "Comma-separated figures to run, e.g. fig14,fig21 (default: all)");
   cmd->add_option("--jobs", options->jobs, "Runs in parallel on local threads (default: every core)");
   cmd->add_option("--configs", *configs, "Folder of paper configs (default: experiments/configs/paper)");

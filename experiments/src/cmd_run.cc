@@ -6,7 +6,8 @@
 namespace nf {
 
 void AddRunCommand(CLI::App* app) {
-  auto* cmd = app->add_subcommand("run", "Run one experiment config into a run folder (data, metrics, figure).");
+  auto* cmd =
+      app->add_subcommand("run", "Run one experiment config into a run folder (data, metrics, figure).");
   struct Args {
     std::string config;
     std::string out;
@@ -16,11 +17,14 @@ void AddRunCommand(CLI::App* app) {
     bool no_figures = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("config", args->config, "Experiment config (YAML), e.g. experiments/configs/paper/fig08_dead_zone.yaml")
+  cmd->add_option("config",
+                  args->config,
+                  "Experiment config (YAML), e.g. experiments/configs/paper/fig08_dead_zone.yaml")
       ->required();
   cmd->add_option("--out", args->out, "Run folder to write (default results/<config stem>)");
   auto* seed = cmd->add_option("--seed", args->seed, "Seed, overriding the config's `seed`");
-  cmd->add_option("--set", args->sets, "Override a config value: KEY.PATH=VALUE (YAML scalar or flow), repeatable");
+  cmd->add_option(
+      "--set", args->sets, "Override a config value: KEY.PATH=VALUE (YAML scalar or flow), repeatable");
   cmd->add_flag("--quiet", args->quiet, "Print nothing on success");
   cmd->add_flag("--no-figures", args->no_figures, "Do not render the figure");
   cmd->callback([args, seed] {

@@ -4,11 +4,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "nf/core/atomic_file.h"
 #include "nf/core/check.h"
@@ -63,7 +62,8 @@ bool UnderMpirun() {
 
 #ifdef NFDRIVE_HAVE_MPI
 nlohmann::json CellToJson(int index, const CompareCell& cell) {
-  return {{"index", index}, {"metrics", cell.metrics}, {"wall_time_s", cell.wall_time_s}, {"error", cell.error}};
+  return {
+      {"index", index}, {"metrics", cell.metrics}, {"wall_time_s", cell.wall_time_s}, {"error", cell.error}};
 }
 
 void CellFromJson(const nlohmann::json& json, std::vector<CompareCell>* cells) {
@@ -106,8 +106,8 @@ void WriteSummary(const fs::path& dir, const std::string& title, const std::stri
     std::string error = cell.error;
     std::replace(error.begin(), error.end(), '\n', ' ');
     std::replace(error.begin(), error.end(), ',', ';');
-    timing << cell.variant << "," << cell.scenario << "," << cell.seed << "," << FormatDouble(cell.wall_time_s)
-           << "," << error << "\n";
+    timing << cell.variant << "," << cell.scenario << "," << cell.seed << ","
+           << FormatDouble(cell.wall_time_s) << "," << error << "\n";
   }
   WriteFileAtomically((dir / "summary.csv").string(), csv.str());
   WriteFileAtomically((dir / "timing.csv").string(), timing.str());
@@ -122,10 +122,12 @@ void WriteSummary(const fs::path& dir, const std::string& title, const std::stri
   }
   std::ostringstream md;
   md << "# " << (title.empty() ? config_path : title) << "\n\n"
-     << "Config `" << DisplayPath(config_path) << "`: " << variants.size() << " variant(s) × " << scenarios.size()
-     << " scenario(s), " << cells.size() << " runs. Per metric: mean, standard deviation (n − 1) and the 95% "
+     << "Config `" << DisplayPath(config_path) << "`: " << variants.size() << " variant(s) × "
+     << scenarios.size() << " scenario(s), " << cells.size()
+     << " runs. Per metric: mean, standard deviation (n − 1) and the 95% "
      << "interval of the mean (Student t, n − 1 degrees of freedom) over the seeds. Data: `summary.csv` "
-     << "(one row per run); wall times: `timing.csv`; plots: `plots/`. n below the number of seeds: some runs "
+     << "(one row per run); wall times: `timing.csv`; plots: `plots/`. n below the number of seeds: some "
+        "runs "
      << "had no finite value for that metric (e.g. a time that never came).\n\n";
   int failed = 0;
   for (const auto& cell : cells) failed += cell.error.empty() ? 0 : 1;
@@ -133,16 +135,20 @@ void WriteSummary(const fs::path& dir, const std::string& title, const std::stri
     md << "**" << failed << " run(s) failed** (they are left out of the statistics):\n\n";
     for (const auto& cell : cells) {
       if (!cell.error.empty())
-        md << "- " << cell.scenario << " / " << cell.variant << " / seed " << cell.seed << ": " << cell.error << "\n";
+        md << "- " << cell.scenario << " / " << cell.variant << " / seed " << cell.seed << ": " << cell.error
+           << "\n";
     }
     md << "\n";
   }
   for (const auto& scenario : scenarios) {
-    md << "## Scenario " << scenario << "\n\n| metric | variant | n | mean | sd | 95% interval |\n|---|---|---|---|---|---|\n";
-    auto add_row = [&](const std::string& name, const std::string& variant, const std::vector<double>& values) {
+    md << "## Scenario " << scenario
+       << "\n\n| metric | variant | n | mean | sd | 95% interval |\n|---|---|---|---|---|---|\n";
+    auto add_row = [&](const std::string& name,
+                       const std::string& variant,
+                       const std::vector<double>& values) {
       const SampleStats s = ComputeStats(values);
-      md << "| `" << name << "` | " << variant << " | " << s.n << " | " << (s.n > 0 ? Fixed(s.mean) : "–") << " | "
-         << (s.n > 1 ? Fixed(s.sd) : "–") << " | "
+      md << "| `" << name << "` | " << variant << " | " << s.n << " | " << (s.n > 0 ? Fixed(s.mean) : "–")
+         << " | " << (s.n > 1 ? Fixed(s.sd) : "–") << " | "
          << (s.n > 1 ? "[" + Fixed(s.mean - s.half_width) + ", " + Fixed(s.mean + s.half_width) + "]" : "–")
          << " |\n";
     };
@@ -234,7 +240,8 @@ std::vector<CompareCell> PlanComparison(const std::string& config_path, std::vec
       YamlReader item(list[i], config_path, key + "[" + std::to_string(i) + "]");
       Group g;
       item.Require("name", &g.name);
-      if (!std::regex_match(g.name, name_pattern)) item.Fail("name", "expected letters a-z, digits, '_' or '-'");
+      if (!std::regex_match(g.name, name_pattern))
+        item.Fail("name", "expected letters a-z, digits, '_' or '-'");
       for (const auto& other : groups) {
         if (other.name == g.name) item.Fail("name", "expected a name not used before in '" + key + "'");
       }
@@ -279,8 +286,8 @@ CompareResult RunComparison(const std::string& config_path, const CompareOptions
   std::string title;
   CompareResult result;
   result.cells = PlanComparison(config_path, &wanted, &title);
-  result.out_dir = options.out_dir.empty() ? fs::path("results/compare") / fs::path(config_path).stem()
-                                           : options.out_dir;
+  result.out_dir =
+      options.out_dir.empty() ? fs::path("results/compare") / fs::path(config_path).stem() : options.out_dir;
   int rank = 0, ranks = 1;
 #ifdef NFDRIVE_HAVE_MPI
   bool mpi = false;
@@ -296,20 +303,23 @@ CompareResult RunComparison(const std::string& config_path, const CompareOptions
     mpi = true;
   }
 #else
-  NF_THROW_UNLESS(!UnderMpirun(),
-                  "nfdrive was built without MPI (NFDRIVE_HAVE_MPI) but runs under mpirun: every rank would run "
-                  "every cell; rebuild with -DNFDRIVE_WITH_MPI=ON");
+  NF_THROW_UNLESS(
+      !UnderMpirun(),
+      "nfdrive was built without MPI (NFDRIVE_HAVE_MPI) but runs under mpirun: every rank would run "
+      "every cell; rebuild with -DNFDRIVE_WITH_MPI=ON");
 #endif
   const int n = static_cast<int>(result.cells.size());
   std::vector<int> mine;
   for (int i = rank; i < n; i += ranks) mine.push_back(i);
   fs::create_directories(result.out_dir);
   Progress progress(ranks > 1 ? "compare (rank " + std::to_string(rank) + ")" : "compare",
-                    static_cast<int>(mine.size()), options.quiet);
+                    static_cast<int>(mine.size()),
+                    options.quiet);
   ParallelFor(static_cast<int>(mine.size()), options.jobs, [&](int k) {
     CompareCell& cell = result.cells[mine[k]];
     RunOptions run;
-    run.out_dir = result.out_dir / "runs" / cell.scenario / cell.variant / ("seed-" + std::to_string(cell.seed));
+    run.out_dir =
+        result.out_dir / "runs" / cell.scenario / cell.variant / ("seed-" + std::to_string(cell.seed));
     run.seed = cell.seed;
     run.sets = cell.sets;
     run.quiet = true;
@@ -345,7 +355,14 @@ CompareResult RunComparison(const std::string& config_path, const CompareOptions
       }
       all.resize(total);
     }
-    MPI_Gatherv(text.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0,
+    MPI_Gatherv(text.data(),
+                length,
+                MPI_CHAR,
+                all.data(),
+                lengths.data(),
+                offsets.data(),
+                MPI_CHAR,
+                0,
                 MPI_COMM_WORLD);
     if (rank == 0) {
       for (int r = 0; r < ranks; ++r) {

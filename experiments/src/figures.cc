@@ -24,8 +24,8 @@ int RunProcess(const std::vector<std::string>& argv, const std::string& log_file
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   if (!log_file.empty()) {
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND,
-                                     0644);
+    posix_spawn_file_actions_addopen(
+        &actions, STDOUT_FILENO, log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   }
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
@@ -106,8 +106,8 @@ FigureRendering RunScript(const std::vector<std::string>& script_args, const fs:
     out.rendered = true;
     out.message = "rendered with " + out.python;
   } else {
-    out.message = out.python + " " + script.string() + " failed (status " + std::to_string(status) + "); see " +
-                  log.string();
+    out.message = out.python + " " + script.string() + " failed (status " + std::to_string(status) +
+                  "); see " + log.string();
   }
   return out;
 }

@@ -34,8 +34,8 @@ void Progress::Done(const std::string& what) {
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = total_ > 0 ? done_ * kWidth / total_ : kWidth;
-    line << "\r" << label_ << " [" << std::string(filled, '#') << std::string(kWidth - filled, '.') << "] " << done_
-         << "/" << total_ << "  " << Clock(elapsed) << " elapsed, ~" << Clock(left) << " left  ";
+    line << "\r" << label_ << " [" << std::string(filled, '#') << std::string(kWidth - filled, '.') << "] "
+         << done_ << "/" << total_ << "  " << Clock(elapsed) << " elapsed, ~" << Clock(left) << " left  ";
   } else {
     line << label_ << ": " << done_ << "/" << total_ << " done (" << what << "), " << Clock(elapsed)
          << " elapsed, ~" << Clock(left) << " left\n";

@@ -5,10 +5,9 @@
 #include <cstdlib>
 #include <ctime>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "nf/core/atomic_file.h"
 #include "nf/core/check.h"
@@ -31,6 +30,16 @@ std::string Number(const nlohmann::json& value) {
   std::ostringstream os;
   os << std::setprecision(4) << value.get<double>();
   return os.str();
+}
+
+// The measured value of an evaluated claim: the number, "missing" (no such metric) or "none" (the
+// metric is null: e.g. a time that never came).
+std::string Measured(const nlohmann::json& claim) {
+  const nlohmann::json& value = claim["measured"];
+  if (!value.is_null()) return Number(value);
+  const bool absent =
+      claim.contains("note") && claim["note"].get<std::string>().find("not found") != std::string::npos;
+  return absent ? "missing (no such metric)" : "none (null)";
 }
 
 std::string Expected(const nlohmann::json& claim) {
@@ -106,8 +115,8 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
     run.out_dir = options.out_dir / run.stem;
     result.runs.push_back(run);
   }
-  NF_THROW_UNLESS(!result.runs.empty(), "nothing to reproduce: no config in " << configs_dir.string()
-                                                                              << " matches --only");
+  NF_THROW_UNLESS(!result.runs.empty(),
+                  "nothing to reproduce: no config in " << configs_dir.string() << " matches --only");
   fs::create_directories(options.out_dir);
   const int jobs = ResolveJobs(options.jobs);
   Progress progress("reproduce", static_cast<int>(result.runs.size()), options.quiet);
@@ -159,7 +168,8 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
     if (all_rendered) result.figures_message = renderings[0].message;
   } else {
     all_rendered = false;
-    result.figures_message = options.render_figures ? "no run succeeded" : "figures not rendered (--no-figures)";
+    result.figures_message =
+        options.render_figures ? "no run succeeded" : "figures not rendered (--no-figures)";
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -176,26 +186,29 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
       if (!claim["holds"].get<bool>()) {
         failures.push_back("**" + (run.figure.empty() ? run.stem : run.figure) + "**: “" +
                            Cell(claim["claim"].get<std::string>()) + "” does not reproduce: `" +
-                           claim["metric"].get<std::string>() + "` = " + Number(claim["measured"]) +
-                           ", expected " + Expected(claim) + ".");
+                           claim["metric"].get<std::string>() + "` = " + Measured(claim) + ", expected " +
+                           Expected(claim) + ".");
       }
     }
   }
 
   std::ostringstream md;
   md << "# Reproduction report\n\n"
-     << "Costa Branco & Dente, *Design of an electro-hydraulic system using neuro-fuzzy techniques*, reproduced on "
+     << "Costa Branco & Dente, *Design of an electro-hydraulic system using neuro-fuzzy techniques*, "
+        "reproduced on "
         "a simulated rig by nfdrive "
      << NfdriveVersion() << " (commit " << NfdriveGitCommit() << ") on " << NowUtc() << ".\n\n"
-     << "- Configs: `" << DisplayPath(configs_dir) << "` (" << result.runs.size() << (result.runs.size() == 1 ? " run" : " runs");
+     << "- Configs: `" << DisplayPath(configs_dir) << "` (" << result.runs.size()
+     << (result.runs.size() == 1 ? " run" : " runs");
   if (!options.only.empty()) {
     md << ", only";
     for (const auto& o : options.only) md << " " << o;
   }
   md << ")\n"
      << "- Claims: **" << result.claims_holding << " of " << result.claims << " hold**"
-     << (result.claims_holding == result.claims ? "" : "; " + std::to_string(result.claims - result.claims_holding) +
-                                                           " do not reproduce")
+     << (result.claims_holding == result.claims
+             ? ""
+             : "; " + std::to_string(result.claims - result.claims_holding) + " do not reproduce")
      << "\n"
      << "- Runs that failed: " << result.failed_runs << "\n"
      << "- Figures: " << (all_rendered ? "rendered" : "NOT rendered — " + result.figures_message) << "\n"
@@ -219,15 +232,16 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
   md << "\n";
   for (std::size_t i = 0; i < result.runs.size(); ++i) {
     const ReproduceRun& run = result.runs[i];
-    md << "## " << (run.figure.empty() ? run.stem : run.figure) << (run.title.empty() ? "" : " — " + run.title)
-       << "\n\n"
-       << "Config `" << DisplayPath(run.config) << "`, run folder `" << run.stem << "/`. Command: `nfdrive run "
-       << DisplayPath(run.config) << "`.\n\n";
+    md << "## " << (run.figure.empty() ? run.stem : run.figure)
+       << (run.title.empty() ? "" : " — " + run.title) << "\n\n"
+       << "Config `" << DisplayPath(run.config) << "`, run folder `" << run.stem
+       << "/`. Command: `nfdrive run " << DisplayPath(run.config) << "`.\n\n";
     if (!run.error.empty()) {
       md << "**The run failed:** " << Cell(run.error) << "\n\n";
       continue;
     }
-    for (const auto& png : ListFigureFiles(run.out_dir)) md << "![" << png << "](" << run.stem << "/" << png << ")\n\n";
+    for (const auto& png : ListFigureFiles(run.out_dir))
+      md << "![" << png << "](" << run.stem << "/" << png << ")\n\n";
     const nlohmann::json& claims = metrics[i]["claims"];
     if (claims.empty()) {
       md << "No claims are stated for this run.\n\n";
@@ -236,7 +250,7 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
     md << "| the chapter says | metric | expected | measured | holds |\n|---|---|---|---|---|\n";
     for (const auto& claim : claims) {
       md << "| " << Cell(claim["claim"].get<std::string>()) << " | `" << claim["metric"].get<std::string>()
-         << "` | " << Expected(claim) << " | " << Number(claim["measured"]) << " | "
+         << "` | " << Expected(claim) << " | " << Measured(claim) << " | "
          << (claim["holds"].get<bool>() ? "yes" : "**NO — does not reproduce**") << " |\n";
     }
     md << "\n";

@@ -1,5 +1,6 @@
 #include "nf/experiments/run.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -8,7 +9,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
-#include <fcntl.h>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -63,17 +63,19 @@ YAML::Node LoadWithBases(const fs::path& path, std::vector<std::string>* chain) 
   }
   chain->push_back(name);
   YAML::Node node = YamlReader::LoadFile(path.string());
-  NF_THROW_UNLESS(node.IsMap() || node.IsNull(), path.string() << ": expected a map of key: value pairs at the top");
+  NF_THROW_UNLESS(node.IsMap() || node.IsNull(),
+                  path.string() << ": expected a map of key: value pairs at the top");
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
   YAML::Node base_key = node["base"];
   if (!base_key) return node;
-  NF_THROW_UNLESS(base_key.IsScalar(), path.string() << ":" << base_key.Mark().line + 1
-                                                     << ": key 'base': expected a file name (relative to this file)");
+  NF_THROW_UNLESS(base_key.IsScalar(),
+                  path.string() << ":" << base_key.Mark().line + 1
+                                << ": key 'base': expected a file name (relative to this file)");
   fs::path base_path = base_key.Scalar();
   if (base_path.is_relative()) base_path = path.parent_path() / base_path;
-  NF_THROW_UNLESS(fs::exists(base_path), path.string() << ":" << base_key.Mark().line + 1 << ": key 'base' = '"
-                                                       << base_key.Scalar() << "': no such file "
-                                                       << base_path.string());
+  NF_THROW_UNLESS(fs::exists(base_path),
+                  path.string() << ":" << base_key.Mark().line + 1 << ": key 'base' = '" << base_key.Scalar()
+                                << "': no such file " << base_path.string());
   YAML::Node base = LoadWithBases(base_path, chain);
   node.remove("base");
   return Merge(base, node);
@@ -115,7 +117,8 @@ struct Claim {
 std::vector<Claim> ParseClaims(const YAML::Node& claims, const std::string& where) {
   std::vector<Claim> out;
   if (!claims || claims.IsNull()) return out;
-  NF_THROW_UNLESS(claims.IsSequence(), where << ": key 'claims': expected a list of {claim, metric, min, max}");
+  NF_THROW_UNLESS(claims.IsSequence(),
+                  where << ": key 'claims': expected a list of {claim, metric, min, max}");
   for (std::size_t i = 0; i < claims.size(); ++i) {
     YamlReader item(claims[i], where, "claims[" + std::to_string(i) + "]");
     Claim c;
@@ -178,7 +181,8 @@ std::string FindWallTimeMetric(const nlohmann::json& json, const std::string& pr
   if (!json.is_object()) return "";
   for (auto it = json.begin(); it != json.end(); ++it) {
     const std::string name = prefix.empty() ? it.key() : prefix + "." + it.key();
-    if (it.key().find("wall_time") != std::string::npos || it.key().find("real_time_factor") != std::string::npos)
+    if (it.key().find("wall_time") != std::string::npos ||
+        it.key().find("real_time_factor") != std::string::npos)
       return name;
     if (std::string inner = FindWallTimeMetric(it.value(), name); !inner.empty()) return inner;
   }
@@ -215,8 +219,10 @@ nlohmann::json Execute(const YAML::Node& resolved, RunContext* context, std::opt
   fs::create_directories(context->out_dir);
   kind.run(&reader, context);
   reader.Finish();
-  NF_DEMAND_MSG(context->metrics.is_object(), "kind " << kind_name << " left metrics that are not a JSON object");
-  NF_DEMAND_MSG(!context->metrics.contains("claims"), "kind " << kind_name << " wrote a metric named 'claims'");
+  NF_DEMAND_MSG(context->metrics.is_object(),
+                "kind " << kind_name << " left metrics that are not a JSON object");
+  NF_DEMAND_MSG(!context->metrics.contains("claims"),
+                "kind " << kind_name << " wrote a metric named 'claims'");
   const std::string wall = FindWallTimeMetric(context->metrics, "");
   if (!wall.empty()) {  // a bug of the kind, not of the config: fails the run (std::logic_error, exit 1)
     throw std::logic_error("kind " + kind_name + " wrote the wall time '" + wall +
@@ -247,8 +253,9 @@ fs::path MakeStagingFolder(const fs::path& destination) {
   const fs::path parent = destination.has_parent_path() ? destination.parent_path() : fs::path(".");
   fs::create_directories(parent);
   std::string pattern = (parent / (destination.filename().string() + ".partial-XXXXXX")).string();
-  NF_THROW_UNLESS(mkdtemp(pattern.data()) != nullptr,
-                  "cannot create a staging folder next to " << destination.string() << ": " << std::strerror(errno));
+  NF_THROW_UNLESS(
+      mkdtemp(pattern.data()) != nullptr,
+      "cannot create a staging folder next to " << destination.string() << ": " << std::strerror(errno));
   return pattern;
 }
 
@@ -344,7 +351,8 @@ void SetConfigValue(const std::string& dotted_key, const YAML::Node& value, YAML
   std::stringstream stream(dotted_key);
   std::string part;
   while (std::getline(stream, part, '.')) parts.push_back(part);
-  NF_THROW_UNLESS(!parts.empty() && dotted_key.back() != '.', where << ": empty key in '" << dotted_key << "'");
+  NF_THROW_UNLESS(!parts.empty() && dotted_key.back() != '.',
+                  where << ": empty key in '" << dotted_key << "'");
   for (const auto& p : parts) NF_THROW_UNLESS(!p.empty(), where << ": empty key in '" << dotted_key << "'");
   NF_THROW_UNLESS(parts[0] != "base", where << ": 'base' cannot be overridden (it is resolved first)");
   YAML::Node at;
@@ -365,8 +373,9 @@ void SetConfigValue(const std::string& dotted_key, const YAML::Node& value, YAML
       at.reset(next);
     } else {
       if (at.IsNull() || !at.IsDefined()) at = YAML::Node(YAML::NodeType::Map);
-      NF_THROW_UNLESS(at.IsMap(), where << ": '" << prefix << "' is a value, not a map; cannot set '" << p
-                                        << "' inside it");
+      NF_THROW_UNLESS(
+          at.IsMap(),
+          where << ": '" << prefix << "' is a value, not a map; cannot set '" << p << "' inside it");
       if (last) {
         at[p] = value;
         return;
@@ -385,7 +394,8 @@ fs::path ResolveConfigPath(const RunContext& context, const std::string& path) {
   return fs::path(context.config_file).parent_path() / p;
 }
 
-nlohmann::json EvaluateClaims(const YAML::Node& claims, const nlohmann::json& metrics, const std::string& where) {
+nlohmann::json EvaluateClaims(const YAML::Node& claims, const nlohmann::json& metrics,
+                              const std::string& where) {
   return ClaimsJson(ParseClaims(claims, where), metrics);
 }
 
@@ -406,8 +416,9 @@ RunResult RunExperiment(const std::string& config_path, const RunOptions& option
   const YAML::Node resolved = ResolveConfig(config_path, options.sets);
   const fs::path destination = options.out_dir.empty() ? DefaultOutDir(config_path) : options.out_dir;
   NF_THROW_UNLESS(!fs::exists(destination) || IsRunFolder(destination),
-                  destination.string() << " exists and is not an nfdrive run folder (no nfdrive manifest.json); "
-                                          "not replacing it: choose another --out or remove it yourself");
+                  destination.string()
+                      << " exists and is not an nfdrive run folder (no nfdrive manifest.json); "
+                         "not replacing it: choose another --out or remove it yourself");
   const fs::path staging = MakeStagingFolder(destination);
   RunResult result;
   result.out_dir = destination;
@@ -425,8 +436,8 @@ RunResult RunExperiment(const std::string& config_path, const RunOptions& option
       const FigureRendering rendering = RenderFigures({staging});
       result.figures_rendered = rendering.rendered;
       result.figure_message = rendering.message;
-      figure_info = {{"rendered", rendering.rendered}, {"message", rendering.message},
-                     {"python", rendering.python}};
+      figure_info = {
+          {"rendered", rendering.rendered}, {"message", rendering.message}, {"python", rendering.python}};
       for (const auto& name : ListFigureFiles(staging)) context.files.push_back(name);
     } else {
       figure_info["message"] = "not rendered (render_figures off)";
@@ -472,33 +483,34 @@ void RunExperimentFile(const std::string& config_path, const RunOptions& options
     if (claim["holds"].get<bool>()) {
       ++holds;
     } else {
-      failing << "  does not reproduce: " << claim["claim"].get<std::string>() << " (" << claim["metric"].get<std::string>()
-              << " = " << claim["measured"].dump() << ")\n";
+      failing << "  does not reproduce: " << claim["claim"].get<std::string>() << " ("
+              << claim["metric"].get<std::string>() << " = " << claim["measured"].dump() << ")\n";
     }
   }
   std::cout << "nfdrive run: " << config_path << " -> " << result.out_dir.string() << " in " << std::fixed
             << std::setprecision(2) << result.seconds << " s\n";
   if (total > 0) std::cout << "  claims: " << holds << " of " << total << " hold\n" << failing.str();
-  std::cout << "  figures: " << (result.figures_rendered ? "rendered" : "not rendered: " + result.figure_message)
-            << "\n";
+  std::cout << "  figures: "
+            << (result.figures_rendered ? "rendered" : "not rendered: " + result.figure_message) << "\n";
 }
 
 fs::path RunNestedExperiment(const std::string& config_path, const std::string& subdir, std::uint64_t seed,
                              RunContext* parent) {
   const fs::path path = ResolveConfigPath(*parent, config_path);
-  NF_THROW_UNLESS(fs::is_regular_file(path), parent->config_file << ": the nested config '" << config_path
-                                                                  << "' does not exist (looked for "
-                                                                  << path.string() << ")");
+  NF_THROW_UNLESS(fs::is_regular_file(path),
+                  parent->config_file << ": the nested config '" << config_path
+                                      << "' does not exist (looked for " << path.string() << ")");
   const YAML::Node resolved = ResolveConfig(path.string(), {});
   const fs::path out = parent->out_dir / subdir;
-  const std::string key = fs::absolute(path).lexically_normal().string() + "\n" + std::to_string(seed) + "\n" +
-                          std::to_string(reinterpret_cast<std::uintptr_t>(parent->extra_kinds)) + "\n" +
-                          EmitYaml(resolved);
+  const std::string key = fs::absolute(path).lexically_normal().string() + "\n" + std::to_string(seed) +
+                          "\n" + std::to_string(reinterpret_cast<std::uintptr_t>(parent->extra_kinds)) +
+                          "\n" + EmitYaml(resolved);
   // Runs active on this thread: a config that nests itself (directly or not) is an error, not a deadlock.
   thread_local std::vector<std::string> active;
   for (const auto& running : active) {
-    NF_THROW_UNLESS(running != key, parent->config_file << ": the nested config " << path.string()
-                                                        << " is already running (configs nested in a cycle)");
+    NF_THROW_UNLESS(running != key,
+                    parent->config_file << ": the nested config " << path.string()
+                                        << " is already running (configs nested in a cycle)");
   }
   active.push_back(key);
   struct Pop {

@@ -9,9 +9,14 @@ FuzzyResidualBlock::FuzzyResidualBlock(const FuzzySystem& structure, const Datas
                                        bool widths, bool centers)
     : FuzzyResidualBlock(std::make_shared<const FuzzySystem>(structure), data, begin, end, widths, centers) {}
 
-FuzzyResidualBlock::FuzzyResidualBlock(std::shared_ptr<const FuzzySystem> structure, const Dataset* data, int begin,
-                                       int end, bool widths, bool centers)
-    : structure_(std::move(structure)), data_(data), begin_(begin), end_(end), widths_(widths), centers_(centers) {
+FuzzyResidualBlock::FuzzyResidualBlock(std::shared_ptr<const FuzzySystem> structure, const Dataset* data,
+                                       int begin, int end, bool widths, bool centers)
+    : structure_(std::move(structure)),
+      data_(data),
+      begin_(begin),
+      end_(end),
+      widths_(widths),
+      centers_(centers) {
   set_num_residuals(end - begin);
   const int num_sets = static_cast<int>(Widths(*structure_).size());
   mutable_parameter_block_sizes()->push_back(structure_->num_rules());
@@ -58,9 +63,12 @@ bool FuzzyResidualBlock::Apply(const double* conclusions, const double* widths, 
   return true;
 }
 
-bool FuzzyResidualBlock::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+bool FuzzyResidualBlock::Evaluate(double const* const* parameters, double* residuals,
+                                  double** jacobians) const {
   FuzzySystem model = *structure_;
-  if (!Apply(parameters[0], widths_ ? parameters[1] : nullptr, centers_ ? parameters[widths_ ? 2 : 1] : nullptr,
+  if (!Apply(parameters[0],
+             widths_ ? parameters[1] : nullptr,
+             centers_ ? parameters[widths_ ? 2 : 1] : nullptr,
              &model)) {
     return false;
   }

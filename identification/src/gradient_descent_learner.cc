@@ -79,7 +79,8 @@ LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* mod
     for (int b0 = 0; b0 < padded; b0 += 8) {
       Vector8 acc = Vector8::Zero();
       for (int i = 0; i < n1; ++i) {
-        acc.noalias() += first[i] * Eigen::Map<const Vector8>(w.data() + static_cast<std::ptrdiff_t>(i) * padded + b0);
+        acc.noalias() +=
+            first[i] * Eigen::Map<const Vector8>(w.data() + static_cast<std::ptrdiff_t>(i) * padded + b0);
       }
       total.noalias() += acc.cwiseProduct(Eigen::Map<const Vector8>(tail.data() + b0));
     }
@@ -131,7 +132,8 @@ LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* mod
     if (batch) omega.noalias() += (options_.alpha / n) * gradient;
     if (!omega.allFinite()) {
       summary.termination_type = TerminationType::kFailure;
-      summary.message = "conclusions became non-finite at epoch " + std::to_string(epoch) + " (alpha too large?)";
+      summary.message =
+          "conclusions became non-finite at epoch " + std::to_string(epoch) + " (alpha too large?)";
       summary.iterations = epoch;
       summary.final_cost = summary.initial_cost;
       summary.wall_time_seconds = watch.Seconds();

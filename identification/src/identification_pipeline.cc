@@ -16,14 +16,17 @@ FuzzySystem BuildInitialModel(const Dataset& train, const ModelStructure& struct
                   train.source << ": " << structure.set_counts.size() << " set counts given for "
                                << train.num_inputs() << " inputs; expected one count per input");
   std::vector<Partition> partitions =
-      UniformPartitions(train.input_names, structure.set_counts,
+      UniformPartitions(train.input_names,
+                        structure.set_counts,
                         structure.universes.empty() ? UniversesFromData(train) : structure.universes,
-                        structure.shape, structure.width_fraction);
+                        structure.shape,
+                        structure.width_fraction);
   return FuzzySystem(std::move(partitions), train.output_name, structure.t_norm);
 }
 
-PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test, const std::vector<LearnerStep>& steps,
-                                  FuzzySystem* model, const std::vector<LearnerCallback*>& callbacks) {
+PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test,
+                                  const std::vector<LearnerStep>& steps, FuzzySystem* model,
+                                  const std::vector<LearnerCallback*>& callbacks) {
   std::vector<std::unique_ptr<Learner>> learners;
   for (const auto& step : steps) {
     if (step.options && !step.options.IsNull()) {

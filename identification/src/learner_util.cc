@@ -19,8 +19,8 @@ std::string CheckDataMatchesModel(const Dataset& data, const FuzzySystem& model)
     return os.str();
   }
   if (data.inputs.rows() != data.outputs.size() || data.inputs.cols() != model.num_inputs()) {
-    os << "data has " << data.inputs.rows() << "x" << data.inputs.cols() << " inputs and " << data.outputs.size()
-       << " outputs";
+    os << "data has " << data.inputs.rows() << "x" << data.inputs.cols() << " inputs and "
+       << data.outputs.size() << " outputs";
     return os.str();
   }
   if (data.num_samples() < 1) return "data has no samples";
@@ -28,8 +28,8 @@ std::string CheckDataMatchesModel(const Dataset& data, const FuzzySystem& model)
   return "";
 }
 
-bool BeginFit(const std::string& learner, bool options_valid, const std::string& options_error, const Dataset& data,
-              const FuzzySystem& model, LearnerSummary* summary) {
+bool BeginFit(const std::string& learner, bool options_valid, const std::string& options_error,
+              const Dataset& data, const FuzzySystem& model, LearnerSummary* summary) {
   summary->learner = learner;
   summary->termination_type = TerminationType::kFailure;
   if (!options_valid) {

@@ -2,12 +2,12 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "nf/identification/least_squares_learners.h"
 
+#include <ceres/ceres.h>
+
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <memory>
-
-#include <Eigen/Cholesky>
-#include <ceres/ceres.h>
 
 #include "learner_util.h"
 #include "nf/core/options.h"
@@ -41,13 +41,15 @@ bool LsWidthsLearner::Options::IsValid(std::string* error) const {
   return true;
 }
 
-bool SolveConclusionsNormalEquations(const FuzzySystem& model, const Dataset& data, const Eigen::VectorXd& weights,
-                                     double lambda, const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega) {
+namespace {
+// gram = Phi' W Phi / N (lower triangle) and rhs = Phi' W y / N, `weights` empty: W = I.
+void BuildNormalEquations(const FuzzySystem& model, const Dataset& data, const Eigen::VectorXd& weights,
+                          Eigen::MatrixXd* gram, Eigen::VectorXd* rhs) {
   const int rules = model.num_rules(), n = data.num_samples();
   const internal::BasisCache basis(model, data.inputs);
   constexpr int kBlock = 512;  // samples per rank update (Phi' Phi by SYRK on blocks)
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(rules, rules);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(rules);
+  gram->setZero(rules, rules);
+  rhs->setZero(rules);
   Eigen::MatrixXd block(rules, kBlock);  // columns = samples
   Eigen::VectorXd targets(kBlock);
   for (int begin = 0; begin < n; begin += kBlock) {
@@ -58,22 +60,37 @@ bool SolveConclusionsNormalEquations(const FuzzySystem& model, const Dataset& da
       block.col(i) *= w;
       targets[i] = w * data.outputs[begin + i];
     }
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(block.leftCols(m));  // Phi' W Phi
-    rhs.noalias() += block.leftCols(m) * targets.head(m);
+    gram->selfadjointView<Eigen::Lower>().rankUpdate(block.leftCols(m));  // Phi' W Phi
+    rhs->noalias() += block.leftCols(m) * targets.head(m);
   }
-  gram /= n;
-  rhs /= n;
-  gram.diagonal().array() += lambda;
+  *gram /= n;
+  *rhs /= n;
+}
+
+// Solves (gram + lambda I) omega = rhs + lambda omega_ref (gram: lower triangle; changed).
+bool SolveRegularized(Eigen::MatrixXd* gram, Eigen::VectorXd rhs, double lambda,
+                      const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega) {
+  gram->diagonal().array() += lambda;
   rhs += lambda * omega_ref;
-  Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(gram);
+  Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(*gram);
   if (llt.info() == Eigen::Success) {
     *omega = llt.solve(rhs);
   } else {
-    Eigen::LDLT<Eigen::MatrixXd, Eigen::Lower> ldlt(gram);
+    Eigen::LDLT<Eigen::MatrixXd, Eigen::Lower> ldlt(*gram);
     if (ldlt.info() != Eigen::Success) return false;
     *omega = ldlt.solve(rhs);
   }
   return omega->allFinite();
+}
+}  // namespace
+
+bool SolveConclusionsNormalEquations(const FuzzySystem& model, const Dataset& data,
+                                     const Eigen::VectorXd& weights, double lambda,
+                                     const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega) {
+  Eigen::MatrixXd gram;
+  Eigen::VectorXd rhs;
+  BuildNormalEquations(model, data, weights, &gram, &rhs);
+  return SolveRegularized(&gram, std::move(rhs), lambda, omega_ref, omega);
 }
 
 double MeanBasisEnergy(const FuzzySystem& model, const Dataset& data) {
@@ -116,14 +133,18 @@ LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model
   const Eigen::VectorXd reference =
       options_.regularize_to == "zero" ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
   const int iterations = options_.loss == "none" ? 1 : options_.max_iterations;
-  Eigen::VectorXd weights, omega;
-  const double lambda = options_.regularization > 0.0 ? options_.regularization * MeanBasisEnergy(*model, data) : 0.0;
+  Eigen::VectorXd weights, omega, rhs;
+  Eigen::MatrixXd gram;
+  double lambda = 0.0;  // regularization * MeanBasisEnergy = the mean diagonal of the unweighted gram
   FuzzySystem trial = *model;
   Eigen::VectorXd predictions(data.num_samples());
-  summary.termination_type = iterations == 1 ? TerminationType::kConvergence : TerminationType::kNoConvergence;
+  summary.termination_type =
+      iterations == 1 ? TerminationType::kConvergence : TerminationType::kNoConvergence;
   summary.message = iterations == 1 ? "normal equations solved" : "IRLS iteration budget reached";
   for (int it = 1; it <= iterations; ++it) {
-    if (!SolveConclusionsNormalEquations(trial, data, weights, lambda, reference, &omega)) {
+    BuildNormalEquations(trial, data, weights, &gram, &rhs);
+    if (it == 1) lambda = options_.regularization * gram.diagonal().mean();
+    if (!SolveRegularized(&gram, std::move(rhs), lambda, reference, &omega)) {
       summary.termination_type = TerminationType::kFailure;
       summary.message = "singular normal equations (rules without data and regularization = 0)";
       summary.wall_time_seconds = watch.Seconds();
@@ -154,7 +175,7 @@ LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model
     }
   }
   model->mutable_conclusions() = trial.conclusions();
-  summary.final_cost = HalfMeanSquaredError(*model, data);
+  summary.final_cost = summary.cost_history.back();  // the cost of exactly this model, computed above
   summary.wall_time_seconds = watch.Seconds();
   return summary;
 }
@@ -170,13 +191,14 @@ LearnerSpecs LsWidthsLearner::specs() const {
 namespace {
 class CallbackBridge : public ceres::IterationCallback {
  public:
-  CallbackBridge(const std::vector<LearnerCallback*>* callbacks, const internal::Stopwatch* watch, double scale,
-                 std::vector<double>* history, bool* stopped)
+  CallbackBridge(const std::vector<LearnerCallback*>* callbacks, const internal::Stopwatch* watch,
+                 double scale, std::vector<double>* history, bool* stopped)
       : callbacks_(callbacks), watch_(watch), scale_(scale), history_(history), stopped_(stopped) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (s.iteration == 0) return ceres::SOLVER_CONTINUE;
     history_->push_back(s.cost * scale_);
-    if (internal::NotifyCallbacks(*callbacks_, IterationInfo{s.iteration, s.cost * scale_, watch_->Seconds(), nullptr})) {
+    if (internal::NotifyCallbacks(*callbacks_,
+                                  IterationInfo{s.iteration, s.cost * scale_, watch_->Seconds(), nullptr})) {
       *stopped_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
@@ -194,7 +216,8 @@ class CallbackBridge : public ceres::IterationCallback {
 // 0.5 * lambda * |omega - ref|^2 as residuals sqrt(lambda) (omega - ref).
 class TikhonovCost : public ceres::CostFunction {
  public:
-  TikhonovCost(Eigen::VectorXd reference, double lambda) : reference_(std::move(reference)), root_(std::sqrt(lambda)) {
+  TikhonovCost(Eigen::VectorXd reference, double lambda)
+      : reference_(std::move(reference)), root_(std::sqrt(lambda)) {
     set_num_residuals(static_cast<int>(reference_.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(reference_.size()));
   }
@@ -202,7 +225,8 @@ class TikhonovCost : public ceres::CostFunction {
     const Eigen::Index r = reference_.size();
     for (Eigen::Index l = 0; l < r; ++l) residuals[l] = root_ * (parameters[0][l] - reference_[l]);
     if (jacobians != nullptr && jacobians[0] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> j(jacobians[0], r, r);
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> j(
+          jacobians[0], r, r);
       j.setZero();
       j.diagonal().setConstant(root_);
     }
@@ -234,7 +258,8 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   summary.initial_cost = HalfMeanSquaredError(*model, data);
   const int n = data.num_samples();
   std::vector<double> omega(model->conclusions().data(), model->conclusions().data() + model->num_rules());
-  std::vector<double> widths = FuzzyResidualBlock::Widths(*model), centers = FuzzyResidualBlock::Centers(*model);
+  std::vector<double> widths = FuzzyResidualBlock::Widths(*model),
+                      centers = FuzzyResidualBlock::Centers(*model);
   ceres::Problem::Options problem_options;
   // Ceres applies a loss to the squared norm of a whole residual block: with a robust loss every sample
   // is its own block (all sharing one structure), otherwise blocks of 500 samples.
@@ -252,13 +277,17 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   std::unique_ptr<ceres::LossFunction> owned_loss(loss);  // one loss shared by every block
   ceres::Problem problem(problem_options);
   for (int begin = 0; begin < n; begin += chunk) {
-    auto* cost = new FuzzyResidualBlock(structure, &data, begin, std::min(n, begin + chunk), true, options_.tune_centers);
+    auto* cost = new FuzzyResidualBlock(
+        structure, &data, begin, std::min(n, begin + chunk), true, options_.tune_centers);
     problem.AddResidualBlock(cost, loss, blocks);
   }
   if (options_.regularization > 0.0) {
     const Eigen::VectorXd reference =
         options_.regularize_to == "zero" ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
-    problem.AddResidualBlock(new TikhonovCost(reference, options_.regularization * MeanBasisEnergy(*model, data)), nullptr, omega.data());
+    problem.AddResidualBlock(
+        new TikhonovCost(reference, options_.regularization * MeanBasisEnergy(*model, data)),
+        nullptr,
+        omega.data());
   }
   int index = 0;
   for (const auto& p : model->inputs()) {
@@ -284,8 +313,8 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   ceres::Solver::Summary ceres_summary;
   ceres::Solve(solver_options, &problem, &ceres_summary);
   summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
-  summary.num_parameters_tuned = static_cast<int>(omega.size() + widths.size() +
-                                                  (options_.tune_centers ? centers.size() : 0));
+  summary.num_parameters_tuned =
+      static_cast<int>(omega.size() + widths.size() + (options_.tune_centers ? centers.size() : 0));
   summary.message = "ceres: " + ceres_summary.message;
   if (!ceres_summary.IsSolutionUsable()) {
     summary.termination_type = TerminationType::kFailure;
@@ -294,7 +323,8 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
     return summary;
   }
   FuzzySystem trial = *model;
-  if (!FuzzyResidualBlock::Apply(omega.data(), widths.data(), options_.tune_centers ? centers.data() : nullptr, &trial)) {
+  if (!FuzzyResidualBlock::Apply(
+          omega.data(), widths.data(), options_.tune_centers ? centers.data() : nullptr, &trial)) {
     summary.termination_type = TerminationType::kFailure;
     summary.message += "; the solution is not a valid partition";
     summary.final_cost = summary.initial_cost;
@@ -303,8 +333,9 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   }
   *model = std::move(trial);
   summary.termination_type = stopped ? TerminationType::kUserSuccess
-                             : ceres_summary.termination_type == ceres::CONVERGENCE ? TerminationType::kConvergence
-                                                                                   : TerminationType::kNoConvergence;
+                             : ceres_summary.termination_type == ceres::CONVERGENCE
+                                 ? TerminationType::kConvergence
+                                 : TerminationType::kNoConvergence;
   summary.final_cost = HalfMeanSquaredError(*model, data);
   summary.wall_time_seconds = watch.Seconds();
   return summary;

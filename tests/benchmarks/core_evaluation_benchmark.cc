@@ -8,15 +8,15 @@
 //  - Y with its gradient with respect to every parameter (conclusions, centres, widths, heights).
 // The summary printed after the table gives the measured figures, the ratios and whether each target
 // is met. Times are CPU time of the benchmark thread (the machine is shared).
+#include <benchmark/benchmark.h>
+#include <fl/Headers.h>
+
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
-#include <fl/Headers.h>
 
 #include "nf/core/fll_format.h"
 #include "nf/core/fuzzy_system.h"
@@ -28,7 +28,8 @@ constexpr int kBatch = 10000;         // points per batched evaluation
 constexpr int kEpochSamples = 20000;  // samples per gradient epoch
 
 nf::FuzzySystem ChapterModel() {
-  nf::FuzzySystem model({nf::Partition::Uniform("y_ref", 0.0, 0.2, 7), nf::Partition::Uniform("y", 0.0, 0.2, 11),
+  nf::FuzzySystem model({nf::Partition::Uniform("y_ref", 0.0, 0.2, 7),
+                         nf::Partition::Uniform("y", 0.0, 0.2, 11),
                          nf::Partition::Uniform("v", -0.5, 0.5, 7)},
                         "omega");
   std::mt19937_64 rng(1);
@@ -201,10 +202,14 @@ class SummaryReporter : public benchmark::ConsoleReporter {
  private:
   static double NanosPer(benchmark::TimeUnit unit) {
     switch (unit) {
-      case benchmark::kNanosecond: return 1.0;
-      case benchmark::kMicrosecond: return 1e3;
-      case benchmark::kMillisecond: return 1e6;
-      case benchmark::kSecond: return 1e9;
+      case benchmark::kNanosecond:
+        return 1.0;
+      case benchmark::kMicrosecond:
+        return 1e3;
+      case benchmark::kMillisecond:
+        return 1e6;
+      case benchmark::kSecond:
+        return 1e9;
     }
     return 1.0;
   }
@@ -225,19 +230,35 @@ int main(int argc, char** argv) {
   std::printf("\nchapter model, 7 x 11 x 7 = 539 Gaussian rules, CPU time per unit:\n");
   if (has("nfdrive single") && has("fuzzylite single")) {
     const double ours = t.at("nfdrive single"), theirs = t.at("fuzzylite single");
-    std::printf("  single point: nfdrive %.1f ns (target <= 40: %s), fuzzylite %.0f ns, ratio %.0fx (target >= 800x: %s)\n",
-                ours, Verdict(ours <= 40.0), theirs, theirs / ours, Verdict(theirs / ours >= 800.0));
+    std::printf(
+        "  single point: nfdrive %.1f ns (target <= 40: %s), fuzzylite %.0f ns, ratio %.0fx (target >= 800x: "
+        "%s)\n",
+        ours,
+        Verdict(ours <= 40.0),
+        theirs,
+        theirs / ours,
+        Verdict(theirs / ours >= 800.0));
   }
   if (has("nfdrive batch") && has("fuzzylite batch")) {
     const double ours = t.at("nfdrive batch"), theirs = t.at("fuzzylite batch");
-    std::printf("  batch of %d: nfdrive %.1f ns per point (target <= 25: %s), fuzzylite %.0f ns, ratio %.0fx\n", kBatch,
-                ours, Verdict(ours <= 25.0), theirs, theirs / ours);
+    std::printf(
+        "  batch of %d: nfdrive %.1f ns per point (target <= 25: %s), fuzzylite %.0f ns, ratio %.0fx\n",
+        kBatch,
+        ours,
+        Verdict(ours <= 25.0),
+        theirs,
+        theirs / ours);
   }
   if (has("nfdrive epoch") && has("fuzzylite epoch")) {
     const double ours = t.at("nfdrive epoch"), theirs = t.at("fuzzylite epoch");
-    std::printf("  gradient epoch (eq. 35) over %d samples: nfdrive %.2f ms (target <= 2.5: %s), fuzzylite %.0f ms, "
-                "ratio %.0fx\n",
-                kEpochSamples, ours * 1e-6, Verdict(ours * 1e-6 <= 2.5), theirs * 1e-6, theirs / ours);
+    std::printf(
+        "  gradient epoch (eq. 35) over %d samples: nfdrive %.2f ms (target <= 2.5: %s), fuzzylite %.0f ms, "
+        "ratio %.0fx\n",
+        kEpochSamples,
+        ours * 1e-6,
+        Verdict(ours * 1e-6 <= 2.5),
+        theirs * 1e-6,
+        theirs / ours);
   }
   if (has("nfdrive gradient")) {
     std::printf("  Y and dY/d(every parameter) at one point: nfdrive %.0f ns\n", t.at("nfdrive gradient"));

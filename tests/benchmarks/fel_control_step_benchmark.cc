@@ -7,12 +7,14 @@
 //    its Constant term, and the naive rule loop (one exp per set per rule, no separability);
 //  - the same step with `rls` (a 539 x 539 covariance update per step; no target, for the record);
 //  - closed-loop learning runs (square wave, gd, alpha = 0.02) on the physical and the simple plant:
-//    simulated seconds per wall second (target >= 1000x), with the P-only loop as the peer.
+//    simulated seconds per CPU second (target >= 1000x; per wall second too), with the P-only loop of
+//    the same plant as the peer.
 // The summary printed after the table gives the figures, the ratios and whether each target is met.
 // Times are CPU time of the benchmark thread (the machine is shared).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <random>
@@ -179,14 +181,21 @@ void ClosedLoop(benchmark::State& state, const std::string& plant, bool learning
                                         learning ? MakeLearner("gd", "{alpha: 0.02}") : nullptr);
   double simulated = 0.0;
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   for (auto _ : state) {
     nf::Trace trace = nf::RunClosedLoop(loop, &c, 1);
     benchmark::DoNotOptimize(trace.y.back());
     simulated += loop.duration;
   }
+  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  state.counters["realtime_factor"] = simulated / wall;
-  Results()["loop " + plant + (learning ? " learning" : " p_only")] = simulated / wall;
+  // Simulated seconds per CPU second of this (single-threaded) process, and per wall second (which
+  // depends on what else the shared machine runs).
+  state.counters["realtime_factor_cpu"] = simulated / cpu;
+  state.counters["realtime_factor_wall"] = simulated / wall;
+  const std::string key = "loop " + plant + (learning ? " learning" : " p_only");
+  Results()[key] = simulated / cpu;
+  Results()[key + " wall"] = simulated / wall;
 }
 
 void BM_LoopLearningElectroHydraulic(benchmark::State& s) { ClosedLoop(s, "electro_hydraulic", true); }
@@ -194,6 +203,8 @@ void BM_LoopPOnlyElectroHydraulic(benchmark::State& s) { ClosedLoop(s, "electro_
 void BM_LoopLearningSimple(benchmark::State& s) { ClosedLoop(s, "simple", true); }
 void BM_LoopPOnlySimple(benchmark::State& s) { ClosedLoop(s, "simple", false); }
 
+// Same-run references: one inference of the core library (FuzzySystem::Evaluate), and the generic
+// learner path's update alone (GradientDescentLearner::Update: the dense normalised basis, then axpy).
 void BM_PartEvaluate(benchmark::State& state) {
   const std::vector<nf::ControllerInput> in = Inputs();
   nf::FuzzySystem model = ChapterModel();
@@ -203,6 +214,7 @@ void BM_PartEvaluate(benchmark::State& state) {
     benchmark::DoNotOptimize(model.Evaluate(std::span<const double>(x, 3)));
     k = (k + 1) & (kPoints - 1);
   }
+  RecordPerStep(state, "core evaluate");
 }
 void BM_PartGdUpdate(benchmark::State& state) {
   const std::vector<nf::ControllerInput> in = Inputs();
@@ -214,37 +226,10 @@ void BM_PartGdUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(l->Update(std::span<const double>(x, 3), 1e-3 * (k % 7 - 3), &model));
     k = (k + 1) & (kPoints - 1);
   }
-}
-void BM_PartOnlineStep(benchmark::State& state) {
-  const std::vector<nf::ControllerInput> in = Inputs();
-  nf::FuzzySystem model = ChapterModel();
-  int k = 0;
-  for (auto _ : state) {
-    const double x[3] = {in[k].y_ref, in[k].y, in[k].v};
-    benchmark::DoNotOptimize(model.OnlineGradientStep(std::span<const double>(x, 3), 0.0, 1e-6));
-    k = (k + 1) & (kPoints - 1);
-  }
-}
-void BM_PartGuard(benchmark::State& state) {
-  nf::FuzzySystem model = ChapterModel();
-  Eigen::VectorXd snap;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize((model.conclusions().array().abs() <= 30000.0).all());
-  }
-}
-void BM_PartCopy(benchmark::State& state) {
-  nf::FuzzySystem model = ChapterModel();
-  Eigen::VectorXd snap = model.conclusions();
-  for (auto _ : state) {
-    snap = model.conclusions();
-    benchmark::DoNotOptimize(snap.data());
-  }
+  RecordPerStep(state, "gd update");
 }
 BENCHMARK(BM_PartEvaluate);
 BENCHMARK(BM_PartGdUpdate);
-BENCHMARK(BM_PartOnlineStep);
-BENCHMARK(BM_PartGuard);
-BENCHMARK(BM_PartCopy);
 BENCHMARK(BM_FelStepGradient);
 BENCHMARK(BM_FuzzyliteStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NaiveRuleLoopStep)->Unit(benchmark::kMicrosecond);
@@ -298,16 +283,23 @@ int main(int argc, char** argv) {
       std::printf("  fuzzylite, same work: %.0f ns, ratio %.0fx\n", r.at("fuzzylite"), r.at("fuzzylite") / ours);
     }
     if (has("naive")) std::printf("  naive rule loop: %.0f ns, ratio %.1fx\n", r.at("naive"), r.at("naive") / ours);
+    if (has("core evaluate")) {
+      std::printf("  same run, one FuzzySystem::Evaluate: %.0f ns (step / evaluate = %.1f)\n", r.at("core evaluate"),
+                  ours / r.at("core evaluate"));
+    }
+    if (has("gd update")) {
+      std::printf("  same run, generic path's GradientDescentLearner::Update alone: %.0f ns\n", r.at("gd update"));
+    }
   }
   if (has("fel rls")) std::printf("  nfdrive (rls, 539 x 539 covariance): %.0f ns\n", r.at("fel rls"));
   for (const char* plant : {"electro_hydraulic", "simple"}) {
     const std::string learning = std::string("loop ") + plant + " learning";
     const std::string p_only = std::string("loop ") + plant + " p_only";
     if (r.count(learning) && r.count(p_only)) {
-      std::printf("  closed loop %s, simulated s per wall s: learning %.0fx (target >= 1000x: %s), P only %.0fx, "
-                  "learning / P only = %.2f\n",
+      std::printf("  closed loop %s, simulated s per CPU s: learning %.0fx (target >= 1000x: %s), P only %.0fx, "
+                  "learning / P only = %.2f; per wall s: learning %.0fx, P only %.0fx\n",
                   plant, r.at(learning), Verdict(r.at(learning) >= 1000.0), r.at(p_only),
-                  r.at(learning) / r.at(p_only));
+                  r.at(learning) / r.at(p_only), r.at(learning + " wall"), r.at(p_only + " wall"));
     }
   }
   return 0;

@@ -11,8 +11,11 @@
 //    (partition -> least-squares conclusions -> cost), for the record (peer: the ls_conclusions fit).
 // The summary lines after the table print the figures and the ratios.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
+#include <benchmark/benchmark.h>
+#include <fl/Headers.h>
 #include <time.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,10 +24,6 @@
 #include <random>
 #include <span>
 #include <string>
-
-#include <Eigen/Cholesky>
-#include <benchmark/benchmark.h>
-#include <fl/Headers.h>
 
 #include "nf/core/fll_format.h"
 #include "nf/identification/cluster_learner.h"
@@ -71,8 +70,12 @@ const nf::FuzzySystem& Model() {
     std::vector<nf::Partition> p;
     const int counts[3] = {7, 11, 7};
     for (int j = 0; j < 3; ++j) {
-      p.push_back(nf::Partition::Uniform(d.input_names[j], d.inputs.col(j).minCoeff(), d.inputs.col(j).maxCoeff(),
-                                         counts[j], nf::MembershipShape::kGaussian, 0.6));
+      p.push_back(nf::Partition::Uniform(d.input_names[j],
+                                         d.inputs.col(j).minCoeff(),
+                                         d.inputs.col(j).maxCoeff(),
+                                         counts[j],
+                                         nf::MembershipShape::kGaussian,
+                                         0.6));
     }
     nf::FuzzySystem m(p, "omega");
     nf::ClusterLearner().Fit(d, &m);
@@ -174,7 +177,8 @@ void BM_LsConclusionsNaive(benchmark::State& state) {
     Eigen::MatrixXd gram = phi.transpose() * phi / d.num_samples();
     const double lambda = 1e-3 * gram.diagonal().mean();
     gram.diagonal().array() += lambda;
-    const Eigen::VectorXd rhs = phi.transpose() * d.outputs / d.num_samples() + lambda * Model().conclusions();
+    const Eigen::VectorXd rhs =
+        phi.transpose() * d.outputs / d.num_samples() + lambda * Model().conclusions();
     const Eigen::VectorXd w = gram.llt().solve(rhs);
     benchmark::DoNotOptimize(w.data());
   });
@@ -218,32 +222,42 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   const auto& s = Seconds();
   auto has = [&](const char* k) { return s.count(k) > 0 && s.at(k) > 0.0; };
-  std::printf("\n539 rules, %d samples (fastest iteration, CPU time of the benchmark thread; the machine is shared)\n", kSamples);
+  std::printf(
+      "\n539 rules, %d samples (fastest iteration, CPU time of the benchmark thread; the machine is "
+      "shared)\n",
+      kSamples);
   if (has("gd_fit_1") && has("gd_fit_11")) {
     const double epoch = (s.at("gd_fit_11") - s.at("gd_fit_1")) / 10.0;
-    std::printf("gd epoch (marginal): %.3f ms, target <= 2.5 ms: %s\n", 1e3 * epoch, epoch <= 2.5e-3 ? "met" : "MISSED");
+    std::printf("gd epoch (marginal): %.3f ms, target <= 2.5 ms: %s\n",
+                1e3 * epoch,
+                epoch <= 2.5e-3 ? "met" : "MISSED");
     if (has("gd_epoch_naive")) {
-      std::printf("  naive epoch %.3f ms: nfdrive %.1fx faster\n", 1e3 * s.at("gd_epoch_naive"),
+      std::printf("  naive epoch %.3f ms: nfdrive %.1fx faster\n",
+                  1e3 * s.at("gd_epoch_naive"),
                   s.at("gd_epoch_naive") / epoch);
     }
     if (has("fuzzylite_dataset")) {
       std::printf("  fuzzylite, one evaluation per sample: %.1f ms: nfdrive epoch %.0fx faster\n",
-                  1e3 * s.at("fuzzylite_dataset"), s.at("fuzzylite_dataset") / epoch);
+                  1e3 * s.at("fuzzylite_dataset"),
+                  s.at("fuzzylite_dataset") / epoch);
     }
   }
   if (has("ls_conclusions")) {
     const double t = s.at("ls_conclusions");
     std::printf("ls_conclusions fit: %.1f ms, target <= 120 ms: %s\n", 1e3 * t, t <= 0.12 ? "met" : "MISSED");
     if (has("ls_naive")) {
-      std::printf("  naive dense normal equations %.1f ms: nfdrive %.1fx faster\n", 1e3 * s.at("ls_naive"),
+      std::printf("  naive dense normal equations %.1f ms: nfdrive %.1fx faster\n",
+                  1e3 * s.at("ls_naive"),
                   s.at("ls_naive") / t);
     }
     if (has("ls_widths_1")) {
-      std::printf("ls_widths, one Ceres iteration: %.1f ms (%.1fx an ls_conclusions fit)\n", 1e3 * s.at("ls_widths_1"),
+      std::printf("ls_widths, one Ceres iteration: %.1f ms (%.1fx an ls_conclusions fit)\n",
+                  1e3 * s.at("ls_widths_1"),
                   s.at("ls_widths_1") / t);
     }
     if (has("nlopt_eval")) {
-      std::printf("nlopt, one evaluation: %.1f ms (%.2fx an ls_conclusions fit)\n", 1e3 * s.at("nlopt_eval"),
+      std::printf("nlopt, one evaluation: %.1f ms (%.2fx an ls_conclusions fit)\n",
+                  1e3 * s.at("nlopt_eval"),
                   s.at("nlopt_eval") / t);
     }
   }

@@ -339,21 +339,34 @@ TEST(FrequencyResponseTest, PControlledRigHasABandwidthNearOneHertz) {
   loop.sensors.position_noise_std = 0.0;
   ControllerConfig controller;  // proportional, 7.0e4 rpm/m
   FrequencyResponseOptions options;
-  options.frequencies = {0.1, 0.5, 0.7, 1.0, 1.4, 2.0};
+  options.frequencies = {0.2, 0.5, 0.7, 1.0, 1.4, 2.0};
   const FrequencyResponse r = MeasureFrequencyResponse(loop, controller, options, 1);
   ASSERT_EQ(r.ratios.size(), 6u);
   EXPECT_GT(r.bandwidth_hz, 0.7);
   EXPECT_LT(r.bandwidth_hz, 1.4);
   // Low-pass: the ratio falls with frequency beyond 0.5 Hz.
   for (size_t i = 2; i < r.ratios.size(); ++i) EXPECT_LT(r.ratios[i], r.ratios[i - 1]);
-  // A softer P gain lowers the bandwidth (the loop's velocity gain K_v ∝ gain).
+  // A softer P gain lowers the bandwidth (the loop's velocity gain K_v ∝ gain). 50 mm, so that the half
+  // gain still drives the pump out of the dead zone (3.5e4 rpm/m · 0.05 m = 1750 rpm).
+  options.amplitude = 0.05;
+  options.frequencies = {0.2, 0.5, 0.7, 1.0, 1.4};
+  options.periods = 1;
+  const double stiff = MeasureFrequencyResponse(loop, controller, options, 1).bandwidth_hz;
   controller.proportional.gain = 3.5e4;
-  EXPECT_LT(MeasureFrequencyResponse(loop, controller, options, 1).bandwidth_hz, 0.8 * r.bandwidth_hz);
+  const double soft = MeasureFrequencyResponse(loop, controller, options, 1).bandwidth_hz;
+  EXPECT_GT(soft, 0.2);
+  EXPECT_LT(soft, 0.8 * stiff);
   // Bad options are input errors.
   options.amplitude = 0.15;
   EXPECT_THROW(MeasureFrequencyResponse(loop, controller, options, 1), InputError);
   options = FrequencyResponseOptions{};
   options.frequencies = {1.0, 0.5};
+  EXPECT_THROW(MeasureFrequencyResponse(loop, controller, options, 1), InputError);
+  // 10 mm with 7.0e4 rpm/m asks at most 700 rpm: inside the dead zone, the piston hardly moves.
+  options = FrequencyResponseOptions{};
+  options.frequencies = {0.1, 1.0};
+  options.amplitude = 0.01;
+  controller.proportional.gain = 7.0e4;
   EXPECT_THROW(MeasureFrequencyResponse(loop, controller, options, 1), InputError);
 }
 

@@ -85,6 +85,10 @@ TEST_F(ControlKindsTest, BadControlKeysAreLocatedErrorsAndLeaveNothing) {
       ErrorOf(std::string(kLoop) + "bandwidth: {frequencies: [0.1, 1.0], amplitude: 0.12}\n"),
       starts("6:[0-9]+: key 'bandwidth\\.amplitude' = '0\\.12': expected offset ± amplitude inside the "
              "stroke.*"));
+  // Found only by running: a sine too small to get the piston out of the dead zone.
+  EXPECT_THAT(ErrorOf(std::string(kLoop) + "bandwidth: {frequencies: [0.1, 1.0], amplitude: 0.01}\n"),
+              starts("6:[0-9]+: key 'bandwidth\\.amplitude' = '0\\.01': expected an amplitude the loop can "
+                     "follow: .*hardly leaves the dead zone.*"));
   EXPECT_THAT(ErrorOf("kind: pump_sweep\nduration: 32\nanalysis: {still_speed: -1}\n"),
               starts("3:25: key 'analysis\\.still_speed' = '-1': expected > 0 m/s"));
   EXPECT_THAT(ErrorOf("kind: open_loop\nduration: 4\nprofile: {type: sine, offset: 0, amplitude: 2000, "

@@ -1,10 +1,10 @@
 #include "nf/core/fis_format.h"
 
-#include <random>
-#include <string>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <random>
+#include <string>
 
 #include "core/random_models.h"
 #include "nf/core/check.h"
@@ -12,9 +12,9 @@
 namespace nf {
 namespace {
 
-using ::testing::HasSubstr;
 using test::RandomModel;
 using test::RandomModelOptions;
+using ::testing::HasSubstr;
 
 TEST(FisFormatTest, ExportThenImportIsBitExact) {
   std::mt19937_64 rng(29);
@@ -37,14 +37,17 @@ TEST(FisFormatTest, ExportThenImportIsBitExact) {
 }
 
 TEST(FisFormatTest, Layout) {
-  FuzzySystem model({Partition::Uniform("y_ref", -0.1, 0.1, 2), Partition::Uniform("v", -1, 1, 3)}, "omega",
+  FuzzySystem model({Partition::Uniform("y_ref", -0.1, 0.1, 2), Partition::Uniform("v", -1, 1, 3)},
+                    "omega",
                     TNorm::kMinimum);
   for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = 0.5 * l;
   const std::string text = ModelToFis(model);
   EXPECT_THAT(text, HasSubstr("[System]\nName='omega'\nType='sugeno'\n"));
   EXPECT_THAT(text, HasSubstr("NumInputs=2\nNumOutputs=1\nNumRules=6\nAndMethod='min'\n"));
   EXPECT_THAT(text, HasSubstr("DefuzzMethod='wtaver'\n"));
-  EXPECT_THAT(text, HasSubstr("[Input1]\nName='y_ref'\nRange=[-0.1 0.1]\nNumMFs=2\nMF1='s0':'gaussmf',[0.12 -0.1]\n"));
+  EXPECT_THAT(
+      text,
+      HasSubstr("[Input1]\nName='y_ref'\nRange=[-0.1 0.1]\nNumMFs=2\nMF1='s0':'gaussmf',[0.12 -0.1]\n"));
   EXPECT_THAT(text, HasSubstr("MF6='w5':'constant',[2.5]\n"));
   EXPECT_THAT(text, HasSubstr("[Rules]\n1 1, 1 (1) : 1\n1 2, 2 (1) : 1\n"));
   EXPECT_THAT(text, HasSubstr("2 3, 6 (1) : 1\n"));
@@ -85,8 +88,9 @@ struct BadCase {
 };
 
 TEST(FisFormatTest, RejectsMalformedFilesNamingLineAndExpectation) {
-  FuzzySystem model({Partition::Uniform("a", 0, 1, 2), Partition::Uniform("b", 0, 1, 3, MembershipShape::kTriangular)},
-                    "y");
+  FuzzySystem model(
+      {Partition::Uniform("a", 0, 1, 2), Partition::Uniform("b", 0, 1, 3, MembershipShape::kTriangular)},
+      "y");
   for (int l = 0; l < 6; ++l) model.mutable_conclusions()[l] = l;
   const std::string good = ModelToFis(model);
   ASSERT_TRUE(ModelFromFis(good, "m.fis") == model);
@@ -95,39 +99,60 @@ TEST(FisFormatTest, RejectsMalformedFilesNamingLineAndExpectation) {
   const std::vector<BadCase> cases = {
       {"Type='sugeno'", "Type='mamdani'", {"m.fis:4:", "expected Type='sugeno'"}},
       {"DefuzzMethod='wtaver'", "DefuzzMethod='wtsum'", {"m.fis:13:", "expected DefuzzMethod='wtaver'"}},
-      {"AndMethod='prod'", "AndMethod='einstein'", {"m.fis:9:", "expected 'prod', 'min' or 'bounded_difference'"}},
+      {"AndMethod='prod'",
+       "AndMethod='einstein'",
+       {"m.fis:9:", "expected 'prod', 'min' or 'bounded_difference'"}},
       {"NumInputs=2", "NumInputs=3", {"m.fis:6:", "NumInputs=3 but the file has 2 [Input] sections"}},
       {"NumRules=6", "NumRules=7", {"m.fis:8:", "NumRules=7 but [Rules] has 6 rules"}},
       {"NumOutputs=1", "NumOutputs=2", {"m.fis:7:", "expected 1"}},
       {"Version=2.0", "Colour=2", {"m.fis:5:", "unknown key 'Colour' in [System]"}},
-      {"MF1='s0':'gaussmf',[0.6 0]", "MF1='s0':'gbellmf',[0.6 2 0]",
+      {"MF1='s0':'gaussmf',[0.6 0]",
+       "MF1='s0':'gbellmf',[0.6 2 0]",
        {"m.fis:19:", "type 'gbellmf'", "expected 'gaussmf' or 'trimf'"}},
       {"MF1='s0':'gaussmf',[0.6 0]", "MF1='s0':'gaussmf',[0.6]", {"m.fis:19:", "expected [sigma c]"}},
-      {"MF1='s0':'gaussmf',[0.6 0]", "MF1='s0':'gaussmf',[0.6 x]", {"m.fis:19:", "found 'x'", "expected a number"}},
+      {"MF1='s0':'gaussmf',[0.6 0]",
+       "MF1='s0':'gaussmf',[0.6 x]",
+       {"m.fis:19:", "found 'x'", "expected a number"}},
       {"MF1='s0':'gaussmf',[0.6 0]", "MF1='s0':'gaussmf',[0 0]", {"m.fis:19:", "width = 0", "expected"}},
-      {"MF1='s0':'gaussmf',[0.6 0]", "MF1='s0'/'gaussmf',[0.6 0]", {"m.fis:19:", "expected MF1='<name>':'<type>'"}},
-      {"MF1='s0':'gaussmf',[0.6 0]", "MF2='s0':'gaussmf',[0.6 0]", {"m.fis:19:", "expected MF1 (MFs in order)"}},
+      {"MF1='s0':'gaussmf',[0.6 0]",
+       "MF1='s0'/'gaussmf',[0.6 0]",
+       {"m.fis:19:", "expected MF1='<name>':'<type>'"}},
+      {"MF1='s0':'gaussmf',[0.6 0]",
+       "MF2='s0':'gaussmf',[0.6 0]",
+       {"m.fis:19:", "expected MF1 (MFs in order)"}},
       {"MF2='s1':'trimf',[0 0.5 1]", "MF2='s1':'trimf',[0 1 1]", {"m.fis:27:", "expected a < b < c"}},
       {"NumMFs=3", "NumMFs=4", {"m.fis:25:", "NumMFs=4 but input 'b' has 3 MFs"}},
       {"Range=[0 1]\nNumMFs=3", "Range=[1 1]\nNumMFs=3", {"m.fis:22:", "expected a finite range lo < hi"}},
       {"Range=[0 1]\nNumMFs=3", "Range=[0 1 2]\nNumMFs=3", {"m.fis:24:", "expected Range=[lo hi]"}},
-      {"MF4='w3':'constant',[3]", "MF4='w3':'linear',[1 0 3]", {"m.fis:37:", "expected 0 (nfdrive reads zero-order"}},
+      {"MF4='w3':'constant',[3]",
+       "MF4='w3':'linear',[1 0 3]",
+       {"m.fis:37:", "expected 0 (nfdrive reads zero-order"}},
       {"MF4='w3':'constant',[3]", "MF4='w3':'trimf',[1 2 3]", {"m.fis:37:", "expected 'constant'"}},
-      {"[Output1]", "[Output2]", {"m.fis:30:", "section [Output2], expected [System], [Input3], [Output1] or [Rules]"}},
+      {"[Output1]",
+       "[Output2]",
+       {"m.fis:30:", "section [Output2], expected [System], [Input3], [Output1] or [Rules]"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 0, 1 (1) : 1", {"m.fis:42:", "does not use input 2 (index 0)"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 -1, 1 (1) : 1", {"m.fis:42:", "negated MF -1 (NOT)"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 4, 1 (1) : 1", {"m.fis:42:", "MF 4 of input 2, expected 1..3"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 1, 7 (1) : 1", {"m.fis:42:", "output MF 7, expected 1..6"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 1, 1 (0.5) : 1", {"m.fis:42:", "weight 0.5, expected 1"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 1, 1 (1) : 2", {"m.fis:42:", "connection 2, expected 1 (and)"}},
-      {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 1 1, 1 (1) : 1", {"m.fis:42:", "3 input MF indices, expected 2"}},
-      {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 1 1 (1) : 1", {"m.fis:42:", "expected '<MF of each input>, <output MF>"}},
-      {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 1.5, 1 (1) : 1", {"m.fis:42:", "found '1.5', expected an integer"}},
+      {"[Rules]\n1 1, 1 (1) : 1",
+       "[Rules]\n1 1 1, 1 (1) : 1",
+       {"m.fis:42:", "3 input MF indices, expected 2"}},
+      {"[Rules]\n1 1, 1 (1) : 1",
+       "[Rules]\n1 1 1 (1) : 1",
+       {"m.fis:42:", "expected '<MF of each input>, <output MF>"}},
+      {"[Rules]\n1 1, 1 (1) : 1",
+       "[Rules]\n1 1.5, 1 (1) : 1",
+       {"m.fis:42:", "found '1.5', expected an integer"}},
       {"2 3, 6 (1) : 1\n", "2 2, 6 (1) : 1\n", {"m.fis:47:", "same antecedent as the rule at line 46"}},
       {"NumRules=6", "NumRules=5", {"m.fis:8:"}},  // and with the last rule removed: coverage
       {"Name='a'", "Name='2a'", {"m.fis:15:", "expected an identifier"}},
       {"Name='a'", "Name=a", {"m.fis:16:", "expected Name='<text>'"}},
-      {"Range=[0 1]\nNumMFs=2", "Range=[0 1]\nNumMFs=2\nColour=red", {"m.fis:19:", "unknown key 'Colour' in [Input1]"}},
+      {"Range=[0 1]\nNumMFs=2",
+       "Range=[0 1]\nNumMFs=2\nColour=red",
+       {"m.fis:19:", "unknown key 'Colour' in [Input1]"}},
       {"[System]", "[System]\nstray", {"m.fis:3:", "expected 'Key=value'"}},
   };
   for (const BadCase& c : cases) {

@@ -1,12 +1,12 @@
 #include "nf/core/fll_format.h"
 
-#include <filesystem>
-#include <random>
-#include <string>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
+
+#include <filesystem>
+#include <random>
+#include <string>
 
 #include "core/random_models.h"
 #include "nf/core/atomic_file.h"
@@ -16,9 +16,9 @@ namespace nf {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using test::RandomModel;
 using test::RandomModelOptions;
+using ::testing::HasSubstr;
 
 // Every combination of t-norm, shape, grid regularity and heights, 1 to 4 inputs.
 std::vector<FuzzySystem> ModelZoo(std::uint64_t seed) {
@@ -55,7 +55,8 @@ TEST(FllFormatTest, ExportThenImportIsBitExact) {
 TEST(FllFormatTest, FileRoundTripAndLayout) {
   const fs::path dir = fs::temp_directory_path() / ("nfdrive_fll_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  FuzzySystem model({Partition::Uniform("y_ref", -0.1, 0.1, 7), Partition::Uniform("y", -0.1, 0.1, 11),
+  FuzzySystem model({Partition::Uniform("y_ref", -0.1, 0.1, 7),
+                     Partition::Uniform("y", -0.1, 0.1, 11),
                      Partition::Uniform("v", -1, 1, 7)},
                     "omega");
   for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = 0.001 * l - 0.2;
@@ -63,7 +64,8 @@ TEST(FllFormatTest, FileRoundTripAndLayout) {
   ExportFll(model, path);
   EXPECT_TRUE(ImportFll(path) == model);
   const std::string text = ReadFile(path);
-  EXPECT_THAT(text, HasSubstr("InputVariable: y_ref\n  enabled: true\n  range: -0.1 0.1\n  lock-range: true\n"));
+  EXPECT_THAT(text,
+              HasSubstr("InputVariable: y_ref\n  enabled: true\n  range: -0.1 0.1\n  lock-range: true\n"));
   EXPECT_THAT(text, HasSubstr("  term: s0 Gaussian -0.1 0.02\n"));
   EXPECT_THAT(text, HasSubstr("  defuzzifier: WeightedAverage TakagiSugeno\n"));
   EXPECT_THAT(text, HasSubstr("  conjunction: AlgebraicProduct\n"));
@@ -125,52 +127,81 @@ struct BadCase {
 };
 
 TEST(FllFormatTest, RejectsMalformedFilesNamingLineAndExpectation) {
-  FuzzySystem model({Partition::Uniform("a", 0, 1, 2), Partition::Uniform("b", 0, 1, 3, MembershipShape::kTriangular)},
-                    "y");
+  FuzzySystem model(
+      {Partition::Uniform("a", 0, 1, 2), Partition::Uniform("b", 0, 1, 3, MembershipShape::kTriangular)},
+      "y");
   for (int l = 0; l < 6; ++l) model.mutable_conclusions()[l] = l;
   const std::string good = ModelToFll(model);
   ASSERT_TRUE(ModelFromFll(good, "m.fll") == model);
   // Line numbers of the valid file: 1 comment, 2 Engine, 3 InputVariable a, 7-8 terms of a, 9 b, 13-15
   // terms of b, 16 OutputVariable, 24-29 output terms, 30 RuleBlock, 36-41 rules.
   const std::vector<BadCase> cases = {
-      {"  range: 0 1\n  lock-range: true\n  term: s0 Gaussian", "  range: 0 1\n  colour: red\n  term: s0 Gaussian",
+      {"  range: 0 1\n  lock-range: true\n  term: s0 Gaussian",
+       "  range: 0 1\n  colour: red\n  term: s0 Gaussian",
        {"m.fll:6:", "unknown key 'colour'", "expected description, enabled, range, lock-range or term"}},
-      {"term: s0 Gaussian 0 0.6", "term: s0 Bell 0 0.36 2", {"m.fll:7:", "type 'Bell'", "expected Gaussian or Triangle"}},
-      {"term: s0 Gaussian 0 0.6", "term: s0 Gaussian 0 zero", {"m.fll:7:", "found 'zero'", "expected a number"}},
+      {"term: s0 Gaussian 0 0.6",
+       "term: s0 Bell 0 0.36 2",
+       {"m.fll:7:", "type 'Bell'", "expected Gaussian or Triangle"}},
+      {"term: s0 Gaussian 0 0.6",
+       "term: s0 Gaussian 0 zero",
+       {"m.fll:7:", "found 'zero'", "expected a number"}},
       {"term: s0 Gaussian 0 0.6", "term: s0 Gaussian 0 -0.5", {"m.fll:7:", "width = -0.5", "expected"}},
       {"term: s0 Gaussian 0 0.6", "term: s0 Gaussian 0", {"m.fll:7:", "expected 'Gaussian <mean> <standard"}},
-      {"term: s0 Triangle -0.5 0 0.5", "term: s0 Triangle 0.5 0 0.5", {"m.fll:13:", "expected left foot < peak"}},
-      {"term: s1 Triangle 0 0.5 1", "term: s1 Triangle 0 0.5 1 1.5", {"m.fll:14:", "height = 1.5", "expected"}},
-      {"range: 0 1\n  lock-range: true\n  term: s0 Triangle", "range: 1 0\n  lock-range: true\n  term: s0 Triangle",
+      {"term: s0 Triangle -0.5 0 0.5",
+       "term: s0 Triangle 0.5 0 0.5",
+       {"m.fll:13:", "expected left foot < peak"}},
+      {"term: s1 Triangle 0 0.5 1",
+       "term: s1 Triangle 0 0.5 1 1.5",
+       {"m.fll:14:", "height = 1.5", "expected"}},
+      {"range: 0 1\n  lock-range: true\n  term: s0 Triangle",
+       "range: 1 0\n  lock-range: true\n  term: s0 Triangle",
        {"m.fll:9:", "range 1 0", "expected a finite range lo < hi"}},
-      {"term: w3 Constant 3", "term: w3 Linear 3 1 1", {"m.fll:27:", "expected 'term: <name> Constant <value>'"}},
-      {"term: w3 Constant 3", "term: w3 Constant inf", {"m.fll:39:", "'w3' = inf", "expected a finite constant"}},
+      {"term: w3 Constant 3",
+       "term: w3 Linear 3 1 1",
+       {"m.fll:27:", "expected 'term: <name> Constant <value>'"}},
+      {"term: w3 Constant 3",
+       "term: w3 Constant inf",
+       {"m.fll:39:", "'w3' = inf", "expected a finite constant"}},
       {"term: w3 Constant 3", "term: w3 Constant 1e999", {"m.fll:27:", "found '1e999'", "expected a number"}},
-      {"defuzzifier: WeightedAverage TakagiSugeno", "defuzzifier: Centroid 100",
+      {"defuzzifier: WeightedAverage TakagiSugeno",
+       "defuzzifier: Centroid 100",
        {"m.fll:21:", "expected 'WeightedAverage'"}},
-      {"conjunction: AlgebraicProduct", "conjunction: Maximum",
+      {"conjunction: AlgebraicProduct",
+       "conjunction: Maximum",
        {"m.fll:32:", "conjunction: Maximum", "expected AlgebraicProduct, Minimum or BoundedDifference"}},
       {"activation: General", "activation: Highest 1", {"m.fll:35:", "expected General"}},
       {"enabled: true\n  range: 0 1\n  lock-range: true\n  term: s0 Gaussian",
-       "enabled: false\n  range: 0 1\n  lock-range: true\n  term: s0 Gaussian", {"m.fll:4:", "expected 'true'"}},
-      {"  rule: if a is s1 and b is s2 then y is w5\n", "",
+       "enabled: false\n  range: 0 1\n  lock-range: true\n  term: s0 Gaussian",
+       {"m.fll:4:", "expected 'true'"}},
+      {"  rule: if a is s1 and b is s2 then y is w5\n",
+       "",
        {"m.fll:", "cover 5 of the 6 combinations", "missing for example 'if a is s1 and b is s2'"}},
-      {"if a is s1 and b is s2 then", "if a is s0 and b is s0 then",
+      {"if a is s1 and b is s2 then",
+       "if a is s0 and b is s0 then",
        {"m.fll:41:", "same antecedent as the rule at line 36"}},
       {"if a is s1 and b is s2 then", "if a is s1 or b is s2 then", {"m.fll:41:", "'or' and parentheses"}},
-      {"if a is s1 and b is s2 then", "if a is s1 and b is s7 then", {"m.fll:41:", "'s7' is not a term of input 'b'"}},
+      {"if a is s1 and b is s2 then",
+       "if a is s1 and b is s7 then",
+       {"m.fll:41:", "'s7' is not a term of input 'b'"}},
       {"if a is s1 and b is s2 then", "if a is s1 then", {"m.fll:41:", "does not mention input 'b'"}},
-      {"if a is s1 and b is s2 then", "if a is s1 and c is s2 then", {"m.fll:41:", "unknown input variable 'c'"}},
+      {"if a is s1 and b is s2 then",
+       "if a is s1 and c is s2 then",
+       {"m.fll:41:", "unknown input variable 'c'"}},
       {"then y is w5", "then y is w5 with 0.5", {"m.fll:41:", "rule weights other than 1"}},
       {"then y is w5", "then y is w9", {"m.fll:41:", "'w9' is not a term of output 'y'"}},
       {"then y is w5", "then z is w5", {"m.fll:41:", "expected 'if <input> is <term> and ... then y is"}},
-      {"RuleBlock: rules", "OutputVariable: z\nRuleBlock: rules", {"m.fll:30:", "a second OutputVariable 'z'"}},
-      {"aggregation: none", "aggregation: Maximum\n  term: w6 Constant 0",
+      {"RuleBlock: rules",
+       "OutputVariable: z\nRuleBlock: rules",
+       {"m.fll:30:", "a second OutputVariable 'z'"}},
+      {"aggregation: none",
+       "aggregation: Maximum\n  term: w6 Constant 0",
        {"m.fll:20:", "aggregation: Maximum with output terms shared", "expected none or UnboundedSum"}},
-      {"  lock-range: false\n  aggregation", "  lock-range: true\n  aggregation",
+      {"  lock-range: false\n  aggregation",
+       "  lock-range: true\n  aggregation",
        {"m.fll:19:", "lock-range: true on the output, expected false"}},
       {"Engine: nfdrive\n", "Engine: nfdrive\nfoo: bar\n", {"m.fll:3:", "unknown key 'foo' in Engine"}},
-      {"  range: 0 1\n  lock-range: true\n  term: s0 Gaussian", "  range: 0 1\n  lock-range: true\n  term s0 Gaussian",
+      {"  range: 0 1\n  lock-range: true\n  term: s0 Gaussian",
+       "  range: 0 1\n  lock-range: true\n  term s0 Gaussian",
        {"m.fll:7:", "expected 'key: value'"}},
   };
   for (const BadCase& c : cases) {

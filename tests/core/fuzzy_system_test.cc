@@ -1,11 +1,11 @@
 #include "nf/core/fuzzy_system.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/random_models.h"
 #include "nf/core/check.h"
@@ -197,9 +197,9 @@ TEST(FuzzySystemTest, ConstructorValidates) {
 }
 
 TEST(FuzzySystemTest, RuleIndexingIsRowMajorLastInputFastest) {
-  const FuzzySystem model({Partition::Uniform("a", 0, 1, 7), Partition::Uniform("b", 0, 1, 11),
-                           Partition::Uniform("c", 0, 1, 7)},
-                          "omega");
+  const FuzzySystem model(
+      {Partition::Uniform("a", 0, 1, 7), Partition::Uniform("b", 0, 1, 11), Partition::Uniform("c", 0, 1, 7)},
+      "omega");
   EXPECT_EQ(model.num_rules(), 539);
   const int idx[] = {3, 5, 2};
   EXPECT_EQ(model.RuleIndex(idx), (3 * 11 + 5) * 7 + 2);
@@ -333,7 +333,8 @@ TEST_P(GradientTest, MatchesCentralDifferences) {
     FuzzySystem model = RandomModel(o, &rng);
     const int m = model.num_inputs();
     std::vector<double> x(m);
-    for (int j = 0; j < m; ++j) x[j] = model.input(j).lo + (model.input(j).hi - model.input(j).lo) * unit(rng);
+    for (int j = 0; j < m; ++j)
+      x[j] = model.input(j).lo + (model.input(j).hi - model.input(j).lo) * unit(rng);
     ModelGradient g;
     EvaluationStats stats;
     const double y = model.EvaluateWithGradient(x, &g, &stats);
@@ -417,7 +418,8 @@ TEST(FuzzySystemPolicyTest, UnderflowNeverGivesNanOrInf) {
   for (TNorm t : {TNorm::kProduct, TNorm::kMinimum, TNorm::kBoundedDifference}) {
     FuzzySystem model({Partition::Uniform("a", 0, 10, 3, MembershipShape::kGaussian, 0.001),
                        Partition::Uniform("b", 0, 10, 2, MembershipShape::kGaussian, 0.001)},
-                      "y", t);
+                      "y",
+                      t);
     model.mutable_conclusions() << 1, 2, 3, 4, 5, 6;
     EvaluationStats stats;
     const double x[] = {2.4, 1e9};  // nearest centres: a = 0, b = 10 -> rule 1

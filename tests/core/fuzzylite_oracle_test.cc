@@ -1,6 +1,9 @@
 // fuzzylite as an oracle for the exported FLL and FIS files: Debian's `fuzzylite` command evaluates
 // exported random models on random points, and so does the fuzzylite library (with its rule-activation
 // threshold, macheps, set to 0). Both must agree with FuzzySystem::Evaluate to 1e-9 relative.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -10,9 +13,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "core/random_models.h"
 #include "nf/core/atomic_file.h"
@@ -72,7 +72,8 @@ std::vector<std::vector<double>> RandomPoints(const FuzzySystem& model, int coun
     std::vector<double> x;
     for (const Partition& in : model.inputs()) {
       const double span = in.hi - in.lo;
-      x.push_back(outside && unit(*rng) < 0.2 ? in.lo + span * (3.0 * unit(*rng) - 1.0) : in.lo + span * unit(*rng));
+      x.push_back(outside && unit(*rng) < 0.2 ? in.lo + span * (3.0 * unit(*rng) - 1.0)
+                                              : in.lo + span * unit(*rng));
     }
     points.push_back(std::move(x));
   }
@@ -163,15 +164,16 @@ class FuzzyliteCommandTest : public ::testing::Test {
         const double ours = model.Evaluate(points[p]);
         const double error = std::abs(theirs[p] - ours) / std::abs(ours);
         worst = std::max(worst, error);
-        EXPECT_LE(error, kOracleTolerance) << "trial " << trial << " point " << p << ": fuzzylite " << theirs[p]
-                                           << ", nfdrive " << ours;
+        EXPECT_LE(error, kOracleTolerance)
+            << "trial " << trial << " point " << p << ": fuzzylite " << theirs[p] << ", nfdrive " << ours;
         ++compared;
       }
     }
     EXPECT_GT(compared, offered / 3) << "too few points clear of fuzzylite's activation threshold";
     RecordProperty("points_compared", compared);
     RecordProperty("worst_relative_error", Format17(worst));
-    std::cout << "[ fuzzylite " << format << " ] " << compared << " points, worst relative error " << worst << "\n";
+    std::cout << "[ fuzzylite " << format << " ] " << compared << " points, worst relative error " << worst
+              << "\n";
   }
 
   fs::path dir_;
@@ -187,15 +189,19 @@ TEST_F(FuzzyliteCommandTest, ImportsWhatFuzzyliteWrites) {
   std::mt19937_64 rng(303);
   for (const std::string format : {"fll", "fis"}) {
     for (int trial = 0; trial < 4; ++trial) {
-      const FuzzySystem model = WideModel(1 + trial % 3, static_cast<TNorm>(trial % 2),
-                                          trial < 2 ? MembershipShape::kGaussian : MembershipShape::kTriangular, &rng,
-                                          /*unit_heights=*/format == "fis");
+      const FuzzySystem model =
+          WideModel(1 + trial % 3,
+                    static_cast<TNorm>(trial % 2),
+                    trial < 2 ? MembershipShape::kGaussian : MembershipShape::kTriangular,
+                    &rng,
+                    /*unit_heights=*/format == "fis");
       const std::string ours = (dir_ / ("ours." + format)).string();
       const std::string theirs = (dir_ / ("theirs." + format)).string();
       format == "fll" ? ExportFll(model, ours) : ExportFis(model, ours);
 #ifdef NFDRIVE_FUZZYLITE_EXECUTABLE
-      const std::string command = std::string(NFDRIVE_FUZZYLITE_EXECUTABLE) + " -i '" + ours + "' -if " + format +
-                                  " -of " + format + " -o '" + theirs + "' -decimals 17 > /dev/null 2>&1";
+      const std::string command = std::string(NFDRIVE_FUZZYLITE_EXECUTABLE) + " -i '" + ours + "' -if " +
+                                  format + " -of " + format + " -o '" + theirs +
+                                  "' -decimals 17 > /dev/null 2>&1";
       ASSERT_EQ(std::system(command.c_str()), 0) << command;
 #else
       FAIL() << "the fuzzylite command was not found at configure time";
@@ -258,8 +264,8 @@ TEST(FuzzyliteLibraryTest, EngineAgreesWithMachEpsZero) {
         const double ours = model.Evaluate(x);
         const double error = std::abs(theirs - ours) / std::abs(ours);
         worst = std::max(worst, error);
-        EXPECT_LE(error, kOracleTolerance) << (fis ? "fis" : "fll") << " trial " << trial << ": fuzzylite " << theirs
-                                           << ", nfdrive " << ours;
+        EXPECT_LE(error, kOracleTolerance) << (fis ? "fis" : "fll") << " trial " << trial << ": fuzzylite "
+                                           << theirs << ", nfdrive " << ours;
         ++compared;
       }
     }

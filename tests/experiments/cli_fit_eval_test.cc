@@ -1,16 +1,15 @@
 // The `nfdrive fit`, `nfdrive learners` and `nfdrive eval` commands through the binary: what they
 // print and write, lagged inputs and free runs, seeded splits, given universes, and bad input ->
 // exit status 2, "nfdrive: error: ..." naming what is wrong, and no file written.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "experiments/test_util.h"
 #include "nf/core/csv_table.h"
@@ -32,8 +31,8 @@ struct Outcome {
 
 Outcome Nfdrive(const TempDir& dir, const std::string& args) {
   const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " + args +
-                              " > '" + out + "' 2> '" + err + "'";
+  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " +
+                              args + " > '" + out + "' 2> '" + err + "'";
   const int raw = std::system(command.c_str());
   Outcome o;
   o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -80,8 +79,8 @@ TEST(CliFit, PrintsReportsAndMetricsAndEvalReproducesTheTestError) {
   TempDir dir;
   WriteStatic(dir, "train.csv", 400, 1);
   WriteStatic(dir, "test.csv", 200, 2);
-  const Outcome fit =
-      Nfdrive(dir, std::string(kFitStatic) + " --learner cluster --learner gd --set gd.max_epochs=5 --out m.json");
+  const Outcome fit = Nfdrive(
+      dir, std::string(kFitStatic) + " --learner cluster --learner gd --set gd.max_epochs=5 --out m.json");
   ASSERT_EQ(fit.status, 0) << fit.err;
   EXPECT_THAT(fit.out, HasSubstr("cluster: CONVERGENCE"));
   EXPECT_THAT(fit.out, HasSubstr("gd: NO_CONVERGENCE, 5 epochs"));
@@ -100,7 +99,9 @@ TEST(CliFit, PrintsReportsAndMetricsAndEvalReproducesTheTestError) {
   // The same RMSE, printed by both with the same format.
   const auto rmse = [](const std::string& text, const std::string& key) {
     const auto at = text.find(key);
-    return at == std::string::npos ? std::string() : text.substr(at + key.size(), text.find(',', at + key.size()) - at - key.size());
+    return at == std::string::npos
+               ? std::string()
+               : text.substr(at + key.size(), text.find(',', at + key.size()) - at - key.size());
   };
   const std::string fit_rmse = rmse(fit.out.substr(fit.out.find("test: ")), "RMSE ");
   ASSERT_FALSE(fit_rmse.empty()) << fit.out;
@@ -112,7 +113,8 @@ TEST(CliFit, PrintsReportsAndMetricsAndEvalReproducesTheTestError) {
   ASSERT_EQ(p.num_rows(), 200);
   const CsvTable test = CsvTable::Read((dir / "test.csv").string());
   for (int r = 0; r < 200; r += 37) {
-    EXPECT_EQ(p.values()(r, 2), model.Evaluate(std::vector<double>{test.values()(r, 1), test.values()(r, 2)}));
+    EXPECT_EQ(p.values()(r, 2),
+              model.Evaluate(std::vector<double>{test.values()(r, 1), test.values()(r, 2)}));
   }
 }
 
@@ -136,7 +138,8 @@ TEST(CliFit, LearnersListsEveryRegisteredLearnerOnePerLine) {
 TEST(CliFit, SplitByFractionIsSeededAndUniversesCanBeGiven) {
   TempDir dir;
   WriteStatic(dir, "all.csv", 300, 3);
-  const std::string fit = "fit --data all.csv --inputs a,b --output y --mfs 4,3 --learner cluster --train-fraction 0.7";
+  const std::string fit =
+      "fit --data all.csv --inputs a,b --output y --mfs 4,3 --learner cluster --train-fraction 0.7";
   ASSERT_EQ(Nfdrive(dir, fit + " --seed 4 --out s4a.json").status, 0);
   ASSERT_EQ(Nfdrive(dir, fit + " --seed 4 --out s4b.json").status, 0);
   const Outcome other = Nfdrive(dir, fit + " --seed 5 --universe a=-2,2 --universe b=0,1.5 --out s5.json");
@@ -165,7 +168,8 @@ TEST(CliFit, LaggedInputsAndFreeRunSimulation) {
   const Outcome sim = Nfdrive(dir, "eval --model ts.json --data series.csv --simulate --out free.csv");
   ASSERT_EQ(sim.status, 0) << sim.err;
   EXPECT_THAT(sim.out, HasSubstr("free run"));
-  const CsvTable one = CsvTable::Read((dir / "one.csv").string()), free = CsvTable::Read((dir / "free.csv").string());
+  const CsvTable one = CsvTable::Read((dir / "one.csv").string()),
+                 free = CsvTable::Read((dir / "free.csv").string());
   const CsvTable data = CsvTable::Read((dir / "series.csv").string());
   ASSERT_EQ(free.num_rows(), 599);
   EXPECT_EQ(free.columns(), (std::vector<std::string>{"y_lag1", "u", "prediction"}));
@@ -173,7 +177,8 @@ TEST(CliFit, LaggedInputsAndFreeRunSimulation) {
   // every later row the model's own previous prediction.
   for (int r = 0; r < 599; r += 50) {
     EXPECT_EQ(one.values()(r, 0), data.values()(r, 1));
-    EXPECT_EQ(one.values()(r, 2), model.Evaluate(std::vector<double>{data.values()(r, 1), data.values()(r + 1, 0)}));
+    EXPECT_EQ(one.values()(r, 2),
+              model.Evaluate(std::vector<double>{data.values()(r, 1), data.values()(r + 1, 0)}));
   }
   EXPECT_EQ(free.values()(0, 2), one.values()(0, 2));
   for (int r = 1; r < 599; r += 41) {
@@ -201,13 +206,18 @@ TEST(CliFit, BadInputExitsWithStatusTwoNamingTheProblemAndWritesNothing) {
       {fit + " --learner gd --set rls.passes=2 --out m.json", "'rls' is not in the chain", "gd"},
       {fit + " --learner gd --set gd.beta=1 --out m.json", "beta", "alpha"},
       {fit + " --learner gd --set gd.alpha=-1 --out m.json", "alpha", "expected > 0"},
-      {"fit --data train.csv --inputs a,c --output y --mfs 5,4 --learner cluster --out m.json", "train.csv",
+      {"fit --data train.csv --inputs a,c --output y --mfs 5,4 --learner cluster --out m.json",
+       "train.csv",
        "no column 'c'"},
-      {"fit --data train.csv --inputs a,b --output z --mfs 5,4 --learner cluster --out m.json", "train.csv",
+      {"fit --data train.csv --inputs a,b --output z --mfs 5,4 --learner cluster --out m.json",
+       "train.csv",
        "no column 'z'"},
-      {"fit --data nothere.csv --inputs a,b --output y --mfs 5,4 --learner cluster --out m.json", "nothere.csv",
+      {"fit --data nothere.csv --inputs a,b --output y --mfs 5,4 --learner cluster --out m.json",
+       "nothere.csv",
        ""},
-      {fit.substr(0, fit.size() - 3) + "5 --learner cluster --out m.json", "--mfs '5'", "one count per input"},
+      {fit.substr(0, fit.size() - 3) + "5 --learner cluster --out m.json",
+       "--mfs '5'",
+       "one count per input"},
       {fit.substr(0, fit.size() - 3) + "5,x --learner cluster --out m.json", "'x'", "not a number"},
       {fit + " --learner cluster --width 0 --out m.json", "--width", "> 0"},
       {fit + " --learner cluster --universe q=0,1 --out m.json", "'q'", "--inputs"},

@@ -1,13 +1,12 @@
 // `nfdrive export` and `nfdrive import` through the binary: the files they write, the round trip, and
 // bad input -> exit status 2, "nfdrive: error: ..." naming the file, line or option, and no file written.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
-#include <set>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "experiments/test_util.h"
 #include "nf/core/fis_format.h"
@@ -29,8 +28,8 @@ struct Outcome {
 
 Outcome RunNfdrive(const TempDir& dir, const std::string& args) {
   const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " + args +
-                              " > '" + out + "' 2> '" + err + "'";
+  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " +
+                              args + " > '" + out + "' 2> '" + err + "'";
   const int raw = std::system(command.c_str());
   Outcome o;
   o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -43,7 +42,8 @@ Outcome RunNfdrive(const TempDir& dir, const std::string& args) {
 
 // The chapter's inverse-model structure, small: omega = h(y_ref, y, v), with triangles on v.
 FuzzySystem TestModel() {
-  FuzzySystem model({Partition::Uniform("y_ref", -0.1, 0.1, 3), Partition::Uniform("y", -0.1, 0.1, 4),
+  FuzzySystem model({Partition::Uniform("y_ref", -0.1, 0.1, 3),
+                     Partition::Uniform("y", -0.1, 0.1, 4),
                      Partition::Uniform("v", -1.0, 1.0, 3, MembershipShape::kTriangular)},
                     "omega");
   for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = 0.01 * l - 0.1;
@@ -67,10 +67,12 @@ TEST(CliModel, ExportThenImportGivesTheModelBack) {
     const Outcome e = RunNfdrive(dir, "export --model m.json --out m." + format);
     ASSERT_EQ(e.status, 0) << e.err;
     EXPECT_THAT(e.out, HasSubstr("3 inputs (3x4x3 sets), 36 rules"));
-    const FuzzySystem exported = format == "fll" ? ImportFll((dir / "m.fll").string()) : ImportFis((dir / "m.fis").string());
+    const FuzzySystem exported =
+        format == "fll" ? ImportFll((dir / "m.fll").string()) : ImportFis((dir / "m.fis").string());
     EXPECT_TRUE(exported == model);
     // Positional input, --format given explicitly.
-    const Outcome i = RunNfdrive(dir, "import m." + format + " --format " + format + " --out back_" + format + ".json");
+    const Outcome i =
+        RunNfdrive(dir, "import m." + format + " --format " + format + " --out back_" + format + ".json");
     ASSERT_EQ(i.status, 0) << i.err;
     nlohmann::json extra;
     EXPECT_TRUE(LoadModel((dir / ("back_" + format + ".json")).string(), &extra) == model);
@@ -122,7 +124,8 @@ TEST(CliModel, BadInputExitsWithTwoAndWritesNothing) {
       {"import bad.fll --format xml --out x.json", {"--format: found 'xml', expected fll or fis"}},
       {"import bad.fis --format fll --out x.json", {"bad.fis:"}},
       {"export --model broken.json --out x.fll", {"broken.json", "line 3"}},
-      {"export --model negative_width.json --out x.fll", {"negative_width.json", "inputs[1].sets[2].width", "-1"}},
+      {"export --model negative_width.json --out x.fll",
+       {"negative_width.json", "inputs[1].sets[2].width", "-1"}},
       {"export --model missing.json --out x.fll", {"missing.json"}},
       {"export --model m.json --out x.xml", {"--out x.xml", "expected .fll or .fis"}},
       {"export --model m.json --out no_such_dir/x.fll", {"no_such_dir/x.fll"}},
@@ -136,7 +139,8 @@ TEST(CliModel, BadInputExitsWithTwoAndWritesNothing) {
     EXPECT_THAT(OtherFiles(dir, inputs), ::testing::IsEmpty()) << c.args;
   }
   // Missing required options and unknown options are refused too (CLI11), writing nothing.
-  for (const std::string args : {"export --model m.json", "import --out x.json", "export --model m.json --out x.fll --bogus"}) {
+  for (const std::string args :
+       {"export --model m.json", "import --out x.json", "export --model m.json --out x.fll --bogus"}) {
     const Outcome o = RunNfdrive(dir, args);
     EXPECT_NE(o.status, 0) << args;
     EXPECT_FALSE(o.err.empty()) << args;

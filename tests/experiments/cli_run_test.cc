@@ -1,11 +1,10 @@
 // The `nfdrive` binary itself: help texts, and bad configs for `run`, `reproduce` and `compare` -> exit
 // status 2, "nfdrive: error: ..." naming the file, line and key, and nothing written.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "experiments/test_util.h"
@@ -27,9 +26,8 @@ struct Outcome {
 // Runs `nfdrive ARGS` (ARGS already shell-quoted) with stdout and stderr captured in `dir`.
 Outcome Nfdrive(const TempDir& dir, const std::string& args) {
   const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const std::string command =
-      "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " + args + " > '" + out +
-      "' 2> '" + err + "'";
+  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " +
+                              args + " > '" + out + "' 2> '" + err + "'";
   const int raw = std::system(command.c_str());
   Outcome o;
   o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -75,7 +73,11 @@ TEST(Cli, EverySubcommandHasHelp) {
       {"run", {"--out", "--seed", "--set", "--no-figures"}},
       {"reproduce", {"--out", "--only", "--jobs", "--configs"}},
       {"compare", {"--out", "--jobs", "--no-plots"}},
-      {"fit", {}}, {"learners", {}}, {"eval", {}}, {"export", {}}, {"import", {}}};
+      {"fit", {}},
+      {"learners", {}},
+      {"eval", {}},
+      {"export", {}},
+      {"import", {}}};
   for (const auto& [sub, options] : expected) {
     SCOPED_TRACE(sub);
     const Outcome o = Nfdrive(dir, sub + " --help");
@@ -117,7 +119,8 @@ TEST(Cli, BadValueExitsTwoNamingFileLineKeyAndValue) {
 
 TEST(Cli, MissingFilesExitTwo) {
   TempDir dir;
-  for (const std::string args : {"run missing.yaml --out out", "compare missing.yaml --out out",
+  for (const std::string args : {"run missing.yaml --out out",
+                                 "compare missing.yaml --out out",
                                  "reproduce --configs no-such-folder --out out"}) {
     SCOPED_TRACE(args);
     const Outcome o = Nfdrive(dir, args);
@@ -147,6 +150,29 @@ TEST(Cli, RunWritesTheFolderWithSetAndSeed) {
   EXPECT_THAT(Written(dir), Not(::testing::Contains(HasSubstr(".partial-"))));
 }
 
+TEST(Cli, ReproduceOnlyTakesACommaSeparatedListOfFigures) {
+  TempDir dir;
+  for (const char* figure : {"fig09", "fig14", "fig21"}) {
+    std::string config = ShortConfig("");
+    config.replace(config.find("figure: fig09"), 13, std::string("figure: ") + figure);
+    dir.Write(std::string("paper/") + figure + "_short.yaml", config);
+  }
+  const Outcome o =
+      Nfdrive(dir, "reproduce --configs paper --out repro --only fig14,fig21 --no-figures --quiet");
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("nfdrive reproduce: 2 runs"));
+  EXPECT_FALSE(fs::exists(dir / "repro" / "fig09_short"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "repro" / "fig14_short" / "manifest.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "repro" / "fig21_short" / "manifest.json"));
+  const std::string report = Slurp(dir / "repro" / "report.md");
+  EXPECT_THAT(report, HasSubstr("only fig14 fig21"));
+  EXPECT_THAT(report, HasSubstr("Command: `nfdrive run paper/fig14_short.yaml`"));
+  const Outcome none = Nfdrive(dir, "reproduce --configs paper --out repro2 --only fig99 --quiet");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_THAT(none.err, HasSubstr("matches --only"));
+  EXPECT_FALSE(fs::exists(dir / "repro2"));
+}
+
 TEST(Cli, WithoutMatplotlibRunsSucceedAndSaySoClearly) {
   TempDir dir;
   dir.Write("paper/fig09_short.yaml", ShortConfig(""));
@@ -156,14 +182,16 @@ TEST(Cli, WithoutMatplotlibRunsSucceedAndSaySoClearly) {
   const Outcome reproduce = Nfdrive(dir, "reproduce --configs paper --out repro --quiet");
   unsetenv("NFDRIVE_PYTHON");
   ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_THAT(run.out, HasSubstr("figures: not rendered: no Python interpreter with matplotlib and pandas "
-                                 "(tried /nonexistent/python3); install the Debian packages "
-                                 "python3-matplotlib python3-pandas"));
+  EXPECT_THAT(run.out,
+              HasSubstr("figures: not rendered: no Python interpreter with matplotlib and pandas "
+                        "(tried /nonexistent/python3); install the Debian packages "
+                        "python3-matplotlib python3-pandas"));
   const auto manifest = nlohmann::json::parse(Slurp(dir / "out" / "manifest.json"));
   EXPECT_FALSE(manifest["figures"]["rendered"].get<bool>());
   EXPECT_FALSE(fs::exists(dir / "out" / "fig09.png"));
   ASSERT_EQ(reproduce.status, 0) << reproduce.err;
-  EXPECT_THAT(Slurp(dir / "repro" / "report.md"), HasSubstr("- Figures: NOT rendered — no Python interpreter"));
+  EXPECT_THAT(Slurp(dir / "repro" / "report.md"),
+              HasSubstr("- Figures: NOT rendered — no Python interpreter"));
   EXPECT_THAT(reproduce.out, HasSubstr("figures: no Python interpreter"));
 }
 

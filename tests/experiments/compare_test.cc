@@ -1,9 +1,9 @@
 #include "nf/experiments/compare.h"
 
-#include <cstdlib>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 
 #include "experiments/test_kinds.h"
 #include "experiments/test_util.h"
@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 
 // Writes a scenario and a compare config (2 variants x 2 scenarios x 3 seeds) into `dir`.
 std::string WriteCompareConfig(const TempDir& dir) {
-  dir.Write("scenario.yaml", "kind: test_trace\nduration: 0.4\nnoise: 0.01\n"
-                             "claims:\n  - {claim: small error, metric: rms_error_m, max: 0.011}\n");
+  dir.Write("scenario.yaml",
+            "kind: test_trace\nduration: 0.4\nnoise: 0.01\n"
+            "claims:\n  - {claim: small error, metric: rms_error_m, max: 0.011}\n");
   return dir.Write("compare.yaml",
                    "title: Test comparison\n"
                    "seeds: {first: 11, count: 3}\n"
@@ -87,9 +88,9 @@ TEST(Compare, SummaryDoesNotDependOnJobs) {
 TEST(Compare, FailedCellsAreReportedNotHidden) {
   TempDir dir;
   dir.Write("scenario.yaml", "kind: test_trace\nduration: 0.2\n");
-  const std::string config = dir.Write(
-      "compare.yaml", "seeds: [1, 2]\nscenarios:\n  - {name: s, config: scenario.yaml}\n"
-                      "variants:\n  - {name: ok}\n  - {name: broken, set: {fail: true}}\n");
+  const std::string config = dir.Write("compare.yaml",
+                                       "seeds: [1, 2]\nscenarios:\n  - {name: s, config: scenario.yaml}\n"
+                                       "variants:\n  - {name: ok}\n  - {name: broken, set: {fail: true}}\n");
   const CompareResult result = RunComparison(config, Options(dir / "out", 2));
   EXPECT_EQ(result.failed, 2);
   EXPECT_THAT(Slurp(dir / "out" / "summary.md"), HasSubstr("2 run(s) failed"));
@@ -136,8 +137,8 @@ TEST(CompareMpi, TwoRanksGiveTheLocalSummary) {
   const std::string config = WriteCompareConfig(dir);
   RunComparison(config, Options(dir / "local", 2));
   const std::string command = "mpirun --allow-run-as-root --oversubscribe -n 2 " +
-                              std::string(NFDRIVE_COMPARE_WORKER) + " " + config + " " + (dir / "mpi").string() +
-                              " > " + (dir / "mpirun.log").string() + " 2>&1";
+                              std::string(NFDRIVE_COMPARE_WORKER) + " " + config + " " +
+                              (dir / "mpi").string() + " > " + (dir / "mpirun.log").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << Slurp(dir / "mpirun.log");
   EXPECT_EQ(Slurp(dir / "local" / "summary.csv"), Slurp(dir / "mpi" / "summary.csv"));
   // Both ranks ran cells: rank 1 owns the odd cells, e.g. cell 1 = short / quiet / seed 12.

@@ -1,11 +1,11 @@
 // The docs cannot go stale: experiments/README.md names every paper and compare config (and only configs
 // that exist), and README.md names every subcommand of `nfdrive --help`.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <regex>
 #include <set>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "experiments/test_util.h"
 
@@ -24,7 +24,8 @@ std::vector<std::string> ConfigsIn(const std::string& folder) {
   if (!fs::is_directory(dir)) return out;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (e.path().extension() == ".yaml" && !name.starts_with("_")) out.push_back("configs/" + folder + "/" + name);
+    if (e.path().extension() == ".yaml" && !name.starts_with("_"))
+      out.push_back("configs/" + folder + "/" + name);
   }
   return out;
 }
@@ -36,17 +37,19 @@ TEST(Docs, ExperimentsReadmeNamesEveryConfigAndOnlyExistingOnes) {
   for (const char* folder : {"paper", "compare"}) {
     for (const auto& config : ConfigsIn(folder)) {
       ++count;
-      EXPECT_NE(readme.find("`" + config + "`"), std::string::npos) << config << " is not in experiments/README.md";
+      EXPECT_NE(readme.find("`" + config + "`"), std::string::npos)
+          << config << " is not in experiments/README.md";
     }
   }
   EXPECT_GE(count, 5);
   const std::regex named(R"(`configs/(paper|compare)/([a-z0-9_]+\.yaml)`)");
   std::set<std::string> seen;
-  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), named); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), named); it != std::sregex_iterator();
+       ++it) {
     seen.insert((*it)[0].str());
     const fs::path path = kSource / "experiments" / "configs" / (*it)[1].str() / (*it)[2].str();
-    EXPECT_TRUE(fs::is_regular_file(path)) << "experiments/README.md names " << path.string()
-                                           << ", which does not exist";
+    EXPECT_TRUE(fs::is_regular_file(path))
+        << "experiments/README.md names " << path.string() << ", which does not exist";
   }
   EXPECT_GE(seen.size(), 12u);  // figures 8, 9, 10, 11, 13, 14, 15, 17, 18, 20, 21, generalisation
 }
@@ -69,7 +72,8 @@ TEST(Docs, ReadmeNamesEverySubcommand) {
     std::string name;
     if (!(words >> name)) continue;
     ++count;
-    EXPECT_NE(readme.find("nfdrive " + name), std::string::npos) << "README.md does not mention nfdrive " << name;
+    EXPECT_NE(readme.find("nfdrive " + name), std::string::npos)
+        << "README.md does not mention nfdrive " << name;
   }
   EXPECT_GE(count, 8);
 }

@@ -1,9 +1,9 @@
 // Figures and notebooks on small run folders made here: the figure script renders them, and every
 // notebook in notebooks/ executes headless (/usr/bin/python3 + nbclient) so that none can go stale.
-#include <cstdlib>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 
 #include "experiments/test_kinds.h"
 #include "experiments/test_util.h"
@@ -25,8 +25,9 @@ constexpr const char* kPython = "/usr/bin/python3";
 // A reproduce folder (runs shaped like the chapter's figures, one figure each; only two unless `all`,
 // to keep the notebook test short) and a compare folder in `dir`.
 void MakeFolders(const TempDir& dir, bool all) {
-  dir.Write("paper/fig21_test.yaml", "kind: test_trace\nfigure: fig21\ntitle: Learning\nduration: 2\nclaims:\n"
-                                     "  - {claim: small error, metric: rms_error_m, max: 0.05}\n");
+  dir.Write("paper/fig21_test.yaml",
+            "kind: test_trace\nfigure: fig21\ntitle: Learning\nduration: 2\nclaims:\n"
+            "  - {claim: small error, metric: rms_error_m, max: 0.05}\n");
   dir.Write("paper/fig14_test.yaml", "kind: test_prediction\nfigure: fig14\ntitle: Cluster model\n");
   if (all) {
     dir.Write("paper/fig10_test.yaml", "kind: test_trace\nfigure: fig10\nduration: 1\n");
@@ -40,9 +41,10 @@ void MakeFolders(const TempDir& dir, bool all) {
   repro.render_figures = false;
   repro.extra_kinds = testing::TestKinds();
   ASSERT_EQ(Reproduce(repro).failed_runs, 0);
-  const std::string compare = dir.Write(
-      "compare.yaml", "seeds: [1, 2, 3]\nscenarios:\n  - {name: s, config: paper/fig21_test.yaml}\n"
-                      "variants:\n  - {name: a}\n  - {name: b, set: {noise: 0.03}}\n");
+  const std::string compare =
+      dir.Write("compare.yaml",
+                "seeds: [1, 2, 3]\nscenarios:\n  - {name: s, config: paper/fig21_test.yaml}\n"
+                "variants:\n  - {name: a}\n  - {name: b, set: {noise: 0.03}}\n");
   CompareOptions options;
   options.out_dir = dir / "compare";
   options.quiet = true;
@@ -65,11 +67,12 @@ TEST(Figures, NoInterpreterGivesAClearMessage) {
 TEST(Figures, RendersRunFoldersAndComparisonPlots) {
   TempDir dir;
   MakeFolders(dir, true);
-  const std::vector<std::pair<std::string, std::string>> expected = {{"fig10_test", "fig10.png"},
-                                                                      {"fig14_test", "fig14.png"},
-                                                                      {"fig20_test", "fig20.png"},
-                                                                      {"fig21_test", "fig21.png"},
-                                                                      {"generalisation_test", "generalisation.png"}};
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"fig10_test", "fig10.png"},
+      {"fig14_test", "fig14.png"},
+      {"fig20_test", "fig20.png"},
+      {"fig21_test", "fig21.png"},
+      {"generalisation_test", "generalisation.png"}};
   std::vector<fs::path> folders;
   for (const auto& [folder, png] : expected) folders.push_back(dir / "repro" / folder);
   const FigureRendering runs = RenderFigures(folders);

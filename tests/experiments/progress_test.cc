@@ -1,9 +1,9 @@
 #include "nf/experiments/progress.h"
 
-#include <sstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <sstream>
 
 #include "nf/experiments/parallel.h"
 

@@ -28,12 +28,16 @@ ReproduceOptions Options(const TempDir& dir) {
 
 void WritePaper(const TempDir& dir) {
   dir.Write("paper/_shared.yaml", "kind: test_trace\nduration: 0.3\n");
-  dir.Write("paper/fig01_good.yaml", "base: _shared.yaml\nfigure: fig01\ntitle: Good\nnoise: 0\nclaims:\n"
-                                     "  - {claim: 'The error is zero.', metric: rms_error_m, max: 1e-12}\n");
-  dir.Write("paper/fig02_bad.yaml", "base: _shared.yaml\nfigure: fig02\ntitle: Bad\nnoise: 0.05\nclaims:\n"
-                                    "  - {claim: 'The error is below one millimetre.', metric: rms_error_m, "
-                                    "max: 0.001}\n"
-                                    "  - {claim: 'Enough samples.', metric: samples, min: 10}\n");
+  dir.Write("paper/fig01_good.yaml",
+            "base: _shared.yaml\nfigure: fig01\ntitle: Good\nnoise: 0\nclaims:\n"
+            "  - {claim: 'The error is zero.', metric: rms_error_m, max: 1e-12}\n");
+  dir.Write("paper/fig02_bad.yaml",
+            "base: _shared.yaml\nfigure: fig02\ntitle: Bad\nnoise: 0.05\nclaims:\n"
+            "  - {claim: 'The error is below one millimetre.', metric: rms_error_m, "
+            "max: 0.001}\n"
+            "  - {claim: 'Enough samples.', metric: samples, min: 10}\n"
+            "  - {claim: 'It happens.', metric: never_s, max: 3}\n"
+            "  - {claim: 'Typo.', metric: no_such_metric, max: 3}\n");
 }
 
 TEST(Reproduce, ListsExperimentConfigsSortedWithoutBases) {
@@ -50,10 +54,13 @@ TEST(Reproduce, ReportSaysPlainlyWhichClaimsDoNotReproduce) {
   WritePaper(dir);
   const ReproduceResult result = Reproduce(Options(dir));
   EXPECT_EQ(result.failed_runs, 0);
-  EXPECT_EQ(result.claims, 3);
+  EXPECT_EQ(result.claims, 5);
   EXPECT_EQ(result.claims_holding, 2);
   const std::string report = Slurp(dir / "out" / "report.md");
-  EXPECT_THAT(report, HasSubstr("**2 of 3 hold**"));
+  EXPECT_THAT(report, HasSubstr("**2 of 5 hold**; 3 do not reproduce"));
+  EXPECT_THAT(report,
+              HasSubstr("| It happens. | `never_s` | ≤ 3 | none (null) | **NO — does not reproduce** |"));
+  EXPECT_THAT(report, HasSubstr("“Typo.” does not reproduce: `no_such_metric` = missing (no such metric)"));
   EXPECT_THAT(report, HasSubstr("## Claims that do not reproduce"));
   EXPECT_THAT(report, HasSubstr("“The error is below one millimetre.” does not reproduce"));
   EXPECT_THAT(report, HasSubstr("| The error is zero. | `rms_error_m` | ≤ 1e-12 | 0 | yes |"));

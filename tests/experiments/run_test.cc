@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include "experiments/test_kinds.h"
@@ -101,8 +102,8 @@ TEST(RunConfig, SetOverridesScalarsMapsAndListItems) {
 TEST(RunConfig, BadSetIsAnError) {
   TempDir dir;
   const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 2\nlist: [1, 2]\n");
-  for (const std::string bad : {"duration", "=3", "a..b=1", "duration.x=1", "list.5=1", "list.x=1", "d=[1, 2",
-                                "base=x.yaml"}) {
+  for (const std::string bad :
+       {"duration", "=3", "a..b=1", "duration.x=1", "list.5=1", "list.x=1", "d=[1, 2", "base=x.yaml"}) {
     SCOPED_TRACE(bad);
     EXPECT_THAT(ErrorOf([&] { ResolveConfig(config, {bad}); }), HasSubstr("--set")) << bad;
   }
@@ -119,8 +120,9 @@ TEST(RunConfig, SetKeyTheKindDoesNotReadIsCaughtByFinish) {
 
 TEST(Run, WritesTheRunFolder) {
   TempDir dir;
-  const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nfigure: fig99\ntitle: A test\nseed: 7\n"
-                                                   "duration: 0.5\n");
+  const std::string config = dir.Write("cfg.yaml",
+                                       "kind: test_trace\nfigure: fig99\ntitle: A test\nseed: 7\n"
+                                       "duration: 0.5\n");
   RunOptions options = Options(dir / "out");
   options.sets = {"extra.scale=2"};
   const RunResult result = RunExperiment(config, options);
@@ -140,10 +142,12 @@ TEST(Run, WritesTheRunFolder) {
   for (const char* key : {"nfdrive_version", "git_commit", "host", "start_time", "end_time"}) {
     EXPECT_TRUE(manifest.contains(key)) << key;
   }
-  EXPECT_THAT(Slurp(dir / "out" / "trace.csv"), ::testing::StartsWith("t,y_ref,y,v,omega_ref,omega,omega_p,"
-                                                                     "omega_comp,p_load\n"));
+  EXPECT_THAT(Slurp(dir / "out" / "trace.csv"),
+              ::testing::StartsWith("t,y_ref,y,v,omega_ref,omega,omega_p,"
+                                    "omega_comp,p_load\n"));
   // The resolved config is a config: it runs again with the same result.
-  const RunResult again = RunExperiment((dir / "out" / "resolved_config.yaml").string(), Options(dir / "out2"));
+  const RunResult again =
+      RunExperiment((dir / "out" / "resolved_config.yaml").string(), Options(dir / "out2"));
   EXPECT_EQ(Slurp(dir / "out" / "metrics.json"), Slurp(dir / "out2" / "metrics.json"));
   EXPECT_EQ(result.metrics["nested"]["scale"], 2.0);
 }
@@ -204,19 +208,21 @@ TEST(Run, NeverReplacesAFolderThatIsNotARunFolder) {
   TempDir dir;
   dir.Write("mine/notes.txt", "my notes");
   const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\n");
-  EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "mine")); }), HasSubstr("not an nfdrive run"));
+  EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "mine")); }),
+              HasSubstr("not an nfdrive run"));
   EXPECT_EQ(Slurp(dir / "mine" / "notes.txt"), "my notes");
   EXPECT_EQ(testing::CountEntriesContaining(dir.path(), ".partial-"), 0);
 }
 
 TEST(Claims, AreEvaluatedAgainstTheMetrics) {
   TempDir dir;
-  const std::string config = dir.Write("cfg.yaml",
-                                       "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
-                                       "  - {claim: 'no error at all', metric: rms_error_m, max: 1e-12}\n"
-                                       "  - {claim: 'many samples', metric: samples, min: 1000}\n"
-                                       "  - {claim: 'nested value', metric: nested.scale, min: 0.5, max: 1.5}\n"
-                                       "  - {claim: 'missing', metric: no.such.metric, min: 0}\n");
+  const std::string config =
+      dir.Write("cfg.yaml",
+                "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
+                "  - {claim: 'no error at all', metric: rms_error_m, max: 1e-12}\n"
+                "  - {claim: 'many samples', metric: samples, min: 1000}\n"
+                "  - {claim: 'nested value', metric: nested.scale, min: 0.5, max: 1.5}\n"
+                "  - {claim: 'missing', metric: no.such.metric, min: 0}\n");
   const RunResult result = RunExperiment(config, Options(dir / "out"));
   const auto metrics = nlohmann::json::parse(Slurp(dir / "out" / "metrics.json"));
   ASSERT_EQ(metrics["claims"].size(), 4u);
@@ -232,10 +238,10 @@ TEST(Claims, AreEvaluatedAgainstTheMetrics) {
 
 TEST(Claims, MalformedClaimsAreErrors) {
   TempDir dir;
-  for (const std::string claims :
-       {"claims: {claim: x}\n", "claims:\n  - {claim: x, metric: samples}\n",
-        "claims:\n  - {claim: x, metric: samples, min: 3, max: 1}\n",
-        "claims:\n  - {claim: x, metric: samples, min: 3, typo: 1}\n"}) {
+  for (const std::string claims : {"claims: {claim: x}\n",
+                                   "claims:\n  - {claim: x, metric: samples}\n",
+                                   "claims:\n  - {claim: x, metric: samples, min: 3, max: 1}\n",
+                                   "claims:\n  - {claim: x, metric: samples, min: 3, typo: 1}\n"}) {
     SCOPED_TRACE(claims);
     const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\n" + claims);
     EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "out")); }), HasSubstr("claims"));

@@ -13,16 +13,15 @@
 #ifndef NF_TESTS_EXPERIMENTS_TEST_KINDS_H_
 #define NF_TESTS_EXPERIMENTS_TEST_KINDS_H_
 
+#include <Eigen/Core>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "nf/core/csv_table.h"
 #include "nf/core/atomic_file.h"
+#include "nf/core/csv_table.h"
 #include "nf/experiments/experiment_kind.h"
 #include "nf/experiments/run.h"
 
@@ -59,6 +58,7 @@ inline void RunTestTrace(YamlReader* config, RunContext* context) {
   context->metrics["rms_error_m"] = std::sqrt(sum_sq / n);
   context->metrics["samples"] = n;
   context->metrics["nested"] = {{"scale", scale}, {"flag", true}};
+  context->metrics["never_s"] = nullptr;  // a time that never came
   context->timing["fake_s"] = 0.5;
   if (wall_metric) context->metrics["solver"] = {{"wall_time_s", 0.25}};
   if (fail) throw std::runtime_error("test_trace: failing on purpose");
@@ -91,8 +91,8 @@ inline Eigen::MatrixXd FakeTrace(double duration, double lag, double offset, boo
 }
 
 inline const std::vector<std::string>& TraceColumns() {
-  static const std::vector<std::string> columns = {"t",     "y_ref",   "y",          "v",     "omega_ref",
-                                                   "omega", "omega_p", "omega_comp", "p_load"};
+  static const std::vector<std::string> columns = {
+      "t", "y_ref", "y", "v", "omega_ref", "omega", "omega_p", "omega_comp", "p_load"};
   return columns;
 }
 

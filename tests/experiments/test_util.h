@@ -2,14 +2,13 @@
 #ifndef NF_TESTS_EXPERIMENTS_TEST_UTIL_H_
 #define NF_TESTS_EXPERIMENTS_TEST_UTIL_H_
 
+#include <gtest/gtest.h>
 #include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace nf::testing {
 

@@ -2,11 +2,11 @@
 // a known optimum, is reproducible when it says it is deterministic, rejects invalid options, and (if
 // online) lowers the error by repeated Update steps on one sample.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
-#include <algorithm>
-#include <map>
-
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <map>
 
 #include "identification/test_problems.h"
 #include "nf/core/check.h"
@@ -20,9 +20,12 @@ namespace {
 // One invalid option value per learner. A learner added to the registry must be added here.
 const std::map<std::string, std::string>& InvalidOptions() {
   static const std::map<std::string, std::string> table = {
-      {"cluster", "{min_firing_sum: -1}"},       {"gd", "{alpha: -0.5}"},
-      {"ls_conclusions", "{loss_scale: 0}"},     {"ls_widths", "{min_width_fraction: 0}"},
-      {"nlopt", "{max_width_fraction: 0.01}"},   {"rls", "{forgetting_factor: 0}"},
+      {"cluster", "{min_firing_sum: -1}"},
+      {"gd", "{alpha: -0.5}"},
+      {"ls_conclusions", "{loss_scale: 0}"},
+      {"ls_widths", "{min_width_fraction: 0}"},
+      {"nlopt", "{max_width_fraction: 0.01}"},
+      {"rls", "{forgetting_factor: 0}"},
   };
   return table;
 }
@@ -127,7 +130,8 @@ INSTANTIATE_TEST_SUITE_P(DeterministicLearners, DeterministicLearnerConformance,
                          ::testing::ValuesIn(Names([](const LearnerSpecs& s) { return s.deterministic; })),
                          ParamName);
 INSTANTIATE_TEST_SUITE_P(OnlineLearners, OnlineLearnerConformance,
-                         ::testing::ValuesIn(Names([](const LearnerSpecs& s) { return s.online; })), ParamName);
+                         ::testing::ValuesIn(Names([](const LearnerSpecs& s) { return s.online; })),
+                         ParamName);
 
 // The capability split above is not empty: the feedback-error loop needs online learners, and every
 // learner of the chapter's pipeline is deterministic.

@@ -1,10 +1,11 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
 #include "nf/identification/least_squares_learners.h"
 
-#include <Eigen/Dense>
 #include <ceres/gradient_checker.h>
 #include <ceres/numeric_diff_cost_function.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 
 #include "identification/test_problems.h"
 #include "nf/identification/fuzzy_residuals.h"
@@ -243,7 +244,8 @@ TEST(LsConclusions, DefaultRegularizationIsDocumentedAndRelative) {
   LsConclusionsLearner(options).Fit(data, &a);
   data.outputs *= 1000.0;
   LsConclusionsLearner(options).Fit(data, &b);
-  EXPECT_LT((b.conclusions() - 1000.0 * a.conclusions()).cwiseAbs().maxCoeff(), 1e-8 * 1000.0 * a.conclusions().cwiseAbs().maxCoeff());
+  EXPECT_LT((b.conclusions() - 1000.0 * a.conclusions()).cwiseAbs().maxCoeff(),
+            1e-8 * 1000.0 * a.conclusions().cwiseAbs().maxCoeff());
 }
 
 }  // namespace

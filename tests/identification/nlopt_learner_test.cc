@@ -1,9 +1,9 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
 #include "nf/identification/nlopt_learner.h"
 
-#include <algorithm>
-
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <nlopt.hpp>
 
 #include "identification/test_problems.h"
@@ -63,7 +63,8 @@ TEST(NloptLearner, EnvelopeGradientMatchesFiniteDifferences) {
   NloptLearner learner;
   std::vector<double> theta = learner.Encode(model), lower, upper;
   learner.Bounds(model, &lower, &upper);
-  for (size_t i = 0; i < theta.size(); ++i) theta[i] = lower[i] + (0.3 + 0.05 * (i % 5)) * (upper[i] - lower[i]);
+  for (size_t i = 0; i < theta.size(); ++i)
+    theta[i] = lower[i] + (0.3 + 0.05 * (i % 5)) * (upper[i] - lower[i]);
   const Eigen::VectorXd reference = Eigen::VectorXd::Zero(model.num_rules());
   std::vector<double> gradient;
   FuzzySystem work = model;
@@ -144,8 +145,10 @@ TEST(NloptLearner, RoundoffLimitedKeepsTheBestPoint) {
   NloptLearner learner;
   const double lambda = NloptLearner::Options{}.regularization * MeanBasisEnergy(Perturbed(), data);
   FuzzySystem check = model;
-  EXPECT_NEAR(learner.Objective(learner.Encode(model), data, Perturbed().conclusions(), lambda, &check, nullptr),
-              best, 1e-9 * best);
+  EXPECT_NEAR(
+      learner.Objective(learner.Encode(model), data, Perturbed().conclusions(), lambda, &check, nullptr),
+      best,
+      1e-9 * best);
 }
 
 TEST(NloptLearner, TimeBudgetStopsWithTheBestPoint) {

@@ -26,5 +26,5 @@ trace_window: [4.0, 9.0]    # [s] trace.csv holds this zoom only (metrics use th
 claims:
   - {claim: "a set of operating regions where, although the pump rotates, the piston does not move", metric: still_intervals_count, min: 4}
   - {claim: "we mark the speed interval corresponding to the dead-zone ... the corresponding regions where the piston speed is zero", metric: still_fraction_inside_dead_zone, min: 0.95}
-  - {claim: "the pump speed while the piston stands still stays below the upper dead-zone edge (+900 rpm) [rpm]", metric: still_omega_max_rpm, max: 960}
-  - {claim: "... and above the lower edge (-700 rpm) [rpm]", metric: still_omega_min_rpm, min: -760}
+  - {claim: "the pump speed while the piston stands still stays inside the dead zone: below its upper edge (chapter +900 rpm; 60 rpm allowed for the pressure build-up, as dead_zone_margin_rpm) [rpm]", metric: still_omega_max_rpm, max: 960}
+  - {claim: "... and above its lower edge (chapter -700 rpm; same 60 rpm allowance) [rpm]", metric: still_omega_min_rpm, min: -760}

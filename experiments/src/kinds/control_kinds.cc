@@ -307,8 +307,8 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
   // Optional: the closed-loop frequency response and its -3 dB bandwidth (MeasureFrequencyResponse).
   const bool measure_bandwidth = config->Has("bandwidth");
   FrequencyResponseOptions bandwidth_options;
+  YamlReader bandwidth_reader = config->Child("bandwidth");
   if (measure_bandwidth) {
-    YamlReader bandwidth_reader = config->Child("bandwidth");
     bandwidth_options = ReadFrequencyResponseOptions(&bandwidth_reader);
     if (bandwidth_options.offset - bandwidth_options.amplitude < 0.0 ||
         bandwidth_options.offset + bandwidth_options.amplitude > loop.plant.stroke()) {
@@ -384,8 +384,13 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
   m["still_intervals"] = intervals;
 
   if (measure_bandwidth) {
-    const FrequencyResponse response =
-        MeasureFrequencyResponse(loop, controller_config, bandwidth_options, context->seed);
+    FrequencyResponse response;
+    try {
+      response = MeasureFrequencyResponse(loop, controller_config, bandwidth_options, context->seed);
+    } catch (const InputError& e) {
+      bandwidth_reader.Fail("amplitude",
+                            std::string("expected an amplitude the loop can follow: ") + e.what());
+    }
     Eigen::MatrixXd rows(static_cast<int>(response.frequencies.size()), 3);
     for (int i = 0; i < rows.rows(); ++i) {
       rows.row(i) << response.frequencies[i], response.ratios[i], response.ratios[i] / response.ratios[0];

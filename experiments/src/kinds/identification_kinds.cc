@@ -32,11 +32,10 @@
 // test_nrmse_last_over_first_stage.
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "nf/core/check.h"
 #include "nf/core/csv_table.h"
@@ -82,9 +81,9 @@ DataSettings ReadDataSettings(YamlReader* r, RunContext* context) {
   }
   auto resolve = [&](const std::string& name, const char* key) {
     fs::path p = from.empty() ? ResolveConfigPath(*context, name) : folder / name;
-    NF_THROW_UNLESS(fs::is_regular_file(p), r->Where(key) << ": key 'data." << key << "' = '" << name << "': no such file ("
-                                                          << p.string() << (from.empty() ? "" : ", in the run of " + from)
-                                                          << ")");
+    NF_THROW_UNLESS(fs::is_regular_file(p),
+                    r->Where(key) << ": key 'data." << key << "' = '" << name << "': no such file ("
+                                  << p.string() << (from.empty() ? "" : ", in the run of " + from) << ")");
     return p;
   };
   s.train = resolve(train, "train");
@@ -195,8 +194,9 @@ void RunIdentification(YamlReader* config, RunContext* context) {
   } else {
     auto [a, b] = SplitDataset(train, data.train_fraction, context->seed, data.shuffle);
     NF_THROW_UNLESS(b.num_samples() >= 1 && a.num_samples() >= 1,
-                    data_reader.Where("train_fraction") << ": the split leaves an empty training or test set ("
-                                                        << train.num_samples() << " samples)");
+                    data_reader.Where("train_fraction")
+                        << ": the split leaves an empty training or test set (" << train.num_samples()
+                        << " samples)");
     if (!data.shuffle) test_row_offset += a.num_samples();
     test_table = train_table;
     train = std::move(a);
@@ -231,7 +231,8 @@ void RunIdentification(YamlReader* config, RunContext* context) {
   CsvTable({"t", output, output + "_hat"}, values).Write(context->Output("prediction.csv"));
 
   int curve_rows = 0;
-  for (const auto& stage : result.stages) curve_rows += static_cast<int>(stage.summary.cost_history.size()) + 1;
+  for (const auto& stage : result.stages)
+    curve_rows += static_cast<int>(stage.summary.cost_history.size()) + 1;
   Eigen::MatrixXd curve(curve_rows, 3);
   int row = 0;
   for (std::size_t s = 0; s < result.stages.size(); ++s) {
@@ -274,7 +275,8 @@ void RunIdentification(YamlReader* config, RunContext* context) {
   m["parameters_tuned"] = tuned;
   if (result.stages.size() >= 2) {
     const double first = result.stages.front().test->nrmse_percent;
-    m["test_nrmse_last_over_first_stage"] = first > 0.0 ? result.stages.back().test->nrmse_percent / first : 1.0;
+    m["test_nrmse_last_over_first_stage"] =
+        first > 0.0 ? result.stages.back().test->nrmse_percent / first : 1.0;
   }
   timing["learners_s"] = result.seconds;
   context->timing["identification"] = timing;

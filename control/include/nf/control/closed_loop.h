@@ -142,7 +142,9 @@ struct FrequencyResponse {
 
 // Reads the FrequencyResponseOptions keys of `reader` (frequencies, offset, amplitude, settle, periods).
 FrequencyResponseOptions ReadFrequencyResponseOptions(YamlReader* reader);
-// Throws InputError for invalid options or a sine that leaves the stroke.
+// Throws InputError for invalid options, a sine that leaves the stroke, or a response too small to
+// normalise (ratio < 0.2 at the lowest frequency: the amplitude does not get the piston out of the dead
+// zone; with the default plant and P gain, 10 mm is too small, 20-50 mm give 0.9-1.0 Hz).
 FrequencyResponse MeasureFrequencyResponse(const ClosedLoopConfig& loop, const ControllerConfig& controller,
                                            const FrequencyResponseOptions& options, std::uint64_t seed = 0);
 

@@ -53,8 +53,9 @@
 // Speed (Options::fused_gradient_step). With the product t-norm, `gd`, activation kPrevious and
 // snapshot_period_steps = 1 (all defaults), Step() fuses the work into one pass over the conclusions: the
 // normalised basis is separable (phi_l = prod_j mu_j,i_j / sum_i mu_j,i), the per-input memberships of
-// x_{k-1} are kept from the previous step's inference, and one loop applies eq. (37) with them and
-// accumulates omega_comp(k) from the memberships of x_k. The guard stays exact without scanning the
+// x_{k-1} is kept from the previous step's inference; eq. (37) is one vectorised axpy with it, and
+// omega_comp(k) one dot product with the basis of x_k (built from 7 + 11 + 7 memberships, computed for
+// uniform Gaussian grids by a recurrence with 2 exp calls per input). The guard stays exact without scanning the
 // conclusions on every step: a gd step moves each conclusion by at most |alpha omega_p| (phi_l <= 1), so
 // a running bound on max |omega_l| grows by that much; only when the bound would pass
 // max_abs_conclusion_rpm are the candidate conclusions checked one by one, before they are applied, so
@@ -151,8 +152,8 @@ class FeedbackErrorLearningController final : public Controller {
   void Trip(double t, const std::string& what, bool restore_snapshot = true);
   // Normalised per-input memberships of x into mu (offsets mu_offset_); false if an input's sum underflows.
   bool Memberships(const double* x, double* mu) const;
-  // The fused path of Step(): the pending eq. (37) step `step` = alpha omega_p with mu_prev_ (if `update`),
-  // and omega_comp from mu_cur_. Returns omega_comp.
+  // The fused path of Step(): builds phi_cur_ from mu_cur_, applies the pending eq. (37) step `step` =
+  // alpha omega_p with phi_prev_ (if `update`) and returns omega_comp = phi_cur_ . omega.
   double FusedStep(bool update, double step, double t);
   double ExactMaxAbsConclusion() const;
 
@@ -173,7 +174,15 @@ class FeedbackErrorLearningController final : public Controller {
   bool fused_ = false;
   double fused_alpha_ = 0.0;
   std::array<int, 4> mu_offset_{};  // input j's memberships at [mu_offset_[j], mu_offset_[j + 1])
-  std::vector<double> mu_prev_, mu_cur_;
+  std::vector<double> mu_cur_;             // per-input normalised memberships of the current point
+  Eigen::VectorXd phi_prev_, phi_cur_;     // flat normalised basis of the previous / current point
+  // Per input: a uniform grid of Gaussian sets (memberships by a recurrence with 2 exp calls).
+  struct UniformGaussian {
+    bool enabled = false;
+    double b0 = 0.0, inv_c = 1.0, delta = 1.0;  // z = (x - b0) / c, delta = spacing / c
+    std::vector<double> q_up, q_down;
+  };
+  std::array<UniformGaussian, 3> uniform_;
   bool mu_prev_valid_ = false;
   double max_abs_bound_ = 0.0;  // >= max_l |omega_l|
 };

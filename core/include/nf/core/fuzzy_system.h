@@ -27,17 +27,38 @@
 #ifndef NF_CORE_FUZZY_SYSTEM_H_
 #define NF_CORE_FUZZY_SYSTEM_H_
 
+#include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "nf/core/partition.h"
 #include "nf/core/t_norm.h"
 
 namespace nf {
+
+namespace internal {
+// Allocates on 64-byte boundaries (cache lines), so that 8-double vector loads and stores of the
+// membership and scratch arrays never split a cache line.
+template <typename T>
+struct CacheAlignedAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlignment{64};
+  CacheAlignedAllocator() = default;
+  template <typename U>
+  CacheAlignedAllocator(const CacheAlignedAllocator<U>&) {}  // NOLINT: allocator conversion
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlignment); }
+  template <typename U>
+  bool operator==(const CacheAlignedAllocator<U>&) const {
+    return true;
+  }
+};
+using AlignedDoubles = std::vector<double, CacheAlignedAllocator<double>>;
+}  // namespace internal
 
 using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -102,7 +123,8 @@ class FuzzySystem {
   double FiringStrengths(std::span<const double> x, Eigen::VectorXd* d) const;
   // Normalised basis functions phi_l = d_l / sum d (the policy applies: they always sum to 1).
   // Returns Y(x) = phi . omega.
-  double NormalizedBasis(std::span<const double> x, Eigen::VectorXd* phi, EvaluationStats* stats = nullptr) const;
+  double NormalizedBasis(std::span<const double> x, Eigen::VectorXd* phi,
+                         EvaluationStats* stats = nullptr) const;
 
   // Y(x) and its derivatives with respect to every parameter. For the product t-norm derivatives are
   // exact; for min and bounded difference they are the (almost everywhere valid) subgradients.
@@ -136,9 +158,9 @@ class FuzzySystem {
   struct UniformGaussianCache {
     bool enabled = false;
     double b0 = 0.0, inv_c = 1.0, delta = 0.0;  // z = (x - b0) / c, delta = spacing / c
-    std::vector<double> q;                       // q_i = exp(-0.5 delta^2 (2i - 1))
-    double inv_spacing = 1.0;                    // 1 / spacing (nearest centre k = round((x - b0) / spacing))
-    bool unit_height = true;                     // every height is exactly 1
+    std::vector<double> q;                      // q_i = exp(-0.5 delta^2 (2i - 1))
+    double inv_spacing = 1.0;                   // 1 / spacing (nearest centre k = round((x - b0) / spacing))
+    bool unit_height = true;                    // every height is exactly 1
   };
   std::vector<UniformGaussianCache> uniform_;
   // Offset of input j's sets in a flat array of all memberships (size num_inputs() + 1); multiples of 8.
@@ -146,7 +168,7 @@ class FuzzySystem {
   // Per input: every set is Gaussian; then centres, 1 / widths and log heights at set_offsets_.
   std::vector<unsigned char> gaussian_input_;
   bool all_gaussian_ = false;
-  std::vector<double> gaussian_center_, gaussian_inv_width_, gaussian_log_height_;
+  internal::AlignedDoubles gaussian_center_, gaussian_inv_width_, gaussian_log_height_;
   // Size of the scratch needed by the tensor contraction.
   int contraction_size_ = 0;
 

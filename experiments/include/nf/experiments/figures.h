@@ -3,8 +3,8 @@
 // The interpreter is $NFDRIVE_PYTHON if set (that one only), else the first of `python3` on PATH and
 // /usr/bin/python3 that can `import matplotlib, pandas`. If none can, nothing is rendered and the message
 // names what was tried and the Debian packages to install (python3-matplotlib python3-pandas); runs
-// still succeed, and the manifest and the reproduction report say so. The script folder is $NFDRIVE_SCRIPTS_DIR if set, else the source tree's
-// experiments/scripts.
+// still succeed, and the manifest and the reproduction report say so. The script folder is
+// $NFDRIVE_SCRIPTS_DIR if set, else the source tree's experiments/scripts.
 #ifndef NF_EXPERIMENTS_FIGURES_H_
 #define NF_EXPERIMENTS_FIGURES_H_
 

@@ -18,7 +18,9 @@
 //                                              shade the dead zone in figs 8, 10, 11)
 //      train.csv, test.csv   t,y_ref,omega,v,y   (fig13)
 //      prediction.csv  t, omega, omega_hat    (figs 14, 15: measured and inferred on the test set)
-//      trace_<name>.csv  one per reference (generalisation)
+//      learning_curve.csv  stage, iteration, cost   (fig15: panel (c))
+//      trace_p_only.csv  the P-only run of the same scenario (figs 18-21, drawn in grey)
+//      trace_<ref>_<variant>.csv  generalisation: per reference <ref>, variants p_only, baseline, model
 //  - Paths named in a config are relative to the config's folder: ResolveConfigPath(*context, path);
 //    another config's output: RunNestedExperiment(path, "subdir", context->seed, context).
 #ifndef NF_EXPERIMENTS_KINDS_H_

@@ -9,14 +9,14 @@
 #ifndef NF_EXPERIMENTS_RUN_H_
 #define NF_EXPERIMENTS_RUN_H_
 
+#include <yaml-cpp/yaml.h>
+
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "nf/experiments/experiment_kind.h"
 
@@ -40,10 +40,10 @@ struct RunOptions {
 // What a finished run produced.
 struct RunResult {
   std::filesystem::path out_dir;
-  nlohmann::json metrics;        // as written to metrics.json (including "claims")
+  nlohmann::json metrics;  // as written to metrics.json (including "claims")
   bool figures_rendered = false;
-  std::string figure_message;    // why not, when not rendered
-  double seconds = 0.0;          // wall time of the run
+  std::string figure_message;  // why not, when not rendered
+  double seconds = 0.0;        // wall time of the run
 };
 
 // Reads a config file and resolves it: loads it, merges its `base:` chain underneath (maps merge

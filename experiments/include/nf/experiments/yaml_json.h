@@ -3,8 +3,9 @@
 #ifndef NF_EXPERIMENTS_YAML_JSON_H_
 #define NF_EXPERIMENTS_YAML_JSON_H_
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+
+#include <nlohmann/json.hpp>
 
 namespace nf {
 

@@ -10,10 +10,10 @@
 #ifndef NF_IDENTIFICATION_FUZZY_RESIDUALS_H_
 #define NF_IDENTIFICATION_FUZZY_RESIDUALS_H_
 
+#include <ceres/cost_function.h>
+
 #include <memory>
 #include <vector>
-
-#include <ceres/cost_function.h>
 
 #include "nf/core/fuzzy_system.h"
 #include "nf/identification/dataset.h"
@@ -36,7 +36,8 @@ class FuzzyResidualBlock : public ceres::CostFunction {
   static std::vector<double> Centers(const FuzzySystem& model);
   // Writes flattened widths / centres (null: unchanged) and conclusions into `model`. Returns false
   // (model partially updated) if a partition would be invalid.
-  static bool Apply(const double* conclusions, const double* widths, const double* centers, FuzzySystem* model);
+  static bool Apply(const double* conclusions, const double* widths, const double* centers,
+                    FuzzySystem* model);
 
  private:
   std::shared_ptr<const FuzzySystem> structure_;

@@ -11,13 +11,13 @@
 #ifndef NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_
 #define NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_
 
+#include <yaml-cpp/yaml.h>
+
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/membership_function.h"
@@ -60,18 +60,19 @@ struct PipelineResult {
   FitMetrics initial_train;           // the model before the first learner
   FitMetrics train;                   // the final model
   std::optional<FitMetrics> test;
-  CoverageDiagnostics coverage;       // of the final model on the training data
-  bool ok = true;                     // false if a learner returned an unusable solution (chain stopped)
-  std::string message;                // why not ok
-  double seconds = 0.0;               // wall time of all learners
+  CoverageDiagnostics coverage;  // of the final model on the training data
+  bool ok = true;                // false if a learner returned an unusable solution (chain stopped)
+  std::string message;           // why not ok
+  double seconds = 0.0;          // wall time of all learners
 };
 
 // Builds every learner first (throws InputError for an unknown name or bad options, before any fit),
 // then runs them in order on `train`. `test` may be null. Stops at the first learner whose summary is
 // not usable (the model is then what the previous learners left; result.ok = false).
 // `callbacks` are passed to every learner.
-PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test, const std::vector<LearnerStep>& steps,
-                                  FuzzySystem* model, const std::vector<LearnerCallback*>& callbacks = {});
+PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test,
+                                  const std::vector<LearnerStep>& steps, FuzzySystem* model,
+                                  const std::vector<LearnerCallback*>& callbacks = {});
 
 // {"metadata": {...}, "diagnostics": {coverage, train/test metrics, learner reports}} for SaveModel.
 nlohmann::json PipelineModelExtra(const PipelineResult& result, const nlohmann::json& metadata);
