@@ -59,6 +59,11 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # PR105593): they point into system headers, not at project code.
   target_compile_options(nfdrive_flags INTERFACE -Wno-restrict -Wno-maybe-uninitialized)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # -Wpsabi only notes that passing 64-byte vector-extension values differs between -mavx512f and
+  # not; core's vectorised kernels pass them only between inline functions of one translation unit.
+  target_compile_options(nfdrive_flags INTERFACE -Wno-psabi)
+endif()
 if(NFDRIVE_WERROR)
   target_compile_options(nfdrive_flags INTERFACE -Werror)
 endif()

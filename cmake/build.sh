@@ -59,16 +59,15 @@ case "$mode" in
     install_missing
     mkdir -p "$here/build"
     # 1. Release build: every test, the benchmarks are built (not run: performance lives in benchmarks).
-    configure_and_build "$here/build/release"
+    configure_and_build "$here/build/release" -DNFDRIVE_BUILD_TESTS=ON -DNFDRIVE_BUILD_BENCHMARKS=ON
     cmake --build "$here/build/release" -j"$jobs"
-    (cd "$here/build/release" && ctest --output-on-failure -j"$jobs" --timeout 600)
+    (cd "$here/build/release" && ctest --output-on-failure --no-tests=error -j"$jobs" --timeout 600)
     # 2. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer.
     configure_and_build "$here/build/asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-      -DNFDRIVE_SANITIZE=ON \
-      -DNFDRIVE_BUILD_BENCHMARKS=OFF -DNFDRIVE_NATIVE_ARCH=OFF
+      -DNFDRIVE_SANITIZE=ON -DNFDRIVE_BUILD_TESTS=ON -DNFDRIVE_BUILD_BENCHMARKS=OFF -DNFDRIVE_NATIVE_ARCH=OFF
     cmake --build "$here/build/asan" -j"$jobs"
     (cd "$here/build/asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-      NFDRIVE_UNDER_SANITIZER=1 ctest --output-on-failure -j"$jobs" --timeout 900)
+      NFDRIVE_UNDER_SANITIZER=1 ctest --output-on-failure --no-tests=error -j"$jobs" --timeout 900)
     ;;
   *)
     echo "usage: bash cmake/build.sh reproduce [nfdrive reproduce options] | test" >&2

@@ -81,6 +81,25 @@ for (scenario, variant), group in summary.groupby(["scenario", "variant"], sort=
                          low=values.mean() - half, high=values.mean() + half))
 table = pd.DataFrame(rows)
 table'''),
+    new_markdown_cell("## Paired by seed against the first variant\n\nThe seed sets the data (or the noise) "
+                      "every variant sees, so per-seed differences remove that shared spread (as in "
+                      "`summary.md`)."),
+    new_code_cell('''variants = list(dict.fromkeys(summary["variant"]))
+rows = []
+for scenario, group in summary.groupby("scenario", sort=False):
+    reference = group[group["variant"] == variants[0]].set_index("seed")
+    for variant in variants[1:]:
+        other = group[group["variant"] == variant].set_index("seed")
+        for metric in metrics:
+            diff = (other[metric] - reference[metric]).dropna()
+            n = len(diff)
+            if n == 0:
+                continue
+            half = figures.t975(n - 1) * diff.std(ddof=1) / math.sqrt(n) if n > 1 else float("nan")
+            rows.append(dict(scenario=scenario, variant=variant, versus=variants[0], metric=metric, pairs=n,
+                             mean_difference=diff.mean(), low=diff.mean() - half, high=diff.mean() + half))
+paired = pd.DataFrame(rows)
+paired'''),
     new_markdown_cell("## One plot per metric (the first three here; `DIR/plots/` has them all)"),
     new_code_cell('''for metric in metrics[:3]:
     fig = figures.draw_compare(COMPARE_DIR, metric)

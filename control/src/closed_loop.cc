@@ -164,7 +164,15 @@ std::unique_ptr<Controller> MakeController(const ControllerConfig& config, std::
 
 Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& reference, Controller* controller,
                     double duration, double sampling_period, Eigen::VectorXd* state) {
-  NF_DEMAND(sensors != nullptr && controller != nullptr && state != nullptr);
+  Trace trace;
+  RunClosedLoopInto(plant, sensors, reference, controller, duration, sampling_period, state, &trace);
+  return trace;
+}
+
+void RunClosedLoopInto(const Plant& plant, Sensors* sensors, const Reference& reference,
+                       Controller* controller, double duration, double sampling_period,
+                       Eigen::VectorXd* state, Trace* trace_out) {
+  NF_DEMAND(sensors != nullptr && controller != nullptr && state != nullptr && trace_out != nullptr);
   NF_THROW_UNLESS(sampling_period > 0.0 && IsMultiple(sampling_period, plant.integration_step()),
                   "RunClosedLoop(): sampling_period = " << sampling_period
                                                         << " s, expected a positive multiple of the plant's "
@@ -172,8 +180,22 @@ Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& refer
                                                         << plant.integration_step() << " s");
   NF_THROW_UNLESS(duration > 0.0, "RunClosedLoop(): duration = " << duration << " s, expected > 0");
   const long n = std::lround(duration / sampling_period);
-  Trace trace;
-  trace.Reserve(static_cast<int>(n));
+  // Sized once, then written through raw pointers: no per-sample capacity checks, and the compiler keeps
+  // the twelve column pointers in registers (push_back reloads each vector's end through memory).
+  Trace& trace = *trace_out;
+  trace.Resize(static_cast<int>(n));
+  double* const t_col = trace.t.data();
+  double* const y_ref_col = trace.y_ref.data();
+  double* const y_col = trace.y.data();
+  double* const v_col = trace.v.data();
+  double* const omega_ref_col = trace.omega_ref.data();
+  double* const omega_col = trace.omega.data();
+  double* const omega_p_col = trace.omega_p.data();
+  double* const omega_comp_col = trace.omega_comp.data();
+  double* const p_load_col = trace.p_load.data();
+  double* const y_sensor_col = trace.y_sensor.data();
+  double* const v_sensor_col = trace.v_sensor.data();
+  double* const omega_sensor_col = trace.omega_sensor.data();
   for (long k = 0; k < n; ++k) {
     const double t = k * sampling_period;
     const PlantOutputs truth = plant.Outputs(*state);
@@ -185,26 +207,32 @@ Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& refer
     in.v = seen.v;
     in.omega = seen.omega;
     const ControllerOutput out = controller->Step(in);
-    trace.t.push_back(t);
-    trace.y_ref.push_back(in.y_ref);
-    trace.y.push_back(truth.y);
-    trace.v.push_back(truth.v);
-    trace.omega_ref.push_back(out.omega_ref);
-    trace.omega.push_back(truth.omega);
-    trace.omega_p.push_back(out.omega_p);
-    trace.omega_comp.push_back(out.omega_comp);
-    trace.p_load.push_back(truth.p_load);
-    trace.y_sensor.push_back(seen.y);
-    trace.v_sensor.push_back(seen.v);
-    trace.omega_sensor.push_back(seen.omega);
+    t_col[k] = t;
+    y_ref_col[k] = in.y_ref;
+    y_col[k] = truth.y;
+    v_col[k] = truth.v;
+    omega_ref_col[k] = out.omega_ref;
+    omega_col[k] = truth.omega;
+    omega_p_col[k] = out.omega_p;
+    omega_comp_col[k] = out.omega_comp;
+    p_load_col[k] = truth.p_load;
+    y_sensor_col[k] = seen.y;
+    v_sensor_col[k] = seen.v;
+    omega_sensor_col[k] = seen.omega;
     plant.Advance(out.omega_ref, sampling_period, state);
   }
-  return trace;
 }
 
 Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller,
                     const ClosedLoopOptions& options) {
-  NF_DEMAND(controller != nullptr);
+  Trace trace;
+  RunClosedLoopInto(config, controller, options, &trace);
+  return trace;
+}
+
+void RunClosedLoopInto(const ClosedLoopConfig& config, Controller* controller,
+                       const ClosedLoopOptions& options, Trace* trace) {
+  NF_DEMAND(controller != nullptr && trace != nullptr);
   const std::unique_ptr<Plant> plant = MakePlant(config.plant);
   Sensors sensors(config.sensors, config.sampling_period, SensorSeed(options.seed));
   const Reference reference(config.reference, ReferenceSeed(options.seed));
@@ -217,10 +245,9 @@ Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller,
     state = *options.initial_state;
   }
   controller->Reset();
-  Trace trace =
-      RunClosedLoop(*plant, &sensors, reference, controller, config.duration, config.sampling_period, &state);
+  RunClosedLoopInto(
+      *plant, &sensors, reference, controller, config.duration, config.sampling_period, &state, trace);
   if (options.final_state != nullptr) *options.final_state = state;
-  return trace;
 }
 
 Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std::uint64_t seed) {

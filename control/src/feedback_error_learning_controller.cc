@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <utility>
 
@@ -13,8 +14,10 @@ namespace nf {
 
 const char* FelActivationToString(FelActivation activation) {
   switch (activation) {
-    case FelActivation::kPrevious: return "previous";
-    case FelActivation::kCurrent: return "current";
+    case FelActivation::kPrevious:
+      return "previous";
+    case FelActivation::kCurrent:
+      return "current";
   }
   return "previous";
 }
@@ -36,7 +39,8 @@ bool FeedbackErrorLearningController::Options::IsValid(std::string* error) const
   NF_OPTION_GT(max_abs_conclusion_rpm, 0.0);
   NF_OPTION_GE(snapshot_period_steps, 1);
   NF_OPTION_CHECK(!learning || compensation, "learning = true requires compensation = true");
-  NF_OPTION_CHECK(std::isfinite(p_gain) && std::isfinite(omega_max_rpm), "p_gain and omega_max_rpm must be finite");
+  NF_OPTION_CHECK(std::isfinite(p_gain) && std::isfinite(omega_max_rpm),
+                  "p_gain and omega_max_rpm must be finite");
   return true;
 }
 
@@ -50,8 +54,8 @@ FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& 
   bool permutation = names.size() == 3;
   std::array<bool, 3> used{};
   for (int j = 0; permutation && j < 3; ++j) {
-    const auto* it = std::find_if(std::begin(kSignals), std::end(kSignals),
-                                  [&](const char* s) { return names[j] == s; });
+    const auto* it =
+        std::find_if(std::begin(kSignals), std::end(kSignals), [&](const char* s) { return names[j] == s; });
     if (it == std::end(kSignals) || used[it - std::begin(kSignals)]) {
       permutation = false;
       break;
@@ -62,15 +66,17 @@ FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& 
   if (!permutation) {
     std::ostringstream os;
     for (std::size_t j = 0; j < names.size(); ++j) os << (j ? ", " : "") << names[j];
-    NF_THROW_UNLESS(false, "FeedbackErrorLearningController: the inverse model's inputs are ["
-                               << os.str() << "], expected a permutation of [y_ref, y, v]");
+    NF_THROW_UNLESS(false,
+                    "FeedbackErrorLearningController: the inverse model's inputs are ["
+                        << os.str() << "], expected a permutation of [y_ref, y, v]");
   }
   if (options_.learning) {
     NF_THROW_UNLESS(learner_ != nullptr, "FeedbackErrorLearningController: learning = true needs a learner");
-    NF_THROW_UNLESS(learner_->specs().online, "FeedbackErrorLearningController: learner '"
-                                                  << learner_->name()
-                                                  << "' has no online step (specs().online is false); "
-                                                     "use an online learner such as gd or rls");
+    NF_THROW_UNLESS(learner_->specs().online,
+                    "FeedbackErrorLearningController: learner '"
+                        << learner_->name()
+                        << "' has no online step (specs().online is false); "
+                           "use an online learner such as gd or rls");
   }
   const auto* gd = dynamic_cast<const GradientDescentLearner*>(learner_.get());
   fused_ = options_.fused_gradient_step && options_.learning && gd != nullptr &&
@@ -81,8 +87,10 @@ FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& 
     mu_offset_[0] = 0;
     for (int j = 0; j < 3; ++j) mu_offset_[j + 1] = mu_offset_[j] + initial_model_.input(j).size();
     mu_cur_.assign(mu_offset_[3], 0.0);
-    phi_prev_.setZero(initial_model_.num_rules());
-    phi_cur_.setZero(initial_model_.num_rules());
+    mu_prev_.assign(mu_offset_[3], 0.0);
+    const int n12 = initial_model_.input(1).size() * initial_model_.input(2).size();
+    outer_cur_.assign(n12, 0.0);
+    outer_prev_.assign(n12, 0.0);
     for (int j = 0; j < 3; ++j) {
       const Partition& p = initial_model_.input(j);
       UniformGaussian& u = uniform_[j];
@@ -91,11 +99,14 @@ FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& 
       u.b0 = p.sets[0].center;
       u.inv_c = 1.0 / p.sets[0].width;
       u.delta = (p.sets[1].center - p.sets[0].center) * u.inv_c;
+      u.inv_delta = 1.0 / u.delta;
+      u.unit_height = std::all_of(p.sets.begin(), p.sets.end(), [](const MembershipFunction& f) {
+        return f.height == 1.0;
+      });
       // Relative to the nearest centre k, the step from k + s to k + s + 1 (s >= 0) multiplies by
-      // e exp(-delta^2 (s + 1/2)) and the step from k - s to k - s - 1 by exp(-delta^2 (s + 1/2)) / e.
-      u.q_up.resize(p.size());
-      u.q_down.resize(p.size());
-      for (int i = 0; i < p.size(); ++i) u.q_up[i] = u.q_down[i] = std::exp(-u.delta * u.delta * (i + 0.5));
+      // e q[s] and the step from k - s to k - s - 1 by q[s] / e, e = exp(delta dz), q[s] = exp(-delta^2 (s + 1/2)).
+      u.q.resize(p.size());
+      for (int i = 0; i < p.size(); ++i) u.q[i] = std::exp(-u.delta * u.delta * (i + 0.5));
     }
   }
   Reset();
@@ -125,80 +136,206 @@ double FeedbackErrorLearningController::ExactMaxAbsConclusion() const {
   return w.size() ? w.cwiseAbs().maxCoeff() : 0.0;
 }
 
+namespace {
+
+typedef double Vec4 __attribute__((vector_size(4 * sizeof(double))));
+typedef std::int64_t Vec4i __attribute__((vector_size(4 * sizeof(double))));
+typedef std::uint64_t Vec4u __attribute__((vector_size(4 * sizeof(double))));
+
+// y[t] = exp(x[t]) for t < 8 and |x[t]| <= 700 (the caller guarantees it): exp(x) = 2^k exp(f),
+// k = round(x / ln 2), f reduced in two parts (Cody-Waite), exp(f) by its Taylor polynomial of degree 13
+// (truncation < 5e-18 relative), 2^k assembled in the exponent bits; about 2 ulp, like the core's
+// vector exp. Two 4-lane operations replace 6 calls of std::exp per step.
+void Exp8(const double* x, double* y) {
+  for (int base = 0; base < 8; base += 4) {
+    Vec4 v;
+    std::memcpy(&v, x + base, sizeof(v));
+    const Vec4 kd = v * 1.4426950408889634 + 6755399441055744.0;  // + 1.5 * 2^52 rounds to an integer
+    const Vec4 k = kd - 6755399441055744.0;
+    const Vec4 f = (v - k * 6.93147180369123816490e-01) - k * 1.90821492927058770002e-10;
+    const Vec4 f2 = f * f;
+    const Vec4 f4 = f2 * f2;
+    const Vec4 f8 = f4 * f4;
+    const Vec4 q0 = 1.0 + f;
+    const Vec4 q1 = 1.0 / 2 + f * (1.0 / 6);
+    const Vec4 q2 = 1.0 / 24 + f * (1.0 / 120);
+    const Vec4 q3 = 1.0 / 720 + f * (1.0 / 5040);
+    const Vec4 q4 = 1.0 / 40320 + f * (1.0 / 362880);
+    const Vec4 q5 = 1.0 / 3628800 + f * (1.0 / 39916800);
+    const Vec4 q6 = 1.0 / 479001600 + f * (1.0 / 6227020800.0);
+    const Vec4 p = ((q0 + f2 * q1) + f4 * (q2 + f2 * q3)) + f8 * ((q4 + f2 * q5) + f4 * q6);
+    const Vec4u bits = ((Vec4u)kd + 1023) << 52;  // unsigned: the shift wraps by definition
+    const Vec4 r = p * (Vec4)bits;
+    std::memcpy(y + base, &r, sizeof(r));
+  }
+}
+
+}  // namespace
+
 bool FeedbackErrorLearningController::Memberships(const double* x, double* mu) const {
+  // Uniform Gaussian grids: mu_i = h_i exp(-0.5 (z - i delta)^2), z = (x - b_0) / c, built from the
+  // nearest centre k outwards with mu_{i+1} / mu_i = e q[i - k] and mu_{i-1} / mu_i = q[k - i] / e,
+  // e = exp(delta dz): the 2 exp calls per input (exp(-dz^2 / 2) and e) are done together, vectorised.
+  double arg[8] = {}, ex[8];
+  int k[3] = {};
+  double xc[3];
   for (int j = 0; j < 3; ++j) {
     const Partition& p = model_.input(j);
-    const double xc = std::clamp(x[j], p.lo, p.hi);
+    xc[j] = std::clamp(x[j], p.lo, p.hi);
+    const UniformGaussian& u = uniform_[j];
+    if (!u.enabled) continue;
+    const double z = (xc[j] - u.b0) * u.inv_c;
+    // The truncation of z / delta + 1/2 rounds to nearest for z >= 0; below, the clamp gives k = 0.
+    k[j] = std::clamp(static_cast<int>(z * u.inv_delta + 0.5), 0, p.size() - 1);
+    const double dz = z - k[j] * u.delta;
+    arg[2 * j] = -0.5 * dz * dz;
+    arg[2 * j + 1] = u.delta * dz;
+  }
+  // Far outside the grid (a universe much wider than its centres) the exponents leave Exp8's range.
+  bool in_range = true;
+  for (int t = 0; t < 6; ++t) in_range = in_range && std::abs(arg[t]) <= 700.0;
+  if (in_range) {
+    Exp8(arg, ex);
+  } else {
+    for (int t = 0; t < 6; ++t) ex[t] = std::exp(arg[t]);
+  }
+  for (int j = 0; j < 3; ++j) {
+    const Partition& p = model_.input(j);
+    const int n = p.size();
     double* m = mu + mu_offset_[j];
     double sum = 0.0;
     const UniformGaussian& u = uniform_[j];
     if (u.enabled) {
-      // mu_i = h_i exp(-0.5 (z - i delta)^2), z = (x - b_0) / c: from the nearest centre k outwards with
-      // mu_{i+1} / mu_i = e q_up[i] and mu_{i-1} / mu_i = q_down[i] / e, e = exp(delta z) (2 exp calls).
-      const int n = p.size();
-      const double z = (xc - u.b0) * u.inv_c;
-      const int k = std::clamp(static_cast<int>(std::lround(z / u.delta)), 0, n - 1);
-      const double dz = z - k * u.delta;
-      const double e = std::exp(u.delta * dz), inv_e = 1.0 / e;
-      m[k] = std::exp(-0.5 * dz * dz);
-      for (int i = k; i + 1 < n; ++i) m[i + 1] = m[i] * e * u.q_up[i - k];
-      for (int i = k; i > 0; --i) m[i - 1] = m[i] * inv_e * u.q_down[k - i];
-      for (int i = 0; i < n; ++i) sum += m[i] *= p.sets[i].height;
+      const int kj = k[j];
+      const double mk = ex[2 * j], e = ex[2 * j + 1], inv_e = 1.0 / e;
+      m[kj] = mk;
+      double up = mk, down = mk, s_up = 0.0, s_down = 0.0;
+      for (int i = kj + 1, s = 0; i < n; ++i, ++s) s_up += m[i] = up = up * e * u.q[s];
+      for (int i = kj - 1, s = 0; i >= 0; --i, ++s) s_down += m[i] = down = down * inv_e * u.q[s];
+      if (u.unit_height) {
+        sum = mk + s_up + s_down;
+      } else {
+        for (int i = 0; i < n; ++i) sum += m[i] *= p.sets[i].height;
+      }
     } else {
-      for (int i = 0; i < p.size(); ++i) sum += m[i] = p.sets[i].Value(xc);
+      for (int i = 0; i < n; ++i) sum += m[i] = p.sets[i].Value(xc[j]);
     }
     if (!(sum > 1e-300) || !std::isfinite(sum)) return false;
     const double inv = 1.0 / sum;
-    for (int i = 0; i < p.size(); ++i) m[i] *= inv;
+    for (int i = 0; i < n; ++i) m[i] *= inv;
   }
   return true;
 }
 
+namespace {
+
+// 4 doubles per operation (GCC/Clang vector extensions: one AVX2 register; 8 lanes would leave a tail
+// of 5 in every block of 7 x 11 = 77 and spill to the stack without AVX-512). Loads and stores go through
+// memcpy (unaligned, no aliasing issues); no function takes or returns a vector.
+constexpr int kLanes = 4;
+
+// The rank-1 update and contraction of the header comment over the conclusion tensor w (n0 blocks of
+// n12): if kUpdate, w[i0, m] += (step a[i0]) outer_prev[m]; returns sum_i0 c[i0] sum_m outer_cur[m] w[i0, m]
+// (after the update). `a`, `c`: memberships of input 0 of the previous / current point.
+template <bool kUpdate>
+double UpdateAndContract(double* w, int n0, int n12, const double* a, const double* outer_prev, double step,
+                         const double* c, const double* outer_cur) {
+  const int nv = n12 / kLanes * kLanes;
+  Vec4 y_vec = {};
+  double y_tail = 0.0;
+  for (int i0 = 0; i0 < n0; ++i0, w += n12) {
+    const double s = kUpdate ? step * a[i0] : 0.0;
+    Vec4 acc = {};
+    for (int m = 0; m < nv; m += kLanes) {
+      Vec4 wv, ov;
+      std::memcpy(&wv, w + m, sizeof(wv));
+      if (kUpdate) {
+        Vec4 pv;
+        std::memcpy(&pv, outer_prev + m, sizeof(pv));
+        wv = wv + s * pv;
+        std::memcpy(w + m, &wv, sizeof(wv));
+      }
+      std::memcpy(&ov, outer_cur + m, sizeof(ov));
+      acc += ov * wv;
+    }
+    double tail = 0.0;
+    for (int m = nv; m < n12; ++m) {
+      double wm = w[m];
+      if (kUpdate) w[m] = wm = wm + s * outer_prev[m];
+      tail += outer_cur[m] * wm;
+    }
+    y_vec += c[i0] * acc;
+    y_tail += c[i0] * tail;
+  }
+  return ((y_vec[0] + y_vec[2]) + (y_vec[1] + y_vec[3])) + y_tail;
+}
+
+}  // namespace
+
 double FeedbackErrorLearningController::FusedStep(bool update, double step, double t) {
   Eigen::VectorXd& w = model_.mutable_conclusions();
-  // The current point's normalised basis, flat: phi_l = c0[i0] c1[i1] c2[i2], rule l = (i0 n1 + i1) n2 + i2.
   const int n0 = mu_offset_[1] - mu_offset_[0], n1 = mu_offset_[2] - mu_offset_[1];
-  const int n2 = mu_offset_[3] - mu_offset_[2];
-  const double* c0 = mu_cur_.data();
-  const double* c1 = c0 + mu_offset_[1];
-  const double* c2 = c0 + mu_offset_[2];
-  double* phi = phi_cur_.data();
-  for (int i0 = 0; i0 < n0; ++i0) {
-    for (int i1 = 0; i1 < n1; ++i1, phi += n2) {
-      const double b = c0[i0] * c1[i1];
-      for (int i2 = 0; i2 < n2; ++i2) phi[i2] = b * c2[i2];
+  const int n2 = mu_offset_[3] - mu_offset_[2], n12 = n1 * n2;
+  {
+    // The current point's outer product b (x) c of the last two inputs.
+    const double* c1 = mu_cur_.data() + mu_offset_[1];
+    const double* c2 = mu_cur_.data() + mu_offset_[2];
+    double* o = outer_cur_.data();
+    for (int i1 = 0; i1 < n1; ++i1, o += n2) {
+      const double b = c1[i1];
+      for (int i2 = 0; i2 < n2; ++i2) o[i2] = b * c2[i2];
     }
   }
+  const double* a = mu_prev_.data();
   if (update) {
     const double limit = options_.max_abs_conclusion_rpm;
     if (!std::isfinite(step)) {
       std::ostringstream os;
-      os << "learner '" << learner_->name() << "' refused the step (a parameter would become non-finite), step = "
-         << step << " rpm";
+      os << "learner '" << learner_->name()
+         << "' refused the step (a parameter would become non-finite), step = " << step << " rpm";
       Trip(t, os.str(), false);
       update = false;
     } else if (max_abs_bound_ + std::abs(step) > limit) {
-      // Check the candidate conclusions exactly before applying them.
+      // Check the candidate conclusions exactly before applying them: they are computed by the very
+      // update below, into a copy, which replaces the conclusions only if every one passes.
+      candidate_ = w;
+      const double y = UpdateAndContract<true>(candidate_.data(), n0, n12, a, outer_prev_.data(), step,
+                                               mu_cur_.data(), outer_cur_.data());
       Eigen::Index worst_rule = 0;
-      const double worst = (w + step * phi_prev_).cwiseAbs().maxCoeff(&worst_rule);
-      if (!(worst <= limit)) {
-        std::ostringstream os;
-        os << "conclusion omega_" << worst_rule << " would reach |omega_" << worst_rule << "| = " << worst
-           << " rpm, expected finite and |omega_l| <= " << limit << " rpm (max_abs_conclusion_rpm)";
-        Trip(t, os.str(), false);
-        update = false;
-      } else {
-        max_abs_bound_ = worst;
+      double worst = 0.0;
+      for (Eigen::Index l = 0; l < candidate_.size(); ++l) {
+        const double value = std::abs(candidate_[l]);
+        if (std::isnan(value)) {
+          worst = value;
+          worst_rule = l;
+          break;
+        }
+        if (value > worst) {
+          worst = value;
+          worst_rule = l;
+        }
       }
+      if (worst <= limit) {
+        w.swap(candidate_);
+        max_abs_bound_ = worst;
+        ++status_.updates;
+        return y;
+      }
+      std::ostringstream os;
+      os << "conclusion omega_" << worst_rule << " would reach |omega_" << worst_rule << "| = " << worst
+         << " rpm, expected finite and |omega_l| <= " << limit << " rpm (max_abs_conclusion_rpm)";
+      Trip(t, os.str(), false);
+      update = false;
     } else {
       max_abs_bound_ += std::abs(step);
     }
   }
+  const double* c = mu_cur_.data();
   if (update) {
-    w.noalias() += step * phi_prev_;  // eq. (37) with the anterior activation
-    ++status_.updates;
+    ++status_.updates;  // eq. (37) with the anterior activation, fused with the inference
+    return UpdateAndContract<true>(w.data(), n0, n12, a, outer_prev_.data(), step, c, outer_cur_.data());
   }
-  return phi_cur_.dot(w);
+  return UpdateAndContract<false>(w.data(), n0, n12, a, outer_prev_.data(), 0.0, c, outer_cur_.data());
 }
 
 void FeedbackErrorLearningController::Trip(double t, const std::string& what, bool restore_snapshot) {
@@ -217,8 +354,8 @@ void FeedbackErrorLearningController::Trip(double t, const std::string& what, bo
 bool FeedbackErrorLearningController::UpdateModel(const double* x, double omega_p, double t) {
   if (!learner_->Update(std::span<const double>(x, 3), omega_p, &model_)) {
     std::ostringstream os;
-    os << "learner '" << learner_->name() << "' refused the step (a parameter would become non-finite), omega_p = "
-       << omega_p << " rpm";
+    os << "learner '" << learner_->name()
+       << "' refused the step (a parameter would become non-finite), omega_p = " << omega_p << " rpm";
     Trip(t, os.str());
     return false;
   }
@@ -234,8 +371,8 @@ bool FeedbackErrorLearningController::UpdateModel(const double* x, double omega_
       if (std::abs(w[l]) > std::abs(w[worst])) worst = l;
     }
     std::ostringstream os;
-    os << "conclusion omega_" << worst << " = " << w[worst] << " rpm, expected finite and |omega_l| <= "
-       << limit << " rpm (max_abs_conclusion_rpm)";
+    os << "conclusion omega_" << worst << " = " << w[worst]
+       << " rpm, expected finite and |omega_l| <= " << limit << " rpm (max_abs_conclusion_rpm)";
     Trip(t, os.str());
     return false;
   }
@@ -283,7 +420,8 @@ ControllerOutput FeedbackErrorLearningController::Step(const ControllerInput& in
       }
       out.omega_comp = model_.Evaluate(std::span<const double>(x, 3));
     }
-    phi_prev_.swap(phi_cur_);
+    mu_prev_.swap(mu_cur_);
+    outer_prev_.swap(outer_cur_);
     mu_prev_valid_ = cur_valid;
   } else if (status_.learning_enabled && previous && have_prev_) {
     if (options_.freeze_when_saturated && prev_saturated_) {

@@ -32,9 +32,10 @@ SquareWaveAnalysis AnalyzeSquareWave(std::span<const double> t, std::span<const 
   std::string error;
   NF_THROW_UNLESS(options.IsValid(&error), "AnalyzeSquareWave(): " << error);
   const std::size_t n = t.size();
-  NF_THROW_UNLESS(n >= 2 && y_ref.size() == n && y.size() == n && omega_p.size() == n && omega_ref.size() == n &&
-                      (omega.empty() || omega.size() == n),
-                  "AnalyzeSquareWave(): columns of different lengths or fewer than 2 samples (t has " << n << ")");
+  NF_THROW_UNLESS(
+      n >= 2 && y_ref.size() == n && y.size() == n && omega_p.size() == n && omega_ref.size() == n &&
+          (omega.empty() || omega.size() == n),
+      "AnalyzeSquareWave(): columns of different lengths or fewer than 2 samples (t has " << n << ")");
   for (std::size_t i = 1; i < n; ++i) {
     NF_THROW_UNLESS(t[i] > t[i - 1], "AnalyzeSquareWave(): t does not increase at sample " << i);
   }

@@ -30,8 +30,7 @@ Sensors::Sensors(const SensorConfig& config, double sample_period, std::uint64_t
 }
 
 void Sensors::Reset() {
-  rng_.seed(seed_);
-  normal_.reset();
+  normal_.Seed(seed_);
   first_ = true;
   last_y_ = 0.0;
   v_filtered_ = 0.0;
@@ -40,7 +39,7 @@ void Sensors::Reset() {
 SensorReading Sensors::Measure(const PlantOutputs& truth) {
   SensorReading out;
   double y = truth.y;
-  if (config_.position_noise_std > 0.0) y += config_.position_noise_std * normal_(rng_);
+  if (config_.position_noise_std > 0.0) y += config_.position_noise_std * normal_();
   // nearbyint (one instruction) rather than round (a libm call): they differ only at exact ties.
   if (config_.position_resolution > 0.0)
     y = std::nearbyint(y / config_.position_resolution) * config_.position_resolution;
@@ -52,11 +51,11 @@ SensorReading Sensors::Measure(const PlantOutputs& truth) {
     }
     out.v = v_filtered_;
   } else {
-    out.v = truth.v + (config_.velocity_noise_std > 0.0 ? config_.velocity_noise_std * normal_(rng_) : 0.0);
+    out.v = truth.v + (config_.velocity_noise_std > 0.0 ? config_.velocity_noise_std * normal_() : 0.0);
   }
   last_y_ = y;
   first_ = false;
-  out.omega = truth.omega + (config_.omega_noise_std > 0.0 ? config_.omega_noise_std * normal_(rng_) : 0.0);
+  out.omega = truth.omega + (config_.omega_noise_std > 0.0 ? config_.omega_noise_std * normal_() : 0.0);
   return out;
 }
 

@@ -7,6 +7,11 @@
 #include "nf/core/options.h"
 
 namespace nf {
+namespace {
+[[noreturn, gnu::noinline, gnu::cold]] void FailNotAMultiple(double dt, double h) {
+  NF_DEMAND_MSG(false, "SimplePlant::Advance(): dt = " << dt << " is not a multiple of h = " << h);
+}
+}  // namespace
 
 bool SimplePlantParams::IsValid(std::string* error) const {
   NF_OPTION_GT(motor_time_constant, 0.0);
@@ -44,9 +49,11 @@ void SimplePlant::Advance(double omega_ref, double dt, Eigen::VectorXd* state) c
   const SimplePlantParams& q = params_;
   const double h = q.integration_step;
   // One step per call is the usual case (the default step equals the default sampling period).
-  const long steps = dt == h ? 1 : std::lround(dt / h);
-  NF_DEMAND_MSG(steps >= 0 && std::abs(steps * h - dt) <= 1e-9 * std::max(dt, h),
-                "SimplePlant::Advance(): dt = " << dt << " is not a multiple of h = " << h);
+  long steps = 1;
+  if (dt != h) {
+    steps = std::lround(dt / h);
+    if (!(steps >= 0 && std::abs(steps * h - dt) <= 1e-9 * std::max(dt, h))) FailNotAMultiple(dt, h);
+  }
   const double w_ref = std::clamp(omega_ref, -q.speed_limit_rpm, q.speed_limit_rpm);
   const double half_play = 0.5 * q.backlash_width_rpm;
   double* s = state->data();

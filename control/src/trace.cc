@@ -4,7 +4,8 @@
 
 namespace nf {
 namespace {
-CsvTable MakeTable(const std::vector<std::string>& names, const std::vector<const std::vector<double>*>& cols) {
+CsvTable MakeTable(const std::vector<std::string>& names,
+                   const std::vector<const std::vector<double>*>& cols) {
   const int n = cols.empty() ? 0 : static_cast<int>(cols[0]->size());
   Eigen::MatrixXd values(n, static_cast<int>(cols.size()));
   for (int c = 0; c < static_cast<int>(cols.size()); ++c) {
@@ -15,15 +16,59 @@ CsvTable MakeTable(const std::vector<std::string>& names, const std::vector<cons
 }  // namespace
 
 void Trace::Reserve(int n) {
-  for (auto* c : {&t, &y_ref, &y, &v, &omega_ref, &omega, &omega_p, &omega_comp, &p_load, &y_sensor, &v_sensor,
+  for (auto* c : {&t,
+                  &y_ref,
+                  &y,
+                  &v,
+                  &omega_ref,
+                  &omega,
+                  &omega_p,
+                  &omega_comp,
+                  &p_load,
+                  &y_sensor,
+                  &v_sensor,
                   &omega_sensor}) {
     c->reserve(n);
   }
 }
 
+void Trace::Resize(int n) {
+  for (auto* c : {&t,
+                  &y_ref,
+                  &y,
+                  &v,
+                  &omega_ref,
+                  &omega,
+                  &omega_p,
+                  &omega_comp,
+                  &p_load,
+                  &y_sensor,
+                  &v_sensor,
+                  &omega_sensor}) {
+    c->resize(n);
+  }
+}
+
+void Trace::Clear() {
+  for (auto* c : {&t,
+                  &y_ref,
+                  &y,
+                  &v,
+                  &omega_ref,
+                  &omega,
+                  &omega_p,
+                  &omega_comp,
+                  &p_load,
+                  &y_sensor,
+                  &v_sensor,
+                  &omega_sensor}) {
+    c->clear();
+  }
+}
+
 const std::vector<std::string>& Trace::Columns() {
-  static const std::vector<std::string> columns = {"t",     "y_ref",   "y",          "v",     "omega_ref",
-                                                   "omega", "omega_p", "omega_comp", "p_load"};
+  static const std::vector<std::string> columns = {
+      "t", "y_ref", "y", "v", "omega_ref", "omega", "omega_p", "omega_comp", "p_load"};
   return columns;
 }
 
@@ -39,8 +84,14 @@ CsvTable Trace::SensorTable() const {
 
 Trace Trace::FromTable(const CsvTable& table) {
   Trace trace;
-  std::vector<std::vector<double>*> cols = {&trace.t,     &trace.y_ref,   &trace.y,          &trace.v,
-                                            &trace.omega_ref, &trace.omega, &trace.omega_p, &trace.omega_comp,
+  std::vector<std::vector<double>*> cols = {&trace.t,
+                                            &trace.y_ref,
+                                            &trace.y,
+                                            &trace.v,
+                                            &trace.omega_ref,
+                                            &trace.omega,
+                                            &trace.omega_p,
+                                            &trace.omega_comp,
                                             &trace.p_load};
   for (size_t c = 0; c < cols.size(); ++c) {
     const Eigen::VectorXd col = table.Column(Columns()[c]);

@@ -489,6 +489,55 @@ int FuzzySystem::FallbackRule(const double* x_clamped) const {
   return rule;
 }
 
+double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const {
+  // Every input's exponents and one vectorised exp per kLanes sets; inputs whose memberships underflow
+  // are redone rescaled (exact for the product t-norm). (A per-input recurrence from the nearest centre,
+  // one exp per input, measured slower than this on the chapter's model.)
+  double den = 1.0;
+  for (int j = 0; j < num_inputs(); ++j) {
+    const int o = set_offsets_[j];
+    const int np = set_offsets_[j + 1] - o;
+    const VecD v = Broadcast(xc[j]);
+    const double* b = gaussian_center_.data() + o;
+    const double* ic = gaussian_inv_width_.data() + o;
+    const double* lh = gaussian_log_height_.data() + o;
+    VecD sums = {};
+    for (int base = 0; base < np; base += kLanes) {
+      const VecD z = (v - LoadV(b + base)) * LoadV(ic + base);
+      const VecD e = ExpV(LoadV(lh + base) - 0.5 * z * z);
+      StoreV(mu + o + base, e);
+      sums += e;
+    }
+    double sum = HorizontalSum(sums);
+    if (sum < kTinyMembership) {
+      *rescaled += InputMemberships(j, xc[j], true, mu + o);
+      sum = 0.0;
+      for (int i = 0; i < inputs_[j].size(); ++i) sum += mu[o + i];
+    }
+    den *= sum;
+  }
+  return den;
+}
+
+double FuzzySystem::ProductNumerator(const double* mu, double* work) const {
+  // Contract the leading axis first. Level j turns a (n_j x stride_j) row-major matrix into a vector of
+  // stride_j values.
+  const int m = num_inputs();
+  const double* src = conclusions_.data();
+  double* bufs[2] = {work, work + contraction_size_ / 2};
+  int which = 0;
+  for (int j = 0; j < m; ++j) {
+    const int n = inputs_[j].size();
+    const double* mu_j = mu + set_offsets_[j];
+    if (j == m - 1) return Dot(mu_j, src, n);
+    double* dst = bufs[which];
+    ContractLeadingAxis(mu_j, n, src, strides_[j], dst, /*may_overread=*/j > 0);
+    src = dst;
+    which ^= 1;
+  }
+  return 0.0;
+}
+
 double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
                                    EvaluationStats* stats) const {
   const int m = num_inputs();
@@ -514,51 +563,9 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
   }
   double y;
   bool empty = false;
-  if (product && all_gaussian_) {
-    // Fast path: exponents of every input first, then one vectorised exp over all of them (independent
-    // vectors in flight), then per-input sums; inputs whose memberships underflow are redone rescaled.
-    for (int j = 0; j < m; ++j) {
-      const int o = set_offsets_[j];
-      const int np = set_offsets_[j + 1] - o;
-      const VecD v = Broadcast(xc[j]);
-      const double* b = gaussian_center_.data() + o;
-      const double* ic = gaussian_inv_width_.data() + o;
-      const double* lh = gaussian_log_height_.data() + o;
-      VecD sums = {};
-      for (int base = 0; base < np; base += kLanes) {
-        const VecD z = (v - LoadV(b + base)) * LoadV(ic + base);
-        const VecD e = ExpV(LoadV(lh + base) - 0.5 * z * z);
-        StoreV(mu + o + base, e);
-        sums += e;
-      }
-      double sum = HorizontalSum(sums);
-      if (sum < kTinyMembership) {
-        rescaled += InputMemberships(j, xc[j], true, mu + o);
-        sum = 0.0;
-        for (int i = 0; i < inputs_[j].size(); ++i) sum += mu[o + i];
-      }
-      den *= sum;
-    }
-  }
+  if (product && all_gaussian_) den = GaussianProductMemberships(xc, mu, &rescaled);
   if (product) {
-    // Numerator: contract the leading axis first. Level j turns a (n_j x stride_j) row-major matrix into
-    // a vector of stride_j values.
-    const double* src = conclusions_.data();
-    double* bufs[2] = {work, work + contraction_size_ / 2};
-    int which = 0;
-    double num = 0.0;
-    for (int j = 0; j < m; ++j) {
-      const int n = inputs_[j].size();
-      const double* mu_j = mu + set_offsets_[j];
-      if (j == m - 1) {
-        num = Dot(mu_j, src, n);
-        break;
-      }
-      double* dst = bufs[which];
-      ContractLeadingAxis(mu_j, n, src, strides_[j], dst, /*may_overread=*/j > 0);
-      src = dst;
-      which ^= 1;
-    }
+    const double num = ProductNumerator(mu, work);
     if (den > 0.0 && std::isfinite(den)) {
       y = num / den;
     } else {
@@ -607,10 +614,46 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
                                 EvaluationStats* stats) const {
   NF_DEMAND(x.cols() == num_inputs());
   NF_DEMAND(y.size() == x.rows());
-  Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
-  for (Eigen::Index r = 0; r < x.rows(); ++r) {
-    y[r] = EvaluateKernel(x.data() + r * x.outerStride(), s.mu.data(), s.work.data(), stats);
+  const int m = num_inputs();
+  const int num_sets = set_offsets_.back();
+  constexpr int kBlock = 16;  // points per block
+  const bool fast = t_norm_ == TNorm::kProduct && all_gaussian_;
+  Scratch& s = ThreadScratch(fast ? kBlock * num_sets : num_sets, contraction_size_);
+  if (!fast) {
+    for (Eigen::Index r = 0; r < x.rows(); ++r) {
+      y[r] = EvaluateKernel(x.data() + r * x.outerStride(), s.mu.data(), s.work.data(), stats);
+    }
+    return;
   }
+  // Same arithmetic as EvaluateKernel (so the results are identical), in two phases per block: every
+  // point's memberships, then every point's contraction. Each phase is a run of independent,
+  // latency-bound pieces that the processor overlaps.
+  NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
+  EvaluationStats local;
+  double den[kBlock];
+  double xc[kBlock][kMaxInputs];
+  for (Eigen::Index start = 0; start < x.rows(); start += kBlock) {
+    const int count = static_cast<int>(std::min<Eigen::Index>(kBlock, x.rows() - start));
+    for (int p = 0; p < count; ++p) {
+      const double* x_in = x.data() + (start + p) * x.outerStride();
+      for (int j = 0; j < m; ++j) {
+        xc[p][j] = std::clamp(x_in[j], inputs_[j].lo, inputs_[j].hi);
+        local.clamped_inputs += xc[p][j] != x_in[j];
+      }
+      den[p] = GaussianProductMemberships(xc[p], s.mu.data() + p * num_sets, &local.rescaled_inputs);
+    }
+    for (int p = 0; p < count; ++p) {
+      const double num = ProductNumerator(s.mu.data() + p * num_sets, s.work.data());
+      if (den[p] > 0.0 && std::isfinite(den[p])) {
+        y[start + p] = num / den[p];
+      } else {
+        y[start + p] = conclusions_[FallbackRule(xc[p])];
+        ++local.empty_firing;
+      }
+    }
+  }
+  local.evaluations = x.rows();
+  if (stats != nullptr) stats->Merge(local);
 }
 
 double FuzzySystem::FiringStrengths(std::span<const double> x, Eigen::VectorXd* d) const {
@@ -833,8 +876,10 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
     return y;
   }
   // EvaluateKernel left the (possibly rescaled) memberships of every input in s.mu; phi is the Kronecker
-  // product of mu_j / sum_i mu_ji. tail = inputs 1..m-1 (last fastest), built in place in s.work.
-  double* tail = s.work.data();
+  // product of mu_j / sum_i mu_ji. tail = inputs 1..m-1 (last fastest), built forward, alternating
+  // between the two halves of s.work.
+  double* halves[2] = {s.work.data(), s.work.data() + contraction_size_ / 2};
+  double* tail = halves[0];
   tail[0] = 1.0;
   int size = 1;
   double scale = step;
@@ -845,19 +890,25 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
     for (int i = 0; i < n; ++i) sum += mu_j[i];
     scale /= sum;
     if (j == 0) continue;
-    for (int a = size - 1; a >= 0; --a) {
+    double* next = tail == halves[0] ? halves[1] : halves[0];
+    for (int a = 0; a < size; ++a) {
       const double pa = tail[a];
-      double* out = tail + a * n;
-      for (int b = n - 1; b >= 0; --b) out[b] = pa * mu_j[b];
+      double* out = next + a * n;
+      for (int b = 0; b < n; ++b) out[b] = pa * mu_j[b];
     }
+    tail = next;
     size *= n;
   }
   const double* mu_0 = s.mu.data();
   double* w = conclusions_.data();
+  const int full = size / kLanes * kLanes;
   for (int i = 0; i < inputs_[0].size(); ++i) {
     const double f = scale * mu_0[i];
+    const VecD fv = Broadcast(f);
     double* block = w + static_cast<std::ptrdiff_t>(i) * size;
-    for (int t = 0; t < size; ++t) block[t] += f * tail[t];
+    int t = 0;
+    for (; t < full; t += kLanes) StoreV(block + t, LoadV(block + t) + fv * LoadV(tail + t));
+    for (; t < size; ++t) block[t] += f * tail[t];
   }
   return y;
 }

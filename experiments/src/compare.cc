@@ -172,6 +172,32 @@ void WriteSummary(const fs::path& dir, const std::string& title, const std::stri
       add_row("wall_time_s (varies run to run)", variant, values);
     }
     md << "\n";
+    if (variants.size() < 2) continue;
+    // Paired by seed: the seed sets the data (or the noise) every variant sees, so the per-seed
+    // difference removes that shared spread and is the honest comparison of two variants.
+    const std::string& reference = variants.front();
+    md << "### Paired differences against " << reference << " (same seed; variant − " << reference
+       << ")\n\n| metric | variant | pairs | mean difference | sd | 95% interval |\n|---|---|---|---|---|---|\n";
+    for (const auto& name : names) {
+      for (std::size_t v = 1; v < variants.size(); ++v) {
+        std::vector<double> differences;
+        for (const auto& cell : cells) {
+          if (cell.scenario != scenario || cell.variant != variants[v] || !cell.error.empty()) continue;
+          const auto it = cell.metrics.find(name);
+          if (it == cell.metrics.end() || !std::isfinite(it->second)) continue;
+          for (const auto& other : cells) {
+            if (other.scenario != scenario || other.variant != reference || other.seed != cell.seed ||
+                !other.error.empty())
+              continue;
+            const auto jt = other.metrics.find(name);
+            if (jt != other.metrics.end() && std::isfinite(jt->second))
+              differences.push_back(it->second - jt->second);
+          }
+        }
+        add_row(name, variants[v], differences);
+      }
+    }
+    md << "\n";
   }
   WriteFileAtomically((dir / "summary.md").string(), md.str());
 }

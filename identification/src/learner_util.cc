@@ -95,11 +95,9 @@ BasisCache::BasisCache(const FuzzySystem& model, const RowMatrixXd& x)
   }
 }
 
-namespace {
-// out = m_from (x) ... (x) m_last (Kronecker product, last fastest), built from the last input backwards
-// so that every write is a forward, vectorisable loop: out <- m_j[a] * out for each set a of input j
-// (blocks a >= 1 first, then block 0 in place). Returns the size.
-int Kronecker(const double* m, const std::vector<int>& sizes, const std::vector<int>& offsets, size_t from,
+// Built from the last input backwards so that every write is a forward, vectorisable loop:
+// out <- m_j[a] * out for each set a of input j (blocks a >= 1 first, then block 0 in place).
+int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::vector<int>& offsets, size_t from,
               double* out) {
   const size_t last = sizes.size() - 1;
   int size = sizes[last];
@@ -117,7 +115,6 @@ int Kronecker(const double* m, const std::vector<int>& sizes, const std::vector<
   }
   return size;
 }
-}  // namespace
 
 void BasisCache::Basis(int k, double* phi) const {
   if (!separable_ || fallback_[k]) {
@@ -126,7 +123,7 @@ void BasisCache::Basis(int k, double* phi) const {
     std::copy(tmp.data(), tmp.data() + num_rules_, phi);
     return;
   }
-  Kronecker(&mu_(k, 0), sizes_, offsets_, 0, phi);
+  KroneckerProduct(&mu_(k, 0), sizes_, offsets_, 0, phi);
 }
 
 bool BasisCache::Factored(int k, const double** first, double* tail) const {
@@ -136,7 +133,7 @@ bool BasisCache::Factored(int k, const double** first, double* tail) const {
   if (sizes_.size() == 1) {
     tail[0] = 1.0;
   } else {
-    Kronecker(m, sizes_, offsets_, 1, tail);
+    KroneckerProduct(m, sizes_, offsets_, 1, tail);
   }
   return true;
 }

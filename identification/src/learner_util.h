@@ -50,6 +50,11 @@ class BasisCache {
   // false (nothing written) if sample k is not separable: use Basis() then.
   bool Factored(int k, const double** first, double* tail) const;
   int first_size() const { return sizes_.empty() ? num_rules_ : sizes_[0]; }
+  // The normalised memberships of every input at sample k, concatenated (input j's sets from
+  // offsets()[j], sizes()[j] of them); nullptr if sample k is not separable (use Basis() then).
+  const double* Memberships(int k) const { return separable_ && !fallback_[k] ? &mu_(k, 0) : nullptr; }
+  const std::vector<int>& sizes() const { return sizes_; }
+  const std::vector<int>& offsets() const { return offsets_; }
 
  private:
   const FuzzySystem* model_;
@@ -60,6 +65,11 @@ class BasisCache {
   RowMatrixXd mu_;             // per sample, normalised memberships of every input, concatenated
   std::vector<char> fallback_;  // per sample: use model->NormalizedBasis
 };
+
+// out = m_from (x) ... (x) m_last (Kronecker product, last fastest) of the vectors m + offsets[j] of
+// sizes[j] values, j = from .. sizes.size() - 1 (from < sizes.size()). Returns the size of out.
+int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::vector<int>& offsets,
+                     size_t from, double* out);
 
 // Normalised memberships of input j at x (clamped), sum 1 unless every set is 0 (returns false).
 bool NormalizedMemberships(const Partition& partition, double x, double* mu);

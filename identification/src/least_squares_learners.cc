@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "learner_util.h"
 #include "nf/core/options.h"
@@ -42,23 +43,125 @@ bool LsWidthsLearner::Options::IsValid(std::string* error) const {
 }
 
 namespace {
+// Index of the product m_a m_b (a <= b) in the packed upper triangle of m m'.
+inline int Packed(int a, int b) { return b * (b + 1) / 2 + a; }
+
+// packed[P(a, b)] = m_a m_b for a <= b (s (s + 1) / 2 values).
+void PackedOuter(const double* m, int s, double* packed) {
+  for (int b = 0; b < s; ++b) {
+    for (int a = 0; a <= b; ++a) packed[Packed(a, b)] = m[a] * m[b];
+  }
+}
+
 // gram = Phi' W Phi / N (lower triangle) and rhs = Phi' W y / N, `weights` empty: W = I.
+//
+// For the product t-norm, phi(x_k) = m_0 (x) m_1 (x) ... (x) m_last (the normalised memberships of
+// every input), so every entry of Phi' W Phi is a sum over k of products w_k prod_j m_{j,a_j} m_{j,b_j}
+// that is symmetric in each input's pair (a_j, b_j) separately. The distinct sums are
+//   S = sum_k [w_k P(m_0) (x) ... (x) P(m_{last-1})] P(m_last)',
+// P(m) the packed upper triangle of m m' (s (s + 1) / 2 values): one GEMM over blocks of samples, of
+// prod_j s_j (s_j + 1) / 2 entries in all (51,744 for 7 x 11 x 7 sets, against 145,530 in the lower
+// triangle of the 539 x 539 gram), then scattered into the gram. Phi' W y = sum_k (w_k y_k m_0)
+// (x) tail_k is one more GEMM. Samples that are not separable are added by a plain rank update.
 void BuildNormalEquations(const FuzzySystem& model, const Dataset& data, const Eigen::VectorXd& weights,
                           Eigen::MatrixXd* gram, Eigen::VectorXd* rhs) {
   const int rules = model.num_rules(), n = data.num_samples();
   const internal::BasisCache basis(model, data.inputs);
-  constexpr int kBlock = 512;  // samples per rank update (Phi' Phi by SYRK on blocks)
+  constexpr int kBlock = 256;  // samples per GEMM block
   gram->setZero(rules, rules);
   rhs->setZero(rules);
-  Eigen::MatrixXd block(rules, kBlock);  // columns = samples
+  std::vector<int> fallback;  // samples that are not separable
+  if (model.t_norm() == TNorm::kProduct) {
+    const std::vector<int>& sizes = basis.sizes();
+    const std::vector<int>& offsets = basis.offsets();
+    const int inputs = static_cast<int>(sizes.size());
+    std::vector<int> packed_sizes(inputs), packed_offsets(inputs);
+    int packed_total = 0;
+    for (int j = 0; j < inputs; ++j) {
+      packed_sizes[j] = sizes[j] * (sizes[j] + 1) / 2;
+      packed_offsets[j] = packed_total;
+      packed_total += packed_sizes[j];
+    }
+    const int right = packed_sizes[inputs - 1];
+    const std::vector<int> left_sizes(packed_sizes.begin(), packed_sizes.end() - 1);
+    int left = 1;
+    for (int j = 0; j + 1 < inputs; ++j) left *= packed_sizes[j];
+    const int first = sizes[0], tail = rules / first;
+    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(left, right);     // S
+    Eigen::MatrixXd rhs_sums = Eigen::MatrixXd::Zero(tail, first);  // (l = a0 * tail + t)
+    Eigen::MatrixXd lhs_block(left, kBlock), rhs_block(right, kBlock);
+    Eigen::MatrixXd tail_block(tail, kBlock), first_block(first, kBlock);
+    std::vector<double> packed(packed_total);
+    int m = 0;
+    auto flush = [&] {
+      if (m == 0) return;
+      sums.noalias() += lhs_block.leftCols(m) * rhs_block.leftCols(m).transpose();
+      rhs_sums.noalias() += tail_block.leftCols(m) * first_block.leftCols(m).transpose();
+      m = 0;
+    };
+    for (int k = 0; k < n; ++k) {
+      const double* mu = basis.Memberships(k);
+      if (mu == nullptr) {
+        fallback.push_back(k);
+        continue;
+      }
+      const double w = weights.size() ? weights[k] : 1.0;
+      for (int j = 0; j < inputs; ++j) PackedOuter(mu + offsets[j], sizes[j], &packed[packed_offsets[j]]);
+      if (inputs == 1) {
+        lhs_block(0, m) = w;
+      } else {
+        internal::KroneckerProduct(packed.data(), left_sizes, packed_offsets, 0, lhs_block.col(m).data());
+        lhs_block.col(m) *= w;
+      }
+      std::copy(&packed[packed_offsets[inputs - 1]], &packed[packed_offsets[inputs - 1]] + right,
+                rhs_block.col(m).data());
+      if (inputs == 1) {
+        tail_block(0, m) = 1.0;
+      } else {
+        internal::KroneckerProduct(mu, sizes, offsets, 1, tail_block.col(m).data());
+      }
+      const double wy = w * data.outputs[k];
+      for (int a = 0; a < first; ++a) first_block(a, m) = wy * mu[a];
+      if (++m == kBlock) flush();
+    }
+    flush();
+    // Scatter S into the lower triangle: rule l has set index digits[l][j] in input j.
+    std::vector<int> digits(static_cast<size_t>(rules) * inputs);
+    for (int l = 0; l < rules; ++l) {
+      int rest = l;
+      for (int j = inputs - 1; j >= 0; --j) {
+        digits[static_cast<size_t>(l) * inputs + j] = rest % sizes[j];
+        rest /= sizes[j];
+      }
+    }
+    for (int c = 0; c < rules; ++c) {
+      const int* dc = &digits[static_cast<size_t>(c) * inputs];
+      for (int r = c; r < rules; ++r) {
+        const int* dr = &digits[static_cast<size_t>(r) * inputs];
+        int row = 0;
+        for (int j = 0; j + 1 < inputs; ++j) {
+          row = row * packed_sizes[j] + Packed(std::min(dr[j], dc[j]), std::max(dr[j], dc[j]));
+        }
+        const int last = inputs - 1;
+        (*gram)(r, c) = sums(row, Packed(std::min(dr[last], dc[last]), std::max(dr[last], dc[last])));
+      }
+    }
+    *rhs = Eigen::Map<const Eigen::VectorXd>(rhs_sums.data(), rules);
+  } else {
+    fallback.resize(n);
+    for (int k = 0; k < n; ++k) fallback[k] = k;
+  }
+  // Samples that are not separable: rank updates of blocks of phi (columns = samples).
+  Eigen::MatrixXd block(rules, kBlock);
   Eigen::VectorXd targets(kBlock);
-  for (int begin = 0; begin < n; begin += kBlock) {
-    const int m = std::min(kBlock, n - begin);
+  for (size_t begin = 0; begin < fallback.size(); begin += kBlock) {
+    const int m = static_cast<int>(std::min<size_t>(kBlock, fallback.size() - begin));
     for (int i = 0; i < m; ++i) {
-      basis.Basis(begin + i, block.col(i).data());
-      double w = weights.size() ? std::sqrt(weights[begin + i]) : 1.0;
+      const int k = fallback[begin + i];
+      basis.Basis(k, block.col(i).data());
+      const double w = weights.size() ? std::sqrt(weights[k]) : 1.0;
       block.col(i) *= w;
-      targets[i] = w * data.outputs[begin + i];
+      targets[i] = w * data.outputs[k];
     }
     gram->selfadjointView<Eigen::Lower>().rankUpdate(block.leftCols(m));  // Phi' W Phi
     rhs->noalias() += block.leftCols(m) * targets.head(m);

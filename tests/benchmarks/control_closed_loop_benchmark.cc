@@ -44,21 +44,31 @@ nf::ClosedLoopConfig LoopConfig(const std::string& model, double duration) {
   return c;
 }
 
-void RunLoop(benchmark::State& state, const std::string& model, bool noisy_sensors = true) {
+void RunLoop(benchmark::State& state, const std::string& model, bool noisy_sensors = true,
+             bool reuse_trace = false) {
   const double duration = 10.0;  // simulated seconds per iteration
   nf::ClosedLoopConfig config = LoopConfig(model, duration);
   if (!noisy_sensors) {
     config.sensors.position_noise_std = 0.0;
     config.sensors.omega_noise_std = 0.0;
   }
-  const std::string key = noisy_sensors ? model : model + " (noise-free sensors)";
+  const std::string key =
+      (noisy_sensors ? model : model + " (noise-free sensors)") + (reuse_trace ? " (trace reused)" : "");
+  nf::Trace reused;
+  nf::ClosedLoopOptions options;
+  options.seed = 1;
   nf::ProportionalController controller{nf::ProportionalControllerConfig{}};
   double simulated = 0.0;
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = ThreadCpuSeconds();
   for (auto _ : state) {
-    nf::Trace trace = nf::RunClosedLoop(config, &controller, 1);
-    benchmark::DoNotOptimize(trace.y.back());
+    if (reuse_trace) {
+      nf::RunClosedLoopInto(config, &controller, options, &reused);
+      benchmark::DoNotOptimize(reused.y.back());
+    } else {
+      nf::Trace trace = nf::RunClosedLoop(config, &controller, options);
+      benchmark::DoNotOptimize(trace.y.back());
+    }
     simulated += duration;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -77,6 +87,12 @@ void BM_ClosedLoopElectroHydraulicNoiseFree(benchmark::State& state) {
   RunLoop(state, "electro_hydraulic", false);
 }
 void BM_ClosedLoopSimpleNoiseFree(benchmark::State& state) { RunLoop(state, "simple", false); }
+// Recording into a reused trace (RunClosedLoopInto): without the page faults of a fresh 12-column trace
+// per run, which are a large share of the simple loop's time.
+void BM_ClosedLoopElectroHydraulicReusedTrace(benchmark::State& state) {
+  RunLoop(state, "electro_hydraulic", true, true);
+}
+void BM_ClosedLoopSimpleReusedTrace(benchmark::State& state) { RunLoop(state, "simple", true, true); }
 
 // The plant alone (no sensors, controller or trace): the integrator's share of the loop.
 void BM_ElectroHydraulicPlantAdvance(benchmark::State& state) {
@@ -109,6 +125,8 @@ BENCHMARK(BM_ClosedLoopElectroHydraulic)->Unit(benchmark::kMillisecond)->MinTime
 BENCHMARK(BM_ClosedLoopSimple)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ClosedLoopElectroHydraulicNoiseFree)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ClosedLoopSimpleNoiseFree)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ClosedLoopElectroHydraulicReusedTrace)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ClosedLoopSimpleReusedTrace)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ElectroHydraulicPlantAdvance)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimplePlantAdvance)->Unit(benchmark::kNanosecond);
 

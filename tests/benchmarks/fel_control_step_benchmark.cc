@@ -11,6 +11,10 @@
 //    the same plant as the peer.
 // The summary printed after the table gives the figures, the ratios and whether each target is met.
 // Times are CPU time of the benchmark thread (the machine is shared).
+#include <benchmark/benchmark.h>
+#include <fl/Headers.h>
+#include <yaml-cpp/yaml.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,10 +24,6 @@
 #include <random>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
-#include <fl/Headers.h>
-#include <yaml-cpp/yaml.h>
 
 #include "nf/control/closed_loop.h"
 #include "nf/control/feedback_error_learning_controller.h"
@@ -39,7 +39,8 @@ constexpr double kAlpha = 0.02;
 constexpr double kGain = 7.0e4;
 
 nf::FuzzySystem ChapterModel() {
-  nf::FuzzySystem model({nf::Partition::Uniform("y_ref", 0.0, 0.2, 7), nf::Partition::Uniform("y", 0.0, 0.2, 11),
+  nf::FuzzySystem model({nf::Partition::Uniform("y_ref", 0.0, 0.2, 7),
+                         nf::Partition::Uniform("y", 0.0, 0.2, 11),
                          nf::Partition::Uniform("v", -0.25, 0.25, 7)},
                         "omega");
   std::mt19937_64 rng(1);
@@ -93,7 +94,8 @@ void ControllerStep(benchmark::State& state, const std::string& learner, const s
 
 void BM_FelStepGradient(benchmark::State& state) { ControllerStep(state, "gd", "{alpha: 0.02}"); }
 void BM_FelStepRls(benchmark::State& state) {
-  ControllerStep(state, "rls", "{forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}");
+  ControllerStep(
+      state, "rls", "{forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}");
 }
 
 // fuzzylite: the update with the previous step's activation degrees, then inference at the new input.
@@ -177,8 +179,8 @@ void ClosedLoop(benchmark::State& state, const std::string& plant, bool learning
   nf::FeedbackErrorLearningController::Options o;
   o.compensation = learning;
   o.learning = learning;
-  nf::FeedbackErrorLearningController c(o, ChapterModel(),
-                                        learning ? MakeLearner("gd", "{alpha: 0.02}") : nullptr);
+  nf::FeedbackErrorLearningController c(
+      o, ChapterModel(), learning ? MakeLearner("gd", "{alpha: 0.02}") : nullptr);
   double simulated = 0.0;
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
@@ -253,10 +255,14 @@ class SummaryReporter : public benchmark::ConsoleReporter {
  private:
   static double NanosPer(benchmark::TimeUnit unit) {
     switch (unit) {
-      case benchmark::kNanosecond: return 1.0;
-      case benchmark::kMicrosecond: return 1e3;
-      case benchmark::kMillisecond: return 1e6;
-      case benchmark::kSecond: return 1e9;
+      case benchmark::kNanosecond:
+        return 1.0;
+      case benchmark::kMicrosecond:
+        return 1e3;
+      case benchmark::kMillisecond:
+        return 1e6;
+      case benchmark::kSecond:
+        return 1e9;
     }
     return 1.0;
   }
@@ -277,18 +283,23 @@ int main(int argc, char** argv) {
   std::printf("\nfeedback-error-learning control step, 539-rule chapter model, CPU time per step:\n");
   if (has("fel gd")) {
     const double ours = r.at("fel gd");
-    std::printf("  nfdrive (gd, eq. 37 + guard + inference): %.0f ns (target <= 200: %s)\n", ours,
+    std::printf("  nfdrive (gd, eq. 37 + guard + inference): %.0f ns (target <= 200: %s)\n",
+                ours,
                 Verdict(ours <= 200.0));
     if (has("fuzzylite")) {
-      std::printf("  fuzzylite, same work: %.0f ns, ratio %.0fx\n", r.at("fuzzylite"), r.at("fuzzylite") / ours);
+      std::printf(
+          "  fuzzylite, same work: %.0f ns, ratio %.0fx\n", r.at("fuzzylite"), r.at("fuzzylite") / ours);
     }
-    if (has("naive")) std::printf("  naive rule loop: %.0f ns, ratio %.1fx\n", r.at("naive"), r.at("naive") / ours);
+    if (has("naive"))
+      std::printf("  naive rule loop: %.0f ns, ratio %.1fx\n", r.at("naive"), r.at("naive") / ours);
     if (has("core evaluate")) {
-      std::printf("  same run, one FuzzySystem::Evaluate: %.0f ns (step / evaluate = %.1f)\n", r.at("core evaluate"),
+      std::printf("  same run, one FuzzySystem::Evaluate: %.0f ns (step / evaluate = %.1f)\n",
+                  r.at("core evaluate"),
                   ours / r.at("core evaluate"));
     }
     if (has("gd update")) {
-      std::printf("  same run, generic path's GradientDescentLearner::Update alone: %.0f ns\n", r.at("gd update"));
+      std::printf("  same run, generic path's GradientDescentLearner::Update alone: %.0f ns\n",
+                  r.at("gd update"));
     }
   }
   if (has("fel rls")) std::printf("  nfdrive (rls, 539 x 539 covariance): %.0f ns\n", r.at("fel rls"));
@@ -296,10 +307,16 @@ int main(int argc, char** argv) {
     const std::string learning = std::string("loop ") + plant + " learning";
     const std::string p_only = std::string("loop ") + plant + " p_only";
     if (r.count(learning) && r.count(p_only)) {
-      std::printf("  closed loop %s, simulated s per CPU s: learning %.0fx (target >= 1000x: %s), P only %.0fx, "
-                  "learning / P only = %.2f; per wall s: learning %.0fx, P only %.0fx\n",
-                  plant, r.at(learning), Verdict(r.at(learning) >= 1000.0), r.at(p_only),
-                  r.at(learning) / r.at(p_only), r.at(learning + " wall"), r.at(p_only + " wall"));
+      std::printf(
+          "  closed loop %s, simulated s per CPU s: learning %.0fx (target >= 1000x: %s), P only %.0fx, "
+          "learning / P only = %.2f; per wall s: learning %.0fx, P only %.0fx\n",
+          plant,
+          r.at(learning),
+          Verdict(r.at(learning) >= 1000.0),
+          r.at(p_only),
+          r.at(learning) / r.at(p_only),
+          r.at(learning + " wall"),
+          r.at(p_only + " wall"));
     }
   }
   return 0;

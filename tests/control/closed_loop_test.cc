@@ -126,6 +126,21 @@ TEST(ClosedLoopTest, SimplePlantLoopRuns) {
   EXPECT_GT(e.max_positive_percent, e.max_negative_percent);
 }
 
+TEST(ClosedLoopTest, RunningIntoAReusedTraceGivesTheSameTrace) {
+  const ClosedLoopConfig c = SineConfig(0.05, 0.5, 1.0);
+  ProportionalController p{ProportionalControllerConfig{}};
+  const Trace fresh = RunClosedLoop(c, &p, 5);
+  Trace reused = RunClosedLoop(SineConfig(0.02, 1.0, 2.0), &p, 9);  // longer, other values
+  ClosedLoopOptions options;
+  options.seed = 5;
+  RunClosedLoopInto(c, &p, options, &reused);
+  ASSERT_EQ(reused.size(), fresh.size());
+  EXPECT_EQ(reused.y, fresh.y);
+  EXPECT_EQ(reused.omega_ref, fresh.omega_ref);
+  EXPECT_EQ(reused.y_sensor, fresh.y_sensor);
+  EXPECT_EQ(reused.omega_sensor.size(), fresh.omega_sensor.size());
+}
+
 TEST(ClosedLoopTest, SameSeedSameTraceOtherSeedOtherNoise) {
   const ClosedLoopConfig c = SineConfig(0.05, 0.5, 1.0);
   ProportionalController p{ProportionalControllerConfig{}};

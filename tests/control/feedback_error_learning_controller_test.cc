@@ -1,13 +1,13 @@
 #include "nf/control/feedback_error_learning_controller.h"
 
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include "nf/core/check.h"
 #include "nf/core/partition.h"
@@ -148,7 +148,8 @@ TEST(FeedbackErrorLearningControllerTest, DivergenceGuardKeepsTheLastGoodModel) 
 
 // The chapter's structure (7 x 11 x 7 Gaussian sets, 539 rules) with random conclusions.
 FuzzySystem ChapterLikeModel() {
-  FuzzySystem model({Partition::Uniform("y_ref", 0.0, 0.2, 7), Partition::Uniform("y", 0.0, 0.2, 11),
+  FuzzySystem model({Partition::Uniform("y_ref", 0.0, 0.2, 7),
+                     Partition::Uniform("y", 0.0, 0.2, 11),
                      Partition::Uniform("v", -0.25, 0.25, 7)},
                     "omega");
   std::mt19937_64 rng(3);
@@ -169,16 +170,20 @@ TEST(FeedbackErrorLearningControllerTest, FusedStepEqualsTheGenericPath) {
   std::uniform_real_distribution<double> pos(-0.02, 0.22), err(-0.1, 0.1), speed(-0.3, 0.3);
   for (int k = 0; k < 3000; ++k) {
     const double y_ref = pos(rng);
-    const ControllerInput in{1e-3 * k, y_ref, y_ref + (k % 3 == 0 ? err(rng) : 0.01 * err(rng)), speed(rng), 0.0};
+    const ControllerInput in{
+        1e-3 * k, y_ref, y_ref + (k % 3 == 0 ? err(rng) : 0.01 * err(rng)), speed(rng), 0.0};
     const ControllerOutput a = fused.Step(in), b = generic.Step(in);
-    ASSERT_NEAR(a.omega_comp, b.omega_comp, 1e-7) << "step " << k;
-    ASSERT_NEAR(a.omega_ref, b.omega_ref, 1e-7) << "step " << k;
+    // Within 1e-12 relative of the generic path (the sums are taken in another order).
+    const double scale = std::max(1.0, generic.model().conclusions().cwiseAbs().maxCoeff());
+    ASSERT_NEAR(a.omega_comp, b.omega_comp, 1e-12 * scale) << "step " << k;
+    ASSERT_NEAR(a.omega_ref, b.omega_ref, 1e-12 * scale) << "step " << k;
   }
   EXPECT_EQ(fused.learning_status().updates, generic.learning_status().updates);
   EXPECT_EQ(fused.learning_status().frozen_steps, generic.learning_status().frozen_steps);
   EXPECT_GT(fused.learning_status().updates, 1000);
   EXPECT_GT(fused.learning_status().frozen_steps, 100);
-  EXPECT_LT((fused.model().conclusions() - generic.model().conclusions()).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((fused.model().conclusions() - generic.model().conclusions()).cwiseAbs().maxCoeff(),
+            1e-12 * generic.model().conclusions().cwiseAbs().maxCoeff());
   EXPECT_GT((fused.model().conclusions() - ChapterLikeModel().conclusions()).cwiseAbs().maxCoeff(), 1.0);
 }
 
@@ -212,13 +217,15 @@ TEST(FeedbackErrorLearningControllerTest, BoundedCovarianceRlsDoesNotWindUpOnAPl
     return (c.model().conclusions() - before).cwiseAbs().maxCoeff();
   };
   const double plain = jump("{forgetting_factor: 0.999, initial_covariance: 0.1}");
-  const double bounded = jump("{forgetting_factor: 0.999, initial_covariance: 0.1, max_mean_covariance: 0.1}");
+  const double bounded =
+      jump("{forgetting_factor: 0.999, initial_covariance: 0.1, max_mean_covariance: 0.1}");
   EXPECT_GT(bounded, 0.0);
   EXPECT_GT(plain, 10.0 * bounded);
 }
 
 TEST(FeedbackErrorLearningControllerTest, RejectsModelsWithOtherInputsAndBadOptions) {
-  FuzzySystem wrong({Partition::Uniform("y_ref", 0.0, 0.2, 2), Partition::Uniform("y", 0.0, 0.2, 2),
+  FuzzySystem wrong({Partition::Uniform("y_ref", 0.0, 0.2, 2),
+                     Partition::Uniform("y", 0.0, 0.2, 2),
                      Partition::Uniform("omega", -3000, 3000, 2)},
                     "omega");
   try {

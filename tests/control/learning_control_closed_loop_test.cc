@@ -1,11 +1,11 @@
 // The feedback-error-learning controller inside the closed loop, on the simple dead-zone plant.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include "nf/control/closed_loop.h"
 #include "nf/control/feedback_error_learning_controller.h"
@@ -41,7 +41,8 @@ ClosedLoopConfig SquareWaveLoop(double duration) {
 
 // An inverse model that knows nothing: every conclusion 0 (so P + model = P until it learns).
 FuzzySystem BlankModel(int n) {
-  return FuzzySystem({Partition::Uniform("y_ref", 0.0, 0.2, n), Partition::Uniform("y", 0.0, 0.2, n),
+  return FuzzySystem({Partition::Uniform("y_ref", 0.0, 0.2, n),
+                      Partition::Uniform("y", 0.0, 0.2, n),
                       Partition::Uniform("v", -0.25, 0.25, n)},
                      "omega");
 }
@@ -69,7 +70,8 @@ struct LoopResult {
   FelLearningStatus status;
 };
 
-LoopResult RunFel(const ClosedLoopConfig& loop, bool compensation, std::unique_ptr<Learner> learner, int n = 3) {
+LoopResult RunFel(const ClosedLoopConfig& loop, bool compensation, std::unique_ptr<Learner> learner,
+                  int n = 3) {
   FeedbackErrorLearningController::Options o;
   o.compensation = compensation;
   o.learning = learner != nullptr;
@@ -101,8 +103,8 @@ TEST(LearningControlClosedLoopTest, GradientLearningRemovesTheOffset) {
   for (bool upper : {true, false}) {
     const double p_only = p.analysis.MedianAbsEndError(upper);
     const double learned = LastEndError(fel.analysis, upper);
-    EXPECT_LT(learned, 0.5 * p_only) << (upper ? "upper" : "lower") << " plateau: " << learned << " vs P only "
-                                     << p_only;
+    EXPECT_LT(learned, 0.5 * p_only) << (upper ? "upper" : "lower") << " plateau: " << learned
+                                     << " vs P only " << p_only;
   }
   // The feedforward takes over: omega_p's share of the unclipped command falls from the first to the
   // last period (under P only it is exactly 1). The whole-period ratio is dominated by the saturated
@@ -136,16 +138,18 @@ TEST(LearningControlClosedLoopTest, RecursiveLeastSquaresAlsoDrivesTheLoop) {
   // time and bounded-trace forgetting (max_mean_covariance, see rls_learner.h).
   const ClosedLoopConfig loop = SquareWaveLoop(24.0);
   const LoopResult p = RunFel(loop, false, nullptr);
-  const LoopResult fel = RunFel(
-      loop, true, Make("rls", "{forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}"));
+  const LoopResult fel =
+      RunFel(loop,
+             true,
+             Make("rls", "{forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}"));
   EXPECT_GT(fel.status.updates, 1000);
   EXPECT_FALSE(fel.status.diverged) << fel.status.message;
   EXPECT_NE(fel.model.conclusions(), BlankModel(3).conclusions());
   for (bool upper : {true, false}) {
     const double p_only = p.analysis.MedianAbsEndError(upper);
     const double learned = LastEndError(fel.analysis, upper);
-    EXPECT_LT(learned, 0.2 * p_only) << (upper ? "upper" : "lower") << " plateau: " << learned << " vs P only "
-                                     << p_only;
+    EXPECT_LT(learned, 0.2 * p_only) << (upper ? "upper" : "lower") << " plateau: " << learned
+                                     << " vs P only " << p_only;
   }
   ASSERT_GE(fel.analysis.periods.size(), 3u);
   EXPECT_LT(fel.analysis.periods.back().omega_p_rms_ratio_unsaturated,
@@ -157,7 +161,8 @@ TEST(LearningControlClosedLoopTest, UnboundedRlsWindsUpOnThePlateausAndTripsTheG
   // the covariance grows as lambda^-k (e^1 per plateau here), the gain grows with it and the conclusions
   // run away. The guard stops learning and keeps the last good model.
   const ClosedLoopConfig loop = SquareWaveLoop(24.0);
-  const LoopResult fel = RunFel(loop, true, Make("rls", "{forgetting_factor: 0.9995, initial_covariance: 1.0}"));
+  const LoopResult fel =
+      RunFel(loop, true, Make("rls", "{forgetting_factor: 0.9995, initial_covariance: 1.0}"));
   ASSERT_TRUE(fel.status.diverged);
   EXPECT_NE(fel.status.message.find("max_abs_conclusion_rpm"), std::string::npos) << fel.status.message;
   EXPECT_TRUE(fel.model.conclusions().allFinite());

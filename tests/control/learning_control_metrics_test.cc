@@ -1,10 +1,10 @@
 #include "nf/control/learning_control_metrics.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "nf/core/check.h"
 
@@ -21,8 +21,8 @@ struct Synthetic {
 // `pairs` (lower, upper) plateau pairs; the upper offset is 0 from pair `upper_clean_from` on, the lower
 // one from pair `lower_clean_from` on. (Scalars rather than offset lists: GCC 12 with -mavx512f
 // miscompiled braced lists such as {0.02, 0.02, 0.0, 0.0} in this file's SLP-vectorised code.)
-Synthetic MakeRun(int pairs, double upper_offset, int upper_clean_from, double lower_offset, int lower_clean_from,
-                  double overshoot = 0.0) {
+Synthetic MakeRun(int pairs, double upper_offset, int upper_clean_from, double lower_offset,
+                  int lower_clean_from, double overshoot = 0.0) {
   Synthetic s;
   const double dt = 0.01;
   const int per_plateau = 100;
@@ -69,7 +69,8 @@ TEST(LearningControlMetricsTest, FindsPlateausEndErrorsAndSides) {
   EXPECT_GT(a.periods[0].omega_p_rms_ratio, 0.0);
   // Period 1 spans plateaus 2 and 3: samples 200 .. 399.
   EXPECT_NEAR(a.periods[1].omega_p_rms_ratio,
-              RmsOf(s.omega_p, {}, 200, 399) / RmsOf(s.omega_ref, {}, 200, 399), 1e-12);
+              RmsOf(s.omega_p, {}, 200, 399) / RmsOf(s.omega_ref, {}, 200, 399),
+              1e-12);
   EXPECT_NEAR(a.periods[1].rms_error_m, RmsOf(s.y_ref, s.y, 200, 399), 1e-12);
 }
 

@@ -527,6 +527,39 @@ TEST(FuzzySystemTest, OnlineGradientStepIsEquationThirtyFive) {
   EXPECT_EQ(model.conclusions(), before);
 }
 
+// The batched path counts the policy's events exactly as point-by-point evaluation does.
+TEST(FuzzySystemPolicyTest, BatchCountsLikeSinglePoints) {
+  std::mt19937_64 rng(123);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 12; ++trial) {
+    RandomModelOptions o;
+    o.t_norm = static_cast<TNorm>(trial % 3);
+    o.num_inputs = 1 + trial % 3;
+    o.width_fraction = trial % 2 == 0 ? 1e-3 : 0.6;  // narrow sets underflow between centres
+    const FuzzySystem model = RandomModel(o, &rng);
+    RowMatrixXd x(37, model.num_inputs());
+    EvaluationStats single;
+    for (int p = 0; p < x.rows(); ++p) {
+      for (int j = 0; j < model.num_inputs(); ++j) {
+        const Partition& in = model.input(j);
+        x(p, j) = in.lo + (in.hi - in.lo) * (1.6 * unit(rng) - 0.3);
+      }
+      model.Evaluate(std::span<const double>(x.row(p).data(), model.num_inputs()), &single);
+    }
+    Eigen::VectorXd y(x.rows());
+    EvaluationStats batch;
+    model.EvaluateBatch(x, y, &batch);
+    EXPECT_EQ(batch.evaluations, single.evaluations);
+    EXPECT_EQ(batch.clamped_inputs, single.clamped_inputs);
+    EXPECT_EQ(batch.rescaled_inputs, single.rescaled_inputs);
+    EXPECT_EQ(batch.empty_firing, single.empty_firing);
+    EXPECT_TRUE(y.allFinite());
+    if (trial % 2 == 0 && o.t_norm == TNorm::kProduct) {
+      EXPECT_GT(batch.rescaled_inputs, 0);
+    }
+  }
+}
+
 TEST(FuzzySystemTest, EqualityIsBitwise) {
   std::mt19937_64 rng(3);
   RandomModelOptions o;

@@ -244,5 +244,77 @@ TEST(CliFit, BadInputExitsWithStatusTwoNamingTheProblemAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "p.csv"));
 }
 
+// The `identification` experiment kind (figs. 14, 15) on a small problem: its files and metrics.
+TEST(IdentificationKind, WritesModelPredictionAndStageMetrics) {
+  TempDir dir;
+  WriteStatic(dir, "train.csv", 400, 1);
+  WriteStatic(dir, "test.csv", 200, 2);
+  dir.Write(
+      "ident.yaml",
+      "kind: identification\nfigure: fig15\nseed: 1\n"
+      "data: {train: train.csv, test: test.csv}\n"
+      "inputs: [a, b]\noutput: y\noutput_unit: u\n"
+      "model: {sets: [5, 4], width_fraction: 0.6}\n"
+      "learners:\n  - {name: cluster}\n  - {name: gd, options: {alpha: 0.8, max_epochs: 5}}\n"
+      "claims:\n  - {claim: tuned beats initial, metric: test_nrmse_last_over_first_stage, max: 1.0}\n");
+  const Outcome o = Nfdrive(dir, "run ident.yaml --out run --no-figures --quiet");
+  ASSERT_EQ(o.status, 0) << o.err;
+  nlohmann::json extra;
+  const FuzzySystem model = LoadModel((dir / "run/model.json").string(), &extra);
+  EXPECT_EQ(model.num_rules(), 20);
+  EXPECT_EQ(extra["diagnostics"]["coverage"]["num_rules"], 20);
+  const CsvTable p = CsvTable::Read((dir / "run/prediction.csv").string());
+  EXPECT_EQ(p.columns(), (std::vector<std::string>{"t", "y", "y_hat"}));
+  ASSERT_EQ(p.num_rows(), 200);
+  const CsvTable test = CsvTable::Read((dir / "test.csv").string());
+  for (int r = 0; r < 200; r += 29) {
+    EXPECT_EQ(p.values()(r, 0), test.values()(r, 0));
+    EXPECT_EQ(p.values()(r, 1), test.values()(r, 3));
+    EXPECT_EQ(p.values()(r, 2),
+              model.Evaluate(std::vector<double>{test.values()(r, 1), test.values()(r, 2)}));
+  }
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir / "run/metrics.json"));
+  ASSERT_EQ(m["stages"].size(), 2u);
+  EXPECT_EQ(m["stages"][0]["learner"], "cluster");
+  EXPECT_EQ(m["stages"][1]["iterations"], 5);
+  EXPECT_LT(m["test"]["rmse_u"].get<double>(), m["stages"][0]["test"]["rmse_u"].get<double>());
+  EXPECT_EQ(m["test"]["rmse_u"], m["stages"][1]["test"]["rmse_u"]);
+  EXPECT_EQ(m["rules"], 20);
+  EXPECT_EQ(m["parameters_tuned"], 20);
+  EXPECT_TRUE(m["claims"][0]["holds"].get<bool>());
+  // Without a test table the training table is split in row order: the test rows are the last ones.
+  dir.Write("split.yaml",
+            "kind: identification\nseed: 1\ndata: {train: train.csv, train_fraction: 0.75}\n"
+            "inputs: [a, b]\noutput: y\nmodel: {sets: [3, 3]}\nlearners: [{name: cluster}]\n");
+  ASSERT_EQ(Nfdrive(dir, "run split.yaml --out split --no-figures --quiet").status, 0);
+  const CsvTable q = CsvTable::Read((dir / "split/prediction.csv").string());
+  ASSERT_EQ(q.num_rows(), 100);
+  EXPECT_EQ(q.values()(0, 0), CsvTable::Read((dir / "train.csv").string()).values()(300, 0));
+}
+
+TEST(IdentificationKind, BadConfigsExitWithStatusTwo) {
+  TempDir dir;
+  WriteStatic(dir, "train.csv", 100, 1);
+  const std::string head =
+      "kind: identification\nseed: 1\ndata: {train: train.csv}\ninputs: [a, b]\noutput: y\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {head + "model: {sets: [5]}\nlearners: [{name: cluster}]\n", "one set count per input"},
+      {head + "model: {sets: [5, 4]}\nlearners: [{name: annealing}]\n", "cluster, gd"},
+      {head + "model: {sets: [5, 4]}\nlearners: []\n", "at least one learner"},
+      {head + "model: {sets: [5, 4]}\nlearners: [{name: gd, options: {alpha: -1}}]\n", "alpha"},
+      {head + "model: {sets: [5, 4], typo: 1}\nlearners: [{name: cluster}]\n", "typo"},
+      {"kind: identification\nseed: 1\ndata: {train: missing.csv}\ninputs: [a, b]\noutput: y\n"
+       "model: {sets: [5, 4]}\nlearners: [{name: cluster}]\n",
+       "missing.csv"},
+  };
+  for (const auto& [config, message] : cases) {
+    dir.Write("bad.yaml", config);
+    const Outcome o = Nfdrive(dir, "run bad.yaml --out run --no-figures --quiet");
+    EXPECT_EQ(o.status, 2) << config << o.err;
+    EXPECT_THAT(o.err, HasSubstr(message)) << config;
+    EXPECT_FALSE(fs::exists(dir / "run")) << config;
+  }
+}
+
 }  // namespace
 }  // namespace nf

@@ -150,6 +150,29 @@ TEST(Cli, RunWritesTheFolderWithSetAndSeed) {
   EXPECT_THAT(Written(dir), Not(::testing::Contains(HasSubstr(".partial-"))));
 }
 
+TEST(Cli, AKilledRunLeavesNothingThatLooksComplete) {
+  TempDir dir;
+  // 600 simulated seconds: several wall seconds, killed (SIGKILL, no clean-up possible) after 0.3 s.
+  std::string config = ShortConfig("");
+  config.replace(config.find("duration: 1.0"), 13, "duration: 600");
+  dir.Write("long.yaml", config);
+  const Outcome o = Nfdrive(dir, "run long.yaml --out out --no-figures --set duration=1");
+  ASSERT_EQ(o.status, 0) << o.err;  // first a complete (short) run folder that the killed run would replace
+  const std::string before = Slurp(dir / "out" / "metrics.json");
+  const std::string command = "cd '" + dir.path().string() + "' && timeout -s KILL 0.3 '" +
+                              std::string(NFDRIVE_BINARY) + "' run long.yaml --out out --no-figures --seed 2 2> /dev/null";
+  const int raw = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 137) << "the run was not killed (status " << raw << ")";
+  // The earlier run is untouched; whatever the killed run left is a staging folder, named as such.
+  EXPECT_EQ(Slurp(dir / "out" / "metrics.json"), before);
+  for (const auto& name : Written(dir)) {
+    EXPECT_TRUE(name == "out" || name.find("out.partial-") == 0) << name;
+    if (name != "out") {
+      EXPECT_FALSE(fs::exists(dir / name / "manifest.json")) << name;
+    }
+  }
+}
+
 TEST(Cli, ReproduceOnlyTakesACommaSeparatedListOfFigures) {
   TempDir dir;
   for (const char* figure : {"fig09", "fig14", "fig21"}) {

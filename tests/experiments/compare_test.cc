@@ -79,6 +79,13 @@ TEST(Compare, SummaryDoesNotDependOnJobs) {
   EXPECT_THAT(md, HasSubstr("## Scenario short"));
   EXPECT_THAT(md, HasSubstr("95% interval"));
   EXPECT_THAT(md, HasSubstr("| `rms_error_m` | loud | 3 |"));
+  // Paired by seed against the first variant: loud - quiet > 0 in every seed, so the interval is above 0.
+  EXPECT_THAT(md, HasSubstr("### Paired differences against quiet (same seed; variant − quiet)"));
+  const auto paired = md.find("| `rms_error_m` | loud | 3 | ", md.find("### Paired differences"));
+  ASSERT_NE(paired, std::string::npos);
+  const std::string row = md.substr(paired, md.find('\n', paired) - paired);
+  const double low = std::stod(row.substr(row.find('[') + 1));
+  EXPECT_GT(low, 0.0) << row;
   // The loud variant has the larger error in every seed.
   for (int i = 0; i < 3; ++i) {
     EXPECT_LT(one.cells[i].metrics.at("rms_error_m"), one.cells[3 + i].metrics.at("rms_error_m"));
@@ -144,6 +151,35 @@ TEST(CompareMpi, TwoRanksGiveTheLocalSummary) {
   // Both ranks ran cells: rank 1 owns the odd cells, e.g. cell 1 = short / quiet / seed 12.
   EXPECT_TRUE(fs::is_regular_file(dir / "mpi" / "runs" / "short" / "quiet" / "seed-12" / "metrics.json"));
   EXPECT_THAT(Slurp(dir / "mpirun.log"), HasSubstr("ranks 2"));
+}
+
+// The command itself, `mpirun -n 2 nfdrive compare CONFIG`, on the real (simulated) rig.
+TEST(CompareMpi, NfdriveUnderMpirunGivesTheLocalSummary) {
+  TempDir dir;
+  dir.Write("open_loop.yaml",
+            "kind: open_loop\nseed: 1\nduration: 1.0\nplant: {model: electro_hydraulic, initial_position: 0.1}\n"
+            "profile: {type: sine, offset: 0.0, amplitude: 2000.0, frequency: 0.5}\nsaturation_rpm: 3000.0\n");
+  const std::string config = dir.Write("compare.yaml",
+                                       "seeds: [1, 2, 3]\nscenarios:\n  - {name: drift, config: open_loop.yaml}\n"
+                                       "variants:\n  - {name: small, set: {profile.amplitude: 1500}}\n"
+                                       "  - {name: large, set: {profile.amplitude: 2500}}\n");
+  CompareOptions local;
+  local.out_dir = dir / "local";
+  local.jobs = 2;
+  local.quiet = true;
+  local.render_plots = false;
+  ASSERT_EQ(RunComparison(config, local).failed, 0);
+  const std::string command = "mpirun --allow-run-as-root --oversubscribe -n 2 " + std::string(NFDRIVE_BINARY) +
+                              " compare " + config + " --out " + (dir / "mpi").string() +
+                              " --jobs 1 --no-plots --quiet > " + (dir / "mpirun.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << Slurp(dir / "mpirun.log");
+  const std::string csv = Slurp(dir / "local" / "summary.csv");
+  EXPECT_EQ(csv, Slurp(dir / "mpi" / "summary.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
+  // One summary line, from rank 0 only.
+  const std::string log = Slurp(dir / "mpirun.log");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  EXPECT_THAT(log, HasSubstr("nfdrive compare: 6 runs"));
 }
 #endif
 

@@ -4,7 +4,9 @@
 # `cluster` variant itself. The seed changes the acquired data (the Fig. 13 run's multi-sine references),
 # so the spread over seeds is the spread over datasets.
 # Run: nfdrive compare experiments/configs/compare/inverse_model_learners.yaml --out DIR
-# Reads: DIR/summary.md (mean, sd, 95% interval per metric and learner), DIR/timing.csv (wall times).
+# Reads: DIR/summary.md (mean, sd, 95% interval per metric and learner), DIR/timing.csv (wall times of
+# the cells: the first variant of each seed also pays the Fig. 13 acquisition, whose nested run is cached
+# per process; the learners' own times are in each run's manifest.json, timing.identification).
 title: "Learners on the inverse model (Fig. 13 data, 539 rules): test error, parameters tuned, wall time"
 seeds: {first: 1, count: 5}    # five acquisitions (seeds 1..5)
 scenarios:
@@ -22,8 +24,8 @@ variants:
     set: {learners: [{name: cluster}, {name: ls_conclusions}]}
   - name: ls_widths            # Ceres: conclusions and widths, Levenberg-Marquardt, 10 iterations
     set: {learners: [{name: cluster}, {name: ls_widths, options: {max_iterations: 10}}]}
-  - name: nlopt                # NLopt BOBYQA on centres and widths, 60 evaluations
-    set: {learners: [{name: cluster}, {name: nlopt, options: {algorithm: LN_BOBYQA, max_evaluations: 60}}]}
+  - name: nlopt                # NLopt BOBYQA on centres and widths, 40 evaluations (each one a 539-rule LS solve)
+    set: {learners: [{name: cluster}, {name: nlopt, options: {algorithm: LN_BOBYQA, max_evaluations: 40}}]}
   - name: rls                  # recursive least squares, no forgetting (batch use), prior P = 1e6 I
     set: {learners: [{name: cluster}, {name: rls, options: {forgetting_factor: 1.0, initial_covariance: 1.0e6}}]}
 metrics:                       # summarised per learner

@@ -19,20 +19,34 @@
 //   generalisation:                          # optional: no square-wave analysis; instead, per reference,
 //     baseline_name: model_initial.json      #   P only / baseline model / the model (all without learning)
 //     references: [{name: sine, reference: {type: sine, ...}}, ...]
+//     (analysis.saturation is the controller's saturation_rpm: the unsaturated omega_p ratio leaves out
+//     the samples whose command was clipped)
 // Files: trace.csv (the main run), trace_p_only.csv (the in-process P-only run), model_initial.json,
-// model_final.json (every run with a model), metrics.json (by the runner).
+// model_final.json (every run with a model: the model at the end, after a guard trip the last good one),
+// metrics.json (by the runner). Wall times go to the manifest (context->timing), never to the metrics.
+// Metrics of a square-wave run (nf/control/learning_control_metrics.h for the definitions):
+//   upper_/lower_plateau_end_error_m [m] (lists), first_/last_upper_/lower_end_error_m,
+//   median_abs_upper_/lower_end_error_m, upper_/lower_end_error_last_over_first;
+//   upper_/lower_plateau_end_omega_rpm (pump speed at each plateau end),
+//   upper_/lower_end_omega_rise_towards_reference_rpm (Fig. 20: the pump pushes harder towards the level);
+//   overshoot_per_step_percent, max_overshoot_percent; per period rms_error_per_period_m,
+//   omega_p_rms_ratio_per_period, omega_p_rms_ratio_unsaturated_per_period (first_/last_period_...);
+//   p_only_upper_/lower_end_error_m and p_only_error_asymmetry (the P-only figure), last_upper_/
+//   lower_error_over_p_only; offset_removed, offset_removed_time_s (every later plateau end error below
+//   offset_fraction x the P-only figure of its side; null if never) and the same per side
+//   (offset_removed_time_upper_s / _lower_s); learning {updates, frozen_steps, diverged, message, ...},
+//   learning_diverged, model_change {max_abs_conclusion_change_rpm, rms_conclusion_change_rpm}.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "nf/control/closed_loop.h"
 #include "nf/control/feedback_error_learning_controller.h"
@@ -100,7 +114,8 @@ struct ModelSource {
 ModelSource ReadModelSource(YamlReader* r, RunContext* context) {
   ModelSource out;
   const bool has_file = r->Has("file"), has_from = r->Has("from");
-  if (has_file == has_from) r->Fail("file", "expected exactly one of 'file' (a model file) or 'from' (a config)");
+  if (has_file == has_from)
+    r->Fail("file", "expected exactly one of 'file' (a model file) or 'from' (a config)");
   if (has_file) {
     std::string file;
     r->Read("file", &file);
@@ -115,10 +130,9 @@ ModelSource ReadModelSource(YamlReader* r, RunContext* context) {
   r->Read("name", &name);
   out.folder = RunNestedExperiment(from, "model_source", context->seed, context);
   const fs::path path = out.folder / name;
-  NF_THROW_UNLESS(fs::is_regular_file(path), r->Where("name") << ": key 'model.name' = '" << name
-                                                              << "': the run of " << from
-                                                              << " wrote no such file (looked for " << path.string()
-                                                              << ")");
+  NF_THROW_UNLESS(fs::is_regular_file(path),
+                  r->Where("name") << ": key 'model.name' = '" << name << "': the run of " << from
+                                   << " wrote no such file (looked for " << path.string() << ")");
   out.model = LoadModel(path.string());
   out.description = from + " -> " + name;
   return out;
@@ -130,9 +144,14 @@ struct AnalysisSettings {
 };
 
 json PlateauJson(const SquareWavePlateau& p) {
-  return {{"t_start_s", p.t_start},       {"t_end_s", p.t_end},          {"level_m", p.level_m},
-          {"upper", p.upper},             {"complete", p.complete},      {"end_error_m", p.end_error_m},
-          {"overshoot_m", p.overshoot_m}, {"overshoot_percent", p.overshoot_percent},
+  return {{"t_start_s", p.t_start},
+          {"t_end_s", p.t_end},
+          {"level_m", p.level_m},
+          {"upper", p.upper},
+          {"complete", p.complete},
+          {"end_error_m", p.end_error_m},
+          {"overshoot_m", p.overshoot_m},
+          {"overshoot_percent", p.overshoot_percent},
           {"end_omega_rpm", std::isfinite(p.end_omega_rpm) ? json(p.end_omega_rpm) : json(nullptr)}};
 }
 
@@ -213,7 +232,8 @@ json SquareWaveMetrics(const Trace& trace, const SquareWaveAnalysis& a) {
   m["omega_p_rms_ratio_unsaturated_per_period"] = ratio_unsat;
   edge(rms, "first_period_rms_error_m", "last_period_rms_error_m");
   edge(ratio, "first_period_omega_p_rms_ratio", "last_period_omega_p_rms_ratio");
-  edge(ratio_unsat, "first_period_omega_p_rms_ratio_unsaturated", "last_period_omega_p_rms_ratio_unsaturated");
+  edge(
+      ratio_unsat, "first_period_omega_p_rms_ratio_unsaturated", "last_period_omega_p_rms_ratio_unsaturated");
   m["rms_error_m"] = RmsOf(trace.y_ref, trace.y, 0, trace.size() - 1);
   return m;
 }
@@ -259,9 +279,9 @@ void RunGeneralisation(YamlReader* config, RunContext* context, const ClosedLoop
   g.Read("baseline_name", &baseline_name);
   std::optional<FuzzySystem> baseline;
   if (!baseline_name.empty()) {
-    NF_THROW_UNLESS(!source.folder.empty(), g.Where("baseline_name")
-                                                << ": key 'generalisation.baseline_name' needs model.from "
-                                                   "(a file of that nested run)");
+    NF_THROW_UNLESS(!source.folder.empty(),
+                    g.Where("baseline_name") << ": key 'generalisation.baseline_name' needs model.from "
+                                                "(a file of that nested run)");
     const fs::path path = source.folder / baseline_name;
     NF_THROW_UNLESS(fs::is_regular_file(path), g.Where("baseline_name") << ": no file " << path.string());
     baseline = LoadModel(path.string());
@@ -277,12 +297,18 @@ void RunGeneralisation(YamlReader* config, RunContext* context, const ClosedLoop
     YamlReader item(refs[i], config->file(), "generalisation.references[" + std::to_string(i) + "]");
     std::string name;
     item.Require("name", &name);
-    NF_THROW_UNLESS(!results.contains(name), item.Where("name") << ": reference name '" << name << "' repeats");
+    NF_THROW_UNLESS(!results.contains(name),
+                    item.Where("name") << ": reference name '" << name << "' repeats");
     YamlReader ref_reader = item.Child("reference");
     ClosedLoopConfig loop = base_loop;
     loop.reference = ReadReferenceConfig(&ref_reader);
-    CheckReferenceInside(Reference(loop.reference, ReferenceSeed(context->seed)), 0.0, loop.plant.stroke(),
-                         loop.duration, loop.sampling_period, "the stroke [m]", &ref_reader);
+    CheckReferenceInside(Reference(loop.reference, ReferenceSeed(context->seed)),
+                         0.0,
+                         loop.plant.stroke(),
+                         loop.duration,
+                         loop.sampling_period,
+                         "the stroke [m]",
+                         &ref_reader);
     item.Finish();
     json r;
     auto run = [&](const std::string& variant, bool compensation, const FuzzySystem& model) {
@@ -294,7 +320,8 @@ void RunGeneralisation(YamlReader* config, RunContext* context, const ClosedLoop
       out.trace.WriteCsv(context->Output("trace_" + name + "_" + variant + ".csv"));
       if (i == 0 && variant == "model") out.trace.WriteCsv(context->Output("trace.csv"));
       double max_abs = 0.0;
-      for (int k = 0; k < out.trace.size(); ++k) max_abs = std::max(max_abs, std::abs(out.trace.y_ref[k] - out.trace.y[k]));
+      for (int k = 0; k < out.trace.size(); ++k)
+        max_abs = std::max(max_abs, std::abs(out.trace.y_ref[k] - out.trace.y[k]));
       r[variant] = {{"rms_error_m", RmsOf(out.trace.y_ref, out.trace.y, 0, out.trace.size() - 1)},
                     {"max_abs_error_m", max_abs},
                     {"rms_omega_p_over_omega_ref",
@@ -347,9 +374,10 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
     source = ReadModelSource(&model_reader, context);
     model_reader.Finish();
   }
-  NF_THROW_UNLESS(source || settings.mode == "p_only",
-                  settings.where << ": controller.mode = '" << settings.mode
-                                 << "' needs an initial inverse model: model: {file: x.json} or {from: x.yaml}");
+  NF_THROW_UNLESS(
+      source || settings.mode == "p_only",
+      settings.where << ": controller.mode = '" << settings.mode
+                     << "' needs an initial inverse model: model: {file: x.json} or {from: x.yaml}");
 
   context->metrics["controller_mode"] = settings.mode;
   context->metrics["sampling_period_s"] = loop.sampling_period;
@@ -359,26 +387,29 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
   if (source) {
     context->metrics["model_source"] = source->description;
     context->metrics["model_rules"] = source->model.num_rules();
-    SaveModel(source->model, context->Output("model_initial.json"),
+    SaveModel(source->model,
+              context->Output("model_initial.json"),
               json{{"metadata", {{"source", source->description}}}});
   }
 
   if (config->Has("generalisation")) {
     NF_THROW_UNLESS(source, config->Where("generalisation") << ": generalisation runs need a model");
     RunGeneralisation(config, context, loop, settings, *source);
-    SaveModel(source->model, context->Output("model_final.json"),
+    SaveModel(source->model,
+              context->Output("model_final.json"),
               json{{"metadata", {{"source", source->description}, {"learning", "none (generalisation)"}}}});
     return;
   }
 
   // The main run.
-  FuzzySystem placeholder({Partition::Uniform("y_ref", 0.0, 1.0, 1), Partition::Uniform("y", 0.0, 1.0, 1),
+  FuzzySystem placeholder({Partition::Uniform("y_ref", 0.0, 1.0, 1),
+                           Partition::Uniform("y", 0.0, 1.0, 1),
                            Partition::Uniform("v", -1.0, 1.0, 1)},
                           "omega");
   std::unique_ptr<Learner> learner;
   if (settings.options.learning) learner = MakeLearner(settings.learner, config->file());
-  FeedbackErrorLearningController controller(settings.options, source ? source->model : placeholder,
-                                             std::move(learner));
+  FeedbackErrorLearningController controller(
+      settings.options, source ? source->model : placeholder, std::move(learner));
   const RunOutcome main = Simulate(loop, &controller, context->seed);
   main.trace.WriteCsv(context->Output("trace.csv"));
   context->metrics["controller"] = controller.name();
@@ -394,14 +425,18 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
                     {"learning", LearningStatusJson(controller)}}}};
     SaveModel(controller.model(), context->Output("model_final.json"), extra);
     if (controller.learning_status().diverged && !context->quiet) {
-      std::cerr << "nfdrive: warning: " << context->config_file << ": " << controller.learning_status().message
-                << "\n";
+      std::cerr << "nfdrive: warning: " << context->config_file << ": "
+                << controller.learning_status().message << "\n";
     }
   }
 
-  const SquareWaveAnalysis a =
-      AnalyzeSquareWave(main.trace.t, main.trace.y_ref, main.trace.y, main.trace.omega_p, main.trace.omega_ref,
-                        main.trace.omega, analysis.square);
+  const SquareWaveAnalysis a = AnalyzeSquareWave(main.trace.t,
+                                                 main.trace.y_ref,
+                                                 main.trace.y,
+                                                 main.trace.omega_p,
+                                                 main.trace.omega_ref,
+                                                 main.trace.omega,
+                                                 analysis.square);
   json m = SquareWaveMetrics(main.trace, a);
   for (auto it = m.begin(); it != m.end(); ++it) context->metrics[it.key()] = it.value();
 
@@ -428,13 +463,18 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
       FeedbackErrorLearningController p_only(o, placeholder, nullptr);
       const RunOutcome p_run = Simulate(loop, &p_only, context->seed);
       p_run.trace.WriteCsv(context->Output("trace_p_only.csv"));
-      const SquareWaveAnalysis pa = AnalyzeSquareWave(p_run.trace.t, p_run.trace.y_ref, p_run.trace.y,
-                                                      p_run.trace.omega_p, p_run.trace.omega_ref, p_run.trace.omega,
+      const SquareWaveAnalysis pa = AnalyzeSquareWave(p_run.trace.t,
+                                                      p_run.trace.y_ref,
+                                                      p_run.trace.y,
+                                                      p_run.trace.omega_p,
+                                                      p_run.trace.omega_ref,
+                                                      p_run.trace.omega,
                                                       analysis.square);
       p_upper = pa.MedianAbsEndError(true);
       p_lower = pa.MedianAbsEndError(false);
       p_source = "P-only run of the same scenario";
-      context->metrics["p_only_rms_error_m"] = RmsOf(p_run.trace.y_ref, p_run.trace.y, 0, p_run.trace.size() - 1);
+      context->metrics["p_only_rms_error_m"] =
+          RmsOf(p_run.trace.y_ref, p_run.trace.y, 0, p_run.trace.size() - 1);
     }
   }
   p_reader.Finish();
@@ -443,16 +483,16 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
   context->metrics["p_only_lower_end_error_m"] = NumberOrNull(p_lower);
   context->metrics["p_only_error_asymmetry"] = NumberOrNull(p_upper / p_lower);
   context->metrics["offset_fraction"] = analysis.offset_fraction;
-  const std::optional<double> removed = a.OffsetRemovedTime(main.trace.t, main.trace.y_ref, main.trace.y, p_upper,
-                                                            p_lower, analysis.offset_fraction);
+  const std::optional<double> removed = a.OffsetRemovedTime(
+      main.trace.t, main.trace.y_ref, main.trace.y, p_upper, p_lower, analysis.offset_fraction);
   context->metrics["offset_removed"] = removed.has_value();
   context->metrics["offset_removed_time_s"] = removed ? json(*removed) : json(nullptr);
   // The same for each side alone (the other side's threshold infinite).
   const double inf = std::numeric_limits<double>::infinity();
-  const std::optional<double> removed_upper =
-      a.OffsetRemovedTime(main.trace.t, main.trace.y_ref, main.trace.y, p_upper, inf, analysis.offset_fraction);
-  const std::optional<double> removed_lower =
-      a.OffsetRemovedTime(main.trace.t, main.trace.y_ref, main.trace.y, inf, p_lower, analysis.offset_fraction);
+  const std::optional<double> removed_upper = a.OffsetRemovedTime(
+      main.trace.t, main.trace.y_ref, main.trace.y, p_upper, inf, analysis.offset_fraction);
+  const std::optional<double> removed_lower = a.OffsetRemovedTime(
+      main.trace.t, main.trace.y_ref, main.trace.y, inf, p_lower, analysis.offset_fraction);
   context->metrics["offset_removed_time_upper_s"] = removed_upper ? json(*removed_upper) : json(nullptr);
   context->metrics["offset_removed_time_lower_s"] = removed_lower ? json(*removed_lower) : json(nullptr);
   auto ratio = [&](const char* key, double ref) {

@@ -113,6 +113,13 @@ Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std:
 // The same with prebuilt parts (the plant state starts at *state and ends there).
 Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& reference, Controller* controller,
                     double duration, double sampling_period, Eigen::VectorXd* state);
+// The same, recording into *trace (cleared first, its capacity kept): a caller that simulates many runs
+// (sweeps, repeated episodes, benchmarks) reuses the memory instead of faulting in a fresh trace per run.
+void RunClosedLoopInto(const ClosedLoopConfig& config, Controller* controller,
+                       const ClosedLoopOptions& options, Trace* trace);
+void RunClosedLoopInto(const Plant& plant, Sensors* sensors, const Reference& reference,
+                       Controller* controller, double duration, double sampling_period,
+                       Eigen::VectorXd* state, Trace* trace);
 
 // Closed-loop frequency response: one run per frequency with the sine reference
 // offset + amplitude·sin(2π f t) (everything else as in `loop`), the amplitude ratio |Y|/|Y_ref| of the

@@ -51,30 +51,34 @@
 // carries a message naming the time, the rule and the value. Control continues with that model.
 //
 // Speed (Options::fused_gradient_step). With the product t-norm, `gd`, activation kPrevious and
-// snapshot_period_steps = 1 (all defaults), Step() fuses the work into one pass over the conclusions: the
-// normalised basis is separable (phi_l = prod_j mu_j,i_j / sum_i mu_j,i), the per-input memberships of
-// x_{k-1} is kept from the previous step's inference; eq. (37) is one vectorised axpy with it, and
-// omega_comp(k) one dot product with the basis of x_k (built from 7 + 11 + 7 memberships, computed for
-// uniform Gaussian grids by a recurrence with 2 exp calls per input). The guard stays exact without scanning the
-// conclusions on every step: a gd step moves each conclusion by at most |alpha omega_p| (phi_l <= 1), so
-// a running bound on max |omega_l| grows by that much; only when the bound would pass
-// max_abs_conclusion_rpm are the candidate conclusions checked one by one, before they are applied, so
-// that a refused step leaves the model exactly as it was (what snapshot_period_steps = 1 promises).
-// Results equal the generic path (Learner::Update, then FuzzySystem::Evaluate) up to rounding; a point
-// where an input's memberships all underflow takes the generic path.
+// snapshot_period_steps = 1 (all defaults), Step() fuses the work into one pass over the conclusions. The
+// normalised basis is separable, phi_l = a_i0 b_i1 c_i2 with the per-input normalised memberships a, b, c
+// (rule l = (i0 n1 + i1) n2 + i2), so the conclusions are read as n0 contiguous blocks of n1 n2 and
+//     eq. (37):    omega[i0, m] += (alpha omega_p a'_i0) B'_m      (a rank-1 update, B' = b' (x) c')
+//     inference:   omega_comp    = sum_i0 a_i0 sum_m B_m omega[i0, m]
+// where ' marks the previous point (its a', B' are kept from the previous step's inference) and B = b (x) c
+// (n1 n2 products) belongs to the current one. Each block is loaded once, updated, stored and contracted
+// in the same vectorised loop (4 doubles per operation); no dense basis is formed. The memberships come
+// from a recurrence with 2 exp calls per uniform Gaussian grid. The guard stays exact without scanning
+// the conclusions on every step: a gd step moves each conclusion by at most |alpha omega_p| (phi_l <= 1),
+// so a running bound on max |omega_l| grows by that much; only when the bound would pass
+// max_abs_conclusion_rpm are the candidate conclusions (computed by the very update, into a copy)
+// checked one by one, before they are applied, so that a refused step leaves the model exactly as
+// it was (what snapshot_period_steps = 1 promises). Results equal the generic path (Learner::Update, then
+// FuzzySystem::Evaluate) up to rounding (tested to 1e-12 relative); a point where an input's memberships
+// all underflow takes the generic path.
 //
 // Reset() restores the initial model, forgets the learner's online state and re-enables learning.
 // Deterministic: the same inputs give bit-identical outputs and models.
 #ifndef NF_CONTROL_FEEDBACK_ERROR_LEARNING_CONTROLLER_H_
 #define NF_CONTROL_FEEDBACK_ERROR_LEARNING_CONTROLLER_H_
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "nf/control/controller.h"
 #include "nf/core/fuzzy_system.h"
@@ -131,7 +135,8 @@ class FeedbackErrorLearningController final : public Controller {
   // `model` is the initial inverse model (input names a permutation of {y_ref, y, v}); `learner` must
   // be online (specs().online) when options.learning, and may be null otherwise. Throws InputError for
   // invalid options, a model with other inputs, or a non-online learner.
-  FeedbackErrorLearningController(const Options& options, FuzzySystem model, std::unique_ptr<Learner> learner);
+  FeedbackErrorLearningController(const Options& options, FuzzySystem model,
+                                  std::unique_ptr<Learner> learner);
 
   std::string name() const override;
   void Reset() override;
@@ -152,8 +157,8 @@ class FeedbackErrorLearningController final : public Controller {
   void Trip(double t, const std::string& what, bool restore_snapshot = true);
   // Normalised per-input memberships of x into mu (offsets mu_offset_); false if an input's sum underflows.
   bool Memberships(const double* x, double* mu) const;
-  // The fused path of Step(): builds phi_cur_ from mu_cur_, applies the pending eq. (37) step `step` =
-  // alpha omega_p with phi_prev_ (if `update`) and returns omega_comp = phi_cur_ . omega.
+  // The fused path of Step(): builds outer_cur_ from mu_cur_, applies the pending eq. (37) step `step` =
+  // alpha omega_p with the previous point's basis (if `update`) and returns omega_comp at the current one.
   double FusedStep(bool update, double step, double t);
   double ExactMaxAbsConclusion() const;
 
@@ -173,14 +178,19 @@ class FeedbackErrorLearningController final : public Controller {
   // Fused path.
   bool fused_ = false;
   double fused_alpha_ = 0.0;
-  std::array<int, 4> mu_offset_{};  // input j's memberships at [mu_offset_[j], mu_offset_[j + 1])
-  std::vector<double> mu_cur_;             // per-input normalised memberships of the current point
-  Eigen::VectorXd phi_prev_, phi_cur_;     // flat normalised basis of the previous / current point
+  std::array<int, 4> mu_offset_{};      // input j's memberships at [mu_offset_[j], mu_offset_[j + 1])
+  // Per-input normalised memberships of the current / previous point (at mu_offset_), and the outer
+  // products of the last two inputs' memberships (n1 n2 values, rule order) of the same points.
+  std::vector<double> mu_cur_, mu_prev_;
+  std::vector<double> outer_cur_, outer_prev_;
+  Eigen::VectorXd candidate_;  // the conclusions after a step the guard checks exactly
   // Per input: a uniform grid of Gaussian sets (memberships by a recurrence with 2 exp calls).
   struct UniformGaussian {
     bool enabled = false;
     double b0 = 0.0, inv_c = 1.0, delta = 1.0;  // z = (x - b0) / c, delta = spacing / c
-    std::vector<double> q_up, q_down;
+    double inv_delta = 1.0;
+    bool unit_height = true;  // every height is exactly 1
+    std::vector<double> q;    // q[s] = exp(-delta^2 (s + 1/2))
   };
   std::array<UniformGaussian, 3> uniform_;
   bool mu_prev_valid_ = false;

@@ -1,6 +1,7 @@
 // The sensor set the controller sees (the chapter's A/D converters): piston position with quantisation
 // and Gaussian noise, piston speed by filtered differentiation of the measured position or as a noisy
-// measurement, and motor speed with Gaussian noise. Sampled at the controller period; seeded.
+// measurement, and motor speed with Gaussian noise. Sampled at the controller period; seeded (the noise
+// comes from NormalGenerator: the same sequence for a seed on every platform).
 //
 // @system
 // name: Sensors
@@ -13,9 +14,9 @@
 #define NF_CONTROL_SENSORS_H_
 
 #include <cstdint>
-#include <random>
 #include <string>
 
+#include "nf/control/normal_generator.h"
 #include "nf/control/plant.h"
 
 namespace nf {
@@ -62,8 +63,7 @@ class Sensors {
   std::uint64_t seed_;
   bool derivative_;
   double filter_decay_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_;
+  NormalGenerator normal_;  // ziggurat + xoshiro256++ (normal_generator.h): deterministic per seed
   bool first_ = true;
   double last_y_ = 0.0, v_filtered_ = 0.0;
 };

@@ -22,6 +22,10 @@ struct Trace {
 
   int size() const { return static_cast<int>(t.size()); }
   void Reserve(int n);
+  // Every column to n rows (capacity kept when it suffices; new rows are 0).
+  void Resize(int n);
+  // Empties every column (capacity kept).
+  void Clear();
 
   // {"t","y_ref","y","v","omega_ref","omega","omega_p","omega_comp","p_load"}.
   static const std::vector<std::string>& Columns();

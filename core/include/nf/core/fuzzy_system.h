@@ -21,7 +21,9 @@
 //
 // With the product t-norm evaluation is separable: memberships are computed once per input, the
 // numerator is a tensor contraction of the conclusion array with the per-input membership vectors, and
-// sum_l d_l = prod_j sum_i mu_ji. Uniform Gaussian partitions use a recurrence needing 2 exp() per input.
+// sum_l d_l = prod_j sum_i mu_ji. Gaussian memberships come from a vectorised exp (8 sets per vector
+// operation); EvaluateBatch works on blocks of 16 points (all memberships, then all contractions) and
+// gives the same results as Evaluate, bit for bit.
 //
 // Thread safety: const member functions may be called concurrently.
 #ifndef NF_CORE_FUZZY_SYSTEM_H_
@@ -176,6 +178,11 @@ class FuzzySystem {
   // may be multiplied by a common positive factor so that the largest is about its height; returns true
   // if the plain values would have underflowed (largest < 1e-300).
   bool InputMemberships(int j, double x, bool scalable, double* mu) const;
+  // Product t-norm, every set Gaussian: the memberships of every input at the clamped point xc into mu
+  // (rescaled per input where they underflow, counted in *rescaled); returns prod_j sum_i mu_ji.
+  double GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const;
+  // Product t-norm: sum_l d_l omega_l from the memberships, by contraction (`work`: contraction_size_).
+  double ProductNumerator(const double* mu, double* work) const;
   // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles.
   double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats) const;
   // The rule used when every firing strength is 0: per input the set with the largest membership

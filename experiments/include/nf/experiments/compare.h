@@ -18,8 +18,9 @@
 // Cell i (scenario-major, then variant, then seed) runs into DIR/runs/<scenario>/<variant>/seed-<n>.
 // Outputs: DIR/summary.csv (variant, scenario, seed, then one column per metric, sorted; identical for
 // any --jobs and any number of MPI ranks), DIR/timing.csv (wall times, which differ from run to run),
-// DIR/summary.md (mean, standard deviation and Student-t 95% interval per metric, variant and scenario)
-// and DIR/plots/<metric>.png.
+// DIR/summary.md (mean, standard deviation and Student-t 95% interval per metric, variant and scenario;
+// then, per scenario, the same statistics of the per-seed differences against the first variant) and
+// DIR/plots/<metric>.png.
 //
 // MPI (built with NFDRIVE_HAVE_MPI and started by mpirun): rank r runs cells r, r+K, ...; the results
 // are gathered to rank 0, which writes the same summary files.

@@ -28,11 +28,14 @@ class RlsLearner : public Learner {
     int passes = 1;
     // Bounded-trace forgetting [(output units)^2], >= 0; 0 = no bound (plain exponential forgetting).
     // With lambda < 1 the directions the data do not excite grow as lambda^-k: after a long constant
-    // input (a plateau of a square wave inside the feedback-error loop) the gain along every other
-    // direction is huge and the next new input makes a dead-beat jump (covariance windup). With a bound,
-    // the division by lambda is skipped whenever it would take trace(P) / num_rules above this value, so
-    // the mean gain never exceeds that of P = max_mean_covariance * I.
-    double max_mean_covariance = 0.0;
+    // input (a plateau of a square wave inside the feedback-error loop, a steady stretch of the Fig. 13
+    // data) the gain along every other direction is huge and the next new input makes a dead-beat jump
+    // (covariance windup: with the bound off, the defaults drive the fig13 conclusions to ~1e14 rpm).
+    // With a bound, the division by lambda is skipped whenever it would take trace(P) / num_rules above
+    // this value, so the mean gain never exceeds that of P = max_mean_covariance * I. Default: on, equal
+    // to the default initial_covariance, i.e. forgetting may restore but never exceed the initial gain
+    // (lower it with initial_covariance; with lambda = 1 it has no effect).
+    double max_mean_covariance = 1000.0;
     bool IsValid(std::string* error) const;
   };
   RlsLearner() = default;
