@@ -100,11 +100,11 @@ FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& 
       u.inv_c = 1.0 / p.sets[0].width;
       u.delta = (p.sets[1].center - p.sets[0].center) * u.inv_c;
       u.inv_delta = 1.0 / u.delta;
-      u.unit_height = std::all_of(p.sets.begin(), p.sets.end(), [](const MembershipFunction& f) {
-        return f.height == 1.0;
-      });
+      u.unit_height = std::all_of(
+          p.sets.begin(), p.sets.end(), [](const MembershipFunction& f) { return f.height == 1.0; });
       // Relative to the nearest centre k, the step from k + s to k + s + 1 (s >= 0) multiplies by
-      // e q[s] and the step from k - s to k - s - 1 by q[s] / e, e = exp(delta dz), q[s] = exp(-delta^2 (s + 1/2)).
+      // e q[s] and the step from k - s to k - s - 1 by q[s] / e, with e = exp(delta dz) and
+      // q[s] = exp(-delta^2 (s + 1/2)).
       u.q.resize(p.size());
       for (int i = 0; i < p.size(); ++i) u.q[i] = std::exp(-u.delta * u.delta * (i + 0.5));
     }
@@ -299,8 +299,8 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
       // Check the candidate conclusions exactly before applying them: they are computed by the very
       // update below, into a copy, which replaces the conclusions only if every one passes.
       candidate_ = w;
-      const double y = UpdateAndContract<true>(candidate_.data(), n0, n12, a, outer_prev_.data(), step,
-                                               mu_cur_.data(), outer_cur_.data());
+      const double y = UpdateAndContract<true>(
+          candidate_.data(), n0, n12, a, outer_prev_.data(), step, mu_cur_.data(), outer_cur_.data());
       Eigen::Index worst_rule = 0;
       double worst = 0.0;
       for (Eigen::Index l = 0; l < candidate_.size(); ++l) {

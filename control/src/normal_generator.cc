@@ -20,7 +20,8 @@ const NormalGenerator::ZigguratTables& NormalGenerator::Tables() {
     ZigguratTables t{};
     t.x[0] = v / f(r);
     t.x[1] = r;
-    for (unsigned i = 1; i < kLayers - 1; ++i) t.x[i + 1] = std::sqrt(-2.0 * std::log(v / t.x[i] + f(t.x[i])));
+    for (unsigned i = 1; i < kLayers - 1; ++i)
+      t.x[i + 1] = std::sqrt(-2.0 * std::log(v / t.x[i] + f(t.x[i])));
     t.x[kLayers] = 0.0;
     for (unsigned i = 0; i <= kLayers; ++i) t.fx[i] = f(t.x[i]);
     return t;

@@ -97,8 +97,8 @@ BasisCache::BasisCache(const FuzzySystem& model, const RowMatrixXd& x)
 
 // Built from the last input backwards so that every write is a forward, vectorisable loop:
 // out <- m_j[a] * out for each set a of input j (blocks a >= 1 first, then block 0 in place).
-int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::vector<int>& offsets, size_t from,
-              double* out) {
+int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::vector<int>& offsets,
+                     size_t from, double* out) {
   const size_t last = sizes.size() - 1;
   int size = sizes[last];
   std::copy(m + offsets[last], m + offsets[last] + size, out);

@@ -2,11 +2,10 @@
 #ifndef NF_IDENTIFICATION_SRC_LEARNER_UTIL_H_
 #define NF_IDENTIFICATION_SRC_LEARNER_UTIL_H_
 
+#include <Eigen/Core>
 #include <chrono>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "nf/core/fuzzy_system.h"
 #include "nf/identification/dataset.h"
@@ -62,7 +61,7 @@ class BasisCache {
   int num_rules_ = 0;
   bool separable_ = false;
   std::vector<int> sizes_, offsets_;
-  RowMatrixXd mu_;             // per sample, normalised memberships of every input, concatenated
+  RowMatrixXd mu_;              // per sample, normalised memberships of every input, concatenated
   std::vector<char> fallback_;  // per sample: use model->NormalizedBasis
 };
 

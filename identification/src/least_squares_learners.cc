@@ -87,7 +87,7 @@ void BuildNormalEquations(const FuzzySystem& model, const Dataset& data, const E
     int left = 1;
     for (int j = 0; j + 1 < inputs; ++j) left *= packed_sizes[j];
     const int first = sizes[0], tail = rules / first;
-    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(left, right);     // S
+    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(left, right);      // S
     Eigen::MatrixXd rhs_sums = Eigen::MatrixXd::Zero(tail, first);  // (l = a0 * tail + t)
     Eigen::MatrixXd lhs_block(left, kBlock), rhs_block(right, kBlock);
     Eigen::MatrixXd tail_block(tail, kBlock), first_block(first, kBlock);
@@ -113,7 +113,8 @@ void BuildNormalEquations(const FuzzySystem& model, const Dataset& data, const E
         internal::KroneckerProduct(packed.data(), left_sizes, packed_offsets, 0, lhs_block.col(m).data());
         lhs_block.col(m) *= w;
       }
-      std::copy(&packed[packed_offsets[inputs - 1]], &packed[packed_offsets[inputs - 1]] + right,
+      std::copy(&packed[packed_offsets[inputs - 1]],
+                &packed[packed_offsets[inputs - 1]] + right,
                 rhs_block.col(m).data());
       if (inputs == 1) {
         tail_block(0, m) = 1.0;

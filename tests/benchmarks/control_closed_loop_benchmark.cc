@@ -82,7 +82,7 @@ void RunLoop(benchmark::State& state, const std::string& model, bool noisy_senso
 void BM_ClosedLoopElectroHydraulic(benchmark::State& state) { RunLoop(state, "electro_hydraulic"); }
 void BM_ClosedLoopSimple(benchmark::State& state) { RunLoop(state, "simple"); }
 // The same loops with noise-free sensors: how much of the time goes to drawing the Gaussian sensor noise
-// (std::normal_distribution, two draws per sample).
+// (NormalGenerator: ziggurat + xoshiro256++, two draws per sample; std::normal_distribution took ~20 ns).
 void BM_ClosedLoopElectroHydraulicNoiseFree(benchmark::State& state) {
   RunLoop(state, "electro_hydraulic", false);
 }
@@ -150,6 +150,16 @@ int main(int argc, char** argv) {
         simple.wall,
         simple.cpu >= 20000.0 ? "met" : "MISSED",
         simple.cpu / eh.cpu);
+  }
+  if (f.count("simple (trace reused)")) {
+    // The same loop recording into a trace reserved once (RunClosedLoopInto), as sweeps and repeated
+    // episodes run it: the fresh 12-column trace per run above also pays its page faults.
+    const Factor reused = f.at("simple (trace reused)");
+    std::printf(
+        "closed loop, simple plant, trace reused: %.0fx per CPU s (%.0fx per wall s), target >= 20000x: %s\n",
+        reused.cpu,
+        reused.wall,
+        reused.cpu >= 20000.0 ? "met" : "MISSED");
   }
   for (const auto& [name, factor] : f) {
     std::printf(

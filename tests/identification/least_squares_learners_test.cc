@@ -6,8 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <random>
+#include <span>
+#include <string>
 
 #include "identification/test_problems.h"
+#include "nf/identification/cluster_learner.h"
 #include "nf/identification/fuzzy_residuals.h"
 #include "nf/identification/metrics.h"
 
@@ -246,6 +250,107 @@ TEST(LsConclusions, DefaultRegularizationIsDocumentedAndRelative) {
   LsConclusionsLearner(options).Fit(data, &b);
   EXPECT_LT((b.conclusions() - 1000.0 * a.conclusions()).cwiseAbs().maxCoeff(),
             1e-8 * 1000.0 * a.conclusions().cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+}  // namespace nf
+
+namespace nf {
+namespace {
+
+// Phi' W Phi / N + lambda I and Phi' W y / N + lambda ref from the dense basis, solved by LDLT.
+Eigen::VectorXd DenseSolve(const FuzzySystem& model, const Dataset& data, const Eigen::VectorXd& weights,
+                           double lambda, const Eigen::VectorXd& ref) {
+  const int r = model.num_rules(), n = data.num_samples();
+  Eigen::MatrixXd phi(n, r);
+  Eigen::VectorXd row(r);
+  for (int k = 0; k < n; ++k) {
+    model.NormalizedBasis(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &row);
+    phi.row(k) = row.transpose();
+  }
+  const Eigen::MatrixXd a =
+      phi.transpose() * weights.asDiagonal() * phi / n + lambda * Eigen::MatrixXd::Identity(r, r);
+  const Eigen::VectorXd b = phi.transpose() * weights.asDiagonal() * data.outputs / n + lambda * ref;
+  return a.ldlt().solve(b);
+}
+
+TEST(LsConclusions, PackedNormalEquationsMatchTheDenseSolveOnThreeInputs) {
+  // The separable (packed second-moment) assembly against the dense Phi, for product and (through the
+  // dense fallback) minimum t-norms, with sample weights as in IRLS.
+  FuzzySystem model({Partition::Uniform("a", -1.0, 1.0, 4),
+                     Partition::Uniform("b", 0.0, 2.0, 3),
+                     Partition::Uniform("c", 0.0, 1.0, 5)},
+                    "y");
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Dataset data;
+  data.input_names = {"a", "b", "c"};
+  data.output_name = "y";
+  data.inputs.resize(700, 3);
+  data.outputs.resize(700);
+  Eigen::VectorXd weights(700);
+  for (int k = 0; k < 700; ++k) {
+    data.inputs(k, 0) = -1.0 + 2.0 * u(rng);
+    data.inputs(k, 1) = 2.0 * u(rng);
+    data.inputs(k, 2) = u(rng);
+    data.outputs[k] =
+        std::sin(3.0 * data.inputs(k, 0)) + data.inputs(k, 1) * data.inputs(k, 2) + 0.1 * u(rng);
+    weights[k] = 0.2 + u(rng);
+  }
+  Eigen::VectorXd ref(model.num_rules());
+  for (int l = 0; l < ref.size(); ++l) ref[l] = u(rng);
+  for (TNorm t : {TNorm::kProduct, TNorm::kMinimum}) {
+    model.set_t_norm(t);
+    for (const Eigen::VectorXd& w : {Eigen::VectorXd(Eigen::VectorXd::Ones(700)), weights}) {
+      Eigen::VectorXd omega;
+      ASSERT_TRUE(SolveConclusionsNormalEquations(model, data, w, 1e-6, ref, &omega));
+      const Eigen::VectorXd dense = DenseSolve(model, data, w, 1e-6, ref);
+      EXPECT_LE((omega - dense).norm(), 1e-10 * dense.norm()) << "t-norm " << static_cast<int>(t);
+    }
+  }
+}
+
+TEST(LsConclusions, PoorlyCoveredRulesStayInTheOutputRangeAfterCluster) {
+  // The chapter's chain cluster -> ls_conclusions with the defaults (regularize_to = initial: the prior
+  // is the eq. (13) weighted mean, a convex combination of the outputs). Data only in a < -0.2 and
+  // outputs 10 + target (all in [7, 13.5]), so that a zero prior would lie outside the output range.
+  Dataset data = testing::TargetData(600, 3, 0.05);
+  const FuzzySystem target = testing::TargetSystem();
+  for (int k = 0; k < data.num_samples(); ++k) {
+    data.inputs(k, 0) = -1.0 + 0.8 * (data.inputs(k, 0) + 1.0) / 2.0;
+    data.outputs[k] = 10.0 + target.Evaluate(std::vector<double>{data.inputs(k, 0), data.inputs(k, 1)});
+  }
+  const double lo = data.outputs.minCoeff(), hi = data.outputs.maxCoeff();
+  auto fit = [&](double regularization, const std::string& to) {
+    FuzzySystem model = testing::StartSystem();
+    ClusterLearner().Fit(data, &model);
+    LsConclusionsLearner::Options o;
+    o.regularization = regularization;
+    o.regularize_to = to;
+    EXPECT_TRUE(LsConclusionsLearner(o).Fit(data, &model).IsSolutionUsable());
+    return model;
+  };
+  const FuzzySystem fitted = fit(LsConclusionsLearner::Options{}.regularization, "initial");
+  const CoverageDiagnostics coverage = ComputeCoverage(fitted, data);
+  ASSERT_GE(coverage.num_sparse_rules, 1);
+  for (int l = 0; l < fitted.num_rules(); ++l) {
+    if (coverage.firing_sums[l] >= CoverageDiagnostics::kSparseThreshold) continue;
+    EXPECT_GE(fitted.conclusions()[l], lo) << "rule " << l;
+    EXPECT_LE(fitted.conclusions()[l], hi) << "rule " << l;
+  }
+  // The well-covered fit is unchanged: RMSE within 1% of the output range of the (almost) unregularised
+  // one.
+  const double rmse = EvaluateModel(fitted, data).rmse;
+  const double rmse_free = EvaluateModel(fit(1e-9, "initial"), data).rmse;
+  EXPECT_NEAR(rmse, rmse_free, 0.01 * (hi - lo));
+  // Towards zero instead, the poorly covered rules leave the output range.
+  const FuzzySystem to_zero = fit(LsConclusionsLearner::Options{}.regularization, "zero");
+  double below = 0;
+  for (int l = 0; l < to_zero.num_rules(); ++l) {
+    if (coverage.firing_sums[l] < CoverageDiagnostics::kSparseThreshold)
+      below = std::min(below, to_zero.conclusions()[l] - lo);
+  }
+  EXPECT_LT(below, -1.0);
 }
 
 }  // namespace

@@ -61,8 +61,9 @@ Dataset PlateauThenNewInput(int plateau, int after) {
   d.outputs.resize(plateau + after);
   for (int k = 0; k < plateau + after; ++k) {
     const double t = k - plateau;  // after the plateau: a slow sweep across the universe
-    const std::vector<double> x = k < plateau ? std::vector<double>{0.2 + 1e-4 * noise(rng), 0.7}
-                                              : std::vector<double>{std::sin(0.01 * t), 1.0 + std::cos(0.013 * t)};
+    const std::vector<double> x = k < plateau
+                                      ? std::vector<double>{0.2 + 1e-4 * noise(rng), 0.7}
+                                      : std::vector<double>{std::sin(0.01 * t), 1.0 + std::cos(0.013 * t)};
     d.inputs(k, 0) = x[0];
     d.inputs(k, 1) = x[1];
     d.outputs[k] = target.Evaluate(x) + noise(rng);
@@ -81,9 +82,11 @@ TEST(RlsLearner, DefaultsStayBoundedAfterALongConstantInput) {
   EXPECT_LE(bounded_max, 3.0 * range);
   // It still learns: the plateau's input and the end of the sweep are fitted to within the noise.
   const int last = data.num_samples() - 1;
-  EXPECT_NEAR(bounded.Evaluate(std::vector<double>{data.inputs(0, 0), data.inputs(0, 1)}), data.outputs[0], 0.2);
+  EXPECT_NEAR(
+      bounded.Evaluate(std::vector<double>{data.inputs(0, 0), data.inputs(0, 1)}), data.outputs[0], 0.2);
   EXPECT_NEAR(bounded.Evaluate(std::vector<double>{data.inputs(last, 0), data.inputs(last, 1)}),
-              data.outputs[last], 0.2);
+              data.outputs[last],
+              0.2);
 }
 
 TEST(RlsLearner, InvalidForgettingFactorFails) {

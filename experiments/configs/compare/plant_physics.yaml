@@ -7,10 +7,11 @@
 # Run: nfdrive compare experiments/configs/compare/plant_physics.yaml --out DIR --jobs 2
 # Reads: DIR/summary.md (mean, sd, 95% interval per metric and plant; per-seed differences against the
 # physical plant), DIR/summary.csv, DIR/timing.csv.
-title: "Physical vs simple plant under P control (Fig. 10 scenarios): tracking error, still intervals, bandwidth"
+title: "Physical vs simple plant under P control (Fig. 10 scenarios): errors, still intervals, bandwidth"
 seeds: {first: 1, count: 5}    # run seeds 1..5: the sensor noise (and the dead-zone sweep's noise)
 scenarios:
-  - name: sine_0p25hz          # Fig. 10 as in the paper config: 0.10 ± 0.08 m at 0.25 Hz, 20 s, bandwidth sweep
+  - name: sine_0p25hz          # Fig. 10 as in its paper config: 0.10 ± 0.08 m at 0.25 Hz, 20 s, and the
+                               # closed-loop bandwidth sweep
     config: ../paper/fig10_p_control_sine.yaml
   - name: sine_0p5hz           # faster and smaller: 0.10 ± 0.05 m at 0.5 Hz (peak reference speed 0.16 m/s
                                # [< 0.2 m/s at 3000 rpm]), 12 s, analysed after one period; the

@@ -178,7 +178,7 @@ class FeedbackErrorLearningController final : public Controller {
   // Fused path.
   bool fused_ = false;
   double fused_alpha_ = 0.0;
-  std::array<int, 4> mu_offset_{};      // input j's memberships at [mu_offset_[j], mu_offset_[j + 1])
+  std::array<int, 4> mu_offset_{};  // input j's memberships at [mu_offset_[j], mu_offset_[j + 1])
   // Per-input normalised memberships of the current / previous point (at mu_offset_), and the outer
   // products of the last two inputs' memberships (n1 n2 values, rule order) of the same points.
   std::vector<double> mu_cur_, mu_prev_;

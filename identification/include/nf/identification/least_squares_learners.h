@@ -7,11 +7,21 @@
 // the data weight of an average rule, computed at the start of the fit. Default regularization = 1e-3:
 // a rule whose own data weight (Phi' Phi / N)_ll is well above 0.1% of the average rule's follows the
 // data; one the data barely reach (the chapter's regions "where a small number or even no examples
-// were acquired") stays near its reference instead of taking wild values.
+// were acquired") stays near its reference instead of taking wild values. In the chapter's chain
+// (cluster, then ls_conclusions) the reference is the eq. (13) weighted mean sum_k d_l y / sum_k d_l, a
+// convex combination of the outputs, so poorly covered rules stay inside the output's range (test
+// PoorlyCoveredRulesStayInTheOutputRangeAfterCluster). On the Fig. 13 data (60,000 samples) every rule
+// with sum_k d_l(k) < 10 stays within |omega| <= 2486 rpm (data: -2458 .. 2630); the conclusions beyond the
+// range (up to ~3760 rpm) are well-covered edge rules (sum_k d_l 19 .. 1844, median rule 30): with the
+// normalised basis the prediction is a convex combination of conclusions, so reaching the output's
+// extremes near the universe's edges needs edge conclusions beyond them. Raising regularization to
+// 1e-2 / 1e-1 lowers them to 3365 / 2973 rpm (test NRMSE 7.14 -> 6.88 / 6.47 %).
 //
 // `ls_conclusions`: conclusions only. The problem is linear, so it is solved directly by the
 // regularised normal equations over the normalised basis phi (Cholesky); robust losses by iteratively
-// reweighted least squares. Deterministic.
+// reweighted least squares. Deterministic. For the product t-norm Phi' W Phi is assembled from the
+// separable basis (phi = m_0 (x) m_1 (x) ... , only the distinct products of each input's memberships:
+// 51,744 sums instead of 145,530 for 7 x 11 x 7 sets) by one GEMM per block of samples.
 // `ls_widths`: conclusions and every set's width (and centres with tune_centers), by Ceres
 // (Levenberg-Marquardt, dense normal Cholesky) with the analytic Jacobians of FuzzySystem::
 // EvaluateWithGradient; widths bounded below by min_width_fraction x (uniform spacing of the input's
@@ -21,10 +31,9 @@
 #ifndef NF_IDENTIFICATION_LEAST_SQUARES_LEARNERS_H_
 #define NF_IDENTIFICATION_LEAST_SQUARES_LEARNERS_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <utility>
-
-#include <Eigen/Core>
 
 #include "nf/identification/learner.h"
 
@@ -64,10 +73,10 @@ class LsConclusionsLearner : public Learner {
 class LsWidthsLearner : public Learner {
  public:
   struct Options : RegularizedLossOptions {
-    bool tune_centers = false;        // also tune the centres
-    int max_iterations = 50;          // Ceres iterations, >= 1
-    double max_seconds = 60.0;        // Ceres time budget, > 0
-    double min_width_fraction = 0.05; // width lower bound, fraction of the uniform spacing, > 0
+    bool tune_centers = false;          // also tune the centres
+    int max_iterations = 50;            // Ceres iterations, >= 1
+    double max_seconds = 60.0;          // Ceres time budget, > 0
+    double min_width_fraction = 0.05;   // width lower bound, fraction of the uniform spacing, > 0
     double function_tolerance = 1e-10;  // Ceres, > 0
     bool IsValid(std::string* error) const;
   };
@@ -89,8 +98,9 @@ double MeanBasisEnergy(const FuzzySystem& model, const Dataset& data);
 //   (Phi' W Phi / N + lambda I) omega = Phi' W y / N + lambda omega_ref
 // for the conclusions of `model` (unchanged), Phi the normalised basis of data.inputs. `weights` empty
 // means W = I. Returns false if the system is singular (lambda = 0 and rules without data).
-bool SolveConclusionsNormalEquations(const FuzzySystem& model, const Dataset& data, const Eigen::VectorXd& weights,
-                                     double lambda, const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega);
+bool SolveConclusionsNormalEquations(const FuzzySystem& model, const Dataset& data,
+                                     const Eigen::VectorXd& weights, double lambda,
+                                     const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega);
 
 }  // namespace nf
 

@@ -8,10 +8,9 @@
 #ifndef NF_IDENTIFICATION_RLS_LEARNER_H_
 #define NF_IDENTIFICATION_RLS_LEARNER_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <utility>
-
-#include <Eigen/Core>
 
 #include "nf/identification/learner.h"
 
