@@ -20,28 +20,12 @@ namespace nf {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::Nfdrive;
+using testing::Outcome;
 using testing::Slurp;
 using testing::TempDir;
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status = -1;
-  std::string out, err;
-};
-
-Outcome Nfdrive(const TempDir& dir, const std::string& args) {
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " +
-                              args + " > '" + out + "' 2> '" + err + "'";
-  const int raw = std::system(command.c_str());
-  Outcome o;
-  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  o.out = Slurp(out);
-  o.err = Slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return o;
-}
 
 // A static map y = sin(2a) + b^2 on [-1, 1] x [0, 1], `rows` random rows (columns t, a, b, y).
 std::string WriteStatic(const TempDir& dir, const std::string& name, int rows, unsigned seed) {

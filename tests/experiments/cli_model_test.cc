@@ -17,28 +17,12 @@ namespace nf {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::Nfdrive;
+using testing::Outcome;
 using testing::Slurp;
 using testing::TempDir;
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status = -1;
-  std::string out, err;
-};
-
-Outcome RunNfdrive(const TempDir& dir, const std::string& args) {
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " +
-                              args + " > '" + out + "' 2> '" + err + "'";
-  const int raw = std::system(command.c_str());
-  Outcome o;
-  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  o.out = Slurp(out);
-  o.err = Slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return o;
-}
 
 // The chapter's inverse-model structure, small: omega = h(y_ref, y, v), with triangles on v.
 FuzzySystem TestModel() {
@@ -64,7 +48,7 @@ TEST(CliModel, ExportThenImportGivesTheModelBack) {
   const FuzzySystem model = TestModel();
   SaveModel(model, (dir / "m.json").string());
   for (const std::string format : {"fll", "fis"}) {
-    const Outcome e = RunNfdrive(dir, "export --model m.json --out m." + format);
+    const Outcome e = Nfdrive(dir, "export --model m.json --out m." + format);
     ASSERT_EQ(e.status, 0) << e.err;
     EXPECT_THAT(e.out, HasSubstr("3 inputs (3x4x3 sets), 36 rules"));
     const FuzzySystem exported =
@@ -72,7 +56,7 @@ TEST(CliModel, ExportThenImportGivesTheModelBack) {
     EXPECT_TRUE(exported == model);
     // Positional input, --format given explicitly.
     const Outcome i =
-        RunNfdrive(dir, "import m." + format + " --format " + format + " --out back_" + format + ".json");
+        Nfdrive(dir, "import m." + format + " --format " + format + " --out back_" + format + ".json");
     ASSERT_EQ(i.status, 0) << i.err;
     nlohmann::json extra;
     EXPECT_TRUE(LoadModel((dir / ("back_" + format + ".json")).string(), &extra) == model);
@@ -80,19 +64,19 @@ TEST(CliModel, ExportThenImportGivesTheModelBack) {
   }
   // --in, format from the extension; a file with another extension and --format.
   fs::copy_file(dir / "m.fll", dir / "m.txt");
-  EXPECT_EQ(RunNfdrive(dir, "import --in m.fll --out a.json").status, 0);
-  EXPECT_EQ(RunNfdrive(dir, "import --in m.txt --format fll --out b.json").status, 0);
+  EXPECT_EQ(Nfdrive(dir, "import --in m.fll --out a.json").status, 0);
+  EXPECT_EQ(Nfdrive(dir, "import --in m.txt --format fll --out b.json").status, 0);
   EXPECT_TRUE(LoadModel((dir / "b.json").string()) == model);
-  EXPECT_EQ(RunNfdrive(dir, "export --model m.json --format fis --out m_fis.txt").status, 0);
+  EXPECT_EQ(Nfdrive(dir, "export --model m.json --format fis --out m_fis.txt").status, 0);
   EXPECT_EQ(Slurp(dir / "m_fis.txt"), ModelToFis(model));
 }
 
 TEST(CliModel, HelpDocumentsEveryOption) {
   TempDir dir;
-  const Outcome e = RunNfdrive(dir, "export --help");
+  const Outcome e = Nfdrive(dir, "export --help");
   EXPECT_EQ(e.status, 0);
   for (const char* option : {"--model", "--format", "--out"}) EXPECT_THAT(e.out, HasSubstr(option));
-  const Outcome i = RunNfdrive(dir, "import --help");
+  const Outcome i = Nfdrive(dir, "import --help");
   EXPECT_EQ(i.status, 0);
   for (const char* option : {"--in", "--format", "--out"}) EXPECT_THAT(i.out, HasSubstr(option));
 }
@@ -131,7 +115,7 @@ TEST(CliModel, BadInputExitsWithTwoAndWritesNothing) {
       {"export --model m.json --out no_such_dir/x.fll", {"no_such_dir/x.fll"}},
   };
   for (const Case& c : cases) {
-    const Outcome o = RunNfdrive(dir, c.args);
+    const Outcome o = Nfdrive(dir, c.args);
     EXPECT_EQ(o.status, 2) << c.args << "\n" << o.err;
     EXPECT_THAT(o.err, ::testing::StartsWith("nfdrive: error: ")) << c.args;
     EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << "one line: " << o.err;
@@ -141,7 +125,7 @@ TEST(CliModel, BadInputExitsWithTwoAndWritesNothing) {
   // Missing required options and unknown options are refused too (CLI11), writing nothing.
   for (const std::string args :
        {"export --model m.json", "import --out x.json", "export --model m.json --out x.fll --bogus"}) {
-    const Outcome o = RunNfdrive(dir, args);
+    const Outcome o = Nfdrive(dir, args);
     EXPECT_NE(o.status, 0) << args;
     EXPECT_FALSE(o.err.empty()) << args;
     EXPECT_THAT(OtherFiles(dir, inputs), ::testing::IsEmpty()) << args;

@@ -14,29 +14,12 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
+using testing::Nfdrive;
+using testing::Outcome;
 using testing::Slurp;
 using testing::TempDir;
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status = -1;
-  std::string out, err;
-};
-
-// Runs `nfdrive ARGS` (ARGS already shell-quoted) with stdout and stderr captured in `dir`.
-Outcome Nfdrive(const TempDir& dir, const std::string& args) {
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " +
-                              args + " > '" + out + "' 2> '" + err + "'";
-  const int raw = std::system(command.c_str());
-  Outcome o;
-  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  o.out = Slurp(out);
-  o.err = Slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return o;
-}
 
 // Everything in `dir` except the configs the test wrote.
 std::vector<std::string> Written(const TempDir& dir) {

@@ -12,6 +12,11 @@
 namespace nf {
 namespace {
 
+// OpenMPI keeps its own allocations until exit by design (its plugins are unloaded at MPI_Finalize,
+// so LeakSanitizer cannot even name them): leak checking is off for the ranks, every other
+// sanitizer check stays on. Elsewhere the variable is ignored.
+constexpr const char* kMpirun = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -n 2 ";
+
 using ::testing::HasSubstr;
 using testing::Slurp;
 using testing::TempDir;
@@ -143,7 +148,7 @@ TEST(CompareMpi, TwoRanksGiveTheLocalSummary) {
   TempDir dir;
   const std::string config = WriteCompareConfig(dir);
   RunComparison(config, Options(dir / "local", 2));
-  const std::string command = "mpirun --allow-run-as-root --oversubscribe -n 2 " +
+  const std::string command = std::string(kMpirun) +
                               std::string(NFDRIVE_COMPARE_WORKER) + " " + config + " " +
                               (dir / "mpi").string() + " > " + (dir / "mpirun.log").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << Slurp(dir / "mpirun.log");
@@ -169,7 +174,7 @@ TEST(CompareMpi, NfdriveUnderMpirunGivesTheLocalSummary) {
   local.quiet = true;
   local.render_plots = false;
   ASSERT_EQ(RunComparison(config, local).failed, 0);
-  const std::string command = "mpirun --allow-run-as-root --oversubscribe -n 2 " + std::string(NFDRIVE_BINARY) +
+  const std::string command = std::string(kMpirun) + std::string(NFDRIVE_BINARY) +
                               " compare " + config + " --out " + (dir / "mpi").string() +
                               " --jobs 1 --no-plots --quiet > " + (dir / "mpirun.log").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << Slurp(dir / "mpirun.log");

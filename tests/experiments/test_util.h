@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/wait.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -52,6 +54,29 @@ inline int CountEntriesContaining(const std::filesystem::path& dir, const std::s
   }
   return n;
 }
+
+// What `nfdrive ARGS` did: exit status (-1 when killed by a signal), stdout and stderr.
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+#ifdef NFDRIVE_BINARY
+// Runs the built `nfdrive ARGS` (ARGS already shell-quoted) in `dir`, capturing stdout and stderr.
+inline Outcome Nfdrive(const TempDir& dir, const std::string& args) {
+  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+  const std::string command = "cd '" + dir.path().string() + "' && '" + std::string(NFDRIVE_BINARY) + "' " +
+                              args + " > '" + out + "' 2> '" + err + "'";
+  const int raw = std::system(command.c_str());
+  Outcome o;
+  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  o.out = Slurp(out);
+  o.err = Slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return o;
+}
+#endif  // NFDRIVE_BINARY
 
 }  // namespace nf::testing
 
