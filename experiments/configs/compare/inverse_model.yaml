@@ -3,8 +3,8 @@
 # Each learner starts from the cluster-based model of Fig. 14 (the chapter's first stage), except the
 # `cluster` variant itself. The seed changes the acquired data (the Fig. 13 run's multi-sine references),
 # so the spread over seeds is the spread over datasets.
-# Run: nfdrive compare experiments/configs/compare/inverse_model_learners.yaml --out DIR
-# Takes about 45 s with --jobs 1 on the shared 2-core machine (measured: 0:44 wall, 15 s CPU, 30 runs).
+# Run: nfdrive compare experiments/configs/compare/inverse_model.yaml --out DIR
+# 30 runs; how long they took is in DIR/timing.csv.
 # Reads: DIR/summary.md (mean, sd, 95% interval per metric and learner), DIR/timing.csv (wall times of
 # the cells: the first variant of each seed also pays the Fig. 13 acquisition, whose nested run is cached
 # per process; the learners' own times are in each run's manifest.json, timing.identification).
