@@ -15,55 +15,31 @@ CsvTable MakeTable(const std::vector<std::string>& names,
 }
 }  // namespace
 
+std::array<std::vector<double>*, 12> Trace::AllColumns() {
+  return {&t,
+          &y_ref,
+          &y,
+          &v,
+          &omega_ref,
+          &omega,
+          &omega_p,
+          &omega_comp,
+          &p_load,
+          &y_sensor,
+          &v_sensor,
+          &omega_sensor};
+}
+
 void Trace::Reserve(int n) {
-  for (auto* c : {&t,
-                  &y_ref,
-                  &y,
-                  &v,
-                  &omega_ref,
-                  &omega,
-                  &omega_p,
-                  &omega_comp,
-                  &p_load,
-                  &y_sensor,
-                  &v_sensor,
-                  &omega_sensor}) {
-    c->reserve(n);
-  }
+  for (auto* c : AllColumns()) c->reserve(n);
 }
 
 void Trace::Resize(int n) {
-  for (auto* c : {&t,
-                  &y_ref,
-                  &y,
-                  &v,
-                  &omega_ref,
-                  &omega,
-                  &omega_p,
-                  &omega_comp,
-                  &p_load,
-                  &y_sensor,
-                  &v_sensor,
-                  &omega_sensor}) {
-    c->resize(n);
-  }
+  for (auto* c : AllColumns()) c->resize(n);
 }
 
 void Trace::Clear() {
-  for (auto* c : {&t,
-                  &y_ref,
-                  &y,
-                  &v,
-                  &omega_ref,
-                  &omega,
-                  &omega_p,
-                  &omega_comp,
-                  &p_load,
-                  &y_sensor,
-                  &v_sensor,
-                  &omega_sensor}) {
-    c->clear();
-  }
+  for (auto* c : AllColumns()) c->clear();
 }
 
 const std::vector<std::string>& Trace::Columns() {
@@ -84,16 +60,8 @@ CsvTable Trace::SensorTable() const {
 
 Trace Trace::FromTable(const CsvTable& table) {
   Trace trace;
-  std::vector<std::vector<double>*> cols = {&trace.t,
-                                            &trace.y_ref,
-                                            &trace.y,
-                                            &trace.v,
-                                            &trace.omega_ref,
-                                            &trace.omega,
-                                            &trace.omega_p,
-                                            &trace.omega_comp,
-                                            &trace.p_load};
-  for (size_t c = 0; c < cols.size(); ++c) {
+  const auto cols = trace.AllColumns();
+  for (size_t c = 0; c < Columns().size(); ++c) {
     const Eigen::VectorXd col = table.Column(Columns()[c]);
     cols[c]->assign(col.data(), col.data() + col.size());
   }

@@ -12,6 +12,7 @@
 #include <map>
 #include <string>
 
+#include "benchmarks/benchmark_util.h"
 #include "nf/control/closed_loop.h"
 #include "nf/control/electro_hydraulic_plant.h"
 #include "nf/control/simple_plant.h"
@@ -25,12 +26,6 @@ struct Factor {
 std::map<std::string, Factor>& Factors() {
   static std::map<std::string, Factor> factors;
   return factors;
-}
-
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 nf::ClosedLoopConfig LoopConfig(const std::string& model, double duration) {
@@ -60,7 +55,7 @@ void RunLoop(benchmark::State& state, const std::string& model, bool noisy_senso
   nf::ProportionalController controller{nf::ProportionalControllerConfig{}};
   double simulated = 0.0;
   const auto start = std::chrono::steady_clock::now();
-  const double cpu_start = ThreadCpuSeconds();
+  const double cpu_start = nf::bench::ThreadCpuSeconds();
   for (auto _ : state) {
     if (reuse_trace) {
       nf::RunClosedLoopInto(config, &controller, options, &reused);
@@ -73,7 +68,7 @@ void RunLoop(benchmark::State& state, const std::string& model, bool noisy_senso
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   state.counters["simulated_s"] = simulated;
-  const double cpu = ThreadCpuSeconds() - cpu_start;
+  const double cpu = nf::bench::ThreadCpuSeconds() - cpu_start;
   state.counters["realtime_factor"] = simulated / wall;
   state.counters["cpu_realtime_factor"] = simulated / cpu;
   Factors()[key] = Factor{simulated / wall, simulated / cpu};
@@ -145,10 +140,10 @@ int main(int argc, char** argv) {
         "%s; simple %.0fx (%.0fx), target >= 20000x: %s; simple/physical = %.1f\n",
         eh.cpu,
         eh.wall,
-        eh.cpu >= 1000.0 ? "met" : "MISSED",
+        nf::bench::Verdict(eh.cpu >= 1000.0),
         simple.cpu,
         simple.wall,
-        simple.cpu >= 20000.0 ? "met" : "MISSED",
+        nf::bench::Verdict(simple.cpu >= 20000.0),
         simple.cpu / eh.cpu);
   }
   if (f.count("simple (trace reused)")) {
@@ -159,7 +154,7 @@ int main(int argc, char** argv) {
         "closed loop, simple plant, trace reused: %.0fx per CPU s (%.0fx per wall s), target >= 20000x: %s\n",
         reused.cpu,
         reused.wall,
-        reused.cpu >= 20000.0 ? "met" : "MISSED");
+        nf::bench::Verdict(reused.cpu >= 20000.0));
   }
   for (const auto& [name, factor] : f) {
     std::printf(

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/benchmark_util.h"
 #include "nf/core/fll_format.h"
 #include "nf/core/fuzzy_system.h"
 
@@ -193,29 +194,12 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     for (const Run& run : runs) {
       const auto units = run.counters.find("units_per_iteration");
       if (units == run.counters.end() || run.iterations == 0) continue;
-      const double ns = run.GetAdjustedCPUTime() * NanosPer(run.time_unit) / units->second.value;
+      const double ns = run.GetAdjustedCPUTime() * nf::bench::NanosPer(run.time_unit) / units->second.value;
       Times()[run.report_label] = ns;
     }
     ConsoleReporter::ReportRuns(runs);
   }
-
- private:
-  static double NanosPer(benchmark::TimeUnit unit) {
-    switch (unit) {
-      case benchmark::kNanosecond:
-        return 1.0;
-      case benchmark::kMicrosecond:
-        return 1e3;
-      case benchmark::kMillisecond:
-        return 1e6;
-      case benchmark::kSecond:
-        return 1e9;
-    }
-    return 1.0;
-  }
 };
-
-const char* Verdict(bool met) { return met ? "met" : "MISSED"; }
 
 }  // namespace
 
@@ -234,10 +218,10 @@ int main(int argc, char** argv) {
         "  single point: nfdrive %.1f ns (target <= 40: %s), fuzzylite %.0f ns, ratio %.0fx (target >= 800x: "
         "%s)\n",
         ours,
-        Verdict(ours <= 40.0),
+        nf::bench::Verdict(ours <= 40.0),
         theirs,
         theirs / ours,
-        Verdict(theirs / ours >= 800.0));
+        nf::bench::Verdict(theirs / ours >= 800.0));
   }
   if (has("nfdrive batch") && has("fuzzylite batch")) {
     const double ours = t.at("nfdrive batch"), theirs = t.at("fuzzylite batch");
@@ -245,7 +229,7 @@ int main(int argc, char** argv) {
         "  batch of %d: nfdrive %.1f ns per point (target <= 25: %s), fuzzylite %.0f ns, ratio %.0fx\n",
         kBatch,
         ours,
-        Verdict(ours <= 25.0),
+        nf::bench::Verdict(ours <= 25.0),
         theirs,
         theirs / ours);
   }
@@ -256,7 +240,7 @@ int main(int argc, char** argv) {
         "ratio %.0fx\n",
         kEpochSamples,
         ours * 1e-6,
-        Verdict(ours * 1e-6 <= 2.5),
+        nf::bench::Verdict(ours * 1e-6 <= 2.5),
         theirs * 1e-6,
         theirs / ours);
   }

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "benchmarks/benchmark_util.h"
 #include "nf/control/closed_loop.h"
 #include "nf/control/feedback_error_learning_controller.h"
 #include "nf/core/fll_format.h"
@@ -247,28 +248,11 @@ class SummaryReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
       if (run.report_label.empty() || run.iterations == 0 || run.error_occurred) continue;
-      Results()[run.report_label] = run.GetAdjustedCPUTime() * NanosPer(run.time_unit);
+      Results()[run.report_label] = run.GetAdjustedCPUTime() * nf::bench::NanosPer(run.time_unit);
     }
     ConsoleReporter::ReportRuns(runs);
   }
-
- private:
-  static double NanosPer(benchmark::TimeUnit unit) {
-    switch (unit) {
-      case benchmark::kNanosecond:
-        return 1.0;
-      case benchmark::kMicrosecond:
-        return 1e3;
-      case benchmark::kMillisecond:
-        return 1e6;
-      case benchmark::kSecond:
-        return 1e9;
-    }
-    return 1.0;
-  }
 };
-
-const char* Verdict(bool met) { return met ? "met" : "MISSED"; }
 
 }  // namespace
 
@@ -285,7 +269,7 @@ int main(int argc, char** argv) {
     const double ours = r.at("fel gd");
     std::printf("  nfdrive (gd, eq. 37 + guard + inference): %.0f ns (target <= 200: %s)\n",
                 ours,
-                Verdict(ours <= 200.0));
+                nf::bench::Verdict(ours <= 200.0));
     if (has("fuzzylite")) {
       std::printf(
           "  fuzzylite, same work: %.0f ns, ratio %.0fx\n", r.at("fuzzylite"), r.at("fuzzylite") / ours);
@@ -312,7 +296,7 @@ int main(int argc, char** argv) {
           "learning / P only = %.2f; per wall s: learning %.0fx, P only %.0fx\n",
           plant,
           r.at(learning),
-          Verdict(r.at(learning) >= 1000.0),
+          nf::bench::Verdict(r.at(learning) >= 1000.0),
           r.at(p_only),
           r.at(learning) / r.at(p_only),
           r.at(learning + " wall"),

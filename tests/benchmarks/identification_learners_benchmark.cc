@@ -25,6 +25,7 @@
 #include <span>
 #include <string>
 
+#include "benchmarks/benchmark_util.h"
 #include "nf/core/fll_format.h"
 #include "nf/identification/cluster_learner.h"
 #include "nf/identification/gradient_descent_learner.h"
@@ -89,12 +90,6 @@ std::map<std::string, double>& Seconds() {
   return seconds;
 }
 
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // The fastest iteration in CPU seconds of this thread (the figure to quote on a shared machine, where
 // wall time includes the other processes and contention only ever slows an iteration down). Also set
 // as the counter `min_cpu_ms`.
@@ -102,9 +97,9 @@ template <typename Body>
 void Timed(benchmark::State& state, const std::string& key, Body body) {
   double best = 1e300;
   for (auto _ : state) {
-    const double start = ThreadCpuSeconds();
+    const double start = nf::bench::ThreadCpuSeconds();
     body();
-    best = std::min(best, ThreadCpuSeconds() - start);
+    best = std::min(best, nf::bench::ThreadCpuSeconds() - start);
   }
   Seconds()[key] = best;
   state.counters["min_cpu_ms"] = 1e3 * best;
@@ -230,7 +225,7 @@ int main(int argc, char** argv) {
     const double epoch = (s.at("gd_fit_11") - s.at("gd_fit_1")) / 10.0;
     std::printf("gd epoch (marginal): %.3f ms, target <= 2.5 ms: %s\n",
                 1e3 * epoch,
-                epoch <= 2.5e-3 ? "met" : "MISSED");
+                nf::bench::Verdict(epoch <= 2.5e-3));
     if (has("gd_epoch_naive")) {
       std::printf("  naive epoch %.3f ms: nfdrive %.1fx faster\n",
                   1e3 * s.at("gd_epoch_naive"),
@@ -244,7 +239,8 @@ int main(int argc, char** argv) {
   }
   if (has("ls_conclusions")) {
     const double t = s.at("ls_conclusions");
-    std::printf("ls_conclusions fit: %.1f ms, target <= 120 ms: %s\n", 1e3 * t, t <= 0.12 ? "met" : "MISSED");
+    std::printf(
+        "ls_conclusions fit: %.1f ms, target <= 120 ms: %s\n", 1e3 * t, nf::bench::Verdict(t <= 0.12));
     if (has("ls_naive")) {
       std::printf("  naive dense normal equations %.1f ms: nfdrive %.1fx faster\n",
                   1e3 * s.at("ls_naive"),

@@ -9,6 +9,7 @@
 #ifndef NF_CONTROL_TRACE_H_
 #define NF_CONTROL_TRACE_H_
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct Trace {
   CsvTable SensorTable() const;
   // Reads a trace CSV (the nine columns, any extra columns ignored; sensor vectors left empty).
   static Trace FromTable(const CsvTable& table);
+
+ private:
+  // Every column: the nine of Columns() in their order, then the three sensor columns.
+  std::array<std::vector<double>*, 12> AllColumns();
 };
 
 }  // namespace nf
