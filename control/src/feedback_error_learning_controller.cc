@@ -8,6 +8,7 @@
 
 #include "nf/core/check.h"
 #include "nf/core/options.h"
+#include "nf/core/vector_exp.h"
 #include "nf/identification/gradient_descent_learner.h"
 
 namespace nf {
@@ -139,33 +140,15 @@ double FeedbackErrorLearningController::ExactMaxAbsConclusion() const {
 namespace {
 
 typedef double Vec4 __attribute__((vector_size(4 * sizeof(double))));
-typedef std::int64_t Vec4i __attribute__((vector_size(4 * sizeof(double))));
 typedef std::uint64_t Vec4u __attribute__((vector_size(4 * sizeof(double))));
 
-// y[t] = exp(x[t]) for t < 8 and |x[t]| <= 700 (the caller guarantees it): exp(x) = 2^k exp(f),
-// k = round(x / ln 2), f reduced in two parts (Cody-Waite), exp(f) by its Taylor polynomial of degree 13
-// (truncation < 5e-18 relative), 2^k assembled in the exponent bits; about 2 ulp, like the core's
-// vector exp. Two 4-lane operations replace 6 calls of std::exp per step.
+// y[t] = exp(x[t]) for t < 8 and |x[t]| <= 700 (the caller guarantees it), by core's vector exp in two
+// 4-lane operations (8 lanes spill without AVX-512); they replace 6 calls of std::exp per step.
 void Exp8(const double* x, double* y) {
   for (int base = 0; base < 8; base += 4) {
     Vec4 v;
     std::memcpy(&v, x + base, sizeof(v));
-    const Vec4 kd = v * 1.4426950408889634 + 6755399441055744.0;  // + 1.5 * 2^52 rounds to an integer
-    const Vec4 k = kd - 6755399441055744.0;
-    const Vec4 f = (v - k * 6.93147180369123816490e-01) - k * 1.90821492927058770002e-10;
-    const Vec4 f2 = f * f;
-    const Vec4 f4 = f2 * f2;
-    const Vec4 f8 = f4 * f4;
-    const Vec4 q0 = 1.0 + f;
-    const Vec4 q1 = 1.0 / 2 + f * (1.0 / 6);
-    const Vec4 q2 = 1.0 / 24 + f * (1.0 / 120);
-    const Vec4 q3 = 1.0 / 720 + f * (1.0 / 5040);
-    const Vec4 q4 = 1.0 / 40320 + f * (1.0 / 362880);
-    const Vec4 q5 = 1.0 / 3628800 + f * (1.0 / 39916800);
-    const Vec4 q6 = 1.0 / 479001600 + f * (1.0 / 6227020800.0);
-    const Vec4 p = ((q0 + f2 * q1) + f4 * (q2 + f2 * q3)) + f8 * ((q4 + f2 * q5) + f4 * q6);
-    const Vec4u bits = ((Vec4u)kd + 1023) << 52;  // unsigned: the shift wraps by definition
-    const Vec4 r = p * (Vec4)bits;
+    const Vec4 r = internal::VectorExp<Vec4, Vec4u>(v);
     std::memcpy(y + base, &r, sizeof(r));
   }
 }

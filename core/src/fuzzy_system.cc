@@ -11,6 +11,7 @@
 #include <set>
 
 #include "nf/core/check.h"
+#include "nf/core/vector_exp.h"
 
 namespace nf {
 namespace {
@@ -31,12 +32,8 @@ constexpr int kLanes = 8;
 constexpr bool kUseVectorExp = true;
 inline int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
 
-// y[t] = exp(x[t]) for x[t] <= 0 and t < count (a multiple of kLanes); 0 below -708 (where exp is
-// subnormal). exp(x) = 2^k exp(f), k = round(x / ln 2), |f| <= ln(2) / 2 reduced in two parts
-// (Cody-Waite), exp(f) by its Taylor polynomial of degree 13 (truncation < 5e-18 relative); 2^k assembled
-// in the exponent bits. Relative error about 2 ulp. Written with GCC/Clang vector extensions (kLanes
-// doubles per operation): GCC 12 does not if-convert the scalar form, and a scalar exp per set would cost
-// most of an evaluation.
+// Memberships use exp on GCC/Clang vector extensions (kLanes doubles per operation, nf/core/vector_exp.h):
+// GCC 12 does not if-convert the scalar form, and a scalar exp per set would cost most of an evaluation.
 typedef double VecD __attribute__((vector_size(kLanes * sizeof(double))));
 typedef std::int64_t VecI __attribute__((vector_size(kLanes * sizeof(double))));
 typedef std::uint64_t VecU __attribute__((vector_size(kLanes * sizeof(double))));
@@ -53,30 +50,10 @@ inline double HorizontalSum(VecD v) {
   return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
 }
 
+// exp(in[t]) for in[t] <= 0; 0 below -708 (where exp is subnormal).
 inline VecD ExpV(VecD in) {
-  const VecD floor = Broadcast(-708.0);
-  const VecI underflow = in < floor;
-  const VecD v = underflow ? floor : in;
-  const VecD kd = v * 1.4426950408889634 + 6755399441055744.0;  // + 1.5 * 2^52 rounds to an integer
-  const VecD k = kd - 6755399441055744.0;
-  const VecD f = (v - k * 6.93147180369123816490e-01) - k * 1.90821492927058770002e-10;
-  // Estrin's scheme (short dependency chains) for sum_{k <= 13} f^k / k!.
-  const VecD f2 = f * f;
-  const VecD f4 = f2 * f2;
-  const VecD f8 = f4 * f4;
-  const VecD q0 = 1.0 + f;
-  const VecD q1 = 1.0 / 2 + f * (1.0 / 6);
-  const VecD q2 = 1.0 / 24 + f * (1.0 / 120);
-  const VecD q3 = 1.0 / 720 + f * (1.0 / 5040);
-  const VecD q4 = 1.0 / 40320 + f * (1.0 / 362880);
-  const VecD q5 = 1.0 / 3628800 + f * (1.0 / 39916800);
-  const VecD q6 = 1.0 / 479001600 + f * (1.0 / 6227020800.0);
-  const VecD r0 = q0 + f2 * q1;
-  const VecD r1 = q2 + f2 * q3;
-  const VecD r2 = q4 + f2 * q5;
-  const VecD p = (r0 + f4 * r1) + f8 * (r2 + f4 * q6);
-  const VecU bits = ((VecU)kd + 1023) << 52;  // unsigned: the shift wraps by definition
-  const VecD r = p * (VecD)bits;
+  const VecI underflow = in < Broadcast(-708.0);
+  const VecD r = internal::VectorExp<VecD, VecU>(underflow ? Broadcast(-708.0) : in);
   return underflow ? Broadcast(0.0) : r;
 }
 
