@@ -169,46 +169,37 @@ Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& refer
   return trace;
 }
 
-void RunClosedLoopInto(const Plant& plant, Sensors* sensors, const Reference& reference,
-                       Controller* controller, double duration, double sampling_period,
-                       Eigen::VectorXd* state, Trace* trace_out) {
-  NF_DEMAND(sensors != nullptr && controller != nullptr && state != nullptr && trace_out != nullptr);
-  NF_THROW_UNLESS(sampling_period > 0.0 && IsMultiple(sampling_period, plant.integration_step()),
-                  "RunClosedLoop(): sampling_period = " << sampling_period
-                                                        << " s, expected a positive multiple of the plant's "
-                                                           "integration step "
-                                                        << plant.integration_step() << " s");
-  NF_THROW_UNLESS(duration > 0.0, "RunClosedLoop(): duration = " << duration << " s, expected > 0");
-  const long n = std::lround(duration / sampling_period);
-  // Sized once, then written through raw pointers: no per-sample capacity checks, and the compiler keeps
-  // the twelve column pointers in registers (push_back reloads each vector's end through memory).
-  Trace& trace = *trace_out;
-  trace.Resize(static_cast<int>(n));
-  double* const t_col = trace.t.data();
-  double* const y_ref_col = trace.y_ref.data();
-  double* const y_col = trace.y.data();
-  double* const v_col = trace.v.data();
-  double* const omega_ref_col = trace.omega_ref.data();
-  double* const omega_col = trace.omega.data();
-  double* const omega_p_col = trace.omega_p.data();
-  double* const omega_comp_col = trace.omega_comp.data();
-  double* const p_load_col = trace.p_load.data();
-  double* const y_sensor_col = trace.y_sensor.data();
-  double* const v_sensor_col = trace.v_sensor.data();
-  double* const omega_sensor_col = trace.omega_sensor.data();
+namespace {
+// The sample loop of RunClosedLoopInto (trace sized and y_ref filled): sized once, then written through
+// raw pointers, so there are no per-sample capacity checks and the compiler keeps the column pointers in
+// registers (push_back reloads each vector's end through memory).
+template <typename PlantT, typename ControllerT>
+void RunSamples(const PlantT& plant, Sensors* sensors, ControllerT* controller, long n, double sampling_period,
+                Eigen::VectorXd* state, Trace* trace) {
+  double* const t_col = trace->t.data();
+  const double* const y_ref_col = trace->y_ref.data();
+  double* const y_col = trace->y.data();
+  double* const v_col = trace->v.data();
+  double* const omega_ref_col = trace->omega_ref.data();
+  double* const omega_col = trace->omega.data();
+  double* const omega_p_col = trace->omega_p.data();
+  double* const omega_comp_col = trace->omega_comp.data();
+  double* const p_load_col = trace->p_load.data();
+  double* const y_sensor_col = trace->y_sensor.data();
+  double* const v_sensor_col = trace->v_sensor.data();
+  double* const omega_sensor_col = trace->omega_sensor.data();
   for (long k = 0; k < n; ++k) {
     const double t = k * sampling_period;
     const PlantOutputs truth = plant.Outputs(*state);
     const SensorReading seen = sensors->Measure(truth);
     ControllerInput in;
     in.t = t;
-    in.y_ref = reference.Value(t);
+    in.y_ref = y_ref_col[k];
     in.y = seen.y;
     in.v = seen.v;
     in.omega = seen.omega;
     const ControllerOutput out = controller->Step(in);
     t_col[k] = t;
-    y_ref_col[k] = in.y_ref;
     y_col[k] = truth.y;
     v_col[k] = truth.v;
     omega_ref_col[k] = out.omega_ref;
@@ -220,6 +211,33 @@ void RunClosedLoopInto(const Plant& plant, Sensors* sensors, const Reference& re
     v_sensor_col[k] = seen.v;
     omega_sensor_col[k] = seen.omega;
     plant.Advance(out.omega_ref, sampling_period, state);
+  }
+}
+}  // namespace
+
+void RunClosedLoopInto(const Plant& plant, Sensors* sensors, const Reference& reference,
+                       Controller* controller, double duration, double sampling_period,
+                       Eigen::VectorXd* state, Trace* trace_out) {
+  NF_DEMAND(sensors != nullptr && controller != nullptr && state != nullptr && trace_out != nullptr);
+  NF_THROW_UNLESS(sampling_period > 0.0 && IsMultiple(sampling_period, plant.integration_step()),
+                  "RunClosedLoop(): sampling_period = " << sampling_period
+                                                        << " s, expected a positive multiple of the plant's "
+                                                           "integration step "
+                                                        << plant.integration_step() << " s");
+  NF_THROW_UNLESS(duration > 0.0, "RunClosedLoop(): duration = " << duration << " s, expected > 0");
+  const long n = std::lround(duration / sampling_period);
+  Trace& trace = *trace_out;
+  trace.ResizeForOverwrite(static_cast<int>(n));
+  // The reference does not depend on the loop: all of it first (Reference::Sample, vectorised sines).
+  reference.Sample(sampling_period, n, trace.y_ref.data());
+  // The commonest fast pairing runs without virtual calls (SimplePlant and ProportionalController are
+  // final and inline): the loop is one chain of dependent steps, measure -> control -> plant.
+  const auto* simple = dynamic_cast<const SimplePlant*>(&plant);
+  auto* proportional = dynamic_cast<ProportionalController*>(controller);
+  if (simple != nullptr && proportional != nullptr) {
+    RunSamples(*simple, sensors, proportional, n, sampling_period, state, &trace);
+  } else {
+    RunSamples(plant, sensors, controller, n, sampling_period, state, &trace);
   }
 }
 

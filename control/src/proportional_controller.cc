@@ -18,12 +18,5 @@ ProportionalController::ProportionalController(const ProportionalControllerConfi
   NF_THROW_UNLESS(config_.IsValid(&error), "ProportionalController: invalid config: " << error);
 }
 
-ControllerOutput ProportionalController::Step(const ControllerInput& input) {
-  ControllerOutput out;
-  out.omega_ref = std::clamp(config_.gain * (input.y_ref - input.y), -config_.saturation_rpm, config_.saturation_rpm);
-  out.omega_p = out.omega_ref;
-  out.omega_comp = 0.0;
-  return out;
-}
 
 }  // namespace nf

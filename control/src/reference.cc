@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <numbers>
 #include <sstream>
@@ -23,6 +24,46 @@ const std::vector<std::string>& Types() {
 }
 
 bool IsPeriodic(const std::string& type) { return type == "sine" || type == "square" || type == "triangle"; }
+
+// x[i] <- sin(x[i]) for i < n. The sine and multi-sine references take every sine from here, one value
+// (Value) or a run's worth (Sample), so that both give the same bits: with glibc's vector math library
+// (libmvec, error <= 4 ulp) four or two lanes at a time where the build has it, std::sin otherwise.
+// (Square and triangle waves keep std::sin: their switching instants depend on the sign of sin near 0.)
+#if defined(NFDRIVE_HAVE_LIBMVEC) && defined(__x86_64__) && defined(__AVX2__)
+typedef double SinVec __attribute__((vector_size(32)));
+extern "C" SinVec _ZGVdN4v_sin(SinVec);
+inline SinVec VectorSin(SinVec v) { return _ZGVdN4v_sin(v); }
+#elif defined(NFDRIVE_HAVE_LIBMVEC) && defined(__x86_64__)
+typedef double SinVec __attribute__((vector_size(16)));
+extern "C" SinVec _ZGVbN2v_sin(SinVec);
+inline SinVec VectorSin(SinVec v) { return _ZGVbN2v_sin(v); }
+#endif
+
+void SinInPlace(double* x, long n) {
+#if defined(NFDRIVE_HAVE_LIBMVEC) && defined(__x86_64__)
+  constexpr long kLanes = sizeof(SinVec) / sizeof(double);
+  long i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    SinVec v;
+    std::memcpy(&v, x + i, sizeof(v));
+    v = VectorSin(v);
+    std::memcpy(x + i, &v, sizeof(v));
+  }
+  if (i < n) {
+    SinVec v = {};
+    std::memcpy(&v, x + i, (n - i) * sizeof(double));
+    v = VectorSin(v);
+    std::memcpy(x + i, &v, (n - i) * sizeof(double));
+  }
+#else
+  for (long i = 0; i < n; ++i) x[i] = std::sin(x[i]);
+#endif
+}
+
+// The argument of every sine: 2 pi f t + phase.
+inline double Phase(double frequency, double t, double phase) {
+  return 2.0 * std::numbers::pi * frequency * t + phase;
+}
 }  // namespace
 
 bool ReferenceConfig::IsValid(std::string* error) const {
@@ -152,8 +193,11 @@ double Reference::Value(double t) const {
   switch (kind_) {
     case Kind::kConstant:
       return c.value;
-    case Kind::kSine:
-      return c.offset + c.amplitude * std::sin(2.0 * std::numbers::pi * c.frequency * t + c.phase);
+    case Kind::kSine: {
+      double s = Phase(c.frequency, t, c.phase);
+      SinInPlace(&s, 1);
+      return c.offset + c.amplitude * s;
+    }
     case Kind::kSquare:
       return c.offset + (std::sin(2.0 * std::numbers::pi * c.frequency * t + c.phase) >= 0.0 ? c.amplitude
                                                                                              : -c.amplitude);
@@ -163,7 +207,9 @@ double Reference::Value(double t) const {
     case Kind::kMultiSine: {
       double y = c.offset;
       for (size_t k = 0; k < amplitudes_.size(); ++k) {
-        y += amplitudes_[k] * std::sin(2.0 * std::numbers::pi * frequencies_[k] * t + phases_[k]);
+        double s = Phase(frequencies_[k], t, phases_[k]);
+        SinInPlace(&s, 1);
+        y += amplitudes_[k] * s;
       }
       return y;
     }
@@ -186,6 +232,31 @@ double Reference::Value(double t) const {
   const double t0 = table_t_[i - 1], t1 = table_t_[i];
   const double w = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
   return table_y_[i - 1] + w * (table_y_[i] - table_y_[i - 1]);
+}
+
+void Reference::Sample(double dt, long n, double* y) const {
+  NF_DEMAND(n >= 0 && (n == 0 || y != nullptr));
+  const ReferenceConfig& c = config_;
+  if (kind_ == Kind::kSine) {
+    for (long k = 0; k < n; ++k) y[k] = Phase(c.frequency, k * dt, c.phase);
+    SinInPlace(y, n);
+    for (long k = 0; k < n; ++k) y[k] = c.offset + c.amplitude * y[k];
+  } else if (kind_ == Kind::kMultiSine) {
+    constexpr long kChunk = 256;  // sines of one component for a chunk of samples, on the stack
+    double s[kChunk];
+    for (long start = 0; start < n; start += kChunk) {
+      const long count = std::min(kChunk, n - start);
+      double* out = y + start;
+      for (long k = 0; k < count; ++k) out[k] = c.offset;
+      for (size_t j = 0; j < amplitudes_.size(); ++j) {
+        for (long k = 0; k < count; ++k) s[k] = Phase(frequencies_[j], (start + k) * dt, phases_[j]);
+        SinInPlace(s, count);
+        for (long k = 0; k < count; ++k) out[k] += amplitudes_[j] * s[k];
+      }
+    }
+  } else {
+    for (long k = 0; k < n; ++k) y[k] = Value(k * dt);
+  }
 }
 
 Reference::Range Reference::RangeOver(double duration, double dt) const {

@@ -26,6 +26,10 @@ Sensors::Sensors(const SensorConfig& config, double sample_period, std::uint64_t
   NF_THROW_UNLESS(period_ > 0.0, "Sensors: sample period = " << period_ << " s, expected > 0");
   derivative_ = config_.velocity_mode == "derivative";
   filter_decay_ = std::exp(-2.0 * std::numbers::pi * config_.velocity_filter_cutoff_hz * period_);
+  // Multiplications by reciprocals instead of divisions: the quantisation is on the loop's critical path
+  // (measure -> control -> plant), where a division's latency is three multiplications'.
+  inverse_resolution_ = config_.position_resolution > 0.0 ? 1.0 / config_.position_resolution : 0.0;
+  filter_gain_ = (1.0 - filter_decay_) / period_;
   Reset();
 }
 
@@ -36,27 +40,5 @@ void Sensors::Reset() {
   v_filtered_ = 0.0;
 }
 
-SensorReading Sensors::Measure(const PlantOutputs& truth) {
-  SensorReading out;
-  double y = truth.y;
-  if (config_.position_noise_std > 0.0) y += config_.position_noise_std * normal_();
-  // nearbyint (one instruction) rather than round (a libm call): they differ only at exact ties.
-  if (config_.position_resolution > 0.0)
-    y = std::nearbyint(y / config_.position_resolution) * config_.position_resolution;
-  out.y = y;
-  if (derivative_) {
-    if (!first_) {
-      const double raw = (y - last_y_) / period_;
-      v_filtered_ = filter_decay_ * v_filtered_ + (1.0 - filter_decay_) * raw;
-    }
-    out.v = v_filtered_;
-  } else {
-    out.v = truth.v + (config_.velocity_noise_std > 0.0 ? config_.velocity_noise_std * normal_() : 0.0);
-  }
-  last_y_ = y;
-  first_ = false;
-  out.omega = truth.omega + (config_.omega_noise_std > 0.0 ? config_.omega_noise_std * normal_() : 0.0);
-  return out;
-}
 
 }  // namespace nf

@@ -1,9 +1,51 @@
 #include "nf/control/trace.h"
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <utility>
 
 namespace nf {
 namespace {
+
+// Column buffers of destroyed traces, per thread (Trace's header comment). Sizes are kept, so that a
+// buffer taken for the same number of rows needs no zeroing.
+class ColumnPool {
+ public:
+  ~ColumnPool() { destroyed_ = true; }
+  static ColumnPool* ForThisThread() {
+    thread_local ColumnPool pool;
+    return destroyed_ ? nullptr : &pool;  // a trace destroyed during thread exit frees normally
+  }
+  void Give(std::vector<double>* column) {
+    const std::size_t bytes = column->capacity() * sizeof(double);
+    if (bytes < kMinBytes || bytes_ + bytes > Trace::kPoolBytes) return;
+    bytes_ += bytes;
+    free_.push_back(std::move(*column));
+    column->clear();
+  }
+  // Swaps into *column the pooled buffer of smallest capacity >= rows, if any.
+  void Take(int rows, std::vector<double>* column) {
+    auto best = free_.end();
+    for (auto it = free_.begin(); it != free_.end(); ++it) {
+      if (it->capacity() >= static_cast<std::size_t>(rows) &&
+          (best == free_.end() || it->capacity() < best->capacity()))
+        best = it;
+    }
+    if (best == free_.end()) return;
+    bytes_ -= best->capacity() * sizeof(double);
+    column->swap(*best);
+    *best = std::move(free_.back());
+    free_.pop_back();
+  }
+
+ private:
+  static constexpr std::size_t kMinBytes = 16 << 10;  // small traces are cheap to allocate
+  static thread_local bool destroyed_;
+  std::vector<std::vector<double>> free_;
+  std::size_t bytes_ = 0;
+};
+thread_local bool ColumnPool::destroyed_ = false;
+
 CsvTable MakeTable(const std::vector<std::string>& names,
                    const std::vector<const std::vector<double>*>& cols) {
   const int n = cols.empty() ? 0 : static_cast<int>(cols[0]->size());
@@ -30,12 +72,34 @@ std::array<std::vector<double>*, 12> Trace::AllColumns() {
           &omega_sensor};
 }
 
+Trace::~Trace() {
+  ColumnPool* pool = ColumnPool::ForThisThread();
+  if (pool == nullptr) return;
+  for (auto* c : AllColumns()) pool->Give(c);
+}
+
 void Trace::Reserve(int n) {
-  for (auto* c : AllColumns()) c->reserve(n);
+  ColumnPool* pool = ColumnPool::ForThisThread();
+  for (auto* c : AllColumns()) {
+    if (pool != nullptr && c->empty() && c->capacity() < static_cast<std::size_t>(n)) {
+      pool->Take(n, c);
+      c->clear();
+    }
+    c->reserve(n);
+  }
 }
 
 void Trace::Resize(int n) {
+  Reserve(n);
   for (auto* c : AllColumns()) c->resize(n);
+}
+
+void Trace::ResizeForOverwrite(int n) {
+  ColumnPool* pool = ColumnPool::ForThisThread();
+  for (auto* c : AllColumns()) {
+    if (pool != nullptr && c->empty() && c->capacity() < static_cast<std::size_t>(n)) pool->Take(n, c);
+    c->resize(n);  // zeroes only rows past the recycled buffer's old size
+  }
 }
 
 void Trace::Clear() {

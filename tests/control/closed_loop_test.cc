@@ -141,6 +141,75 @@ TEST(ClosedLoopTest, RunningIntoAReusedTraceGivesTheSameTrace) {
   EXPECT_EQ(reused.omega_sensor.size(), fresh.omega_sensor.size());
 }
 
+// A controller the harness cannot see through: it forwards to a ProportionalController, so the loop takes
+// the generic path with virtual calls instead of the inlined SimplePlant + ProportionalController one.
+class OpaqueProportional : public Controller {
+ public:
+  std::string name() const override { return "opaque"; }
+  void Reset() override { inner_.Reset(); }
+  ControllerOutput Step(const ControllerInput& in) override { return inner_.Step(in); }
+
+ private:
+  ProportionalController inner_{ProportionalControllerConfig{}};
+};
+
+TEST(ClosedLoopTest, InlinedSimpleLoopGivesTheGenericLoopsTraceBitForBit) {
+  for (const char* reference : {"sine", "multi_sine"}) {
+    ClosedLoopConfig c = SineConfig(0.08, 0.25, 6.0);
+    c.plant.model = "simple";
+    c.reference.type = reference;
+    if (c.reference.type == "multi_sine") {
+      c.reference.components = 3;
+      c.reference.amplitude_range = {0.01, 0.03};
+      c.reference.frequency_range = {0.1, 1.0};
+    }
+    ProportionalController fast{ProportionalControllerConfig{}};
+    OpaqueProportional generic;
+    const Trace a = RunClosedLoop(c, &fast, 7), b = RunClosedLoop(c, &generic, 7);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(a.t, b.t) << reference;
+    EXPECT_EQ(a.y_ref, b.y_ref) << reference;
+    EXPECT_EQ(a.y, b.y) << reference;
+    EXPECT_EQ(a.v, b.v) << reference;
+    EXPECT_EQ(a.omega_ref, b.omega_ref) << reference;
+    EXPECT_EQ(a.omega, b.omega) << reference;
+    EXPECT_EQ(a.y_sensor, b.y_sensor) << reference;
+    EXPECT_EQ(a.v_sensor, b.v_sensor) << reference;
+    EXPECT_EQ(a.omega_sensor, b.omega_sensor) << reference;
+    // The recorded reference is the reference's own value at every sample.
+    const Reference r(c.reference, ReferenceSeed(7));
+    for (int k = 0; k < a.size(); k += 97) EXPECT_EQ(a.y_ref[k], r.Value(a.t[k])) << reference << " k=" << k;
+  }
+}
+
+TEST(ClosedLoopTest, TraceMemoryIsRecycledButResizeStillZeroes) {
+  const ClosedLoopConfig c = SineConfig(0.05, 0.5, 3.0);
+  ProportionalController p{ProportionalControllerConfig{}};
+  const double* first_y = nullptr;
+  {
+    const Trace dropped = RunClosedLoop(c, &p, 5);
+    first_y = dropped.y.data();
+    ASSERT_GT(dropped.size(), 2000);
+  }
+  // The next run on this thread records into the buffers the dropped trace gave back.
+  const Trace again = RunClosedLoop(c, &p, 5);
+  const Trace reference_run = RunClosedLoop(c, &p, 5);
+  bool reused = false;
+  for (const std::vector<double>* column :
+       {&again.t, &again.y_ref, &again.y, &again.v, &again.omega_ref, &again.omega, &again.omega_p,
+        &again.omega_comp, &again.p_load, &again.y_sensor, &again.v_sensor, &again.omega_sensor})
+    reused = reused || column->data() == first_y;
+  EXPECT_TRUE(reused);
+  EXPECT_EQ(again.y, reference_run.y);
+  // Resize documents zeroed new rows; it must not hand back a recycled buffer's old values.
+  { const Trace dropped = RunClosedLoop(c, &p, 6); }
+  Trace fresh;
+  fresh.Resize(3000);
+  for (const std::vector<double>* column : {&fresh.t, &fresh.y, &fresh.p_load, &fresh.omega_sensor}) {
+    EXPECT_TRUE(std::all_of(column->begin(), column->end(), [](double v) { return v == 0.0; }));
+  }
+}
+
 TEST(ClosedLoopTest, SameSeedSameTraceOtherSeedOtherNoise) {
   const ClosedLoopConfig c = SineConfig(0.05, 0.5, 1.0);
   ProportionalController p{ProportionalControllerConfig{}};

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -197,6 +198,36 @@ TEST(ReferenceTest, EveryTypeIsKeptInsideTheStroke) {
       EXPECT_THAT(e.what(), HasSubstr("expected the reference to stay inside the stroke [m] [0, 0.2]"))
           << c.outside;
     }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReferenceTest, SampleGivesValueAtEverySampleBitForBit) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "nf_reference_sample_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "in.csv") << "t,y_ref\n0,0.05\n1,0.15\n2.5,0.1\n";
+  const std::vector<std::string> configs = {
+      "{type: constant, value: 0.07}",
+      "{type: sine, offset: 0.1, amplitude: 0.08, frequency: 0.25, phase: 0.3}",
+      "{type: square, offset: 0.1, amplitude: 0.05, frequency: 0.5}",
+      "{type: triangle, offset: 0.1, amplitude: 0.05, frequency: 0.7}",
+      "{type: multi_sine, offset: 0.1, components: 5, amplitude_range: [0.005, 0.015], frequency_range: [0, 1]}",
+      "{type: steps, times: [0, 1, 2], values: [0.0, 0.2, 0.1]}",
+      "{type: prbs, offset: 0.1, amplitude: 0.05, bit_period: 0.2}",
+      "{type: csv, file: in.csv}",
+  };
+  for (const std::string& yaml : configs) {
+    YamlReader reader(YAML::Load(yaml), (dir / "config.yaml").string(), "reference");
+    const Reference r(ReadReferenceConfig(&reader), 11);
+    // 1003 samples: not a multiple of the vector width, and more than one multi-sine chunk.
+    const long n = 1003;
+    const double dt = 3e-3;
+    std::vector<double> y(n, -1.0);
+    r.Sample(dt, n, y.data());
+    int differing = 0;
+    for (long k = 0; k < n; ++k) differing += y[k] != r.Value(k * dt);
+    EXPECT_EQ(differing, 0) << yaml;
+    EXPECT_TRUE(std::all_of(y.begin(), y.end(), [](double v) { return v >= 0.0 && v <= 0.2; })) << yaml;
   }
   std::filesystem::remove_all(dir);
 }

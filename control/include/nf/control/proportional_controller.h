@@ -11,6 +11,7 @@
 #ifndef NF_CONTROL_PROPORTIONAL_CONTROLLER_H_
 #define NF_CONTROL_PROPORTIONAL_CONTROLLER_H_
 
+#include <algorithm>
 #include <string>
 
 #include "nf/control/controller.h"
@@ -32,7 +33,14 @@ class ProportionalController final : public Controller {
   explicit ProportionalController(const ProportionalControllerConfig& config);
   std::string name() const override { return "proportional"; }
   void Reset() override {}
-  ControllerOutput Step(const ControllerInput& input) override;
+  ControllerOutput Step(const ControllerInput& input) override {
+    ControllerOutput out;
+    out.omega_ref =
+        std::clamp(config_.gain * (input.y_ref - input.y), -config_.saturation_rpm, config_.saturation_rpm);
+    out.omega_p = out.omega_ref;
+    out.omega_comp = 0.0;
+    return out;
+  }
 
  private:
   ProportionalControllerConfig config_;

@@ -75,6 +75,10 @@ class Reference {
   Reference(const ReferenceConfig& config, std::uint64_t seed);
 
   double Value(double t) const;
+  // y[k] = Value(k dt) for k = 0 .. n-1, bit for bit, in one pass: the sines of the sine and multi-sine
+  // references are computed a vector at a time (a closed loop of the simple plant spent a fifth of its
+  // time in one scalar sine per sample).
+  void Sample(double dt, long n, double* y) const;
   const ReferenceConfig& config() const { return config_; }
   // Bounds of Value over [0, duration], evaluated on a grid of step `dt`: {min, max, t_min, t_max}.
   struct Range {

@@ -13,6 +13,7 @@
 #ifndef NF_CONTROL_SENSORS_H_
 #define NF_CONTROL_SENSORS_H_
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -52,7 +53,7 @@ class Sensors {
   Sensors(const SensorConfig& config, double sample_period, std::uint64_t seed);
   // Back to the state after construction (same noise sequence).
   void Reset();
-  // One sample of the true outputs.
+  // One sample of the true outputs (inline: it is on the closed loop's critical path).
   SensorReading Measure(const PlantOutputs& truth);
 
   const SensorConfig& config() const { return config_; }
@@ -63,10 +64,35 @@ class Sensors {
   std::uint64_t seed_;
   bool derivative_;
   double filter_decay_;
+  double inverse_resolution_;  // 1 / position_resolution (0 when there is no quantisation)
+  double filter_gain_;         // (1 - filter_decay_) / period_
   NormalGenerator normal_;  // ziggurat + xoshiro256++ (normal_generator.h): deterministic per seed
   bool first_ = true;
   double last_y_ = 0.0, v_filtered_ = 0.0;
 };
+
+inline SensorReading Sensors::Measure(const PlantOutputs& truth) {
+  SensorReading out;
+  double y = truth.y;
+  if (config_.position_noise_std > 0.0) y += config_.position_noise_std * normal_();
+  // nearbyint (one instruction) rather than round (a libm call): they differ only at exact ties.
+  if (config_.position_resolution > 0.0)
+    y = std::nearbyint(y * inverse_resolution_) * config_.position_resolution;
+  out.y = y;
+  if (derivative_) {
+    if (!first_) {
+      // v <- a v + (1 - a) (y - y_prev) / T
+      v_filtered_ = filter_decay_ * v_filtered_ + filter_gain_ * (y - last_y_);
+    }
+    out.v = v_filtered_;
+  } else {
+    out.v = truth.v + (config_.velocity_noise_std > 0.0 ? config_.velocity_noise_std * normal_() : 0.0);
+  }
+  last_y_ = y;
+  first_ = false;
+  out.omega = truth.omega + (config_.omega_noise_std > 0.0 ? config_.omega_noise_std * normal_() : 0.0);
+  return out;
+}
 
 }  // namespace nf
 

@@ -21,12 +21,15 @@
 #ifndef NF_CONTROL_SIMPLE_PLANT_H_
 #define NF_CONTROL_SIMPLE_PLANT_H_
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "nf/control/plant.h"
+#include "nf/core/check.h"
 
 namespace nf {
 
@@ -67,15 +70,68 @@ class SimplePlant final : public Plant {
   Eigen::VectorXd InitialState() const override;
   double integration_step() const override { return params_.integration_step; }
   double stroke() const override { return params_.stroke; }
+  // Both inline (below): the closed loop calls them through this final class without a virtual call.
   void Advance(double omega_ref, double dt, Eigen::VectorXd* state) const override;
   PlantOutputs Outputs(const Eigen::VectorXd& state) const override;
 
   const SimplePlantParams& params() const { return params_; }
 
  private:
+  [[noreturn, gnu::noinline, gnu::cold]] static void FailNotAMultiple(double dt, double h);
+
   SimplePlantParams params_;
   double motor_decay_, velocity_decay_;  // exp(-h/τ)
 };
+
+inline void SimplePlant::Advance(double omega_ref, double dt, Eigen::VectorXd* state) const {
+  NF_DEMAND(state != nullptr && state->size() == kNumStates);
+  const SimplePlantParams& q = params_;
+  const double h = q.integration_step;
+  // One step per call is the usual case (the default step equals the default sampling period).
+  long steps = 1;
+  if (dt != h) {
+    steps = std::lround(dt / h);
+    if (!(steps >= 0 && std::abs(steps * h - dt) <= 1e-9 * std::max(dt, h))) FailNotAMultiple(dt, h);
+  }
+  const double w_ref = std::clamp(omega_ref, -q.speed_limit_rpm, q.speed_limit_rpm);
+  const double half_play = 0.5 * q.backlash_width_rpm;
+  double* s = state->data();
+  double w = s[kOmega], b = s[kBacklash], v = s[kVelocity], y = s[kPosition];
+  for (long i = 0; i < steps; ++i) {
+    w = w_ref + (w - w_ref) * motor_decay_;
+    b = std::clamp(b, w - half_play, w + half_play);
+    double v_target = 0.0;
+    if (b > q.dead_zone_upper_rpm) {
+      v_target = q.gain_positive * (b - q.dead_zone_upper_rpm);
+    } else if (b < q.dead_zone_lower_rpm) {
+      v_target = q.gain_negative * (b - q.dead_zone_lower_rpm);
+    }
+    const double v_new = v_target + (v - v_target) * velocity_decay_;
+    y += 0.5 * (v + v_new) * h;
+    v = v_new;
+    if (y <= 0.0) {
+      y = 0.0;
+      v = std::max(v, 0.0);
+    } else if (y >= q.stroke) {
+      y = q.stroke;
+      v = std::min(v, 0.0);
+    }
+  }
+  s[kOmega] = w;
+  s[kBacklash] = b;
+  s[kVelocity] = v;
+  s[kPosition] = y;
+}
+
+inline PlantOutputs SimplePlant::Outputs(const Eigen::VectorXd& state) const {
+  NF_DEMAND(state.size() == kNumStates);
+  PlantOutputs out;
+  out.y = state[kPosition];
+  out.v = state[kVelocity];
+  out.omega = state[kOmega];
+  out.p_load = 0.0;
+  return out;
+}
 
 }  // namespace nf
 
