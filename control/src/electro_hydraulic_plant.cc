@@ -37,7 +37,7 @@ Eigen::VectorXd ElectroHydraulicPlant::InitialState() const {
   return x;
 }
 
-double ElectroHydraulicPlant::AppliedForce(const X& x) const {
+inline double ElectroHydraulicPlant::AppliedForce(const X& x) const {
   const ElectroHydraulicParams& q = params_;
   double f = (x.p >= 0.0 ? a_cap_ : a_ann_) * x.p - q.gravity_load;
   if (x.y < 0.0) {
@@ -48,7 +48,7 @@ double ElectroHydraulicPlant::AppliedForce(const X& x) const {
   return f;
 }
 
-ElectroHydraulicPlant::X ElectroHydraulicPlant::Derivative(const X& x, double w_ref, bool stuck) const {
+inline ElectroHydraulicPlant::X ElectroHydraulicPlant::Derivative(const X& x, double w_ref, bool stuck) const {
   const ElectroHydraulicParams& q = params_;
   X d;
   const double e = w_ref - x.w;

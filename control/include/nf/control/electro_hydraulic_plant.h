@@ -62,8 +62,9 @@ class ElectroHydraulicPlant final : public Plant {
   struct X {
     double w, xi, tm, p, y, v;
   };
-  X Derivative(const X& x, double w_ref, bool stuck) const;
-  double AppliedForce(const X& x) const;  // A(p) p - F_g + F_stop
+  // Inlined into Step: the four RK4 stages then pass their states in registers, not through memory.
+  [[gnu::always_inline]] X Derivative(const X& x, double w_ref, bool stuck) const;
+  [[gnu::always_inline]] double AppliedForce(const X& x) const;  // A(p) p - F_g + F_stop
   void Step(double w_ref, X* x, bool* stuck) const;
 
   ElectroHydraulicParams params_;
