@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <sstream>
 
 #include "experiments/test_kinds.h"
 #include "experiments/test_util.h"
 #include "nf/core/check.h"
+#include "nf/experiments/run.h"
 
 namespace nf {
 namespace {
@@ -62,6 +64,41 @@ TEST(Compare, PlansScenarioMajorCellsWithOverrides) {
   EXPECT_EQ(cells[3].variant, "loud");
   EXPECT_EQ(cells[6].scenario, "long");
   EXPECT_THAT(cells[9].sets, ::testing::ElementsAre("duration=0.8", "noise=0.02", "extra.scale=2"));
+}
+
+// Every shipped compare config plans, and every override of its variants and scenarios names a key that
+// the scenario config (with its base chain) already has: a misspelt key would otherwise only fail when
+// that cell runs.
+TEST(Compare, ShippedConfigsPlanAndOverrideOnlyExistingKeys) {
+  const fs::path folder = fs::path(NFDRIVE_SOURCE_DIR) / "experiments" / "configs" / "compare";
+  int configs = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++configs;
+    SCOPED_TRACE(entry.path().filename().string());
+    std::vector<std::string> metrics;
+    std::string title;
+    const auto cells = PlanComparison(entry.path().string(), &metrics, &title);
+    EXPECT_FALSE(cells.empty());
+    EXPECT_FALSE(metrics.empty());
+    EXPECT_FALSE(title.empty());
+    for (const CompareCell& cell : cells) {
+      const YAML::Node scenario = ResolveConfig(cell.config, {});
+      for (const std::string& set : cell.sets) {
+        const std::string key = set.substr(0, set.find('='));
+        YAML::Node node = YAML::Clone(scenario);
+        std::stringstream path(key);
+        std::string part;
+        bool found = true;
+        while (found && std::getline(path, part, '.')) {
+          found = node.IsMap() && node[part].IsDefined();
+          if (found) node = node[part];
+        }
+        EXPECT_TRUE(found) << cell.variant << ": '" << key << "' is not a key of " << cell.config;
+      }
+    }
+  }
+  EXPECT_GE(configs, 4);
 }
 
 TEST(Compare, SummaryDoesNotDependOnJobs) {
