@@ -87,11 +87,13 @@ FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& 
     fused_alpha_ = gd->options().alpha;
     mu_offset_[0] = 0;
     for (int j = 0; j < 3; ++j) mu_offset_[j + 1] = mu_offset_[j] + initial_model_.input(j).size();
-    mu_cur_.assign(mu_offset_[3], 0.0);
-    mu_prev_.assign(mu_offset_[3], 0.0);
+    // Room for one whole 8-double vector past the end (FusedStep's outer product: loads of the last
+    // input's memberships and overlapping stores).
+    mu_cur_.assign(mu_offset_[3] + 8, 0.0);
+    mu_prev_.assign(mu_offset_[3] + 8, 0.0);
     const int n12 = initial_model_.input(1).size() * initial_model_.input(2).size();
-    outer_cur_.assign(n12, 0.0);
-    outer_prev_.assign(n12, 0.0);
+    outer_cur_.assign(n12 + 8, 0.0);
+    outer_prev_.assign(n12 + 8, 0.0);
     for (int j = 0; j < 3; ++j) {
       const Partition& p = initial_model_.input(j);
       UniformGaussian& u = uniform_[j];
@@ -141,6 +143,7 @@ namespace {
 
 typedef double Vec4 __attribute__((vector_size(4 * sizeof(double))));
 typedef std::uint64_t Vec4u __attribute__((vector_size(4 * sizeof(double))));
+typedef double Vec8 __attribute__((vector_size(8 * sizeof(double))));
 
 // y[t] = exp(x[t]) for t < 8 and |x[t]| <= 700 (the caller guarantees it), by core's vector exp in two
 // 4-lane operations (8 lanes spill without AVX-512); they replace 6 calls of std::exp per step.
@@ -193,8 +196,9 @@ bool FeedbackErrorLearningController::Memberships(const double* x, double* mu) c
       const double mk = ex[2 * j], e = ex[2 * j + 1], inv_e = 1.0 / e;
       m[kj] = mk;
       double up = mk, down = mk, s_up = 0.0, s_down = 0.0;
-      for (int i = kj + 1, s = 0; i < n; ++i, ++s) s_up += m[i] = up = up * e * u.q[s];
-      for (int i = kj - 1, s = 0; i >= 0; --i, ++s) s_down += m[i] = down = down * inv_e * u.q[s];
+      // One multiplication per set on each chain (the factors e q[s] do not depend on the chain).
+      for (int i = kj + 1, s = 0; i < n; ++i, ++s) s_up += m[i] = up = up * (e * u.q[s]);
+      for (int i = kj - 1, s = 0; i >= 0; --i, ++s) s_down += m[i] = down = down * (inv_e * u.q[s]);
       if (u.unit_height) {
         sum = mk + s_up + s_down;
       } else {
@@ -226,7 +230,47 @@ double UpdateAndContract(double* w, int n0, int n12, const double* a, const doub
   const int nv = n12 / kLanes * kLanes;
   Vec4 y_vec = {};
   double y_tail = 0.0;
-  for (int i0 = 0; i0 < n0; ++i0, w += n12) {
+  int i0 = 0;
+  // Two blocks at a time: their accumulators are independent dependency chains, interleaved (each block
+  // alone is latency-bound), and each vector of outer_prev / outer_cur loaded serves both. The sums are
+  // those of one block at a time below (bit for bit).
+  for (; i0 + 1 < n0; i0 += 2, w += 2 * n12) {
+    double* w1 = w + n12;
+    const double s0 = kUpdate ? step * a[i0] : 0.0;
+    const double s1 = kUpdate ? step * a[i0 + 1] : 0.0;
+    Vec4 acc0 = {}, acc1 = {};
+    for (int m = 0; m < nv; m += kLanes) {
+      Vec4 wv0, wv1, ov;
+      std::memcpy(&wv0, w + m, sizeof(wv0));
+      std::memcpy(&wv1, w1 + m, sizeof(wv1));
+      if (kUpdate) {
+        Vec4 pv;
+        std::memcpy(&pv, outer_prev + m, sizeof(pv));
+        wv0 = wv0 + s0 * pv;
+        wv1 = wv1 + s1 * pv;
+        std::memcpy(w + m, &wv0, sizeof(wv0));
+        std::memcpy(w1 + m, &wv1, sizeof(wv1));
+      }
+      std::memcpy(&ov, outer_cur + m, sizeof(ov));
+      acc0 += ov * wv0;
+      acc1 += ov * wv1;
+    }
+    double tail0 = 0.0, tail1 = 0.0;
+    for (int m = nv; m < n12; ++m) {
+      double wm0 = w[m], wm1 = w1[m];
+      if (kUpdate) {
+        w[m] = wm0 = wm0 + s0 * outer_prev[m];
+        w1[m] = wm1 = wm1 + s1 * outer_prev[m];
+      }
+      tail0 += outer_cur[m] * wm0;
+      tail1 += outer_cur[m] * wm1;
+    }
+    y_vec += c[i0] * acc0;
+    y_tail += c[i0] * tail0;
+    y_vec += c[i0 + 1] * acc1;
+    y_tail += c[i0 + 1] * tail1;
+  }
+  for (; i0 < n0; ++i0, w += n12) {
     const double s = kUpdate ? step * a[i0] : 0.0;
     Vec4 acc = {};
     for (int m = 0; m < nv; m += kLanes) {
@@ -264,9 +308,20 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
     const double* c1 = mu_cur_.data() + mu_offset_[1];
     const double* c2 = mu_cur_.data() + mu_offset_[2];
     double* o = outer_cur_.data();
-    for (int i1 = 0; i1 < n1; ++i1, o += n2) {
-      const double b = c1[i1];
-      for (int i2 = 0; i2 < n2; ++i2) o[i2] = b * c2[i2];
+    if (n2 <= 8) {
+      // One 8-double vector per i1 (mu_cur_ and outer_cur_ have room past their ends): each store's
+      // lanes past n2 are overwritten by the next one.
+      Vec8 cv;
+      std::memcpy(&cv, c2, sizeof(cv));
+      for (int i1 = 0; i1 < n1; ++i1, o += n2) {
+        const Vec8 ov = c1[i1] * cv;
+        std::memcpy(o, &ov, sizeof(ov));
+      }
+    } else {
+      for (int i1 = 0; i1 < n1; ++i1, o += n2) {
+        const double b = c1[i1];
+        for (int i2 = 0; i2 < n2; ++i2) o[i2] = b * c2[i2];
+      }
     }
   }
   const double* a = mu_prev_.data();

@@ -38,7 +38,8 @@ typedef double VecD __attribute__((vector_size(kLanes * sizeof(double))));
 typedef std::int64_t VecI __attribute__((vector_size(kLanes * sizeof(double))));
 typedef std::uint64_t VecU __attribute__((vector_size(kLanes * sizeof(double))));
 
-inline VecD Broadcast(double v) { return VecD{} + v; }
+// v in every lane (VecD{} + v would add 0.0 first: one more instruction, and -0 would become +0).
+inline VecD Broadcast(double v) { return VecD{v, v, v, v, v, v, v, v}; }
 
 inline VecD LoadV(const double* p) {
   VecD v;
@@ -55,6 +56,22 @@ inline VecD ExpV(VecD in) {
   const VecI underflow = in < Broadcast(-708.0);
   const VecD r = internal::VectorExp<VecD, VecU>(underflow ? Broadcast(-708.0) : in);
   return underflow ? Broadcast(0.0) : r;
+}
+
+// ExpV of kCount vectors at once, stage by stage: the independent dependency chains are interleaved in
+// the instruction stream, so that they overlap within the processor's (small) window of floating-point
+// operations; one at a time they would run almost back to back. Same values as ExpV, lane by lane.
+template <int kCount>
+inline void ExpVN(VecD* v) {
+  VecI underflow[kCount];
+#pragma GCC unroll 8
+  for (int c = 0; c < kCount; ++c) {
+    underflow[c] = v[c] < Broadcast(-708.0);
+    v[c] = underflow[c] ? Broadcast(-708.0) : v[c];
+  }
+  internal::VectorExpN<VecD, VecU, kCount>(v);
+#pragma GCC unroll 8
+  for (int c = 0; c < kCount; ++c) v[c] = underflow[c] ? Broadcast(0.0) : v[c];
 }
 
 inline void ExpNonPositive(const double* x, double* y, int count) {
@@ -182,6 +199,54 @@ inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrd
   for (int b = 0; b < kBlocks; ++b) StoreV(dst + b * kLanes, even[b] + odd[b]);
 }
 
+// ContractBlockV<kBlocks> for kPoints points at once: point p contracts src[p] (one shared array if
+// kSharedSrc: each loaded vector then serves every point) with mu[p] into dst[p]. The points' chains are
+// independent and interleaved in the instruction stream, so that they overlap; every value is computed
+// as by ContractBlockV (bit for bit).
+template <int kPoints, int kBlocks, bool kSharedSrc>
+inline void ContractBlockVP(const double* const* mu, int n, const double* const* src, std::ptrdiff_t r,
+                            double* const* dst) {
+  auto source = [&](int p) { return kSharedSrc ? src[0] : src[p]; };
+  VecD even[kPoints][kBlocks], odd[kPoints][kBlocks];
+#pragma GCC unroll 8
+  for (int p = 0; p < kPoints; ++p) {
+    const VecD a0 = Broadcast(mu[p][0]);
+#pragma GCC unroll 8
+    for (int b = 0; b < kBlocks; ++b) {
+      even[p][b] = a0 * LoadV(source(p) + b * kLanes);
+      odd[p][b] = VecD{};
+    }
+  }
+  int i = 1;
+  for (; i + 1 < n; i += 2) {
+#pragma GCC unroll 8
+    for (int p = 0; p < kPoints; ++p) {
+      const VecD a = Broadcast(mu[p][i]), c = Broadcast(mu[p][i + 1]);
+      const double* row_a = source(p) + i * r;
+      const double* row_c = row_a + r;
+#pragma GCC unroll 8
+      for (int b = 0; b < kBlocks; ++b) {
+        odd[p][b] += a * LoadV(row_a + b * kLanes);
+        even[p][b] += c * LoadV(row_c + b * kLanes);
+      }
+    }
+  }
+  if (i < n) {
+#pragma GCC unroll 8
+    for (int p = 0; p < kPoints; ++p) {
+      const VecD a = Broadcast(mu[p][i]);
+      const double* row_a = source(p) + i * r;
+#pragma GCC unroll 8
+      for (int b = 0; b < kBlocks; ++b) odd[p][b] += a * LoadV(row_a + b * kLanes);
+    }
+  }
+#pragma GCC unroll 8
+  for (int p = 0; p < kPoints; ++p) {
+#pragma GCC unroll 8
+    for (int b = 0; b < kBlocks; ++b) StoreV(dst[p] + b * kLanes, even[p][b] + odd[p][b]);
+  }
+}
+
 // The whole contraction of one axis, r outputs. If `may_overread`, src and dst may be read and written
 // up to the next multiple of kLanes past r (scratch buffers with room for it).
 inline void ContractLeadingAxis(const double* mu, int n, const double* src, int r, double* dst,
@@ -190,9 +255,51 @@ inline void ContractLeadingAxis(const double* mu, int n, const double* src, int 
   int k = 0;
   for (; k + 4 * kLanes <= end; k += 4 * kLanes) ContractBlockV<4>(mu, n, src + k, r, dst + k);
   for (; k + kLanes <= end; k += kLanes) ContractBlockV<1>(mu, n, src + k, r, dst + k);
-  for (; k + 8 <= end; k += 8) ContractBlock<8>(mu, n, src + k, r, dst + k);
+  if (k < end && end >= kLanes) {
+    // The last columns as one whole vector ending at `end`, overlapping the previous block: the
+    // overlapped columns are recomputed with the same arithmetic (same values) and stored again.
+    ContractBlockV<1>(mu, n, src + end - kLanes, r, dst + end - kLanes);
+    return;
+  }
   for (; k + 4 <= end; k += 4) ContractBlock<4>(mu, n, src + k, r, dst + k);
   for (; k < end; ++k) ContractBlock<1>(mu, n, src + k, r, dst + k);
+}
+
+// ContractLeadingAxis for kPoints points (ContractBlockVP): every column computed as there (same values).
+template <int kPoints, bool kSharedSrc>
+inline void ContractLeadingAxisP(const double* const* mu, int n, const double* const* src, int r,
+                                 double* const* dst, bool may_overread) {
+  const int end = may_overread ? Padded(r) : r;
+  if (end < kLanes) {
+    for (int p = 0; p < kPoints; ++p) {
+      ContractLeadingAxis(mu[p], n, src[kSharedSrc ? 0 : p], r, dst[p], may_overread);
+    }
+    return;
+  }
+  // Blocks of kWide vectors keep 2 kPoints kWide accumulators in registers.
+  constexpr int kWide = kPoints >= 4 ? 2 : 4;
+  const double* at_src[kPoints];
+  double* at_dst[kPoints];
+  auto shift = [&](int k) {
+    for (int p = 0; p < kPoints; ++p) {
+      at_src[p] = src[kSharedSrc ? 0 : p] + k;
+      at_dst[p] = dst[p] + k;
+    }
+  };
+  int k = 0;
+  for (; k + kWide * kLanes <= end; k += kWide * kLanes) {
+    shift(k);
+    ContractBlockVP<kPoints, kWide, kSharedSrc>(mu, n, at_src, r, at_dst);
+  }
+  for (; k + kLanes <= end; k += kLanes) {
+    shift(k);
+    ContractBlockVP<kPoints, 1, kSharedSrc>(mu, n, at_src, r, at_dst);
+  }
+  if (k < end) {
+    // As in ContractLeadingAxis: one whole vector ending at `end`, overlapping the previous block.
+    shift(end - kLanes);
+    ContractBlockVP<kPoints, 1, kSharedSrc>(mu, n, at_src, r, at_dst);
+  }
 }
 
 inline double Dot(const double* a, const double* b, int n) {
@@ -467,25 +574,35 @@ int FuzzySystem::FallbackRule(const double* x_clamped) const {
 }
 
 double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const {
-  // Every input's exponents and one vectorised exp per kLanes sets; inputs whose memberships underflow
-  // are redone rescaled (exact for the product t-norm). (A per-input recurrence from the nearest centre,
-  // one exp per input, measured slower than this on the chapter's model.)
-  double den = 1.0;
-  for (int j = 0; j < num_inputs(); ++j) {
-    const int o = set_offsets_[j];
-    const int np = set_offsets_[j + 1] - o;
-    const VecD v = Broadcast(xc[j]);
-    const double* b = gaussian_center_.data() + o;
-    const double* ic = gaussian_inv_width_.data() + o;
-    const double* lh = gaussian_log_height_.data() + o;
-    VecD sums = {};
-    for (int base = 0; base < np; base += kLanes) {
-      const VecD z = (v - LoadV(b + base)) * LoadV(ic + base);
-      const VecD e = ExpV(LoadV(lh + base) - 0.5 * z * z);
-      StoreV(mu + o + base, e);
-      sums += e;
+  // Every input's exponents and one vectorised exp per kLanes sets, for kGroup blocks of kLanes sets at
+  // a time whatever input they belong to (ExpVN). Inputs whose memberships underflow are redone rescaled
+  // (exact for the product t-norm). (A per-input recurrence from the nearest centre, one exp per input,
+  // measured slower than this on the chapter's model: its dependency chain is longer.)
+  constexpr int kGroup = 4;
+  const int m = num_inputs();
+  const int num_blocks = set_offsets_[m] / kLanes;
+  const double* b = gaussian_center_.data();
+  const double* ic = gaussian_inv_width_.data();
+  const double* lh = gaussian_log_height_.data();
+  int j = 0;  // input of the block being gathered
+  for (int start = 0; start < num_blocks; start += kGroup) {
+    const int count = std::min(kGroup, num_blocks - start);
+    VecD e[kGroup];
+    for (int c = 0; c < kGroup; ++c) {
+      const int o = (start + std::min(c, count - 1)) * kLanes;  // a short group repeats its last block
+      while (set_offsets_[j + 1] <= o) ++j;
+      const VecD z = (Broadcast(xc[j]) - LoadV(b + o)) * LoadV(ic + o);
+      e[c] = LoadV(lh + o) - 0.5 * z * z;
     }
-    double sum = HorizontalSum(sums);
+    ExpVN<kGroup>(e);
+    for (int c = 0; c < count; ++c) StoreV(mu + (start + c) * kLanes, e[c]);
+  }
+  double den = 1.0;
+  for (j = 0; j < m; ++j) {
+    const int o = set_offsets_[j];
+    VecD acc = {};
+    for (int base = o; base < set_offsets_[j + 1]; base += kLanes) acc += LoadV(mu + base);
+    double sum = HorizontalSum(acc);
     if (sum < kTinyMembership) {
       *rescaled += InputMemberships(j, xc[j], true, mu + o);
       sum = 0.0;
@@ -595,7 +712,11 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   const int num_sets = set_offsets_.back();
   constexpr int kBlock = 16;  // points per block
   const bool fast = t_norm_ == TNorm::kProduct && all_gaussian_;
-  Scratch& s = ThreadScratch(fast ? kBlock * num_sets : num_sets, contraction_size_);
+  // kGroup points' contraction buffers (two halves each) on the fast path.
+  constexpr int kGroup = 4;
+  const int half = contraction_size_ / 2;
+  Scratch& s = ThreadScratch(fast ? kBlock * num_sets : num_sets,
+                             fast ? kGroup * contraction_size_ : contraction_size_);
   if (!fast) {
     for (Eigen::Index r = 0; r < x.rows(); ++r) {
       y[r] = EvaluateKernel(x.data() + r * x.outerStride(), s.mu.data(), s.work.data(), stats);
@@ -619,10 +740,37 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
       }
       den[p] = GaussianProductMemberships(xc[p], s.mu.data() + p * num_sets, &local.rescaled_inputs);
     }
+    double num[kBlock];
+    int p = 0;
+    for (; p + kGroup <= count; p += kGroup) {
+      // kGroup points at a time: each conclusion vector loaded serves all of them (same values as
+      // ProductNumerator, bit for bit).
+      const double* mu_j[kGroup];
+      const double* src[kGroup];
+      double* dst[kGroup];
+      int which = 0;
+      for (int q = 0; q < kGroup; ++q) src[q] = conclusions_.data();
+      for (int j = 0; j < m; ++j) {
+        const int n = inputs_[j].size();
+        for (int q = 0; q < kGroup; ++q) mu_j[q] = s.mu.data() + (p + q) * num_sets + set_offsets_[j];
+        if (j == m - 1) {
+          for (int q = 0; q < kGroup; ++q) num[p + q] = Dot(mu_j[q], src[q], n);
+          break;
+        }
+        for (int q = 0; q < kGroup; ++q) dst[q] = s.work.data() + (2 * q + which) * half;
+        if (j == 0) {
+          ContractLeadingAxisP<kGroup, true>(mu_j, n, src, strides_[j], dst, /*may_overread=*/false);
+        } else {
+          ContractLeadingAxisP<kGroup, false>(mu_j, n, src, strides_[j], dst, /*may_overread=*/true);
+        }
+        for (int q = 0; q < kGroup; ++q) src[q] = dst[q];
+        which ^= 1;
+      }
+    }
+    for (; p < count; ++p) num[p] = ProductNumerator(s.mu.data() + p * num_sets, s.work.data());
     for (int p = 0; p < count; ++p) {
-      const double num = ProductNumerator(s.mu.data() + p * num_sets, s.work.data());
       if (den[p] > 0.0 && std::isfinite(den[p])) {
-        y[start + p] = num / den[p];
+        y[start + p] = num[p] / den[p];
       } else {
         y[start + p] = conclusions_[FallbackRule(xc[p])];
         ++local.empty_firing;
@@ -868,10 +1016,17 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
     scale /= sum;
     if (j == 0) continue;
     double* next = tail == halves[0] ? halves[1] : halves[0];
-    for (int a = 0; a < size; ++a) {
-      const double pa = tail[a];
-      double* out = next + a * n;
-      for (int b = 0; b < n; ++b) out[b] = pa * mu_j[b];
+    if (n <= kLanes) {
+      // One whole vector per a (the padding lanes of mu_j are finite): each store's lanes past n are
+      // overwritten by the next one, the last one's land in the buffer's spare room.
+      const VecD mu_v = LoadV(mu_j);
+      for (int a = 0; a < size; ++a) StoreV(next + a * n, Broadcast(tail[a]) * mu_v);
+    } else {
+      for (int a = 0; a < size; ++a) {
+        const double pa = tail[a];
+        double* out = next + a * n;
+        for (int b = 0; b < n; ++b) out[b] = pa * mu_j[b];
+      }
     }
     tail = next;
     size *= n;
