@@ -158,7 +158,7 @@ void Exp8(const double* x, double* y) {
 
 }  // namespace
 
-bool FeedbackErrorLearningController::Memberships(const double* x, double* mu) const {
+bool FeedbackErrorLearningController::Memberships(const double* x, double* mu, double* scale) const {
   // Uniform Gaussian grids: mu_i = h_i exp(-0.5 (z - i delta)^2), z = (x - b_0) / c, built from the
   // nearest centre k outwards with mu_{i+1} / mu_i = e q[i - k] and mu_{i-1} / mu_i = q[k - i] / e,
   // e = exp(delta dz): the 2 exp calls per input (exp(-dz^2 / 2) and e) are done together, vectorised.
@@ -185,6 +185,7 @@ bool FeedbackErrorLearningController::Memberships(const double* x, double* mu) c
   } else {
     for (int t = 0; t < 6; ++t) ex[t] = std::exp(arg[t]);
   }
+  double product = 1.0;
   for (int j = 0; j < 3; ++j) {
     const Partition& p = model_.input(j);
     const int n = p.size();
@@ -208,10 +209,10 @@ bool FeedbackErrorLearningController::Memberships(const double* x, double* mu) c
       for (int i = 0; i < n; ++i) sum += m[i] = p.sets[i].Value(xc[j]);
     }
     if (!(sum > 1e-300) || !std::isfinite(sum)) return false;
-    const double inv = 1.0 / sum;
-    for (int i = 0; i < n; ++i) m[i] *= inv;
+    product *= sum;
   }
-  return true;
+  *scale = 1.0 / product;
+  return product > 1e-300 && std::isfinite(*scale);
 }
 
 namespace {
@@ -325,6 +326,9 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
     }
   }
   const double* a = mu_prev_.data();
+  // The memberships are not normalised: the previous point's scale goes into the step, the current one's
+  // into the result (the guard's bound |step| per update holds as before: the normalised products are <= 1).
+  const double scaled_step = step * scale_prev_;
   if (update) {
     const double limit = options_.max_abs_conclusion_rpm;
     if (!std::isfinite(step)) {
@@ -337,8 +341,8 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
       // Check the candidate conclusions exactly before applying them: they are computed by the very
       // update below, into a copy, which replaces the conclusions only if every one passes.
       candidate_ = w;
-      const double y = UpdateAndContract<true>(
-          candidate_.data(), n0, n12, a, outer_prev_.data(), step, mu_cur_.data(), outer_cur_.data());
+      const double y = scale_cur_ * UpdateAndContract<true>(candidate_.data(), n0, n12, a, outer_prev_.data(),
+                                                            scaled_step, mu_cur_.data(), outer_cur_.data());
       Eigen::Index worst_rule = 0;
       double worst = 0.0;
       for (Eigen::Index l = 0; l < candidate_.size(); ++l) {
@@ -371,9 +375,10 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
   const double* c = mu_cur_.data();
   if (update) {
     ++status_.updates;  // eq. (37) with the anterior activation, fused with the inference
-    return UpdateAndContract<true>(w.data(), n0, n12, a, outer_prev_.data(), step, c, outer_cur_.data());
+    return scale_cur_ *
+           UpdateAndContract<true>(w.data(), n0, n12, a, outer_prev_.data(), scaled_step, c, outer_cur_.data());
   }
-  return UpdateAndContract<false>(w.data(), n0, n12, a, outer_prev_.data(), 0.0, c, outer_cur_.data());
+  return scale_cur_ * UpdateAndContract<false>(w.data(), n0, n12, a, outer_prev_.data(), 0.0, c, outer_cur_.data());
 }
 
 void FeedbackErrorLearningController::Trip(double t, const std::string& what, bool restore_snapshot) {
@@ -440,7 +445,7 @@ ControllerOutput FeedbackErrorLearningController::Step(const ControllerInput& in
         update = true;
       }
     }
-    const bool cur_valid = Memberships(x, mu_cur_.data());
+    const bool cur_valid = Memberships(x, mu_cur_.data(), &scale_cur_);
     if (update && !mu_prev_valid_) {
       // The previous point took the generic path: so does its update.
       snapshot_ = model_.conclusions();
@@ -460,6 +465,7 @@ ControllerOutput FeedbackErrorLearningController::Step(const ControllerInput& in
     }
     mu_prev_.swap(mu_cur_);
     outer_prev_.swap(outer_cur_);
+    std::swap(scale_prev_, scale_cur_);
     mu_prev_valid_ = cur_valid;
   } else if (status_.learning_enabled && previous && have_prev_) {
     if (options_.freeze_when_saturated && prev_saturated_) {

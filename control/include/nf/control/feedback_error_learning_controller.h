@@ -155,8 +155,10 @@ class FeedbackErrorLearningController final : public Controller {
  private:
   bool UpdateModel(const double* x, double omega_p, double t);
   void Trip(double t, const std::string& what, bool restore_snapshot = true);
-  // Normalised per-input memberships of x into mu (offsets mu_offset_); false if an input's sum underflows.
-  bool Memberships(const double* x, double* mu) const;
+  // Per-input memberships of x into mu (offsets mu_offset_), NOT normalised: *scale = 1 / prod_j sum_i mu_j,i
+  // turns their products into d_l / sum d (one division instead of one per input on the step's critical
+  // path). False if a sum underflows or the scale is not finite.
+  bool Memberships(const double* x, double* mu, double* scale) const;
   // The fused path of Step(): builds outer_cur_ from mu_cur_, applies the pending eq. (37) step `step` =
   // alpha omega_p with the previous point's basis (if `update`) and returns omega_comp at the current one.
   double FusedStep(bool update, double step, double t);
@@ -179,10 +181,11 @@ class FeedbackErrorLearningController final : public Controller {
   bool fused_ = false;
   double fused_alpha_ = 0.0;
   std::array<int, 4> mu_offset_{};  // input j's memberships at [mu_offset_[j], mu_offset_[j + 1])
-  // Per-input normalised memberships of the current / previous point (at mu_offset_), and the outer
+  // Per-input (unnormalised) memberships of the current / previous point (at mu_offset_), and the outer
   // products of the last two inputs' memberships (n1 n2 values, rule order) of the same points.
   std::vector<double> mu_cur_, mu_prev_;
   std::vector<double> outer_cur_, outer_prev_;
+  double scale_cur_ = 1.0, scale_prev_ = 1.0;  // Memberships' scale of the current / previous point
   Eigen::VectorXd candidate_;  // the conclusions after a step the guard checks exactly
   // Per input: a uniform grid of Gaussian sets (memberships by a recurrence with 2 exp calls).
   struct UniformGaussian {
