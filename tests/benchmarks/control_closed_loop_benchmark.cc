@@ -82,8 +82,9 @@ void BM_ClosedLoopElectroHydraulicNoiseFree(benchmark::State& state) {
   RunLoop(state, "electro_hydraulic", false);
 }
 void BM_ClosedLoopSimpleNoiseFree(benchmark::State& state) { RunLoop(state, "simple", false); }
-// Recording into a reused trace (RunClosedLoopInto): without the page faults of a fresh 12-column trace
-// per run, which are a large share of the simple loop's time.
+// Recording into a reused trace (RunClosedLoopInto). A fresh trace per run (above) takes its buffers from
+// the thread's trace pool (nf/control/trace.h), so the two differ little; without the pool the fresh
+// trace's page faults cost more than the simple loop itself on a virtual machine.
 void BM_ClosedLoopElectroHydraulicReusedTrace(benchmark::State& state) {
   RunLoop(state, "electro_hydraulic", true, true);
 }
@@ -148,7 +149,7 @@ int main(int argc, char** argv) {
   }
   if (f.count("simple (trace reused)")) {
     // The same loop recording into a trace reserved once (RunClosedLoopInto), as sweeps and repeated
-    // episodes run it: the fresh 12-column trace per run above also pays its page faults.
+    // episodes run it.
     const Factor reused = f.at("simple (trace reused)");
     std::printf(
         "closed loop, simple plant, trace reused: %.0fx per CPU s (%.0fx per wall s), target >= 20000x: %s\n",
