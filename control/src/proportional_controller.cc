@@ -1,7 +1,5 @@
 #include "nf/control/proportional_controller.h"
 
-#include <algorithm>
-
 #include "nf/core/check.h"
 #include "nf/core/options.h"
 
@@ -17,6 +15,5 @@ ProportionalController::ProportionalController(const ProportionalControllerConfi
   std::string error;
   NF_THROW_UNLESS(config_.IsValid(&error), "ProportionalController: invalid config: " << error);
 }
-
 
 }  // namespace nf

@@ -261,18 +261,18 @@ void Reference::Sample(double dt, long n, double* y) const {
 
 Reference::Range Reference::RangeOver(double duration, double dt) const {
   NF_DEMAND(dt > 0.0);
-  Range r{Value(0.0), Value(0.0), 0.0, 0.0};
   const long n = static_cast<long>(std::floor(duration / dt + 1e-9));
+  std::vector<double> y(n + 1);
+  Sample(dt, n + 1, y.data());
+  Range r{y[0], y[0], 0.0, 0.0};
   for (long k = 1; k <= n; ++k) {
-    const double t = k * dt;
-    const double y = Value(t);
-    if (y < r.min) {
-      r.min = y;
-      r.t_min = t;
+    if (y[k] < r.min) {
+      r.min = y[k];
+      r.t_min = k * dt;
     }
-    if (y > r.max) {
-      r.max = y;
-      r.t_max = t;
+    if (y[k] > r.max) {
+      r.max = y[k];
+      r.t_max = k * dt;
     }
   }
   return r;

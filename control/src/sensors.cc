@@ -40,5 +40,4 @@ void Sensors::Reset() {
   v_filtered_ = 0.0;
 }
 
-
 }  // namespace nf

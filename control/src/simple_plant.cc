@@ -1,6 +1,5 @@
 #include "nf/control/simple_plant.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "nf/core/check.h"
@@ -41,6 +40,5 @@ Eigen::VectorXd SimplePlant::InitialState() const {
   x[kPosition] = params_.initial_position;
   return x;
 }
-
 
 }  // namespace nf

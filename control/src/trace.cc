@@ -33,8 +33,8 @@ class ColumnPool {
     }
     if (best == free_.end()) return;
     bytes_ -= best->capacity() * sizeof(double);
-    column->swap(*best);
-    *best = std::move(free_.back());
+    column->swap(*best);  // *best now holds the column's old (too small) buffer, dropped below
+    std::swap(*best, free_.back());
     free_.pop_back();
   }
 
@@ -78,15 +78,19 @@ Trace::~Trace() {
   for (auto* c : AllColumns()) pool->Give(c);
 }
 
-void Trace::Reserve(int n) {
+void Trace::TakeFromPool(int n, bool keep_rows) {
   ColumnPool* pool = ColumnPool::ForThisThread();
+  if (pool == nullptr) return;
   for (auto* c : AllColumns()) {
-    if (pool != nullptr && c->empty() && c->capacity() < static_cast<std::size_t>(n)) {
-      pool->Take(n, c);
-      c->clear();
-    }
-    c->reserve(n);
+    if (!c->empty() || c->capacity() >= static_cast<std::size_t>(n)) continue;
+    pool->Take(n, c);
+    if (!keep_rows) c->clear();
   }
+}
+
+void Trace::Reserve(int n) {
+  TakeFromPool(n, /*keep_rows=*/false);
+  for (auto* c : AllColumns()) c->reserve(n);
 }
 
 void Trace::Resize(int n) {
@@ -95,11 +99,8 @@ void Trace::Resize(int n) {
 }
 
 void Trace::ResizeForOverwrite(int n) {
-  ColumnPool* pool = ColumnPool::ForThisThread();
-  for (auto* c : AllColumns()) {
-    if (pool != nullptr && c->empty() && c->capacity() < static_cast<std::size_t>(n)) pool->Take(n, c);
-    c->resize(n);  // zeroes only rows past the recycled buffer's old size
-  }
+  TakeFromPool(n, /*keep_rows=*/true);
+  for (auto* c : AllColumns()) c->resize(n);  // zeroes only rows past the recycled buffer's old size
 }
 
 void Trace::Clear() {

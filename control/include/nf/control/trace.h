@@ -62,6 +62,9 @@ struct Trace {
  private:
   // Every column: the nine of Columns() in their order, then the three sensor columns.
   std::array<std::vector<double>*, 12> AllColumns();
+  // Each empty column with capacity < n takes a buffer from this thread's pool; with keep_rows it keeps
+  // the buffer's old rows (for ResizeForOverwrite), otherwise it is emptied.
+  void TakeFromPool(int n, bool keep_rows);
 };
 
 }  // namespace nf
