@@ -219,8 +219,58 @@ namespace {
 
 // 4 doubles per operation (GCC/Clang vector extensions: one AVX2 register; 8 lanes would leave a tail
 // of 5 in every block of 7 x 11 = 77 and spill to the stack without AVX-512). Loads and stores go through
-// memcpy (unaligned, no aliasing issues); no function takes or returns a vector.
+// memcpy (unaligned, no aliasing issues); no function takes or returns a vector by value.
 constexpr int kLanes = 4;
+
+// kBlocks consecutive blocks i0 .. i0 + kBlocks - 1 of UpdateAndContract below, adding each block's
+// c[i0] sum_m outer_cur[m] w[i0, m] to *y_vec (its whole vectors) and *y_tail (its last n12 % kLanes
+// columns), block after block. Several blocks at once: their accumulators are independent dependency
+// chains, interleaved (each block alone is latency-bound), and each outer_prev / outer_cur vector loaded
+// serves all of them; every block's sums are those it would get alone (bit for bit).
+template <bool kUpdate, int kBlocks>
+inline void UpdateAndContractBlocks(double* w, int n12, const double* a, const double* outer_prev, double step,
+                                    const double* c, const double* outer_cur, Vec4* y_vec, double* y_tail) {
+  const int nv = n12 / kLanes * kLanes;
+  double s[kBlocks];
+  Vec4 acc[kBlocks];
+  double tail[kBlocks];
+#pragma GCC unroll 4
+  for (int b = 0; b < kBlocks; ++b) {
+    s[b] = kUpdate ? step * a[b] : 0.0;
+    acc[b] = Vec4{};
+    tail[b] = 0.0;
+  }
+  for (int m = 0; m < nv; m += kLanes) {
+    Vec4 pv, ov;
+    if (kUpdate) std::memcpy(&pv, outer_prev + m, sizeof(pv));
+    std::memcpy(&ov, outer_cur + m, sizeof(ov));
+#pragma GCC unroll 4
+    for (int b = 0; b < kBlocks; ++b) {
+      double* wb = w + b * n12 + m;
+      Vec4 wv;
+      std::memcpy(&wv, wb, sizeof(wv));
+      if (kUpdate) {
+        wv = wv + s[b] * pv;
+        std::memcpy(wb, &wv, sizeof(wv));
+      }
+      acc[b] += ov * wv;
+    }
+  }
+  for (int m = nv; m < n12; ++m) {
+#pragma GCC unroll 4
+    for (int b = 0; b < kBlocks; ++b) {
+      double* wb = w + b * n12 + m;
+      double wm = *wb;
+      if (kUpdate) *wb = wm = wm + s[b] * outer_prev[m];
+      tail[b] += outer_cur[m] * wm;
+    }
+  }
+#pragma GCC unroll 4
+  for (int b = 0; b < kBlocks; ++b) {
+    *y_vec += c[b] * acc[b];
+    *y_tail += c[b] * tail[b];
+  }
+}
 
 // The rank-1 update and contraction of the header comment over the conclusion tensor w (n0 blocks of
 // n12): if kUpdate, w[i0, m] += (step a[i0]) outer_prev[m]; returns sum_i0 c[i0] sum_m outer_cur[m] w[i0, m]
@@ -228,72 +278,16 @@ constexpr int kLanes = 4;
 template <bool kUpdate>
 double UpdateAndContract(double* w, int n0, int n12, const double* a, const double* outer_prev, double step,
                          const double* c, const double* outer_cur) {
-  const int nv = n12 / kLanes * kLanes;
   Vec4 y_vec = {};
   double y_tail = 0.0;
   int i0 = 0;
-  // Two blocks at a time: their accumulators are independent dependency chains, interleaved (each block
-  // alone is latency-bound), and each vector of outer_prev / outer_cur loaded serves both. The sums are
-  // those of one block at a time below (bit for bit).
-  for (; i0 + 1 < n0; i0 += 2, w += 2 * n12) {
-    double* w1 = w + n12;
-    const double s0 = kUpdate ? step * a[i0] : 0.0;
-    const double s1 = kUpdate ? step * a[i0 + 1] : 0.0;
-    Vec4 acc0 = {}, acc1 = {};
-    for (int m = 0; m < nv; m += kLanes) {
-      Vec4 wv0, wv1, ov;
-      std::memcpy(&wv0, w + m, sizeof(wv0));
-      std::memcpy(&wv1, w1 + m, sizeof(wv1));
-      if (kUpdate) {
-        Vec4 pv;
-        std::memcpy(&pv, outer_prev + m, sizeof(pv));
-        wv0 = wv0 + s0 * pv;
-        wv1 = wv1 + s1 * pv;
-        std::memcpy(w + m, &wv0, sizeof(wv0));
-        std::memcpy(w1 + m, &wv1, sizeof(wv1));
-      }
-      std::memcpy(&ov, outer_cur + m, sizeof(ov));
-      acc0 += ov * wv0;
-      acc1 += ov * wv1;
-    }
-    double tail0 = 0.0, tail1 = 0.0;
-    for (int m = nv; m < n12; ++m) {
-      double wm0 = w[m], wm1 = w1[m];
-      if (kUpdate) {
-        w[m] = wm0 = wm0 + s0 * outer_prev[m];
-        w1[m] = wm1 = wm1 + s1 * outer_prev[m];
-      }
-      tail0 += outer_cur[m] * wm0;
-      tail1 += outer_cur[m] * wm1;
-    }
-    y_vec += c[i0] * acc0;
-    y_tail += c[i0] * tail0;
-    y_vec += c[i0 + 1] * acc1;
-    y_tail += c[i0 + 1] * tail1;
+  for (; i0 + 1 < n0; i0 += 2) {
+    UpdateAndContractBlocks<kUpdate, 2>(
+        w + i0 * n12, n12, a + i0, outer_prev, step, c + i0, outer_cur, &y_vec, &y_tail);
   }
-  for (; i0 < n0; ++i0, w += n12) {
-    const double s = kUpdate ? step * a[i0] : 0.0;
-    Vec4 acc = {};
-    for (int m = 0; m < nv; m += kLanes) {
-      Vec4 wv, ov;
-      std::memcpy(&wv, w + m, sizeof(wv));
-      if (kUpdate) {
-        Vec4 pv;
-        std::memcpy(&pv, outer_prev + m, sizeof(pv));
-        wv = wv + s * pv;
-        std::memcpy(w + m, &wv, sizeof(wv));
-      }
-      std::memcpy(&ov, outer_cur + m, sizeof(ov));
-      acc += ov * wv;
-    }
-    double tail = 0.0;
-    for (int m = nv; m < n12; ++m) {
-      double wm = w[m];
-      if (kUpdate) w[m] = wm = wm + s * outer_prev[m];
-      tail += outer_cur[m] * wm;
-    }
-    y_vec += c[i0] * acc;
-    y_tail += c[i0] * tail;
+  if (i0 < n0) {
+    UpdateAndContractBlocks<kUpdate, 1>(
+        w + i0 * n12, n12, a + i0, outer_prev, step, c + i0, outer_cur, &y_vec, &y_tail);
   }
   return ((y_vec[0] + y_vec[2]) + (y_vec[1] + y_vec[3])) + y_tail;
 }
