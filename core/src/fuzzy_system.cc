@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <set>
+#include <type_traits>
 
 #include "nf/core/check.h"
 #include "nf/core/vector_exp.h"
@@ -25,10 +26,14 @@ constexpr double kTinyHalfSquare = 690.77552789821368;
 // The uniform-grid recurrence multiplies by exp(+-s delta); beyond this the factor could overflow (inf * 0 =
 // NaN), so the per-set log-domain path is used instead.
 constexpr double kMaxRecurrenceExponent = 600.0;
+// Base-2 exponents of memberships are clamped from below here (2^-2100 = 0 in double; Exp2N8's range).
+constexpr double kMinExponent2 = -2100.0;
 
 // Sets of one input are stored from a multiple of kLanes in flat membership arrays, so that whole
 // vectors can be computed past the last set (the padding lanes are scratch).
 constexpr int kLanes = 8;
+// Most vectors of scratch EvaluateBatch's lane-wise contraction may use (8 MiB).
+constexpr std::int64_t kMaxLaneWork = 1 << 17;
 constexpr bool kUseVectorExp = true;
 inline int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
 
@@ -56,22 +61,6 @@ inline VecD ExpV(VecD in) {
   const VecI underflow = in < Broadcast(-708.0);
   const VecD r = internal::VectorExp<VecD, VecU>(underflow ? Broadcast(-708.0) : in);
   return underflow ? Broadcast(0.0) : r;
-}
-
-// ExpV of kCount vectors at once, stage by stage: the independent dependency chains are interleaved in
-// the instruction stream, so that they overlap within the processor's (small) window of floating-point
-// operations; one at a time they would run almost back to back. Same values as ExpV, lane by lane.
-template <int kCount>
-inline void ExpVN(VecD* v) {
-  VecI underflow[kCount];
-#pragma GCC unroll 8
-  for (int c = 0; c < kCount; ++c) {
-    underflow[c] = v[c] < Broadcast(-708.0);
-    v[c] = underflow[c] ? Broadcast(-708.0) : v[c];
-  }
-  internal::VectorExpN<VecD, VecU, kCount>(v);
-#pragma GCC unroll 8
-  for (int c = 0; c < kCount; ++c) v[c] = underflow[c] ? Broadcast(0.0) : v[c];
 }
 
 inline void ExpNonPositive(const double* x, double* y, int count) {
@@ -137,7 +126,7 @@ void ExpandGrid(TNorm t_norm, const double* mu, const int* offsets, const int* s
 // dst[k] = sum_i mu[i] src[i * r + k] for kWidth consecutive k: one block of the (n x r) row-major
 // matrix src contracted with mu along its leading axis. The block stays in registers while the n rows
 // stream through; even and odd rows go to separate accumulators to halve the dependency chains.
-template <int kWidth>
+template <int kWidth, int kMuStride = 1>
 inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdiff_t r, double* dst) {
   double even[kWidth], odd[kWidth];
 #pragma GCC unroll 32
@@ -147,7 +136,7 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
   }
   int i = 1;
   for (; i + 1 < n; i += 2) {
-    const double a = mu[i], b = mu[i + 1];
+    const double a = mu[i * kMuStride], b = mu[(i + 1) * kMuStride];
     const double* row_a = src + i * r;
     const double* row_b = row_a + r;
 #pragma GCC unroll 32
@@ -157,7 +146,7 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
     }
   }
   if (i < n) {
-    const double a = mu[i];
+    const double a = mu[i * kMuStride];
     const double* row_a = src + i * r;
 #pragma GCC unroll 32
     for (int t = 0; t < kWidth; ++t) odd[t] = std::fma(a, row_a[t], odd[t]);
@@ -169,7 +158,7 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
 // dst[k] = sum_i mu[i] src[i * r + k] for kBlocks * kLanes consecutive k, in kLanes-wide accumulators;
 // even and odd rows go to separate accumulators to halve the dependency chains (evaluation of one point
 // is latency-bound).
-template <int kBlocks>
+template <int kBlocks, int kMuStride = 1>
 inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrdiff_t r, double* dst) {
   VecD even[kBlocks], odd[kBlocks];
   const VecD a0 = Broadcast(mu[0]);
@@ -180,7 +169,7 @@ inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrd
   }
   int i = 1;
   for (; i + 1 < n; i += 2) {
-    const VecD a = Broadcast(mu[i]), c = Broadcast(mu[i + 1]);
+    const VecD a = Broadcast(mu[i * kMuStride]), c = Broadcast(mu[(i + 1) * kMuStride]);
     const double* row_a = src + i * r;
     const double* row_c = row_a + r;
 #pragma GCC unroll 8
@@ -190,7 +179,7 @@ inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrd
     }
   }
   if (i < n) {
-    const VecD a = Broadcast(mu[i]);
+    const VecD a = Broadcast(mu[i * kMuStride]);
     const double* row_a = src + i * r;
 #pragma GCC unroll 8
     for (int b = 0; b < kBlocks; ++b) odd[b] += a * LoadV(row_a + b * kLanes);
@@ -199,119 +188,106 @@ inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrd
   for (int b = 0; b < kBlocks; ++b) StoreV(dst + b * kLanes, even[b] + odd[b]);
 }
 
-// ContractBlockV<kBlocks> for kPoints points at once: point p contracts src[p] (one shared array if
-// kSharedSrc: each loaded vector then serves every point) with mu[p] into dst[p]. The points' chains are
-// independent and interleaved in the instruction stream, so that they overlap; every value is computed
-// as by ContractBlockV (bit for bit).
-template <int kPoints, int kBlocks, bool kSharedSrc>
-inline void ContractBlockVP(const double* const* mu, int n, const double* const* src, std::ptrdiff_t r,
-                            double* const* dst) {
-  auto source = [&](int p) { return kSharedSrc ? src[0] : src[p]; };
-  VecD even[kPoints][kBlocks], odd[kPoints][kBlocks];
-#pragma GCC unroll 8
-  for (int p = 0; p < kPoints; ++p) {
-    const VecD a0 = Broadcast(mu[p][0]);
-#pragma GCC unroll 8
-    for (int b = 0; b < kBlocks; ++b) {
-      even[p][b] = a0 * LoadV(source(p) + b * kLanes);
-      odd[p][b] = VecD{};
-    }
-  }
-  int i = 1;
-  for (; i + 1 < n; i += 2) {
-#pragma GCC unroll 8
-    for (int p = 0; p < kPoints; ++p) {
-      const VecD a = Broadcast(mu[p][i]), c = Broadcast(mu[p][i + 1]);
-      const double* row_a = source(p) + i * r;
-      const double* row_c = row_a + r;
-#pragma GCC unroll 8
-      for (int b = 0; b < kBlocks; ++b) {
-        odd[p][b] += a * LoadV(row_a + b * kLanes);
-        even[p][b] += c * LoadV(row_c + b * kLanes);
-      }
-    }
-  }
-  if (i < n) {
-#pragma GCC unroll 8
-    for (int p = 0; p < kPoints; ++p) {
-      const VecD a = Broadcast(mu[p][i]);
-      const double* row_a = source(p) + i * r;
-#pragma GCC unroll 8
-      for (int b = 0; b < kBlocks; ++b) odd[p][b] += a * LoadV(row_a + b * kLanes);
-    }
-  }
-#pragma GCC unroll 8
-  for (int p = 0; p < kPoints; ++p) {
-#pragma GCC unroll 8
-    for (int b = 0; b < kBlocks; ++b) StoreV(dst[p] + b * kLanes, even[p][b] + odd[p][b]);
-  }
-}
-
-// The whole contraction of one axis, r outputs. If `may_overread`, src and dst may be read and written
+// The whole contraction of one axis, r outputs (set i at mu[i * kMuStride]). If `may_overread`, src and dst may be read and written
 // up to the next multiple of kLanes past r (scratch buffers with room for it).
+template <int kMuStride = 1>
 inline void ContractLeadingAxis(const double* mu, int n, const double* src, int r, double* dst,
                                 bool may_overread) {
   const int end = may_overread ? Padded(r) : r;
   int k = 0;
-  for (; k + 4 * kLanes <= end; k += 4 * kLanes) ContractBlockV<4>(mu, n, src + k, r, dst + k);
-  for (; k + kLanes <= end; k += kLanes) ContractBlockV<1>(mu, n, src + k, r, dst + k);
+  for (; k + 4 * kLanes <= end; k += 4 * kLanes) ContractBlockV<4, kMuStride>(mu, n, src + k, r, dst + k);
+  for (; k + kLanes <= end; k += kLanes) ContractBlockV<1, kMuStride>(mu, n, src + k, r, dst + k);
   if (k < end && end >= kLanes) {
     // The last columns as one whole vector ending at `end`, overlapping the previous block: the
     // overlapped columns are recomputed with the same arithmetic (same values) and stored again.
-    ContractBlockV<1>(mu, n, src + end - kLanes, r, dst + end - kLanes);
+    ContractBlockV<1, kMuStride>(mu, n, src + end - kLanes, r, dst + end - kLanes);
     return;
   }
-  for (; k + 4 <= end; k += 4) ContractBlock<4>(mu, n, src + k, r, dst + k);
-  for (; k < end; ++k) ContractBlock<1>(mu, n, src + k, r, dst + k);
+  for (; k + 4 <= end; k += 4) ContractBlock<4, kMuStride>(mu, n, src + k, r, dst + k);
+  for (; k < end; ++k) ContractBlock<1, kMuStride>(mu, n, src + k, r, dst + k);
 }
 
-// ContractLeadingAxis for kPoints points (ContractBlockVP): every column computed as there (same values).
-template <int kPoints, bool kSharedSrc>
-inline void ContractLeadingAxisP(const double* const* mu, int n, const double* const* src, int r,
-                                 double* const* dst, bool may_overread) {
-  const int end = may_overread ? Padded(r) : r;
-  if (end < kLanes) {
-    for (int p = 0; p < kPoints; ++p) {
-      ContractLeadingAxis(mu[p], n, src[kSharedSrc ? 0 : p], r, dst[p], may_overread);
-    }
-    return;
-  }
-  // Blocks of kWide vectors keep 2 kPoints kWide accumulators in registers.
-  constexpr int kWide = kPoints >= 4 ? 2 : 4;
-  const double* at_src[kPoints];
-  double* at_dst[kPoints];
-  auto shift = [&](int k) {
-    for (int p = 0; p < kPoints; ++p) {
-      at_src[p] = src[kSharedSrc ? 0 : p] + k;
-      at_dst[p] = dst[p] + k;
-    }
+// ProductNumerator for kLanes points at once, one point per lane: set i of input j of the points at
+// mu[(offsets[j] + i) * kMuStride] (a vector of kLanes), `work` with room for 2 strides[0] vectors. Per
+// lane the same operations in the same order as ProductNumerator (ContractLeadingAxis: even and odd
+// sets in two chains; the last input: Dot's four chains), so every lane's value is its bit for bit.
+// Columns go 4 at a time (independent chains interleaved); the conclusions are broadcast.
+template <int kMuStride>
+VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offsets, const double* w,
+                    const double* mu, VecD* work) {
+  auto mu_v = [&](int j, int i) { return LoadV(mu + (offsets[j] + i) * kMuStride); };
+  // One level: dst[c] = sum_i mu_j[i] src(i * r + c) for c < r, src(k) a vector.
+  auto level = [&](int j, int r, auto src, VecD* dst) {
+    const int n = sizes[j];
+    int c = 0;
+    auto columns = [&](auto width_tag) {
+      constexpr int kWidth = decltype(width_tag)::value;
+      VecD even[kWidth], odd[kWidth];
+      const VecD a0 = mu_v(j, 0);
+#pragma GCC unroll 4
+      for (int t = 0; t < kWidth; ++t) {
+        even[t] = a0 * src(c + t);
+        odd[t] = VecD{};
+      }
+      int i = 1;
+      for (; i + 1 < n; i += 2) {
+        const VecD a = mu_v(j, i), b = mu_v(j, i + 1);
+#pragma GCC unroll 4
+        for (int t = 0; t < kWidth; ++t) {
+          odd[t] += a * src(i * r + c + t);
+          even[t] += b * src((i + 1) * r + c + t);
+        }
+      }
+      if (i < n) {
+        const VecD a = mu_v(j, i);
+#pragma GCC unroll 4
+        for (int t = 0; t < kWidth; ++t) odd[t] += a * src(i * r + c + t);
+      }
+#pragma GCC unroll 4
+      for (int t = 0; t < kWidth; ++t) dst[c + t] = even[t] + odd[t];
+    };
+    for (; c + 4 <= r; c += 4) columns(std::integral_constant<int, 4>{});
+    for (; c < r; ++c) columns(std::integral_constant<int, 1>{});
   };
-  int k = 0;
-  for (; k + kWide * kLanes <= end; k += kWide * kLanes) {
-    shift(k);
-    ContractBlockVP<kPoints, kWide, kSharedSrc>(mu, n, at_src, r, at_dst);
+  auto last = [&](auto src) {  // Dot over the last input
+    const int j = m - 1, n = sizes[j];
+    VecD s0 = {}, s1 = {}, s2 = {}, s3 = {};
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+      s0 += mu_v(j, i) * src(i);
+      s1 += mu_v(j, i + 1) * src(i + 1);
+      s2 += mu_v(j, i + 2) * src(i + 2);
+      s3 += mu_v(j, i + 3) * src(i + 3);
+    }
+    for (; i < n; ++i) s0 += mu_v(j, i) * src(i);
+    return (s0 + s1) + (s2 + s3);
+  };
+  auto conclusion = [w](int k) { return Broadcast(w[k]); };
+  if (m == 1) return last(conclusion);
+  VecD* bufs[2] = {work, work + strides[0]};
+  level(0, strides[0], conclusion, bufs[0]);
+  int which = 0;
+  for (int j = 1; j < m - 1; ++j) {
+    const VecD* src = bufs[which];
+    level(j, strides[j], [src](int k) { return src[k]; }, bufs[which ^ 1]);
+    which ^= 1;
   }
-  for (; k + kLanes <= end; k += kLanes) {
-    shift(k);
-    ContractBlockVP<kPoints, 1, kSharedSrc>(mu, n, at_src, r, at_dst);
-  }
-  if (k < end) {
-    // As in ContractLeadingAxis: one whole vector ending at `end`, overlapping the previous block.
-    shift(end - kLanes);
-    ContractBlockVP<kPoints, 1, kSharedSrc>(mu, n, at_src, r, at_dst);
-  }
+  const VecD* src = bufs[which];
+  return last([src](int k) { return src[k]; });
 }
 
+// sum_i a[i * kStride] b[i].
+template <int kStride = 1>
 inline double Dot(const double* a, const double* b, int n) {
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
   int i = 0;
   for (; i + 4 <= n; i += 4) {
-    s0 = std::fma(a[i], b[i], s0);
-    s1 = std::fma(a[i + 1], b[i + 1], s1);
-    s2 = std::fma(a[i + 2], b[i + 2], s2);
-    s3 = std::fma(a[i + 3], b[i + 3], s3);
+    s0 = std::fma(a[i * kStride], b[i], s0);
+    s1 = std::fma(a[(i + 1) * kStride], b[i + 1], s1);
+    s2 = std::fma(a[(i + 2) * kStride], b[i + 2], s2);
+    s3 = std::fma(a[(i + 3) * kStride], b[i + 3], s3);
   }
-  for (; i < n; ++i) s0 = std::fma(a[i], b[i], s0);
+  for (; i < n; ++i) s0 = std::fma(a[i * kStride], b[i], s0);
   return (s0 + s1) + (s2 + s3);
 }
 
@@ -408,6 +384,9 @@ void FuzzySystem::RebuildCache() {
   gaussian_center_.assign(set_offsets_.back(), 0.0);
   gaussian_inv_width_.assign(set_offsets_.back(), 0.0);
   gaussian_log_height_.assign(set_offsets_.back(), 0.0);
+  gaussian_inv_width2_.assign(set_offsets_.back(), 0.0);
+  gaussian_log2_height_.assign(set_offsets_.back(), kMinExponent2);
+  const double half_log2e_root = std::sqrt(0.5 / std::log(2.0));  // (s z)^2 = log2(e) z^2 / 2
   for (int j = 0; j < m; ++j) {
     const Partition& p = inputs_[j];
     gaussian_input_[j] = std::all_of(p.sets.begin(), p.sets.end(), [](const MembershipFunction& f) {
@@ -418,6 +397,8 @@ void FuzzySystem::RebuildCache() {
       gaussian_center_[set_offsets_[j] + i] = p.sets[i].center;
       gaussian_inv_width_[set_offsets_[j] + i] = 1.0 / p.sets[i].width;
       gaussian_log_height_[set_offsets_[j] + i] = std::log(p.sets[i].height);
+      gaussian_inv_width2_[set_offsets_[j] + i] = half_log2e_root / p.sets[i].width;
+      gaussian_log2_height_[set_offsets_[j] + i] = std::log2(p.sets[i].height);
     }
     // Padding lanes: exp(-1e300) = 0, so they add nothing to sums.
     for (int i = p.size(); i < set_offsets_[j + 1] - set_offsets_[j]; ++i) {
@@ -574,16 +555,17 @@ int FuzzySystem::FallbackRule(const double* x_clamped) const {
 }
 
 double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const {
-  // Every input's exponents and one vectorised exp per kLanes sets, for kGroup blocks of kLanes sets at
-  // a time whatever input they belong to (ExpVN). Inputs whose memberships underflow are redone rescaled
-  // (exact for the product t-norm). (A per-input recurrence from the nearest centre, one exp per input,
-  // measured slower than this on the chapter's model: its dependency chain is longer.)
+  // Every input's exponents in base 2, t = log2(h) - (s (x - b))^2 with s = sqrt(log2(e) / 2) / c, and one
+  // vectorised 2^t per kLanes sets, for kGroup blocks of kLanes sets at a time whatever input they belong
+  // to (Exp2N8). Inputs whose memberships underflow are redone rescaled (exact for the product t-norm).
+  // (A per-input recurrence from the nearest centre, one exp per input, measured slower than this on the
+  // chapter's model: its dependency chain is longer.)
   constexpr int kGroup = 4;
   const int m = num_inputs();
   const int num_blocks = set_offsets_[m] / kLanes;
   const double* b = gaussian_center_.data();
-  const double* ic = gaussian_inv_width_.data();
-  const double* lh = gaussian_log_height_.data();
+  const double* s2 = gaussian_inv_width2_.data();
+  const double* lh2 = gaussian_log2_height_.data();
   int j = 0;  // input of the block being gathered
   for (int start = 0; start < num_blocks; start += kGroup) {
     const int count = std::min(kGroup, num_blocks - start);
@@ -591,10 +573,11 @@ double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std
     for (int c = 0; c < kGroup; ++c) {
       const int o = (start + std::min(c, count - 1)) * kLanes;  // a short group repeats its last block
       while (set_offsets_[j + 1] <= o) ++j;
-      const VecD z = (Broadcast(xc[j]) - LoadV(b + o)) * LoadV(ic + o);
-      e[c] = LoadV(lh + o) - 0.5 * z * z;
+      const VecD z = (Broadcast(xc[j]) - LoadV(b + o)) * LoadV(s2 + o);
+      const VecD t = LoadV(lh2 + o) - z * z;
+      e[c] = t < Broadcast(kMinExponent2) ? Broadcast(kMinExponent2) : t;
     }
-    ExpVN<kGroup>(e);
+    internal::Exp2N8<VecD, VecU, kGroup>(e);
     for (int c = 0; c < count; ++c) StoreV(mu + (start + c) * kLanes, e[c]);
   }
   double den = 1.0;
@@ -710,64 +693,115 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   NF_DEMAND(y.size() == x.rows());
   const int m = num_inputs();
   const int num_sets = set_offsets_.back();
-  constexpr int kBlock = 16;  // points per block
+  constexpr int kBlock = 16;  // points per block, two vectors of kLanes points
   const bool fast = t_norm_ == TNorm::kProduct && all_gaussian_;
-  // kGroup points' contraction buffers (two halves each) on the fast path.
-  constexpr int kGroup = 4;
-  const int half = contraction_size_ / 2;
-  Scratch& s = ThreadScratch(fast ? kBlock * num_sets : num_sets,
-                             fast ? kGroup * contraction_size_ : contraction_size_);
+  Scratch& s = ThreadScratch(fast ? kBlock * num_sets + num_sets : num_sets, contraction_size_);
   if (!fast) {
     for (Eigen::Index r = 0; r < x.rows(); ++r) {
       y[r] = EvaluateKernel(x.data() + r * x.outerStride(), s.mu.data(), s.work.data(), stats);
     }
     return;
   }
-  // Same arithmetic as EvaluateKernel (so the results are identical), in two phases per block: every
-  // point's memberships, then every point's contraction. Each phase is a run of independent,
-  // latency-bound pieces that the processor overlaps.
+  // Same values as EvaluateKernel, bit for bit, in two phases per block:
+  //  1. memberships with one point per lane (kLanes points per vector operation, set after set, with
+  //     the same arithmetic per lane as GaussianProductMemberships), stored point-interleaved: set k of
+  //     point p at mu[k * kBlock + p]; per-input sums in the same order as there;
+  //  2. the contractions, kLanes points at a time, one point per lane (NumeratorLanes), unless the
+  //     rules are so many that its buffers (2 x rules / n_1 vectors) would not fit in kMaxLaneWork:
+  //     then one point at a time (ProductNumerator).
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
+  const bool lanes = 2 * static_cast<std::int64_t>(strides_[0]) <= kMaxLaneWork;
+  thread_local std::vector<VecD, internal::CacheAlignedAllocator<VecD>> lane_buffer;
+  if (lanes && lane_buffer.size() < 2 * static_cast<std::size_t>(strides_[0])) lane_buffer.resize(2 * strides_[0]);
+  VecD* lane_work = lane_buffer.data();
+  int sizes[kMaxInputs];
+  for (int j = 0; j < m; ++j) sizes[j] = inputs_[j].size();
+  // The sets without padding: their row in the flat membership arrays and their input.
+  std::vector<int> set_row, set_input;
+  for (int j = 0; j < m; ++j) {
+    for (int i = 0; i < sizes[j]; ++i) {
+      set_row.push_back(set_offsets_[j] + i);
+      set_input.push_back(j);
+    }
+  }
+  const int num_real_sets = static_cast<int>(set_row.size());
+  double* mu = s.mu.data();
+  double* single_mu = mu + kBlock * num_sets;  // one point's memberships (rescaled inputs, leftovers)
+  const double* b = gaussian_center_.data();
+  const double* s2 = gaussian_inv_width2_.data();
+  const double* lh2 = gaussian_log2_height_.data();
   EvaluationStats local;
-  double den[kBlock];
+  alignas(64) double den[kBlock];
   double xc[kBlock][kMaxInputs];
   for (Eigen::Index start = 0; start < x.rows(); start += kBlock) {
     const int count = static_cast<int>(std::min<Eigen::Index>(kBlock, x.rows() - start));
-    for (int p = 0; p < count; ++p) {
-      const double* x_in = x.data() + (start + p) * x.outerStride();
+    for (int p = 0; p < kBlock; ++p) {  // lanes past count repeat the last point (computed, unused)
+      const double* x_in = x.data() + (start + std::min(p, count - 1)) * x.outerStride();
       for (int j = 0; j < m; ++j) {
         xc[p][j] = std::clamp(x_in[j], inputs_[j].lo, inputs_[j].hi);
-        local.clamped_inputs += xc[p][j] != x_in[j];
+        if (p < count) local.clamped_inputs += xc[p][j] != x_in[j];
       }
-      den[p] = GaussianProductMemberships(xc[p], s.mu.data() + p * num_sets, &local.rescaled_inputs);
     }
-    double num[kBlock];
-    int p = 0;
-    for (; p + kGroup <= count; p += kGroup) {
-      // kGroup points at a time: each conclusion vector loaded serves all of them (same values as
-      // ProductNumerator, bit for bit).
-      const double* mu_j[kGroup];
-      const double* src[kGroup];
-      double* dst[kGroup];
-      int which = 0;
-      for (int q = 0; q < kGroup; ++q) src[q] = conclusions_.data();
+    for (int g = 0; g < kBlock; g += kLanes) {
+      VecD xv[kMaxInputs];
       for (int j = 0; j < m; ++j) {
-        const int n = inputs_[j].size();
-        for (int q = 0; q < kGroup; ++q) mu_j[q] = s.mu.data() + (p + q) * num_sets + set_offsets_[j];
-        if (j == m - 1) {
-          for (int q = 0; q < kGroup; ++q) num[p + q] = Dot(mu_j[q], src[q], n);
-          break;
+        for (int t = 0; t < kLanes; ++t) xv[j][t] = xc[g + t][j];
+      }
+      // Every set of every input, kLanes sets at a time (the last group of sets smaller).
+      for (int k0 = 0; k0 < num_real_sets; k0 += kLanes) {
+        const int sets = std::min(kLanes, num_real_sets - k0);
+        VecD e[kLanes];
+        for (int c = 0; c < kLanes; ++c) {
+          const int k = set_row[k0 + std::min(c, sets - 1)];  // a short group repeats its last set
+          const VecD z = (xv[set_input[k0 + std::min(c, sets - 1)]] - Broadcast(b[k])) * Broadcast(s2[k]);
+          const VecD t = Broadcast(lh2[k]) - z * z;
+          e[c] = t < Broadcast(kMinExponent2) ? Broadcast(kMinExponent2) : t;
         }
-        for (int q = 0; q < kGroup; ++q) dst[q] = s.work.data() + (2 * q + which) * half;
-        if (j == 0) {
-          ContractLeadingAxisP<kGroup, true>(mu_j, n, src, strides_[j], dst, /*may_overread=*/false);
+        if (sets > 4) {
+          internal::Exp2N8<VecD, VecU, 8>(e);
+        } else if (sets > 2) {
+          internal::Exp2N8<VecD, VecU, 4>(e);
         } else {
-          ContractLeadingAxisP<kGroup, false>(mu_j, n, src, strides_[j], dst, /*may_overread=*/true);
+          internal::Exp2N8<VecD, VecU, 2>(e);
         }
-        for (int q = 0; q < kGroup; ++q) src[q] = dst[q];
-        which ^= 1;
+        for (int c = 0; c < sets; ++c) StoreV(mu + set_row[k0 + c] * kBlock + g, e[c]);
+      }
+      VecD block_den = Broadcast(1.0);
+      VecI tiny = {};
+      for (int j = 0; j < m; ++j) {
+        const int o = set_offsets_[j], n = inputs_[j].size();
+        // GaussianProductMemberships' order: lane t of the set vectors summed over blocks, then the
+        // lanes pairwise (HorizontalSum); padding sets are exactly 0 there and left out here.
+        VecD lane[kLanes];
+        for (int t = 0; t < kLanes; ++t) {
+          lane[t] = t < n ? LoadV(mu + (o + t) * kBlock + g) : VecD{};
+          for (int i = t + kLanes; i < n; i += kLanes) lane[t] += LoadV(mu + (o + i) * kBlock + g);
+        }
+        const VecD sum = ((lane[0] + lane[4]) + (lane[1] + lane[5])) + ((lane[2] + lane[6]) + (lane[3] + lane[7]));
+        tiny |= sum < Broadcast(kTinyMembership);
+        block_den *= sum;
+      }
+      StoreV(den + g, block_den);
+      for (int t = 0; t < kLanes; ++t) {
+        const int p = g + t;
+        if (tiny[t] == 0 || p >= count) continue;
+        // Some input underflowed: this point as the single-point path does it (rescaled), copied in.
+        den[p] = GaussianProductMemberships(xc[p], single_mu, &local.rescaled_inputs);
+        for (int k = 0; k < num_sets; ++k) mu[k * kBlock + p] = single_mu[k];
       }
     }
-    for (; p < count; ++p) num[p] = ProductNumerator(s.mu.data() + p * num_sets, s.work.data());
+    alignas(64) double num[kBlock];
+    if (lanes) {
+      for (int g = 0; g < count; g += kLanes) {
+        StoreV(num + g, NumeratorLanes<kBlock>(m, sizes, strides_.data(), set_offsets_.data(),
+                                               conclusions_.data(), mu + g, lane_work));
+      }
+    } else {
+      for (int p = 0; p < count; ++p) {
+        for (int k = 0; k < num_sets; ++k) single_mu[k] = mu[k * kBlock + p];
+        num[p] = ProductNumerator(single_mu, s.work.data());
+      }
+    }
     for (int p = 0; p < count; ++p) {
       if (den[p] > 0.0 && std::isfinite(den[p])) {
         y[start + p] = num[p] / den[p];

@@ -21,9 +21,11 @@
 //
 // With the product t-norm evaluation is separable: memberships are computed once per input, the
 // numerator is a tensor contraction of the conclusion array with the per-input membership vectors, and
-// sum_l d_l = prod_j sum_i mu_ji. Gaussian memberships come from a vectorised exp (8 sets per vector
-// operation); EvaluateBatch works on blocks of 16 points (all memberships, then all contractions) and
-// gives the same results as Evaluate, bit for bit.
+// sum_l d_l = prod_j sum_i mu_ji. Gaussian memberships are 2^t with t = log2(height) - log2(e) z^2 / 2,
+// from a vectorised exp2 (8 sets per vector operation, nf/core/vector_exp.h). EvaluateBatch works on
+// blocks of 16 points with one point per vector lane: the memberships of 8 points per operation, then
+// the contraction of 8 points at once (each broadcast conclusion serving all of them). Per lane it does
+// Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit.
 //
 // Thread safety: const member functions may be called concurrently.
 #ifndef NF_CORE_FUZZY_SYSTEM_H_
@@ -171,6 +173,9 @@ class FuzzySystem {
   std::vector<unsigned char> gaussian_input_;
   bool all_gaussian_ = false;
   internal::AlignedDoubles gaussian_center_, gaussian_inv_width_, gaussian_log_height_;
+  // The same in base 2 for GaussianProductMemberships: sqrt(log2(e) / 2) / width and log2(height)
+  // (padding lanes: the smallest exponent, so they are 0).
+  internal::AlignedDoubles gaussian_inv_width2_, gaussian_log2_height_;
   // Size of the scratch needed by the tensor contraction.
   int contraction_size_ = 0;
 

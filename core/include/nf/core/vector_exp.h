@@ -6,8 +6,19 @@
 // by its Taylor polynomial of degree 13 in Estrin's scheme (truncation < 5e-18 relative, short
 // dependency chains), 2^k assembled in the exponent bits. Relative error about 2 ulp. `VecD` is a vector
 // of doubles, `VecU` the vector of uint64 with the same number of lanes.
+//
+// Exp2N8(v) = 2^v[t] for vectors of 8 doubles, v[t] in [-2100, 1023] (below -1074 the result is 0):
+// 2^v = 2^floor(r) 2^(j/8) 2^f with r = v rounded to a multiple of 1/8, j = 8 (r - floor(r)) and
+// |f| = |v - r| <= 1/16; 2^(j/8) from an 8-entry table, 2^f = exp(f ln 2) by its Taylor polynomial of
+// degree 8 (truncation < 2e-18 relative) in Estrin's scheme, 2^floor(r) applied by vscalefpd (exact,
+// gradual underflow). Relative error about 2 ulp. AVX-512F when the target has it (a table permute and a
+// scale instruction, no range fix-ups); otherwise exp(v ln 2) by VectorExp, and 0 below -1021.
 #ifndef NF_CORE_VECTOR_EXP_H_
 #define NF_CORE_VECTOR_EXP_H_
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace nf::internal {
 
@@ -51,6 +62,49 @@ template <typename VecD, typename VecU>
 inline VecD VectorExp(VecD v) {
   VectorExpN<VecD, VecU, 1>(&v);
   return v;
+}
+
+// Exp2N8: see the top of this file. VecD8 / VecU8 are vectors of 8 doubles / uint64.
+template <typename VecD8, typename VecU8, int kCount>
+inline void Exp2N8(VecD8* v) {
+  static_assert(sizeof(VecD8) == 8 * sizeof(double), "Exp2N8 works on vectors of 8 doubles");
+  constexpr double kLn2 = 0.6931471805599453094;
+  constexpr double c1 = kLn2, c2 = c1 * kLn2 / 2, c3 = c2 * kLn2 / 3, c4 = c3 * kLn2 / 4,
+                   c5 = c4 * kLn2 / 5, c6 = c5 * kLn2 / 6, c7 = c6 * kLn2 / 7, c8 = c7 * kLn2 / 8;
+#if defined(__AVX512F__)
+  const __m512d table = _mm512_set_pd(0x1.d5818dcfba487p+0, 0x1.ae89f995ad3adp+0, 0x1.8ace5422aa0dbp+0,
+                                      0x1.6a09e667f3bcdp+0, 0x1.4bfdad5362a27p+0, 0x1.306fe0a31b715p+0,
+                                      0x1.172b83c7d517bp+0, 1.0);  // 2^(j/8), j = 7 .. 0
+  // + 1.5 * 2^49 rounds to a multiple of 1/8; the low 3 mantissa bits of the sum are then j.
+  constexpr double kShifter = 0x1.8p49;
+  VecD8 r[kCount], t[kCount];
+#pragma GCC unroll 8
+  for (int c = 0; c < kCount; ++c) {
+    const VecD8 kd = v[c] + kShifter;
+    r[c] = kd - kShifter;
+    t[c] = (VecD8)_mm512_permutexvar_pd((__m512i)kd, table);
+  }
+#pragma GCC unroll 8
+  for (int c = 0; c < kCount; ++c) {
+    const VecD8 f = v[c] - r[c];
+    const VecD8 f2 = f * f;
+    const VecD8 f4 = f2 * f2;
+    const VecD8 p = ((1.0 + f * c1) + f2 * (c2 + f * c3)) + f4 * ((c4 + f * c5) + f2 * (c6 + f * c7)) +
+                    (f4 * f4) * c8;
+    v[c] = (VecD8)_mm512_scalef_pd((__m512d)(t[c] * p), (__m512d)r[c]);
+  }
+#else
+  decltype(v[0] < 0.0) underflow[kCount];
+#pragma GCC unroll 8
+  for (int c = 0; c < kCount; ++c) {
+    underflow[c] = v[c] < -1021.0;  // exp below -708 would be subnormal: 0 instead
+    v[c] = (underflow[c] ? VecD8{} - 1021.0 : v[c]) * kLn2;
+  }
+  VectorExpN<VecD8, VecU8, kCount>(v);
+#pragma GCC unroll 8
+  for (int c = 0; c < kCount; ++c) v[c] = underflow[c] ? VecD8{} : v[c];
+  (void)c8;
+#endif
 }
 
 }  // namespace nf::internal
