@@ -615,8 +615,8 @@ double FuzzySystem::ProductNumerator(const double* mu, double* work) const {
   return 0.0;
 }
 
-double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
-                                   EvaluationStats* stats) const {
+double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work, EvaluationStats* stats,
+                                   double* den_out) const {
   const int m = num_inputs();
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
   double xc[kMaxInputs];
@@ -642,6 +642,7 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
   bool empty = false;
   if (product && all_gaussian_) den = GaussianProductMemberships(xc, mu, &rescaled);
   if (product) {
+    if (den_out != nullptr) *den_out = den;
     const double num = ProductNumerator(mu, work);
     if (den > 0.0 && std::isfinite(den)) {
       y = num / den;
@@ -732,20 +733,28 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   const double* lh2 = gaussian_log2_height_.data();
   EvaluationStats local;
   alignas(64) double den[kBlock];
-  double xc[kBlock][kMaxInputs];
+  alignas(64) double xcs[kMaxInputs][kBlock];  // clamped inputs, input by input
+  double xc[kMaxInputs];                        // one point's, for the rare paths
+  auto point_inputs = [&](int p) {
+    for (int j = 0; j < m; ++j) xc[j] = xcs[j][p];
+    return xc;
+  };
+  const VecI lane_index = {0, 1, 2, 3, 4, 5, 6, 7};
+  VecI clamped_lanes = {};
   for (Eigen::Index start = 0; start < x.rows(); start += kBlock) {
     const int count = static_cast<int>(std::min<Eigen::Index>(kBlock, x.rows() - start));
-    for (int p = 0; p < kBlock; ++p) {  // lanes past count repeat the last point (computed, unused)
-      const double* x_in = x.data() + (start + std::min(p, count - 1)) * x.outerStride();
-      for (int j = 0; j < m; ++j) {
-        xc[p][j] = std::clamp(x_in[j], inputs_[j].lo, inputs_[j].hi);
-        if (p < count) local.clamped_inputs += xc[p][j] != x_in[j];
-      }
-    }
+    const double* rows[kBlock];  // lanes past count repeat the last point (computed, unused)
+    for (int p = 0; p < kBlock; ++p) rows[p] = x.data() + (start + std::min(p, count - 1)) * x.outerStride();
     for (int g = 0; g < kBlock; g += kLanes) {
+      // Clamped inputs, one point per lane.
       VecD xv[kMaxInputs];
       for (int j = 0; j < m; ++j) {
-        for (int t = 0; t < kLanes; ++t) xv[j][t] = xc[g + t][j];
+        VecD raw;
+        for (int t = 0; t < kLanes; ++t) raw[t] = rows[g + t][j];
+        const VecD lo = Broadcast(inputs_[j].lo), hi = Broadcast(inputs_[j].hi);
+        xv[j] = raw < lo ? lo : (hi < raw ? hi : raw);  // std::clamp, lane by lane
+        clamped_lanes -= (xv[j] != raw) & (lane_index + g < count);  // -1 where clamped
+        StoreV(xcs[j] + g, xv[j]);
       }
       // Every set of every input, kLanes sets at a time (the last group of sets smaller).
       for (int k0 = 0; k0 < num_real_sets; k0 += kLanes) {
@@ -782,11 +791,15 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
         block_den *= sum;
       }
       StoreV(den + g, block_den);
-      for (int t = 0; t < kLanes; ++t) {
+      alignas(64) std::int64_t tiny_lanes[kLanes];
+      std::memcpy(tiny_lanes, &tiny, sizeof(tiny));
+      std::int64_t any_tiny = 0;
+      for (int t = 0; t < kLanes; ++t) any_tiny |= tiny_lanes[t];
+      for (int t = 0; t < kLanes && any_tiny != 0; ++t) {
         const int p = g + t;
-        if (tiny[t] == 0 || p >= count) continue;
+        if (tiny_lanes[t] == 0 || p >= count) continue;
         // Some input underflowed: this point as the single-point path does it (rescaled), copied in.
-        den[p] = GaussianProductMemberships(xc[p], single_mu, &local.rescaled_inputs);
+        den[p] = GaussianProductMemberships(point_inputs(p), single_mu, &local.rescaled_inputs);
         for (int k = 0; k < num_sets; ++k) mu[k * kBlock + p] = single_mu[k];
       }
     }
@@ -806,11 +819,12 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
       if (den[p] > 0.0 && std::isfinite(den[p])) {
         y[start + p] = num[p] / den[p];
       } else {
-        y[start + p] = conclusions_[FallbackRule(xc[p])];
+        y[start + p] = conclusions_[FallbackRule(point_inputs(p))];
         ++local.empty_firing;
       }
     }
   }
+  for (int t = 0; t < kLanes; ++t) local.clamped_inputs += clamped_lanes[t];
   local.evaluations = x.rows();
   if (stats != nullptr) stats->Merge(local);
 }
@@ -1024,7 +1038,8 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
   const int m = num_inputs();
   Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
   EvaluationStats local;
-  const double y = EvaluateKernel(x.data(), s.mu.data(), s.work.data(), &local);
+  double den = 0.0;
+  const double y = EvaluateKernel(x.data(), s.mu.data(), s.work.data(), &local, &den);
   if (stats != nullptr) stats->Merge(local);
   const double step = alpha * (target - y);
   if (!std::isfinite(step)) return y;
@@ -1034,21 +1049,17 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
     conclusions_.noalias() += step * phi;
     return y;
   }
-  // EvaluateKernel left the (possibly rescaled) memberships of every input in s.mu; phi is the Kronecker
-  // product of mu_j / sum_i mu_ji. tail = inputs 1..m-1 (last fastest), built forward, alternating
-  // between the two halves of s.work.
+  // EvaluateKernel left the (possibly rescaled) memberships of every input in s.mu and their
+  // sum_l d_l = prod_j sum_i mu_ji in den; phi is their Kronecker product over den. tail = inputs
+  // 1..m-1 (last fastest), built forward, alternating between the two halves of s.work.
   double* halves[2] = {s.work.data(), s.work.data() + contraction_size_ / 2};
   double* tail = halves[0];
   tail[0] = 1.0;
   int size = 1;
-  double scale = step;
-  for (int j = 0; j < m; ++j) {
+  const double scale = step / den;
+  for (int j = 1; j < m; ++j) {
     const double* mu_j = s.mu.data() + set_offsets_[j];
     const int n = inputs_[j].size();
-    double sum = 0.0;
-    for (int i = 0; i < n; ++i) sum += mu_j[i];
-    scale /= sum;
-    if (j == 0) continue;
     double* next = tail == halves[0] ? halves[1] : halves[0];
     if (n <= kLanes) {
       // One whole vector per a (the padding lanes of mu_j are finite): each store's lanes past n are

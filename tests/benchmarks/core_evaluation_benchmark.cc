@@ -5,13 +5,19 @@
 //  - batched evaluation of 10,000 points (target <= 25 ns per point),
 //  - one online gradient epoch of eq. (35) over 20,000 samples (target <= 2.5 ms; fuzzylite's peer
 //    evaluates, reads each rule's activation degree and updates its Constant term),
-//  - Y with its gradient with respect to every parameter (conclusions, centres, widths, heights).
+//  - Y with its gradient with respect to every parameter (conclusions, centres, widths, heights),
+//  - on AVX-512 machines, a reference kernel hand-written for exactly this model (not nfdrive code): how
+//    fast this machine evaluates the model at all, next to the general single-point path.
 // The summary printed after the table gives the measured figures, the ratios and whether each target
 // is met. Times are CPU time of the benchmark thread (the machine is shared).
 #include <benchmark/benchmark.h>
 #include <fl/Headers.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <random>
@@ -21,6 +27,11 @@
 #include "benchmarks/benchmark_util.h"
 #include "nf/core/fll_format.h"
 #include "nf/core/fuzzy_system.h"
+#include "nf/core/vector_exp.h"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace {
 
@@ -179,6 +190,119 @@ void BM_NfdriveEvaluateWithGradient(benchmark::State& state) {
   Record(state, "nfdrive gradient", 1);
 }
 
+#if defined(__AVX512F__)
+// A reference point for the single-point target, not part of nfdrive: Y(x) for exactly the chapter's
+// 7 x 11 x 7 model, written by hand for this shape with everything in registers, the conclusions
+// padded to aligned rows of 80, and nothing general (no policy, no statistics, no other shapes). It
+// shows how fast this machine evaluates the model at all; the setup checks it against the library.
+class HandWrittenChapterKernel {
+ public:
+  typedef double Vec __attribute__((vector_size(64)));
+  typedef std::uint64_t VecU __attribute__((vector_size(64)));
+
+  explicit HandWrittenChapterKernel(const nf::FuzzySystem& model) {
+    const int offset[3] = {0, 8, 24};
+    for (int t = 0; t < 32; ++t) {
+      center_[t] = 0.0;
+      scale_[t] = 0.0;
+      log2_height_[t] = -2100.0;  // padding: 2^-2100 = 0
+    }
+    for (int j = 0; j < 3; ++j) {
+      lo_[j] = model.input(j).lo;
+      hi_[j] = model.input(j).hi;
+      for (int i = 0; i < model.input(j).size(); ++i) {
+        const nf::MembershipFunction& f = model.input(j).sets[i];
+        center_[offset[j] + i] = f.center;
+        scale_[offset[j] + i] = std::sqrt(0.5 / std::log(2.0)) / f.width;
+        log2_height_[offset[j] + i] = std::log2(f.height);
+      }
+    }
+    for (double& v : w_) v = 0.0;
+    for (int i = 0; i < 7; ++i) {
+      for (int q = 0; q < 77; ++q) w_[i * 80 + q] = model.conclusions()[i * 77 + q];
+    }
+    for (int k = 0; k < 10; ++k) {
+      for (int t = 0; t < 8; ++t) {
+        const int q = 8 * k + t;  // column q = (i2, i3) of the 7 x 77 matrix
+        index_y_[k][t] = q < 77 ? q / 7 : 0;
+        index_v_[k][t] = q < 77 ? q % 7 : 0;
+        mask_[k][t] = q < 77 ? 1.0 : 0.0;
+      }
+    }
+  }
+
+  double Evaluate(const double* x) const {
+    const double xc[4] = {std::clamp(x[0], lo_[0], hi_[0]), std::clamp(x[1], lo_[1], hi_[1]),
+                          std::clamp(x[1], lo_[1], hi_[1]), std::clamp(x[2], lo_[2], hi_[2])};
+    Vec mu[4];
+    for (int c = 0; c < 4; ++c) {
+      const Vec z = (Splat(xc[c]) - Load(center_ + 8 * c)) * Load(scale_ + 8 * c);
+      const Vec t = Load(log2_height_ + 8 * c) - z * z;
+      mu[c] = t < Splat(-2100.0) ? Splat(-2100.0) : t;
+    }
+    nf::internal::Exp2N8<Vec, VecU, 4>(mu);  // mu[0]: y_ref, mu[1..2]: y, mu[3]: v
+    const double den = Sum(mu[0]) * Sum(mu[1] + mu[2]) * Sum(mu[3]);
+    Vec even[10], odd[10];
+    for (int k = 0; k < 10; ++k) {
+      even[k] = Splat(mu[0][0]) * Load(w_ + 8 * k);
+      odd[k] = Splat(mu[0][1]) * Load(w_ + 80 + 8 * k);
+    }
+    for (int i = 2; i < 7; ++i) {
+      for (int k = 0; k < 10; ++k) {
+        Vec& acc = i % 2 == 0 ? even[k] : odd[k];
+        acc += Splat(mu[0][i]) * Load(w_ + 80 * i + 8 * k);
+      }
+    }
+    Vec s0 = {}, s1 = {};
+    for (int k = 0; k < 10; ++k) {  // times mu_y (x) mu_v, built lane by lane with permutes
+      const Vec my = (Vec)_mm512_permutex2var_pd((__m512d)mu[1], (__m512i)LoadI(index_y_[k]), (__m512d)mu[2]);
+      const Vec mv = (Vec)_mm512_permutexvar_pd((__m512i)LoadI(index_v_[k]), (__m512d)mu[3]);
+      (k % 2 == 0 ? s0 : s1) += (even[k] + odd[k]) * (my * mv * Load(mask_[k]));
+    }
+    return Sum(s0 + s1) / den;
+  }
+
+ private:
+  static Vec Splat(double v) { return Vec{v, v, v, v, v, v, v, v}; }
+  static Vec Load(const double* p) {
+    Vec v;
+    std::memcpy(&v, p, sizeof(v));
+    return v;
+  }
+  static Vec LoadI(const std::int64_t* p) {
+    Vec v;
+    std::memcpy(&v, p, sizeof(v));
+    return v;
+  }
+  static double Sum(Vec v) { return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7])); }
+
+  alignas(64) double center_[32], scale_[32], log2_height_[32];
+  alignas(64) double w_[7 * 80];
+  alignas(64) std::int64_t index_y_[10][8], index_v_[10][8];
+  alignas(64) double mask_[10][8];
+  double lo_[3], hi_[3];
+};
+
+void BM_HandWrittenChapterKernel(benchmark::State& state) {
+  const nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kPoints, 2);
+  const HandWrittenChapterKernel kernel(model);
+  for (int k = 0; k < kPoints; ++k) {
+    const double ours = model.Evaluate(std::span<const double>(x.row(k).data(), 3));
+    if (std::abs(kernel.Evaluate(x.row(k).data()) - ours) > 1e-12 * std::max(1.0, std::abs(ours))) {
+      state.SkipWithError("the hand-written kernel disagrees with FuzzySystem::Evaluate");
+      return;
+    }
+  }
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kernel.Evaluate(x.row(k).data()));
+    k = (k + 1) & (kPoints - 1);
+  }
+  Record(state, "hand-written single", 1);
+}
+#endif
+
 BENCHMARK(BM_NfdriveSinglePoint);
 BENCHMARK(BM_FuzzyliteSinglePoint)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NfdriveBatch)->Unit(benchmark::kMicrosecond);
@@ -186,6 +310,9 @@ BENCHMARK(BM_FuzzyliteBatch)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_NfdriveGradientEpoch)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FuzzyliteGradientEpoch)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_NfdriveEvaluateWithGradient)->Unit(benchmark::kMicrosecond);
+#if defined(__AVX512F__)
+BENCHMARK(BM_HandWrittenChapterKernel);
+#endif
 
 // Collects CPU nanoseconds per unit for the summary, and prints the usual table.
 class SummaryReporter : public benchmark::ConsoleReporter {
@@ -243,6 +370,13 @@ int main(int argc, char** argv) {
         nf::bench::Verdict(ours * 1e-6 <= 2.5),
         theirs * 1e-6,
         theirs / ours);
+  }
+  if (has("hand-written single") && has("nfdrive single")) {
+    std::printf(
+        "  reference: a kernel hand-written for exactly this 7 x 11 x 7 model (registers only, aligned rows, "
+        "no policy) takes %.1f ns per point; nfdrive's general Evaluate is %.2fx that\n",
+        t.at("hand-written single"),
+        t.at("nfdrive single") / t.at("hand-written single"));
   }
   if (has("nfdrive gradient")) {
     std::printf("  Y and dY/d(every parameter) at one point: nfdrive %.0f ns\n", t.at("nfdrive gradient"));

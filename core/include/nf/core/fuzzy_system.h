@@ -188,8 +188,10 @@ class FuzzySystem {
   double GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const;
   // Product t-norm: sum_l d_l omega_l from the memberships, by contraction (`work`: contraction_size_).
   double ProductNumerator(const double* mu, double* work) const;
-  // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles.
-  double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats) const;
+  // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles. With the
+  // product t-norm, *den (if given) is set to sum_l d_l of the memberships left in mu.
+  double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats,
+                        double* den_out = nullptr) const;
   // The rule used when every firing strength is 0: per input the set with the largest membership
   // (log domain; for triangles outside their support the nearest one, in half-widths).
   int FallbackRule(const double* x_clamped) const;
