@@ -126,7 +126,7 @@ void ExpandGrid(TNorm t_norm, const double* mu, const int* offsets, const int* s
 // dst[k] = sum_i mu[i] src[i * r + k] for kWidth consecutive k: one block of the (n x r) row-major
 // matrix src contracted with mu along its leading axis. The block stays in registers while the n rows
 // stream through; even and odd rows go to separate accumulators to halve the dependency chains.
-template <int kWidth, int kMuStride = 1>
+template <int kWidth>
 inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdiff_t r, double* dst) {
   double even[kWidth], odd[kWidth];
 #pragma GCC unroll 32
@@ -136,7 +136,7 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
   }
   int i = 1;
   for (; i + 1 < n; i += 2) {
-    const double a = mu[i * kMuStride], b = mu[(i + 1) * kMuStride];
+    const double a = mu[i], b = mu[i + 1];
     const double* row_a = src + i * r;
     const double* row_b = row_a + r;
 #pragma GCC unroll 32
@@ -146,7 +146,7 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
     }
   }
   if (i < n) {
-    const double a = mu[i * kMuStride];
+    const double a = mu[i];
     const double* row_a = src + i * r;
 #pragma GCC unroll 32
     for (int t = 0; t < kWidth; ++t) odd[t] = std::fma(a, row_a[t], odd[t]);
@@ -158,7 +158,7 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
 // dst[k] = sum_i mu[i] src[i * r + k] for kBlocks * kLanes consecutive k, in kLanes-wide accumulators;
 // even and odd rows go to separate accumulators to halve the dependency chains (evaluation of one point
 // is latency-bound).
-template <int kBlocks, int kMuStride = 1>
+template <int kBlocks>
 inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrdiff_t r, double* dst) {
   VecD even[kBlocks], odd[kBlocks];
   const VecD a0 = Broadcast(mu[0]);
@@ -169,7 +169,7 @@ inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrd
   }
   int i = 1;
   for (; i + 1 < n; i += 2) {
-    const VecD a = Broadcast(mu[i * kMuStride]), c = Broadcast(mu[(i + 1) * kMuStride]);
+    const VecD a = Broadcast(mu[i]), c = Broadcast(mu[i + 1]);
     const double* row_a = src + i * r;
     const double* row_c = row_a + r;
 #pragma GCC unroll 8
@@ -179,7 +179,7 @@ inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrd
     }
   }
   if (i < n) {
-    const VecD a = Broadcast(mu[i * kMuStride]);
+    const VecD a = Broadcast(mu[i]);
     const double* row_a = src + i * r;
 #pragma GCC unroll 8
     for (int b = 0; b < kBlocks; ++b) odd[b] += a * LoadV(row_a + b * kLanes);
@@ -188,23 +188,22 @@ inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrd
   for (int b = 0; b < kBlocks; ++b) StoreV(dst + b * kLanes, even[b] + odd[b]);
 }
 
-// The whole contraction of one axis, r outputs (set i at mu[i * kMuStride]). If `may_overread`, src and dst may be read and written
+// The whole contraction of one axis, r outputs. If `may_overread`, src and dst may be read and written
 // up to the next multiple of kLanes past r (scratch buffers with room for it).
-template <int kMuStride = 1>
 inline void ContractLeadingAxis(const double* mu, int n, const double* src, int r, double* dst,
                                 bool may_overread) {
   const int end = may_overread ? Padded(r) : r;
   int k = 0;
-  for (; k + 4 * kLanes <= end; k += 4 * kLanes) ContractBlockV<4, kMuStride>(mu, n, src + k, r, dst + k);
-  for (; k + kLanes <= end; k += kLanes) ContractBlockV<1, kMuStride>(mu, n, src + k, r, dst + k);
+  for (; k + 4 * kLanes <= end; k += 4 * kLanes) ContractBlockV<4>(mu, n, src + k, r, dst + k);
+  for (; k + kLanes <= end; k += kLanes) ContractBlockV<1>(mu, n, src + k, r, dst + k);
   if (k < end && end >= kLanes) {
     // The last columns as one whole vector ending at `end`, overlapping the previous block: the
     // overlapped columns are recomputed with the same arithmetic (same values) and stored again.
-    ContractBlockV<1, kMuStride>(mu, n, src + end - kLanes, r, dst + end - kLanes);
+    ContractBlockV<1>(mu, n, src + end - kLanes, r, dst + end - kLanes);
     return;
   }
-  for (; k + 4 <= end; k += 4) ContractBlock<4, kMuStride>(mu, n, src + k, r, dst + k);
-  for (; k < end; ++k) ContractBlock<1, kMuStride>(mu, n, src + k, r, dst + k);
+  for (; k + 4 <= end; k += 4) ContractBlock<4>(mu, n, src + k, r, dst + k);
+  for (; k < end; ++k) ContractBlock<1>(mu, n, src + k, r, dst + k);
 }
 
 // ProductNumerator for kLanes points at once, one point per lane: set i of input j of the points at
@@ -276,18 +275,16 @@ VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offs
   return last([src](int k) { return src[k]; });
 }
 
-// sum_i a[i * kStride] b[i].
-template <int kStride = 1>
 inline double Dot(const double* a, const double* b, int n) {
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
   int i = 0;
   for (; i + 4 <= n; i += 4) {
-    s0 = std::fma(a[i * kStride], b[i], s0);
-    s1 = std::fma(a[(i + 1) * kStride], b[i + 1], s1);
-    s2 = std::fma(a[(i + 2) * kStride], b[i + 2], s2);
-    s3 = std::fma(a[(i + 3) * kStride], b[i + 3], s3);
+    s0 = std::fma(a[i], b[i], s0);
+    s1 = std::fma(a[i + 1], b[i + 1], s1);
+    s2 = std::fma(a[i + 2], b[i + 2], s2);
+    s3 = std::fma(a[i + 3], b[i + 3], s3);
   }
-  for (; i < n; ++i) s0 = std::fma(a[i * kStride], b[i], s0);
+  for (; i < n; ++i) s0 = std::fma(a[i], b[i], s0);
   return (s0 + s1) + (s2 + s3);
 }
 
