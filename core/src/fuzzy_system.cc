@@ -141,15 +141,15 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
     const double* row_b = row_a + r;
 #pragma GCC unroll 32
     for (int t = 0; t < kWidth; ++t) {
-      odd[t] = std::fma(a, row_a[t], odd[t]);
-      even[t] = std::fma(b, row_b[t], even[t]);
+      odd[t] += a * row_a[t];
+      even[t] += b * row_b[t];
     }
   }
   if (i < n) {
     const double a = mu[i];
     const double* row_a = src + i * r;
 #pragma GCC unroll 32
-    for (int t = 0; t < kWidth; ++t) odd[t] = std::fma(a, row_a[t], odd[t]);
+    for (int t = 0; t < kWidth; ++t) odd[t] += a * row_a[t];
   }
 #pragma GCC unroll 32
   for (int t = 0; t < kWidth; ++t) dst[t] = even[t] + odd[t];
@@ -275,16 +275,19 @@ VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offs
   return last([src](int k) { return src[k]; });
 }
 
+// Multiply-adds here and in the contraction kernels are written `s += a * b` (scalar and vector alike),
+// so that the compiler fuses all of them or none (-ffp-contract): EvaluateBatch's lane kernel, written
+// the same way, then matches them bit for bit on every target.
 inline double Dot(const double* a, const double* b, int n) {
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
   int i = 0;
   for (; i + 4 <= n; i += 4) {
-    s0 = std::fma(a[i], b[i], s0);
-    s1 = std::fma(a[i + 1], b[i + 1], s1);
-    s2 = std::fma(a[i + 2], b[i + 2], s2);
-    s3 = std::fma(a[i + 3], b[i + 3], s3);
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
   }
-  for (; i < n; ++i) s0 = std::fma(a[i], b[i], s0);
+  for (; i < n; ++i) s0 += a[i] * b[i];
   return (s0 + s1) + (s2 + s3);
 }
 
@@ -742,7 +745,7 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
     const int count = static_cast<int>(std::min<Eigen::Index>(kBlock, x.rows() - start));
     const double* rows[kBlock];  // lanes past count repeat the last point (computed, unused)
     for (int p = 0; p < kBlock; ++p) rows[p] = x.data() + (start + std::min(p, count - 1)) * x.outerStride();
-    for (int g = 0; g < kBlock; g += kLanes) {
+    for (int g = 0; g < count; g += kLanes) {
       // Clamped inputs, one point per lane.
       VecD xv[kMaxInputs];
       for (int j = 0; j < m; ++j) {

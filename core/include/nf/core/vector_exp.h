@@ -12,7 +12,8 @@
 // |f| = |v - r| <= 1/16; 2^(j/8) from an 8-entry table, 2^f = exp(f ln 2) by its Taylor polynomial of
 // degree 8 (truncation < 2e-18 relative) in Estrin's scheme, 2^floor(r) applied by vscalefpd (exact,
 // gradual underflow). Relative error about 2 ulp. AVX-512F when the target has it (a table permute and a
-// scale instruction, no range fix-ups); otherwise exp(v ln 2) by VectorExp, and 0 below -1021.
+// scale instruction, no range fix-ups); otherwise 2^(v - r) = exp((v - r) ln 2) by VectorExp for the
+// nearest integer r, times 2^r in two normal halves (gradual underflow as well).
 #ifndef NF_CORE_VECTOR_EXP_H_
 #define NF_CORE_VECTOR_EXP_H_
 
@@ -94,15 +95,27 @@ inline void Exp2N8(VecD8* v) {
     v[c] = (VecD8)_mm512_scalef_pd((__m512d)(t[c] * p), (__m512d)r[c]);
   }
 #else
-  decltype(v[0] < 0.0) underflow[kCount];
+  // r = v rounded to an integer, 2^(v - r) = exp((v - r) ln 2) with |v - r| <= 1/2, then 2^r in two
+  // halves (each a normal power of two) so that results below 2^-1022 underflow gradually.
+  constexpr double kShifter = 0x1.8p52;
+  VecD8 r[kCount];
 #pragma GCC unroll 8
   for (int c = 0; c < kCount; ++c) {
-    underflow[c] = v[c] < -1021.0;  // exp below -708 would be subnormal: 0 instead
-    v[c] = (underflow[c] ? VecD8{} - 1021.0 : v[c]) * kLn2;
+    v[c] = v[c] < -1100.0 ? VecD8{} - 1100.0 : v[c];
+    r[c] = (v[c] + kShifter) - kShifter;
+    v[c] = (v[c] - r[c]) * kLn2;
   }
   VectorExpN<VecD8, VecU8, kCount>(v);
+  // The bits of x + 1.5 * 2^52 minus those of 1.5 * 2^52 are the integer x (wrapped in uint64).
+  auto power_of_two = [](VecD8 integer) {
+    const VecU8 k = (VecU8)(integer + kShifter) - (VecU8)(VecD8{} + kShifter);
+    return (VecD8)((k + 1023) << 52);
+  };
 #pragma GCC unroll 8
-  for (int c = 0; c < kCount; ++c) v[c] = underflow[c] ? VecD8{} : v[c];
+  for (int c = 0; c < kCount; ++c) {
+    const VecD8 half = ((r[c] * 0.5 - 0.25) + kShifter) - kShifter;  // floor(r / 2), in [-550, 512]
+    v[c] = v[c] * power_of_two(half) * power_of_two(r[c] - half);
+  }
   (void)c8;
 #endif
 }
