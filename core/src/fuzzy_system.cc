@@ -705,8 +705,9 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   }
   // Same values as EvaluateKernel, bit for bit, in two phases per block:
   //  1. memberships with one point per lane (kLanes points per vector operation, set after set, with
-  //     the same arithmetic per lane as GaussianProductMemberships), stored point-interleaved: set k of
-  //     point p at mu[k * kBlock + p]; per-input sums in the same order as there;
+  //     the same arithmetic per lane as GaussianProductMemberships), stored point-interleaved without
+  //     padding: set i of input j of point p at mu[(rows_of[j] + i) * kBlock + p]; per-input sums in
+  //     the same order as there;
   //  2. the contractions, kLanes points at a time, one point per lane (NumeratorLanes), unless the
   //     rules are so many that its buffers (2 x rules / n_1 vectors) would not fit in kMaxLaneWork:
   //     then one point at a time (ProductNumerator).
@@ -717,17 +718,14 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   VecD* lane_work = lane_buffer.data();
   int sizes[kMaxInputs];
   for (int j = 0; j < m; ++j) sizes[j] = inputs_[j].size();
-  // The sets without padding: their row in the flat membership arrays and their input.
-  std::vector<int> set_row, set_input;
-  for (int j = 0; j < m; ++j) {
-    for (int i = 0; i < sizes[j]; ++i) {
-      set_row.push_back(set_offsets_[j] + i);
-      set_input.push_back(j);
-    }
-  }
-  const int num_real_sets = static_cast<int>(set_row.size());
+  // Point-interleaved memberships without padding: set i of input j in row rows_of[j] + i.
+  int rows_of[kMaxInputs + 1];
+  rows_of[0] = 0;
+  for (int j = 0; j < m; ++j) rows_of[j + 1] = rows_of[j] + sizes[j];
+  const int num_rows = rows_of[m];
   double* mu = s.mu.data();
   double* single_mu = mu + kBlock * num_sets;  // one point's memberships (rescaled inputs, leftovers)
+
   const double* b = gaussian_center_.data();
   const double* s2 = gaussian_inv_width2_.data();
   const double* lh2 = gaussian_log2_height_.data();
@@ -756,29 +754,27 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
         clamped_lanes -= (xv[j] != raw) & (lane_index + g < count);  // -1 where clamped
         StoreV(xcs[j] + g, xv[j]);
       }
-      // Every set of every input, kLanes sets at a time (the last group of sets smaller).
-      for (int k0 = 0; k0 < num_real_sets; k0 += kLanes) {
-        const int sets = std::min(kLanes, num_real_sets - k0);
+      // The exponents of every set, then 2^t for kLanes rows at a time.
+      for (int j = 0; j < m; ++j) {
+        const int o = set_offsets_[j];
+        for (int i = 0; i < sizes[j]; ++i) {
+          const VecD z = (xv[j] - Broadcast(b[o + i])) * Broadcast(s2[o + i]);
+          const VecD t = Broadcast(lh2[o + i]) - z * z;
+          StoreV(mu + (rows_of[j] + i) * kBlock + g, t < Broadcast(kMinExponent2) ? Broadcast(kMinExponent2) : t);
+        }
+      }
+      // Rows past the last one go through 2^t with the others (whole groups of kLanes), never read.
+      for (int k = num_rows; k < Padded(num_rows); ++k) StoreV(mu + k * kBlock + g, Broadcast(kMinExponent2));
+      for (int k0 = 0; k0 < num_rows; k0 += kLanes) {
         VecD e[kLanes];
-        for (int c = 0; c < kLanes; ++c) {
-          const int k = set_row[k0 + std::min(c, sets - 1)];  // a short group repeats its last set
-          const VecD z = (xv[set_input[k0 + std::min(c, sets - 1)]] - Broadcast(b[k])) * Broadcast(s2[k]);
-          const VecD t = Broadcast(lh2[k]) - z * z;
-          e[c] = t < Broadcast(kMinExponent2) ? Broadcast(kMinExponent2) : t;
-        }
-        if (sets > 4) {
-          internal::Exp2N8<VecD, VecU, 8>(e);
-        } else if (sets > 2) {
-          internal::Exp2N8<VecD, VecU, 4>(e);
-        } else {
-          internal::Exp2N8<VecD, VecU, 2>(e);
-        }
-        for (int c = 0; c < sets; ++c) StoreV(mu + set_row[k0 + c] * kBlock + g, e[c]);
+        for (int c = 0; c < kLanes; ++c) e[c] = LoadV(mu + (k0 + c) * kBlock + g);
+        internal::Exp2N8<VecD, VecU, kLanes>(e);
+        for (int c = 0; c < kLanes; ++c) StoreV(mu + (k0 + c) * kBlock + g, e[c]);
       }
       VecD block_den = Broadcast(1.0);
       VecI tiny = {};
       for (int j = 0; j < m; ++j) {
-        const int o = set_offsets_[j], n = inputs_[j].size();
+        const int o = rows_of[j], n = sizes[j];
         // GaussianProductMemberships' order: lane t of the set vectors summed over blocks, then the
         // lanes pairwise (HorizontalSum); padding sets are exactly 0 there and left out here.
         VecD lane[kLanes];
@@ -800,18 +796,22 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
         if (tiny_lanes[t] == 0 || p >= count) continue;
         // Some input underflowed: this point as the single-point path does it (rescaled), copied in.
         den[p] = GaussianProductMemberships(point_inputs(p), single_mu, &local.rescaled_inputs);
-        for (int k = 0; k < num_sets; ++k) mu[k * kBlock + p] = single_mu[k];
+        for (int j = 0; j < m; ++j) {
+          for (int i = 0; i < sizes[j]; ++i) mu[(rows_of[j] + i) * kBlock + p] = single_mu[set_offsets_[j] + i];
+        }
       }
     }
     alignas(64) double num[kBlock];
     if (lanes) {
       for (int g = 0; g < count; g += kLanes) {
-        StoreV(num + g, NumeratorLanes<kBlock>(m, sizes, strides_.data(), set_offsets_.data(),
-                                               conclusions_.data(), mu + g, lane_work));
+        StoreV(num + g,
+               NumeratorLanes<kBlock>(m, sizes, strides_.data(), rows_of, conclusions_.data(), mu + g, lane_work));
       }
     } else {
       for (int p = 0; p < count; ++p) {
-        for (int k = 0; k < num_sets; ++k) single_mu[k] = mu[k * kBlock + p];
+        for (int j = 0; j < m; ++j) {
+          for (int i = 0; i < sizes[j]; ++i) single_mu[set_offsets_[j] + i] = mu[(rows_of[j] + i) * kBlock + p];
+        }
         num[p] = ProductNumerator(single_mu, s.work.data());
       }
     }
