@@ -52,8 +52,23 @@ inline VecD LoadV(const double* p) {
   return v;
 }
 inline void StoreV(double* p, VecD v) { std::memcpy(p, &v, sizeof(v)); }
+// a[0] + ... + a[7] pairwise, in a fixed order (the lanes of a vector, or lane vectors of 8 points).
+template <typename T>
+inline T PairwiseSum8(const T* a) {
+  return ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+}
 inline double HorizontalSum(VecD v) {
-  return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
+  double lanes[kLanes];
+  std::memcpy(lanes, &v, sizeof(v));
+  return PairwiseSum8(lanes);
+}
+
+// The base-2 exponent of Gaussian memberships, t = log2(h) - (s (x - b))^2 with s = sqrt(log2(e) / 2) / c,
+// clamped below at Exp2N8's range; the single-point and the batch path both compute it here.
+inline VecD MembershipExponent2(VecD x, VecD center, VecD scale, VecD log2_height) {
+  const VecD z = (x - center) * scale;
+  const VecD t = log2_height - z * z;
+  return t < Broadcast(kMinExponent2) ? Broadcast(kMinExponent2) : t;
 }
 
 // exp(in[t]) for in[t] <= 0; 0 below -708 (where exp is subnormal).
@@ -268,7 +283,8 @@ VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offs
   int which = 0;
   for (int j = 1; j < m - 1; ++j) {
     const VecD* src = bufs[which];
-    level(j, strides[j], [src](int k) { return src[k]; }, bufs[which ^ 1]);
+    const auto previous = [src](int k) { return src[k]; };
+    level(j, strides[j], previous, bufs[which ^ 1]);
     which ^= 1;
   }
   const VecD* src = bufs[which];
@@ -555,11 +571,11 @@ int FuzzySystem::FallbackRule(const double* x_clamped) const {
 }
 
 double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const {
-  // Every input's exponents in base 2, t = log2(h) - (s (x - b))^2 with s = sqrt(log2(e) / 2) / c, and one
-  // vectorised 2^t per kLanes sets, for kGroup blocks of kLanes sets at a time whatever input they belong
-  // to (Exp2N8). Inputs whose memberships underflow are redone rescaled (exact for the product t-norm).
-  // (A per-input recurrence from the nearest centre, one exp per input, measured slower than this on the
-  // chapter's model: its dependency chain is longer.)
+  // Every input's exponents in base 2 (MembershipExponent2) and one vectorised 2^t per kLanes sets, for
+  // kGroup blocks of kLanes sets at a time whatever input they belong to (Exp2N8). Inputs whose memberships
+  // underflow are redone rescaled (exact for the product t-norm). (A per-input recurrence from the nearest
+  // centre, one exp per input, measured slower than this on the chapter's model: its dependency chain is
+  // longer.)
   constexpr int kGroup = 4;
   const int m = num_inputs();
   const int num_blocks = set_offsets_[m] / kLanes;
@@ -573,9 +589,7 @@ double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std
     for (int c = 0; c < kGroup; ++c) {
       const int o = (start + std::min(c, count - 1)) * kLanes;  // a short group repeats its last block
       while (set_offsets_[j + 1] <= o) ++j;
-      const VecD z = (Broadcast(xc[j]) - LoadV(b + o)) * LoadV(s2 + o);
-      const VecD t = LoadV(lh2 + o) - z * z;
-      e[c] = t < Broadcast(kMinExponent2) ? Broadcast(kMinExponent2) : t;
+      e[c] = MembershipExponent2(Broadcast(xc[j]), LoadV(b + o), LoadV(s2 + o), LoadV(lh2 + o));
     }
     internal::Exp2N8<VecD, VecU, kGroup>(e);
     for (int c = 0; c < count; ++c) StoreV(mu + (start + c) * kLanes, e[c]);
@@ -714,7 +728,9 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
   const bool lanes = 2 * static_cast<std::int64_t>(strides_[0]) <= kMaxLaneWork;
   thread_local std::vector<VecD, internal::CacheAlignedAllocator<VecD>> lane_buffer;
-  if (lanes && lane_buffer.size() < 2 * static_cast<std::size_t>(strides_[0])) lane_buffer.resize(2 * strides_[0]);
+  if (lanes && lane_buffer.size() < 2 * static_cast<std::size_t>(strides_[0])) {
+    lane_buffer.resize(2 * strides_[0]);
+  }
   VecD* lane_work = lane_buffer.data();
   int sizes[kMaxInputs];
   for (int j = 0; j < m; ++j) sizes[j] = inputs_[j].size();
@@ -725,14 +741,13 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   const int num_rows = rows_of[m];
   double* mu = s.mu.data();
   double* single_mu = mu + kBlock * num_sets;  // one point's memberships (rescaled inputs, leftovers)
-
   const double* b = gaussian_center_.data();
   const double* s2 = gaussian_inv_width2_.data();
   const double* lh2 = gaussian_log2_height_.data();
   EvaluationStats local;
   alignas(64) double den[kBlock];
   alignas(64) double xcs[kMaxInputs][kBlock];  // clamped inputs, input by input
-  double xc[kMaxInputs];                        // one point's, for the rare paths
+  double xc[kMaxInputs];                       // one point's, for the rare paths
   auto point_inputs = [&](int p) {
     for (int j = 0; j < m; ++j) xc[j] = xcs[j][p];
     return xc;
@@ -750,7 +765,7 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
         VecD raw;
         for (int t = 0; t < kLanes; ++t) raw[t] = rows[g + t][j];
         const VecD lo = Broadcast(inputs_[j].lo), hi = Broadcast(inputs_[j].hi);
-        xv[j] = raw < lo ? lo : (hi < raw ? hi : raw);  // std::clamp, lane by lane
+        xv[j] = raw < lo ? lo : (hi < raw ? hi : raw);               // std::clamp, lane by lane
         clamped_lanes -= (xv[j] != raw) & (lane_index + g < count);  // -1 where clamped
         StoreV(xcs[j] + g, xv[j]);
       }
@@ -758,9 +773,9 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
       for (int j = 0; j < m; ++j) {
         const int o = set_offsets_[j];
         for (int i = 0; i < sizes[j]; ++i) {
-          const VecD z = (xv[j] - Broadcast(b[o + i])) * Broadcast(s2[o + i]);
-          const VecD t = Broadcast(lh2[o + i]) - z * z;
-          StoreV(mu + (rows_of[j] + i) * kBlock + g, t < Broadcast(kMinExponent2) ? Broadcast(kMinExponent2) : t);
+          StoreV(
+              mu + (rows_of[j] + i) * kBlock + g,
+              MembershipExponent2(xv[j], Broadcast(b[o + i]), Broadcast(s2[o + i]), Broadcast(lh2[o + i])));
         }
       }
       // Rows past the last one go through 2^t with the others (whole groups of kLanes), never read.
@@ -782,7 +797,7 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
           lane[t] = t < n ? LoadV(mu + (o + t) * kBlock + g) : VecD{};
           for (int i = t + kLanes; i < n; i += kLanes) lane[t] += LoadV(mu + (o + i) * kBlock + g);
         }
-        const VecD sum = ((lane[0] + lane[4]) + (lane[1] + lane[5])) + ((lane[2] + lane[6]) + (lane[3] + lane[7]));
+        const VecD sum = PairwiseSum8(lane);
         tiny |= sum < Broadcast(kTinyMembership);
         block_den *= sum;
       }
@@ -797,7 +812,8 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
         // Some input underflowed: this point as the single-point path does it (rescaled), copied in.
         den[p] = GaussianProductMemberships(point_inputs(p), single_mu, &local.rescaled_inputs);
         for (int j = 0; j < m; ++j) {
-          for (int i = 0; i < sizes[j]; ++i) mu[(rows_of[j] + i) * kBlock + p] = single_mu[set_offsets_[j] + i];
+          for (int i = 0; i < sizes[j]; ++i)
+            mu[(rows_of[j] + i) * kBlock + p] = single_mu[set_offsets_[j] + i];
         }
       }
     }
@@ -805,12 +821,14 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
     if (lanes) {
       for (int g = 0; g < count; g += kLanes) {
         StoreV(num + g,
-               NumeratorLanes<kBlock>(m, sizes, strides_.data(), rows_of, conclusions_.data(), mu + g, lane_work));
+               NumeratorLanes<kBlock>(
+                   m, sizes, strides_.data(), rows_of, conclusions_.data(), mu + g, lane_work));
       }
     } else {
       for (int p = 0; p < count; ++p) {
         for (int j = 0; j < m; ++j) {
-          for (int i = 0; i < sizes[j]; ++i) single_mu[set_offsets_[j] + i] = mu[(rows_of[j] + i) * kBlock + p];
+          for (int i = 0; i < sizes[j]; ++i)
+            single_mu[set_offsets_[j] + i] = mu[(rows_of[j] + i) * kBlock + p];
         }
         num[p] = ProductNumerator(single_mu, s.work.data());
       }

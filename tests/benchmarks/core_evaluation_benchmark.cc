@@ -232,8 +232,10 @@ class HandWrittenChapterKernel {
   }
 
   double Evaluate(const double* x) const {
-    const double xc[4] = {std::clamp(x[0], lo_[0], hi_[0]), std::clamp(x[1], lo_[1], hi_[1]),
-                          std::clamp(x[1], lo_[1], hi_[1]), std::clamp(x[2], lo_[2], hi_[2])};
+    const double xc[4] = {std::clamp(x[0], lo_[0], hi_[0]),
+                          std::clamp(x[1], lo_[1], hi_[1]),
+                          std::clamp(x[1], lo_[1], hi_[1]),
+                          std::clamp(x[2], lo_[2], hi_[2])};
     Vec mu[4];
     for (int c = 0; c < 4; ++c) {
       const Vec z = (Splat(xc[c]) - Load(center_ + 8 * c)) * Load(scale_ + 8 * c);

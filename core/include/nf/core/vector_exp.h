@@ -70,12 +70,17 @@ template <typename VecD8, typename VecU8, int kCount>
 inline void Exp2N8(VecD8* v) {
   static_assert(sizeof(VecD8) == 8 * sizeof(double), "Exp2N8 works on vectors of 8 doubles");
   constexpr double kLn2 = 0.6931471805599453094;
-  constexpr double c1 = kLn2, c2 = c1 * kLn2 / 2, c3 = c2 * kLn2 / 3, c4 = c3 * kLn2 / 4,
-                   c5 = c4 * kLn2 / 5, c6 = c5 * kLn2 / 6, c7 = c6 * kLn2 / 7, c8 = c7 * kLn2 / 8;
 #if defined(__AVX512F__)
-  const __m512d table = _mm512_set_pd(0x1.d5818dcfba487p+0, 0x1.ae89f995ad3adp+0, 0x1.8ace5422aa0dbp+0,
-                                      0x1.6a09e667f3bcdp+0, 0x1.4bfdad5362a27p+0, 0x1.306fe0a31b715p+0,
-                                      0x1.172b83c7d517bp+0, 1.0);  // 2^(j/8), j = 7 .. 0
+  constexpr double c1 = kLn2, c2 = c1 * kLn2 / 2, c3 = c2 * kLn2 / 3, c4 = c3 * kLn2 / 4, c5 = c4 * kLn2 / 5,
+                   c6 = c5 * kLn2 / 6, c7 = c6 * kLn2 / 7, c8 = c7 * kLn2 / 8;
+  const __m512d table = _mm512_set_pd(0x1.d5818dcfba487p+0,
+                                      0x1.ae89f995ad3adp+0,
+                                      0x1.8ace5422aa0dbp+0,
+                                      0x1.6a09e667f3bcdp+0,
+                                      0x1.4bfdad5362a27p+0,
+                                      0x1.306fe0a31b715p+0,
+                                      0x1.172b83c7d517bp+0,
+                                      1.0);  // 2^(j/8), j = 7 .. 0
   // + 1.5 * 2^49 rounds to a multiple of 1/8; the low 3 mantissa bits of the sum are then j.
   constexpr double kShifter = 0x1.8p49;
   VecD8 r[kCount], t[kCount];
@@ -90,8 +95,8 @@ inline void Exp2N8(VecD8* v) {
     const VecD8 f = v[c] - r[c];
     const VecD8 f2 = f * f;
     const VecD8 f4 = f2 * f2;
-    const VecD8 p = ((1.0 + f * c1) + f2 * (c2 + f * c3)) + f4 * ((c4 + f * c5) + f2 * (c6 + f * c7)) +
-                    (f4 * f4) * c8;
+    const VecD8 p =
+        ((1.0 + f * c1) + f2 * (c2 + f * c3)) + f4 * ((c4 + f * c5) + f2 * (c6 + f * c7)) + (f4 * f4) * c8;
     v[c] = (VecD8)_mm512_scalef_pd((__m512d)(t[c] * p), (__m512d)r[c]);
   }
 #else
@@ -116,7 +121,6 @@ inline void Exp2N8(VecD8* v) {
     const VecD8 half = ((r[c] * 0.5 - 0.25) + kShifter) - kShifter;  // floor(r / 2), in [-550, 512]
     v[c] = v[c] * power_of_two(half) * power_of_two(r[c] - half);
   }
-  (void)c8;
 #endif
 }
 
