@@ -21,6 +21,8 @@ constexpr int kMaxRules = 1 << 26;
 constexpr int kMaxInputs = 64;
 // Plain memberships whose largest value is below this count as "underflowed" (EvaluationStats).
 constexpr double kTinyMembership = 1e-300;
+// The largest finite double (den <= kHugeValue: not infinite, not NaN).
+constexpr double kHugeValue = std::numeric_limits<double>::max();
 // 0.5 z^2 above which exp(-0.5 z^2) < kTinyMembership: -log(1e-300).
 constexpr double kTinyHalfSquare = 690.77552789821368;
 // The uniform-grid recurrence multiplies by exp(+-s delta); beyond this the factor could overflow (inf * 0 =
@@ -35,6 +37,11 @@ constexpr int kLanes = 8;
 // Most vectors of scratch EvaluateBatch's lane-wise contraction may use (8 MiB).
 constexpr std::int64_t kMaxLaneWork = 1 << 17;
 constexpr bool kUseVectorExp = true;
+// Three-input models with at most this many vectors of rules per set of the first input use the
+// Kronecker tail (internal::KroneckerModel).
+constexpr int kMaxKroneckerBlocks = 10;
+// Most sets of the first input the register kernels unroll.
+constexpr int kMaxKroneckerRows = 8;
 inline int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
 
 // Memberships use exp on GCC/Clang vector extensions (kLanes doubles per operation, nf/core/vector_exp.h):
@@ -61,6 +68,26 @@ inline double HorizontalSum(VecD v) {
   double lanes[kLanes];
   std::memcpy(lanes, &v, sizeof(v));
   return PairwiseSum8(lanes);
+}
+
+// v with the lanes from `count` on set to 0.
+inline VecD FirstLanes(VecD v, int count) {
+  const VecI lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  return lane < count ? v : VecD{};
+}
+// sum_i mu_j[i] over the n sets of one input in GaussianProductMemberships' order (lane t of the blocks
+// of kLanes sets summed over the blocks, then the lanes pairwise).
+inline double InputSum(const double* mu_j, int n) {
+  VecD acc = {};
+  for (int base = 0; base < n; base += kLanes) acc += FirstLanes(LoadV(mu_j + base), n - base);
+  return HorizontalSum(acc);
+}
+// nu_j = mu_j / InputSum(mu_j) for the n sets of one input (0 in the padding lanes up to Padded(n)):
+// the normalised memberships whose Kronecker product over the inputs is phi = d / sum d, each at most 1.
+inline void NormalizeMemberships(const double* mu_j, int n, double* nu_j) {
+  const VecD sum = Broadcast(InputSum(mu_j, n));
+  for (int base = 0; base < n; base += kLanes)
+    StoreV(nu_j + base, FirstLanes(LoadV(mu_j + base), n - base) / sum);
 }
 
 // The base-2 exponent of Gaussian memberships, t = log2(h) - (s (x - b))^2 with s = sqrt(log2(e) / 2) / c,
@@ -228,7 +255,7 @@ inline void ContractLeadingAxis(const double* mu, int n, const double* src, int 
 // Columns go 4 at a time (independent chains interleaved); the conclusions are broadcast.
 template <int kMuStride>
 VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offsets, const double* w,
-                    const double* mu, VecD* work) {
+                    const double* mu, bool kronecker, VecD* work) {
   auto mu_v = [&](int j, int i) { return LoadV(mu + (offsets[j] + i) * kMuStride); };
   // One level: dst[c] = sum_i mu_j[i] src(i * r + c) for c < r, src(k) a vector.
   auto level = [&](int j, int r, auto src, VecD* dst) {
@@ -280,6 +307,18 @@ VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offs
   if (m == 1) return last(conclusion);
   VecD* bufs[2] = {work, work + strides[0]};
   level(0, strides[0], conclusion, bufs[0]);
+  if (kronecker) {  // KroneckerNumerator's tail: chain (q / 8) % 2, lane q % 8 of q is s[q % 16]
+    const int n_c = sizes[2];
+    const VecD* l = bufs[0];
+    VecD s[2 * kLanes] = {};
+    for (int i2 = 0, q = 0; i2 < sizes[1]; ++i2) {
+      const VecD b = mu_v(1, i2);
+      for (int i3 = 0; i3 < n_c; ++i3, ++q) s[q & (2 * kLanes - 1)] += l[q] * (b * mu_v(2, i3));
+    }
+    VecD lanes[kLanes];
+    for (int t = 0; t < kLanes; ++t) lanes[t] = s[t] + s[kLanes + t];
+    return PairwiseSum8(lanes);
+  }
   int which = 0;
   for (int j = 1; j < m - 1; ++j) {
     const VecD* src = bufs[which];
@@ -307,6 +346,331 @@ inline double Dot(const double* a, const double* b, int n) {
   return (s0 + s1) + (s2 + s3);
 }
 
+}  // namespace
+
+namespace internal {
+// What the Kronecker tail of a three-input model (inputs a, b, c; r = n_b n_c <= kMaxKroneckerBlocks
+// kLanes rules per set of a) needs besides the memberships and the conclusions, built by RebuildCache.
+// With L the conclusion array (n_a x r) contracted with mu_a in ContractLeadingAxis's order and
+// P_q = mu_b[q / n_c] mu_c[q % n_c], the numerator is sum_q L_q P_q, accumulated in two vector chains (the
+// even and the odd blocks of kLanes q) whose sum's lanes are then added pairwise. Past r, L and P are 0
+// and add exactly nothing (a chain that starts at +0 never holds -0).
+struct KroneckerModel {
+  int n_a = 0, n_b = 0, n_c = 0, r = 0;
+  int blocks = 0;          // ceil(r / kLanes)
+  int offset[3] = {};      // FuzzySystem::set_offsets_
+  bool registers = false;  // n_a <= kMaxKroneckerRows, n_b <= 2 kLanes, n_c <= kLanes (AVX-512 kernels)
+  bool gaussian = false;   // every set Gaussian (KroneckerEvaluateRegisters applies with the product)
+  double lo[3] = {}, hi[3] = {};
+  // Lane t of block k (q = 8 k + t): q / n_c at [16 k + t], q % n_c at [16 k + 8 + t] (0 past r).
+  alignas(64) std::int64_t index[2 * kLanes * kMaxKroneckerBlocks] = {};
+  // For KroneckerEvaluateRegisters: 4 blocks of kLanes (a's sets, b's sets 0-7 and 8-15, c's sets) of
+  // centres, then of sqrt(log2(e) / 2) / width, then of log2(height); padding: exponent kMinExponent2.
+  alignas(64) double membership[12 * kLanes] = {};
+};
+}  // namespace internal
+
+namespace {
+using internal::KroneckerModel;
+
+// In memory, on any target; `work` has room for 2 Padded(r) doubles.
+double KroneckerNumerator(const KroneckerModel& km, const double* mu, const double* w, double* work) {
+  const int r = km.r, end = Padded(r);
+  const double* mu_b = mu + km.offset[1];
+  const double* mu_c = mu + km.offset[2];
+  ContractLeadingAxis(mu + km.offset[0], km.n_a, w, r, work, /*may_overread=*/false);
+  double* p = work + end;
+  for (int q = 0; q < end; ++q) {
+    const std::int64_t* ix = km.index + 2 * (q - q % kLanes) + q % kLanes;
+    p[q] = q < r ? mu_b[ix[0]] * mu_c[ix[kLanes]] : 0.0;
+    if (q >= r) work[q] = 0.0;
+  }
+  VecD s0 = {}, s1 = {};
+  for (int k = 0; k * kLanes < end; ++k) {
+    const VecD term_l = LoadV(work + k * kLanes), term_p = LoadV(p + k * kLanes);
+    if (k % 2 == 0) {
+      s0 += term_l * term_p;
+    } else {
+      s1 += term_l * term_p;
+    }
+  }
+  return HorizontalSum(s0 + s1);
+}
+
+#if defined(__AVX512F__)
+// GCC 12 reports the _mm512_undefined_pd() inside _mm512_permutexvar_pd as uninitialized.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+// The same in vector registers (km.registers, kBlocks = km.blocks): the rows of w stream through kBlocks
+// pairs of accumulators (even and odd sets, as ContractBlockV), P is built by permutes from the membership
+// vectors, and the last block's lanes past r are masked to 0.
+inline __mmask8 LastBlockMask(int blocks, int r) {
+  return static_cast<__mmask8>(0xFF >> (blocks * kLanes - r));
+}
+
+// P's blocks from the membership vectors of input b (two: sets 0-7, 8-15) and of input c.
+template <int kBlocks>
+inline void KroneckerProducts(const KroneckerModel& km, VecD b0, VecD b1, VecD c0, VecD* p) {
+#pragma GCC unroll 16
+  for (int k = 0; k < kBlocks; ++k) {
+    __m512i ib, ic;
+    std::memcpy(&ib, km.index + 2 * kLanes * k, sizeof(ib));
+    std::memcpy(&ic, km.index + 2 * kLanes * k + kLanes, sizeof(ic));
+    p[k] = (VecD)_mm512_permutex2var_pd((__m512d)b0, ib, (__m512d)b1) *
+           (VecD)_mm512_permutexvar_pd(ic, (__m512d)c0);
+  }
+  p[kBlocks - 1] = (VecD)_mm512_maskz_mov_pd(LastBlockMask(kBlocks, km.r), (__m512d)p[kBlocks - 1]);
+}
+
+// f(std::integral_constant<int, i>) for i = kBegin, kBegin + 1, ... < kEnd while it returns true.
+template <int kBegin, int kEnd, typename F>
+inline void StaticForWhile(F&& f) {
+  if constexpr (kBegin < kEnd) {
+    if (f(std::integral_constant<int, kBegin>{})) StaticForWhile<kBegin + 1, kEnd>(f);
+  }
+}
+
+// mu_a(std::integral_constant<int, i>): mu_a[i] in every lane (i a constant, so that a lane of a register
+// is broadcast by an immediate permute).
+// The conclusions are w[i * r + q] (the model's own layout: the last block is read masked) or, if
+// kPadded, w[i * kBlocks * kLanes + q] with 0 past r (KroneckerEpoch's copy: whole vectors only).
+template <int kBlocks, bool kPadded = false, typename MuA>
+__attribute__((always_inline)) inline double KroneckerNumeratorRegisters(const KroneckerModel& km,
+                                                                         const double* w, MuA mu_a, VecD b0,
+                                                                         VecD b1, VecD c0) {
+  const int r = km.r, n = km.n_a;
+  const std::ptrdiff_t stride = kPadded ? kBlocks * kLanes : r;
+  const __mmask8 last = LastBlockMask(kBlocks, r);
+  auto row = [&](int i, int k) {
+    const double* src = w + i * stride + k * kLanes;
+    return !kPadded && k == kBlocks - 1 ? (VecD)_mm512_maskz_loadu_pd(last, src) : LoadV(src);
+  };
+  VecD even[kBlocks], odd[kBlocks];
+  const VecD a0 = mu_a(std::integral_constant<int, 0>{});
+#pragma GCC unroll 16
+  for (int k = 0; k < kBlocks; ++k) {
+    even[k] = a0 * row(0, k);
+    odd[k] = VecD{};
+  }
+  // Sets 1, 3, 5, ... into `odd`, 2, 4, ... into `even`, in order (ContractBlockV's chains).
+  StaticForWhile<1, kMaxKroneckerRows>([&](auto set) {
+    constexpr int i = decltype(set)::value;
+    if (i >= n) return false;
+    const VecD u = mu_a(set);
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlocks; ++k) {
+      if constexpr (i % 2 == 1) {
+        odd[k] += u * row(i, k);
+      } else {
+        even[k] += u * row(i, k);
+      }
+    }
+    return true;
+  });
+  VecD p[kBlocks];
+  KroneckerProducts<kBlocks>(km, b0, b1, c0, p);
+  VecD s0 = {}, s1 = {};
+#pragma GCC unroll 16
+  for (int k = 0; k < kBlocks; ++k) {
+    const VecD l = even[k] + odd[k];
+    if (k % 2 == 0) {
+      s0 += l * p[k];
+    } else {
+      s1 += l * p[k];
+    }
+  }
+  return HorizontalSum(s0 + s1);
+}
+
+// From memberships in memory (flat, at km.offset).
+template <int kBlocks>
+double KroneckerNumeratorFromMemory(const KroneckerModel& km, const double* mu, const double* w) {
+  const double* mu_a = mu + km.offset[0];
+  const double* mu_b = mu + km.offset[1];
+  return KroneckerNumeratorRegisters<kBlocks>(
+      km,
+      w,
+      [&](auto i) { return Broadcast(mu_a[decltype(i)::value]); },
+      LoadV(mu_b),
+      LoadV(mu_b + kLanes),
+      LoadV(mu + km.offset[2]));
+}
+
+// eq. (35)'s rank-1 update w[i, q] += (step nu_a[i]) P_q of every rule, with P from the normalised
+// memberships nu (NormalizeMemberships, flat at km.offset) in registers and w laid out as in
+// KroneckerNumeratorRegisters.
+template <int kBlocks, bool kPadded = false>
+inline void KroneckerUpdateRegisters(const KroneckerModel& km, const double* mu, double step, double* w) {
+  const int r = km.r;
+  const std::ptrdiff_t stride = kPadded ? kBlocks * kLanes : r;
+  const __mmask8 last = LastBlockMask(kBlocks, r);
+  const double* mu_a = mu + km.offset[0];
+  const double* mu_b = mu + km.offset[1];
+  VecD p[kBlocks];
+  KroneckerProducts<kBlocks>(km, LoadV(mu_b), LoadV(mu_b + kLanes), LoadV(mu + km.offset[2]), p);
+  for (int i = 0; i < km.n_a; ++i) {
+    const VecD f = Broadcast(step * mu_a[i]);
+    double* row = w + i * stride;
+#pragma GCC unroll 16
+    for (int k = 0; k + 1 < kBlocks; ++k) StoreV(row + k * kLanes, LoadV(row + k * kLanes) + f * p[k]);
+    double* tail = row + (kBlocks - 1) * kLanes;
+    if constexpr (kPadded) {
+      StoreV(tail, LoadV(tail) + f * p[kBlocks - 1]);
+    } else {
+      const VecD updated = (VecD)_mm512_maskz_loadu_pd(last, tail) + f * p[kBlocks - 1];
+      _mm512_mask_storeu_pd(tail, last, (__m512d)updated);
+    }
+  }
+}
+
+// One point of a three-input product model whose sets are all Gaussian (km.registers and km.gaussian),
+// in registers: EvaluateKernel's clamps, GaussianProductMemberships' arithmetic and the numerator in one
+// function, so that the processor overlaps them. The memberships come in four fixed blocks (a's sets,
+// b's sets 0-7 and 8-15, c's sets; km.membership), 0 in the padding lanes, so that every block is one
+// register and the sums are GaussianProductMemberships' (a block of zeros adds exactly nothing). Leaves
+// the memberships in `mu` (flat, at km.offset) unless it is null, sum_l d_l in *den and the number of
+// clamped coordinates in *clamped. Sets *general (and the value is not to be used) if some input's
+// memberships underflow or sum_l d_l is 0 or not finite: the general path then rescales or falls back.
+template <int kBlocks, bool kPadded = false>
+__attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const KroneckerModel& km,
+                                                                        const double* x, const double* w,
+                                                                        double* mu, double* den_out,
+                                                                        std::int64_t* clamped,
+                                                                        bool* general) {
+  double xc[3];
+  std::int64_t outside = 0;
+  for (int j = 0; j < 3; ++j) {
+    xc[j] = std::clamp(x[j], km.lo[j], km.hi[j]);
+    outside += xc[j] != x[j];
+  }
+  const double* g = km.membership;
+  VecD e[4];
+#pragma GCC unroll 4
+  for (int c = 0; c < 4; ++c) {
+    e[c] = MembershipExponent2(Broadcast(xc[c == 0 ? 0 : (c < 3 ? 1 : 2)]),
+                               LoadV(g + c * kLanes),
+                               LoadV(g + (4 + c) * kLanes),
+                               LoadV(g + (8 + c) * kLanes));
+  }
+  internal::Exp2N8<VecD, VecU, 4>(e);
+  // All four before the contraction in the instruction stream (GCC would otherwise sink the last three
+  // below it, where the processor no longer overlaps them with it).
+  asm("" : "+v"(e[0]), "+v"(e[1]), "+v"(e[2]), "+v"(e[3]));
+  if (mu != nullptr) {
+    StoreV(mu + km.offset[0], e[0]);
+    StoreV(mu + km.offset[1], e[1]);
+    StoreV(mu + km.offset[1] + kLanes, e[2]);  // overwritten by c's where b has one block
+    StoreV(mu + km.offset[2], e[3]);
+  }
+  const double num = KroneckerNumeratorRegisters<kBlocks, kPadded>(
+      km,
+      w,
+      [&](auto i) {
+        constexpr int t = decltype(i)::value;
+        return __builtin_shufflevector(e[0], e[0], t, t, t, t, t, t, t, t);
+      },
+      e[1],
+      e[2],
+      e[3]);
+  const double sum_a = HorizontalSum(e[0]), sum_b = HorizontalSum(e[1] + e[2]), sum_c = HorizontalSum(e[3]);
+  const double den = sum_a * sum_b * sum_c;
+  *clamped = outside;
+  *den_out = den;
+  *general = std::min({sum_a, sum_b, sum_c}) < kTinyMembership || !(den > 0.0 && den <= kHugeValue);
+  return num / den;
+}
+
+// OnlineGradientEpoch for km.registers and km.gaussian: the conclusions copied into rows padded to whole
+// vectors (so that every load of an evaluation finds the update's store of the same vector), then per
+// sample KroneckerEvaluateRegisters and KroneckerUpdateRegisters, the same arithmetic as
+// OnlineGradientStep. A sample that needs the general path goes through `general_step(k, w_padded)`.
+// Returns the sum of squared errors before the steps.
+template <int kBlocks, typename GeneralStep>
+double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t x_stride,
+                      const double* targets, std::ptrdiff_t count, double alpha, double* w_padded, double* mu,
+                      double* nu, EvaluationStats* stats, GeneralStep general_step) {
+  double sse = 0.0;
+  std::int64_t clamped_total = 0, evaluations = 0;
+  for (std::ptrdiff_t k = 0; k < count; ++k) {
+    double den = 0.0;
+    std::int64_t clamped = 0;
+    bool general = false;
+    const double y = KroneckerEvaluateRegisters<kBlocks, true>(
+        km, x + k * x_stride, w_padded, mu, &den, &clamped, &general);
+    if (general) {
+      sse += general_step(k, w_padded);
+      continue;
+    }
+    ++evaluations;
+    clamped_total += clamped;
+    const double error = targets[k] - y;
+    sse += error * error;
+    const double step = alpha * error;
+    if (!std::isfinite(step)) continue;
+    NormalizeMemberships(mu + km.offset[0], km.n_a, nu + km.offset[0]);
+    NormalizeMemberships(mu + km.offset[1], km.n_b, nu + km.offset[1]);
+    NormalizeMemberships(mu + km.offset[2], km.n_c, nu + km.offset[2]);
+    KroneckerUpdateRegisters<kBlocks, true>(km, nu, step, w_padded);
+  }
+  stats->evaluations += evaluations;
+  stats->clamped_inputs += clamped_total;
+  return sse;
+}
+
+template <template <int> class Kernel, typename... Args>
+auto DispatchBlocks(int blocks, Args&&... args) {
+  switch (blocks) {
+    case 1:
+      return Kernel<1>::Run(args...);
+    case 2:
+      return Kernel<2>::Run(args...);
+    case 3:
+      return Kernel<3>::Run(args...);
+    case 4:
+      return Kernel<4>::Run(args...);
+    case 5:
+      return Kernel<5>::Run(args...);
+    case 6:
+      return Kernel<6>::Run(args...);
+    case 7:
+      return Kernel<7>::Run(args...);
+    case 8:
+      return Kernel<8>::Run(args...);
+    case 9:
+      return Kernel<9>::Run(args...);
+    default:
+      return Kernel<10>::Run(args...);
+  }
+}
+template <int kBlocks>
+struct NumeratorKernel {
+  static double Run(const KroneckerModel& km, const double* mu, const double* w) {
+    return KroneckerNumeratorFromMemory<kBlocks>(km, mu, w);
+  }
+};
+template <int kBlocks>
+struct EvaluateKernelRegisters {
+  static double Run(const KroneckerModel& km, const double* x, const double* w, double* mu, double* den,
+                    std::int64_t* clamped, bool* general) {
+    return KroneckerEvaluateRegisters<kBlocks>(km, x, w, mu, den, clamped, general);
+  }
+};
+template <int kBlocks>
+struct UpdateKernel {
+  static void Run(const KroneckerModel& km, const double* mu, double scale, double* w) {
+    KroneckerUpdateRegisters<kBlocks>(km, mu, scale, w);
+  }
+};
+template <int kBlocks>
+struct EpochKernel {
+  template <typename... Args>
+  static double Run(Args&&... args) {
+    return KroneckerEpoch<kBlocks>(args...);
+  }
+};
+static_assert(kMaxKroneckerBlocks == 10, "DispatchBlocks covers 1 .. 10 blocks");
+#pragma GCC diagnostic pop
+#endif
 }  // namespace
 
 void EvaluationStats::Merge(const EvaluationStats& other) {
@@ -426,6 +790,41 @@ void FuzzySystem::RebuildCache() {
   for (int j = 0; j < m; ++j) contraction_size_ = std::max(contraction_size_, strides_[j]);
   // Room to over-read past each level; each half starts on a cache line.
   contraction_size_ = 2 * Padded(contraction_size_ + 2 * kLanes);
+  kronecker_.reset();
+  if (m == 3 && strides_[0] <= kMaxKroneckerBlocks * kLanes) {
+    auto km = std::make_unique<KroneckerModel>();
+    const int r = strides_[0], n_b = inputs_[1].size(), n_c = inputs_[2].size();
+    km->n_a = inputs_[0].size();
+    km->n_b = n_b;
+    km->n_c = n_c;
+    km->r = r;
+    km->blocks = (r + kLanes - 1) / kLanes;
+    km->registers = km->n_a <= kMaxKroneckerRows && n_b <= 2 * kLanes && n_c <= kLanes;
+    km->gaussian = all_gaussian_;
+    for (int j = 0; j < 3; ++j) {
+      km->offset[j] = set_offsets_[j];
+      km->lo[j] = inputs_[j].lo;
+      km->hi[j] = inputs_[j].hi;
+    }
+    for (int q = 0; q < r; ++q) {
+      const int k = q / kLanes, t = q % kLanes;
+      km->index[2 * kLanes * k + t] = q / n_c;
+      km->index[2 * kLanes * k + kLanes + t] = q % n_c;
+    }
+    for (int c = 0; c < 4 && km->registers && all_gaussian_; ++c) {
+      const int j = c == 0 ? 0 : (c < 3 ? 1 : 2);
+      const int first = c == 2 ? kLanes : 0;  // b's second block: its sets 8-15
+      for (int t = 0; t < kLanes; ++t) {
+        const int i = first + t;
+        const bool set = i < inputs_[j].size();
+        const int o = set_offsets_[j] + i;
+        km->membership[c * kLanes + t] = set ? gaussian_center_[o] : 0.0;
+        km->membership[(4 + c) * kLanes + t] = set ? gaussian_inv_width2_[o] : 0.0;
+        km->membership[(8 + c) * kLanes + t] = set ? gaussian_log2_height_[o] : kMinExponent2;
+      }
+    }
+    kronecker_ = std::move(km);
+  }
   uniform_.assign(m, UniformGaussianCache{});
   for (int j = 0; j < m; ++j) {
     const Partition& p = inputs_[j];
@@ -611,6 +1010,13 @@ double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std
 }
 
 double FuzzySystem::ProductNumerator(const double* mu, double* work) const {
+  if (kronecker_ != nullptr) {
+#if defined(__AVX512F__)
+    if (kronecker_->registers)
+      return DispatchBlocks<NumeratorKernel>(kronecker_->blocks, *kronecker_, mu, conclusions_.data());
+#endif
+    return KroneckerNumerator(*kronecker_, mu, conclusions_.data(), work);
+  }
   // Contract the leading axis first. Level j turns a (n_j x stride_j) row-major matrix into a vector of
   // stride_j values.
   const int m = num_inputs();
@@ -629,14 +1035,19 @@ double FuzzySystem::ProductNumerator(const double* mu, double* work) const {
   return 0.0;
 }
 
-double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work, EvaluationStats* stats,
-                                   double* den_out) const {
+double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
+                                   EvaluationStats* stats) const {
   const int m = num_inputs();
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
+  const bool product = t_norm_ == TNorm::kProduct;
+  if (kronecker_ != nullptr && kronecker_->registers && kronecker_->gaussian && product) {
+    bool general = false;
+    const double y = EvaluateKronecker(x_in, mu, stats, &general);
+    if (!general) return y;
+  }
   double xc[kMaxInputs];
   std::int64_t clamped = 0;
   std::int64_t rescaled = 0;
-  const bool product = t_norm_ == TNorm::kProduct;
   double den = 1.0;
   for (int j = 0; j < m; ++j) {
     const Partition& p = inputs_[j];
@@ -656,7 +1067,6 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
   bool empty = false;
   if (product && all_gaussian_) den = GaussianProductMemberships(xc, mu, &rescaled);
   if (product) {
-    if (den_out != nullptr) *den_out = den;
     const double num = ProductNumerator(mu, work);
     if (den > 0.0 && std::isfinite(den)) {
       y = num / den;
@@ -696,8 +1106,33 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
   return y;
 }
 
+double FuzzySystem::EvaluateKronecker(const double* x_in, double* mu, EvaluationStats* stats,
+                                      bool* general) const {
+#if defined(__AVX512F__)
+  double den = 0.0;
+  std::int64_t clamped = 0;
+  const double y = DispatchBlocks<EvaluateKernelRegisters>(
+      kronecker_->blocks, *kronecker_, x_in, conclusions_.data(), mu, &den, &clamped, general);
+  if (*general) return 0.0;
+  if (stats != nullptr) {
+    ++stats->evaluations;
+    stats->clamped_inputs += clamped;
+  }
+  return y;
+#else
+  (void)x_in, (void)mu, (void)stats;
+  *general = true;
+  return 0.0;
+#endif
+}
+
 double FuzzySystem::Evaluate(std::span<const double> x, EvaluationStats* stats) const {
   NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
+  if (kronecker_ != nullptr && kronecker_->registers && kronecker_->gaussian && t_norm_ == TNorm::kProduct) {
+    bool general = false;
+    const double y = EvaluateKronecker(x.data(), nullptr, stats, &general);
+    if (!general) return y;
+  }
   Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
   return EvaluateKernel(x.data(), s.mu.data(), s.work.data(), stats);
 }
@@ -821,8 +1256,14 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
     if (lanes) {
       for (int g = 0; g < count; g += kLanes) {
         StoreV(num + g,
-               NumeratorLanes<kBlock>(
-                   m, sizes, strides_.data(), rows_of, conclusions_.data(), mu + g, lane_work));
+               NumeratorLanes<kBlock>(m,
+                                      sizes,
+                                      strides_.data(),
+                                      rows_of,
+                                      conclusions_.data(),
+                                      mu + g,
+                                      kronecker_ != nullptr,
+                                      lane_work));
       }
     } else {
       for (int p = 0; p < count; ++p) {
@@ -1056,8 +1497,7 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
   const int m = num_inputs();
   Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
   EvaluationStats local;
-  double den = 0.0;
-  const double y = EvaluateKernel(x.data(), s.mu.data(), s.work.data(), &local, &den);
+  const double y = EvaluateKernel(x.data(), s.mu.data(), s.work.data(), &local);
   if (stats != nullptr) stats->Merge(local);
   const double step = alpha * (target - y);
   if (!std::isfinite(step)) return y;
@@ -1067,38 +1507,48 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
     conclusions_.noalias() += step * phi;
     return y;
   }
-  // EvaluateKernel left the (possibly rescaled) memberships of every input in s.mu and their
-  // sum_l d_l = prod_j sum_i mu_ji in den; phi is their Kronecker product over den. tail = inputs
-  // 1..m-1 (last fastest), built forward, alternating between the two halves of s.work.
+  // EvaluateKernel left the (possibly rescaled) memberships of every input in s.mu. phi = d / sum d is the
+  // Kronecker product of the normalised memberships nu_j (NormalizeMemberships), each at most 1, so that
+  // no factor overflows however small sum d is (step / sum d would). tail = nu_1 (x) ... (x) nu_{m-1}
+  // (last fastest), built forward, alternating between the two halves of s.work.
+  if (static_cast<int>(s.aux.size()) < set_offsets_.back()) s.aux.resize(set_offsets_.back());
+  double* nu = s.aux.data();
+  for (int j = 0; j < m; ++j)
+    NormalizeMemberships(s.mu.data() + set_offsets_[j], inputs_[j].size(), nu + set_offsets_[j]);
+#if defined(__AVX512F__)
+  if (kronecker_ != nullptr &&
+      kronecker_->registers) {  // the same products and multiply-adds, P in registers
+    DispatchBlocks<UpdateKernel>(kronecker_->blocks, *kronecker_, nu, step, conclusions_.data());
+    return y;
+  }
+#endif
   double* halves[2] = {s.work.data(), s.work.data() + contraction_size_ / 2};
   double* tail = halves[0];
   tail[0] = 1.0;
   int size = 1;
-  const double scale = step / den;
   for (int j = 1; j < m; ++j) {
-    const double* mu_j = s.mu.data() + set_offsets_[j];
+    const double* nu_j = nu + set_offsets_[j];
     const int n = inputs_[j].size();
     double* next = tail == halves[0] ? halves[1] : halves[0];
     if (n <= kLanes) {
-      // One whole vector per a (the padding lanes of mu_j are finite): each store's lanes past n are
+      // One whole vector per a (the padding lanes of nu_j are 0): each store's lanes past n are
       // overwritten by the next one, the last one's land in the buffer's spare room.
-      const VecD mu_v = LoadV(mu_j);
-      for (int a = 0; a < size; ++a) StoreV(next + a * n, Broadcast(tail[a]) * mu_v);
+      const VecD nu_v = LoadV(nu_j);
+      for (int a = 0; a < size; ++a) StoreV(next + a * n, Broadcast(tail[a]) * nu_v);
     } else {
       for (int a = 0; a < size; ++a) {
         const double pa = tail[a];
         double* out = next + a * n;
-        for (int b = 0; b < n; ++b) out[b] = pa * mu_j[b];
+        for (int b = 0; b < n; ++b) out[b] = pa * nu_j[b];
       }
     }
     tail = next;
     size *= n;
   }
-  const double* mu_0 = s.mu.data();
   double* w = conclusions_.data();
   const int full = size / kLanes * kLanes;
   for (int i = 0; i < inputs_[0].size(); ++i) {
-    const double f = scale * mu_0[i];
+    const double f = step * nu[i];
     const VecD fv = Broadcast(f);
     double* block = w + static_cast<std::ptrdiff_t>(i) * size;
     int t = 0;
@@ -1106,6 +1556,63 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
     for (; t < size; ++t) block[t] += f * tail[t];
   }
   return y;
+}
+
+double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
+                                        const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
+                                        EvaluationStats* stats) {
+  NF_DEMAND(x.cols() == num_inputs());
+  NF_DEMAND(targets.size() == x.rows());
+  EvaluationStats local;
+  double sse = 0.0;
+#if defined(__AVX512F__)
+  if (kronecker_ != nullptr && kronecker_->registers && kronecker_->gaussian && t_norm_ == TNorm::kProduct) {
+    const KroneckerModel& km = *kronecker_;
+    const int stride = km.blocks * kLanes;
+    thread_local internal::AlignedDoubles padded;
+    padded.assign(static_cast<std::size_t>(km.n_a) * stride, 0.0);
+    auto copy_in = [&] {
+      for (int i = 0; i < km.n_a; ++i)
+        std::copy_n(conclusions_.data() + i * km.r, km.r, padded.data() + i * stride);
+    };
+    auto copy_out = [&] {
+      for (int i = 0; i < km.n_a; ++i)
+        std::copy_n(padded.data() + i * stride, km.r, conclusions_.data() + i * km.r);
+    };
+    copy_in();
+    alignas(64) double mu[4 * kLanes], nu[4 * kLanes];
+    // A sample the register kernel leaves to the general path: one OnlineGradientStep on the model itself.
+    auto general_step = [&](std::ptrdiff_t k, double*) {
+      copy_out();
+      const double y = OnlineGradientStep(
+          std::span<const double>(x.data() + k * x.outerStride(), 3), targets[k], alpha, &local);
+      copy_in();
+      return (targets[k] - y) * (targets[k] - y);
+    };
+    sse = DispatchBlocks<EpochKernel>(km.blocks,
+                                      km,
+                                      x.data(),
+                                      static_cast<std::ptrdiff_t>(x.outerStride()),
+                                      targets.data(),
+                                      static_cast<std::ptrdiff_t>(x.rows()),
+                                      alpha,
+                                      padded.data(),
+                                      mu,
+                                      nu,
+                                      &local,
+                                      general_step);
+    copy_out();
+    if (stats != nullptr) stats->Merge(local);
+    return sse;
+  }
+#endif
+  for (Eigen::Index k = 0; k < x.rows(); ++k) {
+    const double y = OnlineGradientStep(
+        std::span<const double>(x.data() + k * x.outerStride(), x.cols()), targets[k], alpha, &local);
+    sse += (targets[k] - y) * (targets[k] - y);
+  }
+  if (stats != nullptr) stats->Merge(local);
+  return sse;
 }
 
 double FuzzySystem::EvaluateNaive(std::span<const double> x) const {

@@ -3,8 +3,9 @@
 // FLL nfdrive exports, default settings), in the same run:
 //  - single-point evaluation (target <= 40 ns and >= 800x faster than fuzzylite),
 //  - batched evaluation of 10,000 points (target <= 25 ns per point),
-//  - one online gradient epoch of eq. (35) over 20,000 samples (target <= 2.5 ms; fuzzylite's peer
-//    evaluates, reads each rule's activation degree and updates its Constant term),
+//  - one online gradient epoch of eq. (35) over 20,000 samples, FuzzySystem::OnlineGradientEpoch (target
+//    <= 2.5 ms; fuzzylite's peer evaluates, reads each rule's activation degree and updates its Constant
+//    term), and the same epoch one OnlineGradientStep call per sample,
 //  - Y with its gradient with respect to every parameter (conclusions, centres, widths, heights),
 //  - on AVX-512 machines, a reference kernel hand-written for exactly this model (not nfdrive code): how
 //    fast this machine evaluates the model at all, next to the general single-point path.
@@ -141,6 +142,19 @@ void BM_FuzzyliteBatch(benchmark::State& state) {
 void BM_NfdriveGradientEpoch(benchmark::State& state) {
   nf::FuzzySystem model = ChapterModel();
   const nf::RowMatrixXd x = RandomPoints(model, kEpochSamples, 4);
+  Eigen::VectorXd target(kEpochSamples);
+  for (int k = 0; k < kEpochSamples; ++k) target[k] = Target(x.row(k).data());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(model.OnlineGradientEpoch(x, target, 0.8));
+    benchmark::DoNotOptimize(model.conclusions().data());
+  }
+  Record(state, "nfdrive epoch", 1);
+}
+
+// The same epoch one OnlineGradientStep call per sample (the interface a closed loop uses).
+void BM_NfdriveGradientSteps(benchmark::State& state) {
+  nf::FuzzySystem model = ChapterModel();
+  const nf::RowMatrixXd x = RandomPoints(model, kEpochSamples, 4);
   std::vector<double> target(kEpochSamples);
   for (int k = 0; k < kEpochSamples; ++k) target[k] = Target(x.row(k).data());
   for (auto _ : state) {
@@ -149,7 +163,7 @@ void BM_NfdriveGradientEpoch(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(model.conclusions().data());
   }
-  Record(state, "nfdrive epoch", 1);
+  Record(state, "nfdrive steps", 1);
 }
 
 // The same epoch with fuzzylite: evaluate, then omega_l += alpha e d_l / sum d on each rule's Constant.
@@ -191,6 +205,9 @@ void BM_NfdriveEvaluateWithGradient(benchmark::State& state) {
 }
 
 #if defined(__AVX512F__)
+// GCC 12 reports the _mm512_undefined_pd() inside the AVX-512 intrinsics as uninitialized.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
 // A reference point for the single-point target, not part of nfdrive: Y(x) for exactly the chapter's
 // 7 x 11 x 7 model, written by hand for this shape with everything in registers, the conclusions
 // padded to aligned rows of 80, and nothing general (no policy, no statistics, no other shapes). It
@@ -231,7 +248,8 @@ class HandWrittenChapterKernel {
     }
   }
 
-  double Evaluate(const double* x) const {
+  // Not inlined into the benchmark loop: called, as a library function is.
+  __attribute__((noinline)) double Evaluate(const double* x) const {
     const double xc[4] = {std::clamp(x[0], lo_[0], hi_[0]),
                           std::clamp(x[1], lo_[1], hi_[1]),
                           std::clamp(x[1], lo_[1], hi_[1]),
@@ -244,22 +262,29 @@ class HandWrittenChapterKernel {
     }
     nf::internal::Exp2N8<Vec, VecU, 4>(mu);  // mu[0]: y_ref, mu[1..2]: y, mu[3]: v
     const double den = Sum(mu[0]) * Sum(mu[1] + mu[2]) * Sum(mu[3]);
+    // All four membership vectors before the contraction in the instruction stream (GCC would sink the
+    // last three below it, where the processor no longer overlaps them).
+    asm("" : "+v"(mu[0]), "+v"(mu[1]), "+v"(mu[2]), "+v"(mu[3]));
     Vec even[10], odd[10];
     for (int k = 0; k < 10; ++k) {
       even[k] = Splat(mu[0][0]) * Load(w_ + 8 * k);
       odd[k] = Splat(mu[0][1]) * Load(w_ + 80 + 8 * k);
     }
-    for (int i = 2; i < 7; ++i) {
-      for (int k = 0; k < 10; ++k) {
-        Vec& acc = i % 2 == 0 ? even[k] : odd[k];
-        acc += Splat(mu[0][i]) * Load(w_ + 80 * i + 8 * k);
-      }
+    for (int i = 2; i < 7; i += 2) {  // each accumulator named directly, so that all stay in registers
+      for (int k = 0; k < 10; ++k) even[k] += Splat(mu[0][i]) * Load(w_ + 80 * i + 8 * k);
+      if (i + 1 == 7) break;
+      for (int k = 0; k < 10; ++k) odd[k] += Splat(mu[0][i + 1]) * Load(w_ + 80 * (i + 1) + 8 * k);
     }
     Vec s0 = {}, s1 = {};
     for (int k = 0; k < 10; ++k) {  // times mu_y (x) mu_v, built lane by lane with permutes
       const Vec my = (Vec)_mm512_permutex2var_pd((__m512d)mu[1], (__m512i)LoadI(index_y_[k]), (__m512d)mu[2]);
       const Vec mv = (Vec)_mm512_permutexvar_pd((__m512i)LoadI(index_v_[k]), (__m512d)mu[3]);
-      (k % 2 == 0 ? s0 : s1) += (even[k] + odd[k]) * (my * mv * Load(mask_[k]));
+      const Vec term = (even[k] + odd[k]) * (my * mv * Load(mask_[k]));
+      if (k % 2 == 0) {
+        s0 += term;
+      } else {
+        s1 += term;
+      }
     }
     return Sum(s0 + s1) / den;
   }
@@ -303,6 +328,7 @@ void BM_HandWrittenChapterKernel(benchmark::State& state) {
   }
   Record(state, "hand-written single", 1);
 }
+#pragma GCC diagnostic pop
 #endif
 
 BENCHMARK(BM_NfdriveSinglePoint);
@@ -310,6 +336,7 @@ BENCHMARK(BM_FuzzyliteSinglePoint)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NfdriveBatch)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FuzzyliteBatch)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_NfdriveGradientEpoch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NfdriveGradientSteps)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FuzzyliteGradientEpoch)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_NfdriveEvaluateWithGradient)->Unit(benchmark::kMicrosecond);
 #if defined(__AVX512F__)
@@ -372,6 +399,11 @@ int main(int argc, char** argv) {
         nf::bench::Verdict(ours * 1e-6 <= 2.5),
         theirs * 1e-6,
         theirs / ours);
+  }
+  if (has("nfdrive steps") && has("fuzzylite epoch")) {
+    std::printf("  the same epoch one OnlineGradientStep call per sample: nfdrive %.2f ms, ratio %.0fx\n",
+                t.at("nfdrive steps") * 1e-6,
+                t.at("fuzzylite epoch") / t.at("nfdrive steps"));
   }
   if (has("hand-written single") && has("nfdrive single")) {
     std::printf(

@@ -22,7 +22,10 @@
 // With the product t-norm evaluation is separable: memberships are computed once per input, the
 // numerator is a tensor contraction of the conclusion array with the per-input membership vectors, and
 // sum_l d_l = prod_j sum_i mu_ji. Gaussian memberships are 2^t with t = log2(height) - log2(e) z^2 / 2,
-// from a vectorised exp2 (8 sets per vector operation, nf/core/vector_exp.h). EvaluateBatch works on
+// from a vectorised exp2 (8 sets per vector operation, nf/core/vector_exp.h). Three-input models with at
+// most 80 rules per set of the first input contract over the first input only and dot the result with
+// the Kronecker product of the other two inputs' memberships; with at most 8, 16 and 8 sets (and AVX-512)
+// one evaluation keeps all of it in vector registers. EvaluateBatch works on
 // blocks of 16 points with one point per vector lane: the memberships of 8 points per operation, then
 // the contraction of 8 points at once (each broadcast conclusion serving all of them). Per lane it does
 // Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit.
@@ -34,6 +37,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <new>
 #include <span>
 #include <string>
@@ -62,6 +66,7 @@ struct CacheAlignedAllocator {
   }
 };
 using AlignedDoubles = std::vector<double, CacheAlignedAllocator<double>>;
+struct KroneckerModel;  // fuzzy_system.cc
 }  // namespace internal
 
 using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -138,10 +143,20 @@ class FuzzySystem {
   // One online gradient step on the conclusions, eq. (35), for E = 0.5 (target - Y(x))^2:
   //   omega_l <- omega_l + alpha (target - Y(x)) phi_l(x),   phi_l = d_l / sum d  (= dY/d omega_l).
   // Returns Y(x) before the step. With the product t-norm phi is the Kronecker product of the per-input
-  // normalised memberships, so the update is one rank-1 pass (no dense phi is formed). Leaves the
-  // conclusions unchanged (and returns Y) if alpha (target - Y) is not finite.
+  // normalised memberships mu_j / sum_i mu_ji (each at most 1, so nothing overflows however small sum d
+  // is), and the update is one rank-1 pass (no dense phi is formed). Leaves the conclusions unchanged
+  // (and returns Y) if alpha (target - Y) is not finite.
   double OnlineGradientStep(std::span<const double> x, double target, double alpha,
                             EvaluationStats* stats = nullptr);
+
+  // OnlineGradientStep for every row of x in turn (targets[k] the target of row k): the same conclusions,
+  // bit for bit, as calling it row by row, faster (on AVX-512 targets the three-input models of
+  // ProductNumerator's register kernels keep the conclusions in rows padded to whole vectors meanwhile).
+  // Returns the sum of squared errors (target - Y(x))^2 before each step. Requires targets.size() ==
+  // x.rows() and x.cols() == num_inputs().
+  double OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
+                             const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
+                             EvaluationStats* stats = nullptr);
 
   // The reference implementation: loops over rules one by one with no separability tricks. For tests.
   double EvaluateNaive(std::span<const double> x) const;
@@ -178,6 +193,11 @@ class FuzzySystem {
   internal::AlignedDoubles gaussian_inv_width2_, gaussian_log2_height_;
   // Size of the scratch needed by the tensor contraction.
   int contraction_size_ = 0;
+  // Three inputs (a, b, c) with r = n_b n_c <= 80 rules per set of the first: the numerator is the
+  // contraction over the first input, then dotted with mu_b (x) mu_c (ProductNumerator), which one
+  // evaluation keeps in vector registers where n_a, n_b, n_c <= 8, 16, 8. Immutable, shared by copies;
+  // null for other shapes.
+  std::shared_ptr<const internal::KroneckerModel> kronecker_;
 
   // Memberships of input j at the clamped value x into mu[0, n_j). If `scalable` (product t-norm) they
   // may be multiplied by a common positive factor so that the largest is about its height; returns true
@@ -188,10 +208,14 @@ class FuzzySystem {
   double GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const;
   // Product t-norm: sum_l d_l omega_l from the memberships, by contraction (`work`: contraction_size_).
   double ProductNumerator(const double* mu, double* work) const;
-  // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles. With the
-  // product t-norm, *den (if given) is set to sum_l d_l of the memberships left in mu.
-  double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats,
-                        double* den_out = nullptr) const;
+  // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles. Leaves the
+  // (possibly rescaled) memberships in mu.
+  double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats) const;
+  // EvaluateKernel for models with kronecker_'s register kernels, the product t-norm and only Gaussian
+  // sets, in registers (AVX-512; elsewhere it only sets *general). Sets *general instead of evaluating
+  // where the general path must take over (an input's memberships underflow, or sum d_l is 0). Leaves
+  // the memberships in mu unless it is null.
+  double EvaluateKronecker(const double* x, double* mu, EvaluationStats* stats, bool* general) const;
   // The rule used when every firing strength is 0: per input the set with the largest membership
   // (log domain; for triangles outside their support the nearest one, in half-widths).
   int FallbackRule(const double* x_clamped) const;

@@ -1,0 +1,167 @@
+// Three-input models evaluate their numerator as a contraction over the first input dotted with the
+// Kronecker product of the other two (internal::KroneckerModel): in vector registers where the shape allows
+// it (AVX-512), from memory otherwise, in lanes of 8 points in EvaluateBatch, and with the conclusions in
+// padded rows in OnlineGradientEpoch. Every one of these must agree with the rule-by-rule loop, and with
+// each other bit for bit, on every shape: the register shapes at their limits (8 x 16 x 8 sets, 80 rules
+// per set of the first input), the shapes just past them, and one that has no Kronecker tail at all.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "nf/core/fuzzy_system.h"
+
+namespace nf {
+namespace {
+
+struct Shape {
+  int a, b, c;
+};
+
+// Shapes: the chapter's, the register limits, one past each limit, 1 rule per set of the first input,
+// a partial last block, and more than 80 rules per set of the first input (the general contraction).
+const Shape kShapes[] = {{7, 11, 7},
+                         {8, 10, 8},
+                         {8, 16, 5},
+                         {9, 8, 8},
+                         {3, 17, 4},
+                         {2, 4, 20},
+                         {5, 1, 1},
+                         {1, 16, 5},
+                         {4, 9, 1},
+                         {6, 3, 3},
+                         {7, 12, 7}};
+
+FuzzySystem ShapedModel(const Shape& s, MembershipShape shape, bool irregular, double width_fraction,
+                        std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int sizes[3] = {s.a, s.b, s.c};
+  std::vector<Partition> inputs;
+  for (int j = 0; j < 3; ++j) {
+    const double lo = -2.0 + unit(*rng), hi = lo + 0.5 + 3.0 * unit(*rng);
+    Partition p = Partition::Uniform("x" + std::to_string(j), lo, hi, sizes[j], shape, width_fraction);
+    if (irregular) {
+      for (MembershipFunction& f : p.sets) {
+        f.width *= 0.7 + 0.6 * unit(*rng);
+        f.width_right *= 0.7 + 0.6 * unit(*rng);
+        f.height = 0.5 + 0.5 * unit(*rng);
+      }
+    }
+    inputs.push_back(std::move(p));
+  }
+  FuzzySystem model(std::move(inputs), "y");
+  for (int l = 0; l < model.num_rules(); ++l)
+    model.mutable_conclusions()[l] = 1000.0 * (2.0 * unit(*rng) - 1.0);
+  return model;
+}
+
+// Points inside the universe, and a quarter of the coordinates up to half a universe outside it.
+RowMatrixXd Points(const FuzzySystem& model, int count, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  RowMatrixXd x(count, 3);
+  for (int p = 0; p < count; ++p) {
+    for (int j = 0; j < 3; ++j) {
+      const Partition& in = model.input(j);
+      const double u = unit(*rng) < 0.25 ? 2.0 * unit(*rng) - 0.5 : unit(*rng);
+      x(p, j) = in.lo + (in.hi - in.lo) * u;
+    }
+  }
+  return x;
+}
+
+struct Variant {
+  MembershipShape shape;
+  bool irregular;
+  double width_fraction;  // 0.01: memberships underflow between centres (the rescaled general path)
+};
+
+const Variant kVariants[] = {{MembershipShape::kGaussian, false, 0.6},
+                             {MembershipShape::kGaussian, true, 0.6},
+                             {MembershipShape::kGaussian, false, 0.01},
+                             {MembershipShape::kTriangular, true, 1.0}};
+
+TEST(KroneckerTailTest, EveryPathAgreesWithTheRuleLoopAndWithEachOther) {
+  std::mt19937_64 rng(2024);
+  for (const Shape& s : kShapes) {
+    for (const Variant& v : kVariants) {
+      const FuzzySystem model = ShapedModel(s, v.shape, v.irregular, v.width_fraction, &rng);
+      const std::string where = std::to_string(s.a) + "x" + std::to_string(s.b) + "x" + std::to_string(s.c) +
+                                " " + MembershipShapeToString(v.shape) + (v.irregular ? " irregular" : "") +
+                                " width " + std::to_string(v.width_fraction);
+      const RowMatrixXd x = Points(model, 45, &rng);
+      const double scale = model.conclusions().cwiseAbs().maxCoeff();
+      Eigen::VectorXd y(x.rows());
+      EvaluationStats batch_stats, single_stats;
+      model.EvaluateBatch(x, y, &batch_stats);
+      for (int p = 0; p < x.rows(); ++p) {
+        const std::span<const double> point(x.row(p).data(), 3);
+        const double single = model.Evaluate(point, &single_stats);
+        ASSERT_TRUE(std::isfinite(single)) << where;
+        // (Where memberships underflow, the rule loop's products of subnormal numbers are the inaccurate
+        // side: the rescaled paths are checked against each other only.)
+        if (v.width_fraction > 0.1) {
+          EXPECT_NEAR(single, model.EvaluateNaive(point), 1e-12 * scale) << where << " point " << p;
+        }
+        EXPECT_EQ(y[p], single) << where << " point " << p << ": batch and single-point paths differ";
+      }
+      EXPECT_EQ(batch_stats.evaluations, single_stats.evaluations) << where;
+      EXPECT_EQ(batch_stats.clamped_inputs, single_stats.clamped_inputs) << where;
+      EXPECT_EQ(batch_stats.rescaled_inputs, single_stats.rescaled_inputs) << where;
+      EXPECT_GT(single_stats.clamped_inputs, 0) << where;
+      if (v.width_fraction < 0.1 && v.shape == MembershipShape::kGaussian) {
+        EXPECT_GT(single_stats.rescaled_inputs, 0) << where << ": the rescaled path was not exercised";
+      }
+    }
+  }
+}
+
+TEST(KroneckerTailTest, EpochIsTheSameAsStepByStep) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const Shape& s : kShapes) {
+    for (const Variant& v : kVariants) {
+      FuzzySystem epoch = ShapedModel(s, v.shape, v.irregular, v.width_fraction, &rng);
+      FuzzySystem steps = epoch;
+      const std::string where = std::to_string(s.a) + "x" + std::to_string(s.b) + "x" + std::to_string(s.c) +
+                                " " + MembershipShapeToString(v.shape) + " width " +
+                                std::to_string(v.width_fraction);
+      const RowMatrixXd x = Points(epoch, 300, &rng);
+      Eigen::VectorXd targets(x.rows());
+      for (int k = 0; k < x.rows(); ++k) targets[k] = 1000.0 * (2.0 * unit(rng) - 1.0);
+      targets[7] = std::numeric_limits<double>::infinity();  // a non-finite step changes nothing
+      EvaluationStats epoch_stats, step_stats;
+      const double sse = epoch.OnlineGradientEpoch(x, targets, 0.3, &epoch_stats);
+      for (int k = 0; k < x.rows(); ++k) {
+        steps.OnlineGradientStep(std::span<const double>(x.row(k).data(), 3), targets[k], 0.3, &step_stats);
+      }
+      EXPECT_TRUE(epoch == steps) << where << ": the conclusions differ";
+      // However small sum d_l is (narrow sets between centres), the step's factors stay finite.
+      EXPECT_TRUE(epoch.conclusions().allFinite()) << where;
+      EXPECT_EQ(std::isinf(sse), true) << where << ": the infinite target's error belongs in the sum";
+      EXPECT_EQ(epoch_stats.evaluations, step_stats.evaluations) << where;
+      EXPECT_EQ(epoch_stats.clamped_inputs, step_stats.clamped_inputs) << where;
+      EXPECT_EQ(epoch_stats.rescaled_inputs, step_stats.rescaled_inputs) << where;
+      // The sum of squared errors of the finite targets.
+      Eigen::VectorXd finite = targets;
+      finite[7] = 0.0;
+      FuzzySystem again = ShapedModel(s, v.shape, v.irregular, v.width_fraction, &rng);
+      FuzzySystem again_steps = again;
+      const double finite_sse = again.OnlineGradientEpoch(x, finite, 0.3);
+      double finite_expected = 0.0;
+      for (int k = 0; k < x.rows(); ++k) {
+        const double y =
+            again_steps.OnlineGradientStep(std::span<const double>(x.row(k).data(), 3), finite[k], 0.3);
+        finite_expected += (finite[k] - y) * (finite[k] - y);
+      }
+      EXPECT_EQ(finite_sse, finite_expected) << where;
+      EXPECT_TRUE(again == again_steps) << where;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace nf
