@@ -4,12 +4,14 @@
 #include "nf/core/fuzzy_system.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <set>
 #include <type_traits>
+#include <utility>
 
 #include "nf/core/check.h"
 #include "nf/core/vector_exp.h"
@@ -21,6 +23,8 @@ constexpr int kMaxRules = 1 << 26;
 constexpr int kMaxInputs = 64;
 // Plain memberships whose largest value is below this count as "underflowed" (EvaluationStats).
 constexpr double kTinyMembership = 1e-300;
+// Below the smallest normal double sum_l d_l loses precision: then every input is rescaled.
+constexpr double kMinNormal = std::numeric_limits<double>::min();
 // The largest finite double (den <= kHugeValue: not infinite, not NaN).
 constexpr double kHugeValue = std::numeric_limits<double>::max();
 // 0.5 z^2 above which exp(-0.5 z^2) < kTinyMembership: -log(1e-300).
@@ -364,6 +368,9 @@ struct KroneckerModel {
   double lo[3] = {}, hi[3] = {};
   // Lane t of block k (q = 8 k + t): q / n_c at [16 k + t], q % n_c at [16 k + 8 + t] (0 past r).
   alignas(64) std::int64_t index[2 * kLanes * kMaxKroneckerBlocks] = {};
+  // KroneckerEvaluateRegisters<blocks> (AVX-512 targets with `registers` and `gaussian`; else null).
+  double (*evaluate)(const KroneckerModel&, const double* x, const double* w, double* mu, double* den,
+                     std::int64_t* clamped, bool* general) = nullptr;
   // For KroneckerEvaluateRegisters: 4 blocks of kLanes (a's sets, b's sets 0-7 and 8-15, c's sets) of
   // centres, then of sqrt(log2(e) / 2) / width, then of log2(height); padding: exponent kMinExponent2.
   alignas(64) double membership[12 * kLanes] = {};
@@ -576,7 +583,7 @@ __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const Kr
   const double den = sum_a * sum_b * sum_c;
   *clamped = outside;
   *den_out = den;
-  *general = std::min({sum_a, sum_b, sum_c}) < kTinyMembership || !(den > 0.0 && den <= kHugeValue);
+  *general = std::min({sum_a, sum_b, sum_c}) < kTinyMembership || !(den >= kMinNormal && den <= kHugeValue);
   return num / den;
 }
 
@@ -669,8 +676,29 @@ struct EpochKernel {
   }
 };
 static_assert(kMaxKroneckerBlocks == 10, "DispatchBlocks covers 1 .. 10 blocks");
+template <int... kBlocks>
+constexpr auto EvaluateKernelTable(std::integer_sequence<int, kBlocks...>) {
+  return std::array{&EvaluateKernelRegisters<kBlocks + 1>::Run...};
+}
+// EvaluateKernelRegisters<b>::Run at [b - 1].
+constexpr auto kEvaluateKernels = EvaluateKernelTable(std::make_integer_sequence<int, kMaxKroneckerBlocks>{});
 #pragma GCC diagnostic pop
 #endif
+
+// The register kernel of a Kronecker model (km.evaluate) at one point, with EvaluationStats; sets
+// *general (and returns 0) where the general path must take over.
+inline double EvaluateKronecker(const KroneckerModel& km, const double* x, const double* w, double* mu,
+                                EvaluationStats* stats, bool* general) {
+  double den = 0.0;
+  std::int64_t clamped = 0;
+  const double y = km.evaluate(km, x, w, mu, &den, &clamped, general);
+  if (*general) return 0.0;
+  if (stats != nullptr) {
+    ++stats->evaluations;
+    stats->clamped_inputs += clamped;
+  }
+  return y;
+}
 }  // namespace
 
 void EvaluationStats::Merge(const EvaluationStats& other) {
@@ -823,6 +851,9 @@ void FuzzySystem::RebuildCache() {
         km->membership[(8 + c) * kLanes + t] = set ? gaussian_log2_height_[o] : kMinExponent2;
       }
     }
+#if defined(__AVX512F__)
+    if (km->registers && all_gaussian_) km->evaluate = kEvaluateKernels[km->blocks - 1];
+#endif
     kronecker_ = std::move(km);
   }
   uniform_.assign(m, UniformGaussianCache{});
@@ -845,7 +876,7 @@ void FuzzySystem::RebuildCache() {
   }
 }
 
-bool FuzzySystem::InputMemberships(int j, double x, bool scalable, double* mu) const {
+bool FuzzySystem::InputMemberships(int j, double x, bool scalable, double* mu, bool force_rescale) const {
   const Partition& p = inputs_[j];
   const int n = p.size();
   const MembershipFunction* sets = p.sets.data();
@@ -861,12 +892,12 @@ bool FuzzySystem::InputMemberships(int j, double x, bool scalable, double* mu) c
     }
     double largest = mu[0];
     for (int t = 1; t < n; ++t) largest = std::max(largest, mu[t]);
-    const bool tiny = largest < -kTinyHalfSquare;
-    if (tiny && scalable) {
+    const bool rescale = scalable && (largest < -kTinyHalfSquare || (force_rescale && largest < 0.0));
+    if (rescale) {
       for (int t = 0; t < np; ++t) mu[t] -= largest;  // exact rescaling for the product t-norm
     }
     ExpNonPositive(mu, mu, np);
-    return tiny && scalable;
+    return rescale;
   }
   if (!scalable) {
     for (int i = 0; i < n; ++i) {
@@ -931,11 +962,12 @@ bool FuzzySystem::InputMemberships(int j, double x, bool scalable, double* mu) c
     mu[i] = sets[i].Value(x);
     largest = std::max(largest, mu[i]);
   }
-  if (largest > 0.0 && largest < kTinyMembership) {
+  const bool rescale = largest > 0.0 && (largest < kTinyMembership || (force_rescale && largest < 1.0));
+  if (rescale) {
     const double inv = 1.0 / largest;
     for (int i = 0; i < n; ++i) mu[i] *= inv;
   }
-  return largest < kTinyMembership;
+  return largest < kTinyMembership || rescale;
 }
 
 int FuzzySystem::FallbackRule(const double* x_clamped) const {
@@ -994,16 +1026,34 @@ double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std
     for (int c = 0; c < count; ++c) StoreV(mu + (start + c) * kLanes, e[c]);
   }
   double den = 1.0;
+  std::int64_t count = 0;
   for (j = 0; j < m; ++j) {
     const int o = set_offsets_[j];
     VecD acc = {};
     for (int base = o; base < set_offsets_[j + 1]; base += kLanes) acc += LoadV(mu + base);
     double sum = HorizontalSum(acc);
     if (sum < kTinyMembership) {
-      *rescaled += InputMemberships(j, xc[j], true, mu + o);
+      count += InputMemberships(j, xc[j], true, mu + o);
       sum = 0.0;
       for (int i = 0; i < inputs_[j].size(); ++i) sum += mu[o + i];
     }
+    den *= sum;
+  }
+  if (den < kMinNormal) {
+    count = 0;
+    den = RescaleEveryInput(xc, mu, &count);
+  }
+  *rescaled += count;
+  return den;
+}
+
+double FuzzySystem::RescaleEveryInput(const double* xc, double* mu, std::int64_t* rescaled) const {
+  double den = 1.0;
+  for (int j = 0; j < num_inputs(); ++j) {
+    double* mu_j = mu + set_offsets_[j];
+    *rescaled += InputMemberships(j, xc[j], true, mu_j, /*force_rescale=*/true);
+    double sum = 0.0;
+    for (int i = 0; i < inputs_[j].size(); ++i) sum += mu_j[i];
     den *= sum;
   }
   return den;
@@ -1040,9 +1090,9 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
   const int m = num_inputs();
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
   const bool product = t_norm_ == TNorm::kProduct;
-  if (kronecker_ != nullptr && kronecker_->registers && kronecker_->gaussian && product) {
+  if (kronecker_ != nullptr && kronecker_->evaluate != nullptr && product) {
     bool general = false;
-    const double y = EvaluateKronecker(x_in, mu, stats, &general);
+    const double y = EvaluateKronecker(*kronecker_, x_in, conclusions_.data(), mu, stats, &general);
     if (!general) return y;
   }
   double xc[kMaxInputs];
@@ -1065,7 +1115,12 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
   }
   double y;
   bool empty = false;
-  if (product && all_gaussian_) den = GaussianProductMemberships(xc, mu, &rescaled);
+  if (product && all_gaussian_) {
+    den = GaussianProductMemberships(xc, mu, &rescaled);
+  } else if (product && den < kMinNormal) {
+    rescaled = 0;
+    den = RescaleEveryInput(xc, mu, &rescaled);
+  }
   if (product) {
     const double num = ProductNumerator(mu, work);
     if (den > 0.0 && std::isfinite(den)) {
@@ -1106,31 +1161,12 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
   return y;
 }
 
-double FuzzySystem::EvaluateKronecker(const double* x_in, double* mu, EvaluationStats* stats,
-                                      bool* general) const {
-#if defined(__AVX512F__)
-  double den = 0.0;
-  std::int64_t clamped = 0;
-  const double y = DispatchBlocks<EvaluateKernelRegisters>(
-      kronecker_->blocks, *kronecker_, x_in, conclusions_.data(), mu, &den, &clamped, general);
-  if (*general) return 0.0;
-  if (stats != nullptr) {
-    ++stats->evaluations;
-    stats->clamped_inputs += clamped;
-  }
-  return y;
-#else
-  (void)x_in, (void)mu, (void)stats;
-  *general = true;
-  return 0.0;
-#endif
-}
-
 double FuzzySystem::Evaluate(std::span<const double> x, EvaluationStats* stats) const {
   NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
-  if (kronecker_ != nullptr && kronecker_->registers && kronecker_->gaussian && t_norm_ == TNorm::kProduct) {
+  NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
+  if (kronecker_ != nullptr && kronecker_->evaluate != nullptr && t_norm_ == TNorm::kProduct) {
     bool general = false;
-    const double y = EvaluateKronecker(x.data(), nullptr, stats, &general);
+    const double y = EvaluateKronecker(*kronecker_, x.data(), conclusions_.data(), nullptr, stats, &general);
     if (!general) return y;
   }
   Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
@@ -1236,6 +1272,7 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
         tiny |= sum < Broadcast(kTinyMembership);
         block_den *= sum;
       }
+      tiny |= block_den < Broadcast(kMinNormal);
       StoreV(den + g, block_den);
       alignas(64) std::int64_t tiny_lanes[kLanes];
       std::memcpy(tiny_lanes, &tiny, sizeof(tiny));
@@ -1329,6 +1366,10 @@ double FuzzySystem::NormalizedBasis(std::span<const double> x, Eigen::VectorXd* 
       den *= sum;
     }
   }
+  if (product && den < kMinNormal) {
+    rescaled = 0;
+    den = RescaleEveryInput(xc, s.mu.data(), &rescaled);
+  }
   if (phi->size() != conclusions_.size()) phi->resize(conclusions_.size());
   ExpandGrid(t_norm_, s.mu.data(), set_offsets_.data(), sizes, m, phi->data());
   if (!product) den = phi->sum();
@@ -1360,12 +1401,26 @@ double FuzzySystem::EvaluateWithGradient(std::span<const double> x, ModelGradien
   std::vector<double> mu(num_sets);
   std::int64_t clamped = 0;
   std::int64_t rescaled = 0;
+  // Where the product of the inputs' membership sums would be subnormal, every input is rescaled (as in
+  // Evaluate).
+  bool force_rescale = false;
+  if (product) {
+    double den = 1.0;
+    for (int j = 0; j < m; ++j) {
+      double* mu_j = mu.data() + set_offsets_[j];
+      InputMemberships(j, std::clamp(x[j], inputs_[j].lo, inputs_[j].hi), true, mu_j);
+      double sum = 0.0;
+      for (int i = 0; i < inputs_[j].size(); ++i) sum += mu_j[i];
+      den *= sum;
+    }
+    force_rescale = den < kMinNormal;
+  }
   for (int j = 0; j < m; ++j) {
     const Partition& p = inputs_[j];
     xc[j] = std::clamp(x[j], p.lo, p.hi);
     clamped += xc[j] != x[j];
     double* mu_j = mu.data() + set_offsets_[j];
-    rescaled += InputMemberships(j, xc[j], product, mu_j);
+    rescaled += InputMemberships(j, xc[j], product, mu_j, force_rescale);
     for (int i = 0; i < p.size(); ++i) {
       const MembershipFunction& f = p.sets[i];
       MembershipDerivatives& d = md[set_offsets_[j] + i];
@@ -1563,10 +1618,11 @@ double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                         EvaluationStats* stats) {
   NF_DEMAND(x.cols() == num_inputs());
   NF_DEMAND(targets.size() == x.rows());
+  NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
   EvaluationStats local;
   double sse = 0.0;
 #if defined(__AVX512F__)
-  if (kronecker_ != nullptr && kronecker_->registers && kronecker_->gaussian && t_norm_ == TNorm::kProduct) {
+  if (kronecker_ != nullptr && kronecker_->evaluate != nullptr && t_norm_ == TNorm::kProduct) {
     const KroneckerModel& km = *kronecker_;
     const int stride = km.blocks * kLanes;
     thread_local internal::AlignedDoubles padded;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -443,6 +444,63 @@ TEST(FuzzySystemPolicyTest, UnderflowNeverGivesNanOrInf) {
     Eigen::VectorXd d;
     EXPECT_EQ(model.FiringStrengths(x, &d), 0.0);  // plain strengths underflow
     EXPECT_EQ(model.EvaluateNaive(x), 2.0);
+  }
+}
+
+// Y in the log domain, rule by rule (Gaussian sets, product t-norm): a reference that cannot underflow.
+double LogDomainReference(const FuzzySystem& model, std::span<const double> x) {
+  const int m = model.num_inputs();
+  std::vector<double> log_d(model.num_rules(), 0.0);
+  for (int l = 0; l < model.num_rules(); ++l) {
+    for (int j = 0; j < m; ++j) {
+      const MembershipFunction& f = model.input(j).sets[model.RuleSetIndex(l, j)];
+      const double z = (std::clamp(x[j], model.input(j).lo, model.input(j).hi) - f.center) / f.width;
+      log_d[l] += std::log(f.height) - 0.5 * z * z;
+    }
+  }
+  const double top = *std::max_element(log_d.begin(), log_d.end());
+  long double num = 0.0L, den = 0.0L;
+  for (int l = 0; l < model.num_rules(); ++l) {
+    const long double w = std::exp(static_cast<long double>(log_d[l] - top));
+    num += w * model.conclusions()[l];
+    den += w;
+  }
+  return static_cast<double>(num / den);
+}
+
+// Every input's memberships are above the underflow threshold but their product is subnormal (or 0):
+// every input is then rescaled, so Y keeps its precision instead of degrading or falling back.
+TEST(FuzzySystemPolicyTest, SubnormalProductOfSumsIsRescaled) {
+  for (int sets : {1, 5}) {
+    std::vector<Partition> inputs;
+    for (int j = 0; j < 3; ++j) {
+      inputs.push_back(
+          Partition::Uniform("x" + std::to_string(j), 0, 1, sets, MembershipShape::kGaussian, 0.02));
+    }
+    FuzzySystem model(inputs, "y");
+    for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = sets == 1 ? 5.0 : l;
+    const double x[] = {sets == 1 ? 1.0 : 0.125, sets == 1 ? 1.0 : 0.125, sets == 1 ? 0.0 : 0.125};
+    const double reference = LogDomainReference(model, x);
+    EvaluationStats stats;
+    const double y = model.Evaluate(x, &stats);
+    EXPECT_NEAR(y, reference, 1e-12 * std::max(1.0, std::abs(reference))) << sets << " sets per input";
+    EXPECT_EQ(stats.empty_firing, 0);
+    EXPECT_GT(stats.rescaled_inputs, 0);
+    RowMatrixXd batch(1, 3);
+    batch << x[0], x[1], x[2];
+    Eigen::VectorXd yb(1);
+    model.EvaluateBatch(batch, yb);
+    EXPECT_EQ(yb[0], y);
+    Eigen::VectorXd phi;
+    EXPECT_NEAR(model.NormalizedBasis(x, &phi), reference, 1e-12 * std::max(1.0, std::abs(reference)));
+    EXPECT_TRUE(phi.allFinite());
+    EXPECT_NEAR(phi.sum(), 1.0, 1e-12);
+    ModelGradient g;
+    EXPECT_NEAR(model.EvaluateWithGradient(x, &g), reference, 1e-12 * std::max(1.0, std::abs(reference)));
+    EXPECT_TRUE(g.d_conclusions.allFinite());
+    FuzzySystem learner = model;
+    learner.OnlineGradientStep(x, reference + 1.0, 0.5);
+    EXPECT_TRUE(learner.conclusions().allFinite());
   }
 }
 

@@ -23,7 +23,8 @@ struct Shape {
 };
 
 // Shapes: the chapter's, the register limits, one past each limit, 1 rule per set of the first input,
-// a partial last block, and more than 80 rules per set of the first input (the general contraction).
+// a partial last block, more than 80 rules per set of the first input (the general contraction), and
+// fewer than 8 with more than 8 sets of the first input (the memory path's short rows).
 const Shape kShapes[] = {{7, 11, 7},
                          {8, 10, 8},
                          {8, 16, 5},
@@ -34,7 +35,9 @@ const Shape kShapes[] = {{7, 11, 7},
                          {1, 16, 5},
                          {4, 9, 1},
                          {6, 3, 3},
-                         {7, 12, 7}};
+                         {7, 12, 7},
+                         {9, 1, 3},
+                         {10, 7, 1}};
 
 FuzzySystem ShapedModel(const Shape& s, MembershipShape shape, bool irregular, double width_fraction,
                         std::mt19937_64* rng) {
@@ -157,7 +160,7 @@ TEST(KroneckerTailTest, EpochIsTheSameAsStepByStep) {
             again_steps.OnlineGradientStep(std::span<const double>(x.row(k).data(), 3), finite[k], 0.3);
         finite_expected += (finite[k] - y) * (finite[k] - y);
       }
-      EXPECT_EQ(finite_sse, finite_expected) << where;
+      EXPECT_NEAR(finite_sse, finite_expected, 1e-12 * finite_expected) << where;
       EXPECT_TRUE(again == again_steps) << where;
     }
   }

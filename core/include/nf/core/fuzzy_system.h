@@ -13,7 +13,8 @@
 //     coordinate is counted in EvaluationStats::clamped_inputs.
 //  2. Product t-norm: Y is invariant to scaling the memberships of any one input by a positive factor,
 //     so memberships of an input are computed relative to that input's largest one (in the log domain
-//     for Gaussians) whenever the plain values underflow. The result is exact, and counted in
+//     for Gaussians) whenever the plain values underflow, and those of every input where the product of
+//     their sums (sum_l d_l) would be subnormal. The result is exact, and counted in
 //     EvaluationStats::rescaled_inputs.
 //  3. Minimum / bounded-difference t-norms (and triangular sets, whose memberships are exactly 0 outside
 //     their support): if every firing strength is 0, Y is the conclusion of the rule whose product of
@@ -28,7 +29,9 @@
 // one evaluation keeps all of it in vector registers. EvaluateBatch works on
 // blocks of 16 points with one point per vector lane: the memberships of 8 points per operation, then
 // the contraction of 8 points at once (each broadcast conclusion serving all of them). Per lane it does
-// Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit.
+// Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit (on AVX-512
+// targets and targets without FMA; on AVX2 + FMA targets models with contraction rows shorter than 8 may
+// differ in the last bit).
 //
 // Thread safety: const member functions may be called concurrently.
 #ifndef NF_CORE_FUZZY_SYSTEM_H_
@@ -201,21 +204,21 @@ class FuzzySystem {
 
   // Memberships of input j at the clamped value x into mu[0, n_j). If `scalable` (product t-norm) they
   // may be multiplied by a common positive factor so that the largest is about its height; returns true
-  // if the plain values would have underflowed (largest < 1e-300).
-  bool InputMemberships(int j, double x, bool scalable, double* mu) const;
+  // if the plain values would have underflowed (largest < 1e-300), or if `force_rescale` made it rescale
+  // values that would not have (used where the product of the inputs' sums would be subnormal).
+  bool InputMemberships(int j, double x, bool scalable, double* mu, bool force_rescale = false) const;
   // Product t-norm, every set Gaussian: the memberships of every input at the clamped point xc into mu
   // (rescaled per input where they underflow, counted in *rescaled); returns prod_j sum_i mu_ji.
   double GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const;
+  // Product t-norm, where the product of the inputs' membership sums would be subnormal: every input's
+  // memberships rescaled (InputMemberships with force_rescale; exact for the product t-norm), counted
+  // in *rescaled; returns the new product of the sums.
+  double RescaleEveryInput(const double* xc, double* mu, std::int64_t* rescaled) const;
   // Product t-norm: sum_l d_l omega_l from the memberships, by contraction (`work`: contraction_size_).
   double ProductNumerator(const double* mu, double* work) const;
   // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles. Leaves the
   // (possibly rescaled) memberships in mu.
   double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats) const;
-  // EvaluateKernel for models with kronecker_'s register kernels, the product t-norm and only Gaussian
-  // sets, in registers (AVX-512; elsewhere it only sets *general). Sets *general instead of evaluating
-  // where the general path must take over (an input's memberships underflow, or sum d_l is 0). Leaves
-  // the memberships in mu unless it is null.
-  double EvaluateKronecker(const double* x, double* mu, EvaluationStats* stats, bool* general) const;
   // The rule used when every firing strength is 0: per input the set with the largest membership
   // (log domain; for triangles outside their support the nearest one, in half-widths).
   int FallbackRule(const double* x_clamped) const;
