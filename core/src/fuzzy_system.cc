@@ -169,6 +169,17 @@ void ExpandGrid(TNorm t_norm, const double* mu, const int* offsets, const int* s
   }
 }
 
+// c + a * b for the scalar kernels below, fused exactly where the vector kernels' `s += a * b` is (targets
+// with FMA): written as std::fma there, because GCC may vectorize a scalar loop's `s += a * b` into a
+// vector product followed by in-order additions, which is not fused.
+inline double MultiplyAdd(double a, double b, double c) {
+#if defined(__FMA__)
+  return std::fma(a, b, c);
+#else
+  return c + a * b;
+#endif
+}
+
 // dst[k] = sum_i mu[i] src[i * r + k] for kWidth consecutive k: one block of the (n x r) row-major
 // matrix src contracted with mu along its leading axis. The block stays in registers while the n rows
 // stream through; even and odd rows go to separate accumulators to halve the dependency chains.
@@ -187,15 +198,15 @@ inline void ContractBlock(const double* mu, int n, const double* src, std::ptrdi
     const double* row_b = row_a + r;
 #pragma GCC unroll 32
     for (int t = 0; t < kWidth; ++t) {
-      odd[t] += a * row_a[t];
-      even[t] += b * row_b[t];
+      odd[t] = MultiplyAdd(a, row_a[t], odd[t]);
+      even[t] = MultiplyAdd(b, row_b[t], even[t]);
     }
   }
   if (i < n) {
     const double a = mu[i];
     const double* row_a = src + i * r;
 #pragma GCC unroll 32
-    for (int t = 0; t < kWidth; ++t) odd[t] += a * row_a[t];
+    for (int t = 0; t < kWidth; ++t) odd[t] = MultiplyAdd(a, row_a[t], odd[t]);
   }
 #pragma GCC unroll 32
   for (int t = 0; t < kWidth; ++t) dst[t] = even[t] + odd[t];
@@ -334,19 +345,19 @@ VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offs
   return last([src](int k) { return src[k]; });
 }
 
-// Multiply-adds here and in the contraction kernels are written `s += a * b` (scalar and vector alike),
-// so that the compiler fuses all of them or none (-ffp-contract): EvaluateBatch's lane kernel, written
-// the same way, then matches them bit for bit on every target.
+// Multiply-adds here and in the scalar contraction kernel are MultiplyAdd, those of the vector kernels
+// `s += a * b`: fused on every target with FMA and on none without, so that EvaluateBatch's lane kernels
+// match them bit for bit on every target.
 inline double Dot(const double* a, const double* b, int n) {
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
   int i = 0;
   for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
+    s0 = MultiplyAdd(a[i], b[i], s0);
+    s1 = MultiplyAdd(a[i + 1], b[i + 1], s1);
+    s2 = MultiplyAdd(a[i + 2], b[i + 2], s2);
+    s3 = MultiplyAdd(a[i + 3], b[i + 3], s3);
   }
-  for (; i < n; ++i) s0 += a[i] * b[i];
+  for (; i < n; ++i) s0 = MultiplyAdd(a[i], b[i], s0);
   return (s0 + s1) + (s2 + s3);
 }
 

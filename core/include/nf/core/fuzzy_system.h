@@ -29,9 +29,8 @@
 // one evaluation keeps all of it in vector registers. EvaluateBatch works on
 // blocks of 16 points with one point per vector lane: the memberships of 8 points per operation, then
 // the contraction of 8 points at once (each broadcast conclusion serving all of them). Per lane it does
-// Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit (on AVX-512
-// targets and targets without FMA; on AVX2 + FMA targets models with contraction rows shorter than 8 may
-// differ in the last bit).
+// Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit (on every target:
+// multiply-adds are fused in all kernels or in none).
 //
 // Thread safety: const member functions may be called concurrently.
 #ifndef NF_CORE_FUZZY_SYSTEM_H_
