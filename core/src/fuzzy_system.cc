@@ -375,11 +375,10 @@ struct KroneckerModel {
   int blocks = 0;          // ceil(r / kLanes)
   int offset[3] = {};      // FuzzySystem::set_offsets_
   bool registers = false;  // n_a <= kMaxKroneckerRows, n_b <= 2 kLanes, n_c <= kLanes (AVX-512 kernels)
-  bool gaussian = false;   // every set Gaussian (KroneckerEvaluateRegisters applies with the product)
   double lo[3] = {}, hi[3] = {};
   // Lane t of block k (q = 8 k + t): q / n_c at [16 k + t], q % n_c at [16 k + 8 + t] (0 past r).
   alignas(64) std::int64_t index[2 * kLanes * kMaxKroneckerBlocks] = {};
-  // KroneckerEvaluateRegisters<blocks> (AVX-512 targets with `registers` and `gaussian`; else null).
+  // KroneckerEvaluateRegisters<blocks> (AVX-512 targets with `registers`, every set Gaussian; else null).
   double (*evaluate)(const KroneckerModel&, const double* x, const double* w, double* mu, double* den,
                      std::int64_t* clamped, bool* general) = nullptr;
   // For KroneckerEvaluateRegisters: 4 blocks of kLanes (a's sets, b's sets 0-7 and 8-15, c's sets) of
@@ -541,7 +540,7 @@ inline void KroneckerUpdateRegisters(const KroneckerModel& km, const double* mu,
   }
 }
 
-// One point of a three-input product model whose sets are all Gaussian (km.registers and km.gaussian),
+// One point of a three-input product model whose sets are all Gaussian (km.evaluate; km.registers),
 // in registers: EvaluateKernel's clamps, GaussianProductMemberships' arithmetic and the numerator in one
 // function, so that the processor overlaps them. The memberships come in four fixed blocks (a's sets,
 // b's sets 0-7 and 8-15, c's sets; km.membership), 0 in the padding lanes, so that every block is one
@@ -598,7 +597,7 @@ __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const Kr
   return num / den;
 }
 
-// OnlineGradientEpoch for km.registers and km.gaussian: the conclusions copied into rows padded to whole
+// OnlineGradientEpoch where km.evaluate is set: the conclusions copied into rows padded to whole
 // vectors (so that every load of an evaluation finds the update's store of the same vector), then per
 // sample KroneckerEvaluateRegisters and KroneckerUpdateRegisters, the same arithmetic as
 // OnlineGradientStep. A sample that needs the general path goes through `general_step(k, w_padded)`.
@@ -839,7 +838,6 @@ void FuzzySystem::RebuildCache() {
     km->r = r;
     km->blocks = (r + kLanes - 1) / kLanes;
     km->registers = km->n_a <= kMaxKroneckerRows && n_b <= 2 * kLanes && n_c <= kLanes;
-    km->gaussian = all_gaussian_;
     for (int j = 0; j < 3; ++j) {
       km->offset[j] = set_offsets_[j];
       km->lo[j] = inputs_[j].lo;
@@ -1040,9 +1038,7 @@ double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std
   std::int64_t count = 0;
   for (j = 0; j < m; ++j) {
     const int o = set_offsets_[j];
-    VecD acc = {};
-    for (int base = o; base < set_offsets_[j + 1]; base += kLanes) acc += LoadV(mu + base);
-    double sum = HorizontalSum(acc);
+    double sum = InputSum(mu + o, inputs_[j].size());
     if (sum < kTinyMembership) {
       count += InputMemberships(j, xc[j], true, mu + o);
       sum = 0.0;
@@ -1098,14 +1094,19 @@ double FuzzySystem::ProductNumerator(const double* mu, double* work) const {
 
 double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
                                    EvaluationStats* stats) const {
-  const int m = num_inputs();
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
-  const bool product = t_norm_ == TNorm::kProduct;
-  if (kronecker_ != nullptr && kronecker_->evaluate != nullptr && product) {
+  if (kronecker_ != nullptr && kronecker_->evaluate != nullptr && t_norm_ == TNorm::kProduct) {
     bool general = false;
     const double y = EvaluateKronecker(*kronecker_, x_in, conclusions_.data(), mu, stats, &general);
     if (!general) return y;
   }
+  return EvaluateGeneral(x_in, mu, work, stats);
+}
+
+double FuzzySystem::EvaluateGeneral(const double* x_in, double* mu, double* work,
+                                    EvaluationStats* stats) const {
+  const int m = num_inputs();
+  const bool product = t_norm_ == TNorm::kProduct;
   double xc[kMaxInputs];
   std::int64_t clamped = 0;
   std::int64_t rescaled = 0;
@@ -1179,6 +1180,8 @@ double FuzzySystem::Evaluate(std::span<const double> x, EvaluationStats* stats) 
     bool general = false;
     const double y = EvaluateKronecker(*kronecker_, x.data(), conclusions_.data(), nullptr, stats, &general);
     if (!general) return y;
+    Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
+    return EvaluateGeneral(x.data(), s.mu.data(), s.work.data(), stats);
   }
   Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
   return EvaluateKernel(x.data(), s.mu.data(), s.work.data(), stats);
@@ -1412,26 +1415,25 @@ double FuzzySystem::EvaluateWithGradient(std::span<const double> x, ModelGradien
   std::vector<double> mu(num_sets);
   std::int64_t clamped = 0;
   std::int64_t rescaled = 0;
-  // Where the product of the inputs' membership sums would be subnormal, every input is rescaled (as in
-  // Evaluate).
-  bool force_rescale = false;
-  if (product) {
-    double den = 1.0;
-    for (int j = 0; j < m; ++j) {
-      double* mu_j = mu.data() + set_offsets_[j];
-      InputMemberships(j, std::clamp(x[j], inputs_[j].lo, inputs_[j].hi), true, mu_j);
-      double sum = 0.0;
-      for (int i = 0; i < inputs_[j].size(); ++i) sum += mu_j[i];
-      den *= sum;
-    }
-    force_rescale = den < kMinNormal;
-  }
+  double sums = 1.0;  // product of the inputs' membership sums (product t-norm)
   for (int j = 0; j < m; ++j) {
     const Partition& p = inputs_[j];
     xc[j] = std::clamp(x[j], p.lo, p.hi);
     clamped += xc[j] != x[j];
     double* mu_j = mu.data() + set_offsets_[j];
-    rescaled += InputMemberships(j, xc[j], product, mu_j, force_rescale);
+    rescaled += InputMemberships(j, xc[j], product, mu_j);
+    double sum = 0.0;
+    for (int i = 0; i < p.size(); ++i) sum += mu_j[i];
+    sums *= sum;
+  }
+  // Where that product would be subnormal, every input is rescaled (as in Evaluate).
+  if (product && sums < kMinNormal) {
+    rescaled = 0;
+    RescaleEveryInput(xc.data(), mu.data(), &rescaled);
+  }
+  for (int j = 0; j < m; ++j) {
+    const Partition& p = inputs_[j];
+    const double* mu_j = mu.data() + set_offsets_[j];
     for (int i = 0; i < p.size(); ++i) {
       const MembershipFunction& f = p.sets[i];
       MembershipDerivatives& d = md[set_offsets_[j] + i];

@@ -218,6 +218,8 @@ class FuzzySystem {
   // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles. Leaves the
   // (possibly rescaled) memberships in mu.
   double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats) const;
+  // EvaluateKernel without the register kernel (where it has already declined the point).
+  double EvaluateGeneral(const double* x, double* mu, double* work, EvaluationStats* stats) const;
   // The rule used when every firing strength is 0: per input the set with the largest membership
   // (log domain; for triangles outside their support the nearest one, in half-widths).
   int FallbackRule(const double* x_clamped) const;
