@@ -74,6 +74,19 @@ inline double HorizontalSum(VecD v) {
   return PairwiseSum8(lanes);
 }
 
+// Whether some lane of v is not 0.
+inline bool AnyLane(VecI v) {
+#if defined(__AVX512F__)
+  __m512i u;
+  std::memcpy(&u, &v, sizeof(u));
+  return _mm512_test_epi64_mask(u, u) != 0;
+#else
+  std::int64_t any = 0;
+  for (int t = 0; t < kLanes; ++t) any |= v[t];
+  return any != 0;
+#endif
+}
+
 // v with the lanes from `count` on set to 0.
 inline VecD FirstLanes(VecD v, int count) {
   const VecI lane = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -378,6 +391,10 @@ struct KroneckerModel {
   double lo[3] = {}, hi[3] = {};
   // Lane t of block k (q = 8 k + t): q / n_c at [16 k + t], q % n_c at [16 k + 8 + t] (0 past r).
   alignas(64) std::int64_t index[2 * kLanes * kMaxKroneckerBlocks] = {};
+  // Where EvaluateBatch's point-interleaved memberships (rows of kLaneRow doubles, flat layout) hold P_q's
+  // two factors: rows offset[1] + q / n_c and offset[2] + q % n_c, as offsets in doubles.
+  static constexpr int kLaneRow = 16;
+  std::ptrdiff_t lane_row[2][kLanes * kMaxKroneckerBlocks] = {};
   // KroneckerEvaluateRegisters<blocks> (AVX-512 targets with `registers`, every set Gaussian; else null).
   double (*evaluate)(const KroneckerModel&, const double* x, const double* w, double* mu, double* den,
                      std::int64_t* clamped, bool* general) = nullptr;
@@ -414,6 +431,69 @@ double KroneckerNumerator(const KroneckerModel& km, const double* mu, const doub
   return HorizontalSum(s0 + s1);
 }
 
+// f(std::integral_constant<int, i>) for i = kBegin, kBegin + 1, ... < kEnd while it returns true.
+template <int kBegin, int kEnd, typename F>
+inline void StaticForWhile(F&& f) {
+  if constexpr (kBegin < kEnd) {
+    if (f(std::integral_constant<int, kBegin>{})) StaticForWhile<kBegin + 1, kEnd>(f);
+  }
+}
+
+// NumeratorLanes' Kronecker case (the same operations per lane) with kNa sets of a held in registers and
+// the 2 kLanes accumulators s[q % 16] too: column q's contraction over a goes straight into its term of
+// the dot product, 2 kLanes columns per step. Row k of the point-interleaved memberships at
+// mu[k * kMuStride].
+template <int kMuStride, int kNa>
+VecD KroneckerNumeratorLanes(const KroneckerModel& km, const double* w, const double* mu) {
+  static_assert(kMuStride == KroneckerModel::kLaneRow);
+  const int r = km.r;
+  VecD a[kNa];
+#pragma GCC unroll 8
+  for (int i = 0; i < kNa; ++i) a[i] = LoadV(mu + (km.offset[0] + i) * kMuStride);
+  VecD s[2 * kLanes] = {};
+  auto column = [&](int q, VecD& acc) {
+    const double* wq = w + q;
+    // even starts at +0 so that GCC fuses each product into the sum that follows it (given a0 w0 + a2 w2
+    // it may round either product first); the sign of an all-zero L_q never reaches the sum.
+    VecD even = {}, odd = {};
+    even += a[0] * Broadcast(wq[0]);
+    int i = 1;
+#pragma GCC unroll 4
+    for (; i + 1 < kNa; i += 2) {
+      odd += a[i] * Broadcast(wq[i * r]);
+      even += a[i + 1] * Broadcast(wq[(i + 1) * r]);
+    }
+    if (i < kNa) odd += a[i] * Broadcast(wq[i * r]);
+    const VecD p = LoadV(mu + km.lane_row[0][q]) * LoadV(mu + km.lane_row[1][q]);
+    acc += (even + odd) * p;
+  };
+  int q = 0;
+  for (; q + 2 * kLanes <= r; q += 2 * kLanes) {
+#pragma GCC unroll 16
+    for (int t = 0; t < 2 * kLanes; ++t) column(q + t, s[t]);
+  }
+#pragma GCC unroll 16
+  for (int t = 0; t < 2 * kLanes; ++t) {
+    if (q + t < r) column(q + t, s[t]);
+  }
+  VecD lanes[kLanes];
+  for (int t = 0; t < kLanes; ++t) lanes[t] = s[t] + s[kLanes + t];
+  return PairwiseSum8(lanes);
+}
+
+// KroneckerNumeratorLanes for km.n_a <= kMaxKroneckerRows (else false: NumeratorLanes does it).
+template <int kMuStride>
+bool KroneckerNumeratorLanesFor(const KroneckerModel& km, const double* w, const double* mu, VecD* num) {
+  bool done = false;
+  StaticForWhile<1, kMaxKroneckerRows + 1>([&](auto n) {
+    if (km.n_a != n) return true;
+    *num = KroneckerNumeratorLanes<kMuStride, decltype(n)::value>(km, w, mu);
+    done = true;
+    return false;
+  });
+  return done;
+}
+
 #if defined(__AVX512F__)
 // GCC 12 reports the _mm512_undefined_pd() inside _mm512_permutexvar_pd as uninitialized.
 #pragma GCC diagnostic push
@@ -437,14 +517,6 @@ inline void KroneckerProducts(const KroneckerModel& km, VecD b0, VecD b1, VecD c
            (VecD)_mm512_permutexvar_pd(ic, (__m512d)c0);
   }
   p[kBlocks - 1] = (VecD)_mm512_maskz_mov_pd(LastBlockMask(kBlocks, km.r), (__m512d)p[kBlocks - 1]);
-}
-
-// f(std::integral_constant<int, i>) for i = kBegin, kBegin + 1, ... < kEnd while it returns true.
-template <int kBegin, int kEnd, typename F>
-inline void StaticForWhile(F&& f) {
-  if constexpr (kBegin < kEnd) {
-    if (f(std::integral_constant<int, kBegin>{})) StaticForWhile<kBegin + 1, kEnd>(f);
-  }
 }
 
 // mu_a(std::integral_constant<int, i>): mu_a[i] in every lane (i a constant, so that a lane of a register
@@ -847,6 +919,8 @@ void FuzzySystem::RebuildCache() {
       const int k = q / kLanes, t = q % kLanes;
       km->index[2 * kLanes * k + t] = q / n_c;
       km->index[2 * kLanes * k + kLanes + t] = q % n_c;
+      km->lane_row[0][q] = (set_offsets_[1] + q / n_c) * KroneckerModel::kLaneRow;
+      km->lane_row[1][q] = (set_offsets_[2] + q % n_c) * KroneckerModel::kLaneRow;
     }
     for (int c = 0; c < 4 && km->registers && all_gaussian_; ++c) {
       const int j = c == 0 ? 0 : (c < 3 ? 1 : 2);
@@ -1204,9 +1278,9 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   }
   // Same values as EvaluateKernel, bit for bit, in two phases per block:
   //  1. memberships with one point per lane (kLanes points per vector operation, set after set, with
-  //     the same arithmetic per lane as GaussianProductMemberships), stored point-interleaved without
-  //     padding: set i of input j of point p at mu[(rows_of[j] + i) * kBlock + p]; per-input sums in
-  //     the same order as there;
+  //     the same arithmetic per lane as GaussianProductMemberships), stored point-interleaved in the
+  //     flat layout: set i of input j of point p at mu[(set_offsets_[j] + i) * kBlock + p], padding
+  //     rows 0; per-input sums in the same order as there;
   //  2. the contractions, kLanes points at a time, one point per lane (NumeratorLanes), unless the
   //     rules are so many that its buffers (2 x rules / n_1 vectors) would not fit in kMaxLaneWork:
   //     then one point at a time (ProductNumerator).
@@ -1219,12 +1293,23 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   VecD* lane_work = lane_buffer.data();
   int sizes[kMaxInputs];
   for (int j = 0; j < m; ++j) sizes[j] = inputs_[j].size();
-  // Point-interleaved memberships without padding: set i of input j in row rows_of[j] + i.
-  int rows_of[kMaxInputs + 1];
-  rows_of[0] = 0;
-  for (int j = 0; j < m; ++j) rows_of[j + 1] = rows_of[j] + sizes[j];
-  const int num_rows = rows_of[m];
+  // The k-th set of the model (input after input): its input and its row (flat index).
+  int num_rows = 0;
+  for (int j = 0; j < m; ++j) num_rows += sizes[j];
+  thread_local std::vector<int> row_map;
+  row_map.resize(2 * static_cast<std::size_t>(num_rows));
+  int* row_input = row_map.data();
+  int* row_set = row_input + num_rows;
+  for (int j = 0, k = 0; j < m; ++j) {
+    for (int i = 0; i < sizes[j]; ++i, ++k) {
+      row_input[k] = j;
+      row_set[k] = set_offsets_[j] + i;
+    }
+  }
   double* mu = s.mu.data();
+  for (int j = 0; j < m; ++j) {  // padding rows: exactly 0, as in the flat layout
+    std::fill(mu + (set_offsets_[j] + sizes[j]) * kBlock, mu + set_offsets_[j + 1] * kBlock, 0.0);
+  }
   double* single_mu = mu + kBlock * num_sets;  // one point's memberships (rescaled inputs, leftovers)
   const double* b = gaussian_center_.data();
   const double* s2 = gaussian_inv_width2_.data();
@@ -1241,46 +1326,60 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
   VecI clamped_lanes = {};
   for (Eigen::Index start = 0; start < x.rows(); start += kBlock) {
     const int count = static_cast<int>(std::min<Eigen::Index>(kBlock, x.rows() - start));
-    const double* rows[kBlock];  // lanes past count repeat the last point (computed, unused)
-    for (int p = 0; p < kBlock; ++p) rows[p] = x.data() + (start + std::min(p, count - 1)) * x.outerStride();
+    // The block's inputs input by input; lanes past count repeat the last point (computed, unused).
+    const double* first = x.data() + start * x.outerStride();
+#if defined(__AVX512F__)
+    alignas(64) std::int64_t offsets[kBlock];  // of each lane's point from the block's first
+    for (int p = 0; p < kBlock; ++p) offsets[p] = std::min(p, count - 1) * x.outerStride();
+    for (int h = 0; h < kBlock; h += kLanes) {
+      const __m512i index = _mm512_load_si512(offsets + h);
+      for (int j = 0; j < m; ++j) _mm512_store_pd(xcs[j] + h, _mm512_i64gather_pd(index, first + j, 8));
+    }
+#else
+    for (int p = 0; p < kBlock; ++p) {
+      const double* row = first + std::min(p, count - 1) * x.outerStride();
+      for (int j = 0; j < m; ++j) xcs[j][p] = row[j];
+    }
+#endif
     for (int g = 0; g < count; g += kLanes) {
       // Clamped inputs, one point per lane.
       VecD xv[kMaxInputs];
       for (int j = 0; j < m; ++j) {
-        VecD raw;
-        for (int t = 0; t < kLanes; ++t) raw[t] = rows[g + t][j];
+        const VecD raw = LoadV(xcs[j] + g);
         const VecD lo = Broadcast(inputs_[j].lo), hi = Broadcast(inputs_[j].hi);
         xv[j] = raw < lo ? lo : (hi < raw ? hi : raw);               // std::clamp, lane by lane
         clamped_lanes -= (xv[j] != raw) & (lane_index + g < count);  // -1 where clamped
         StoreV(xcs[j] + g, xv[j]);
       }
-      // The exponents of every set, then 2^t for kLanes rows at a time.
-      for (int j = 0; j < m; ++j) {
-        const int o = set_offsets_[j];
-        for (int i = 0; i < sizes[j]; ++i) {
-          StoreV(
-              mu + (rows_of[j] + i) * kBlock + g,
-              MembershipExponent2(xv[j], Broadcast(b[o + i]), Broadcast(s2[o + i]), Broadcast(lh2[o + i])));
+      // Every set's exponent, then 2^t, kLanes rows at a time (the last group only as many as there are).
+      auto exp_rows = [&](int k0, auto count_tag) {
+        constexpr int kCount = decltype(count_tag)::value;
+        VecD e[kCount];
+#pragma GCC unroll 8
+        for (int c = 0; c < kCount; ++c) {
+          const int o = row_set[k0 + c];
+          e[c] = MembershipExponent2(
+              xv[row_input[k0 + c]], Broadcast(b[o]), Broadcast(s2[o]), Broadcast(lh2[o]));
         }
-      }
-      // Rows past the last one go through 2^t with the others (whole groups of kLanes), never read.
-      for (int k = num_rows; k < Padded(num_rows); ++k) StoreV(mu + k * kBlock + g, Broadcast(kMinExponent2));
-      for (int k0 = 0; k0 < num_rows; k0 += kLanes) {
-        VecD e[kLanes];
-        for (int c = 0; c < kLanes; ++c) e[c] = LoadV(mu + (k0 + c) * kBlock + g);
-        internal::Exp2N8<VecD, VecU, kLanes>(e);
-        for (int c = 0; c < kLanes; ++c) StoreV(mu + (k0 + c) * kBlock + g, e[c]);
-      }
+        internal::Exp2N8<VecD, VecU, kCount>(e);
+#pragma GCC unroll 8
+        for (int c = 0; c < kCount; ++c) StoreV(mu + row_set[k0 + c] * kBlock + g, e[c]);
+      };
+      int k0 = 0;
+      for (; k0 + kLanes <= num_rows; k0 += kLanes) exp_rows(k0, std::integral_constant<int, kLanes>{});
+      for (; k0 < num_rows; ++k0) exp_rows(k0, std::integral_constant<int, 1>{});
       VecD block_den = Broadcast(1.0);
       VecI tiny = {};
       for (int j = 0; j < m; ++j) {
-        const int o = rows_of[j], n = sizes[j];
+        const int o = set_offsets_[j], n = set_offsets_[j + 1] - o;
         // GaussianProductMemberships' order: lane t of the set vectors summed over blocks, then the
-        // lanes pairwise (HorizontalSum); padding sets are exactly 0 there and left out here.
+        // lanes pairwise (HorizontalSum); padding sets are exactly 0, here as there.
         VecD lane[kLanes];
-        for (int t = 0; t < kLanes; ++t) {
-          lane[t] = t < n ? LoadV(mu + (o + t) * kBlock + g) : VecD{};
-          for (int i = t + kLanes; i < n; i += kLanes) lane[t] += LoadV(mu + (o + i) * kBlock + g);
+#pragma GCC unroll 8
+        for (int t = 0; t < kLanes; ++t) lane[t] = LoadV(mu + (o + t) * kBlock + g);
+        for (int base = kLanes; base < n; base += kLanes) {
+#pragma GCC unroll 8
+          for (int t = 0; t < kLanes; ++t) lane[t] += LoadV(mu + (o + base + t) * kBlock + g);
         }
         const VecD sum = PairwiseSum8(lane);
         tiny |= sum < Broadcast(kTinyMembership);
@@ -1288,29 +1387,34 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
       }
       tiny |= block_den < Broadcast(kMinNormal);
       StoreV(den + g, block_den);
+      if (!AnyLane(tiny)) continue;
       alignas(64) std::int64_t tiny_lanes[kLanes];
       std::memcpy(tiny_lanes, &tiny, sizeof(tiny));
-      std::int64_t any_tiny = 0;
-      for (int t = 0; t < kLanes; ++t) any_tiny |= tiny_lanes[t];
-      for (int t = 0; t < kLanes && any_tiny != 0; ++t) {
+      for (int t = 0; t < kLanes; ++t) {
         const int p = g + t;
         if (tiny_lanes[t] == 0 || p >= count) continue;
         // Some input underflowed: this point as the single-point path does it (rescaled), copied in.
         den[p] = GaussianProductMemberships(point_inputs(p), single_mu, &local.rescaled_inputs);
         for (int j = 0; j < m; ++j) {
           for (int i = 0; i < sizes[j]; ++i)
-            mu[(rows_of[j] + i) * kBlock + p] = single_mu[set_offsets_[j] + i];
+            mu[(set_offsets_[j] + i) * kBlock + p] = single_mu[set_offsets_[j] + i];
         }
       }
     }
     alignas(64) double num[kBlock];
     if (lanes) {
       for (int g = 0; g < count; g += kLanes) {
+        VecD v;
+        if (kronecker_ != nullptr &&
+            KroneckerNumeratorLanesFor<kBlock>(*kronecker_, conclusions_.data(), mu + g, &v)) {
+          StoreV(num + g, v);
+          continue;
+        }
         StoreV(num + g,
                NumeratorLanes<kBlock>(m,
                                       sizes,
                                       strides_.data(),
-                                      rows_of,
+                                      set_offsets_.data(),
                                       conclusions_.data(),
                                       mu + g,
                                       kronecker_ != nullptr,
@@ -1320,12 +1424,18 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
       for (int p = 0; p < count; ++p) {
         for (int j = 0; j < m; ++j) {
           for (int i = 0; i < sizes[j]; ++i)
-            single_mu[set_offsets_[j] + i] = mu[(rows_of[j] + i) * kBlock + p];
+            single_mu[set_offsets_[j] + i] = mu[(set_offsets_[j] + i) * kBlock + p];
         }
         num[p] = ProductNumerator(single_mu, s.work.data());
       }
     }
-    for (int p = 0; p < count; ++p) {
+    int done = 0;  // whole vectors of points whose denominators are all positive and finite
+    for (; done + kLanes <= count; done += kLanes) {
+      const VecD d = LoadV(den + done);
+      if (AnyLane(!((d > Broadcast(0.0)) & (d <= Broadcast(std::numeric_limits<double>::max()))))) break;
+      StoreV(y.data() + start + done, LoadV(num + done) / d);
+    }
+    for (int p = done; p < count; ++p) {
       if (den[p] > 0.0 && std::isfinite(den[p])) {
         y[start + p] = num[p] / den[p];
       } else {

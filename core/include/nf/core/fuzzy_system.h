@@ -28,7 +28,9 @@
 // the Kronecker product of the other two inputs' memberships; with at most 8, 16 and 8 sets (and AVX-512)
 // one evaluation keeps all of it in vector registers. EvaluateBatch works on
 // blocks of 16 points with one point per vector lane: the memberships of 8 points per operation, then
-// the contraction of 8 points at once (each broadcast conclusion serving all of them). Per lane it does
+// the contraction of 8 points at once (each broadcast conclusion serving all of them; for the Kronecker
+// shapes each column's contraction goes straight into its term of the dot product, with the sets of
+// the first input and the dot product's accumulators in registers). Per lane it does
 // Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit (on every target:
 // multiply-adds are fused in all kernels or in none).
 //

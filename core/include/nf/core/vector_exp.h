@@ -8,12 +8,12 @@
 // of doubles, `VecU` the vector of uint64 with the same number of lanes.
 //
 // Exp2N8(v) = 2^v[t] for vectors of 8 doubles, v[t] in [-2100, 1023] (below -1074 the result is 0):
-// 2^v = 2^floor(r) 2^(j/8) 2^f with r = v rounded to a multiple of 1/8, j = 8 (r - floor(r)) and
-// |f| = |v - r| <= 1/16; 2^(j/8) from an 8-entry table, 2^f = exp(f ln 2) by its Taylor polynomial of
-// degree 8 (truncation < 2e-18 relative) in Estrin's scheme, 2^floor(r) applied by vscalefpd (exact,
-// gradual underflow). Relative error about 2 ulp. AVX-512F when the target has it (a table permute and a
-// scale instruction, no range fix-ups); otherwise 2^(v - r) = exp((v - r) ln 2) by VectorExp for the
-// nearest integer r, times 2^r in two normal halves (gradual underflow as well).
+// 2^v = 2^floor(r) 2^(j/16) 2^f with r = v rounded to a multiple of 1/16, j = 16 (r - floor(r)) and
+// |f| = |v - r| <= 1/32; 2^(j/16) from a 16-entry table (one two-register permute), 2^f = exp(f ln 2) by
+// its Taylor polynomial of degree 7 (truncation < 2e-18 relative) in Estrin's scheme, 2^floor(r) applied by
+// vscalefpd (exact, gradual underflow). Relative error about 2 ulp. AVX-512F when the target has it (a table
+// permute and a scale instruction, no range fix-ups); otherwise 2^(v - r) = exp((v - r) ln 2) by VectorExp
+// for the nearest integer r, times 2^r in two normal halves (gradual underflow as well).
 #ifndef NF_CORE_VECTOR_EXP_H_
 #define NF_CORE_VECTOR_EXP_H_
 
@@ -72,31 +72,38 @@ inline void Exp2N8(VecD8* v) {
   constexpr double kLn2 = 0.6931471805599453094;
 #if defined(__AVX512F__)
   constexpr double c1 = kLn2, c2 = c1 * kLn2 / 2, c3 = c2 * kLn2 / 3, c4 = c3 * kLn2 / 4, c5 = c4 * kLn2 / 5,
-                   c6 = c5 * kLn2 / 6, c7 = c6 * kLn2 / 7, c8 = c7 * kLn2 / 8;
-  const __m512d table = _mm512_set_pd(0x1.d5818dcfba487p+0,
-                                      0x1.ae89f995ad3adp+0,
-                                      0x1.8ace5422aa0dbp+0,
-                                      0x1.6a09e667f3bcdp+0,
-                                      0x1.4bfdad5362a27p+0,
-                                      0x1.306fe0a31b715p+0,
-                                      0x1.172b83c7d517bp+0,
-                                      1.0);  // 2^(j/8), j = 7 .. 0
-  // + 1.5 * 2^49 rounds to a multiple of 1/8; the low 3 mantissa bits of the sum are then j.
-  constexpr double kShifter = 0x1.8p49;
+                   c6 = c5 * kLn2 / 6, c7 = c6 * kLn2 / 7;
+  // 2^(j/16), j = 0 .. 7 and 8 .. 15 (correctly rounded), indexed by the low 4 bits of a lane.
+  const __m512d table_lo = _mm512_set_pd(0x1.5ab07dd485429p+0,
+                                         0x1.4bfdad5362a27p+0,
+                                         0x1.3dea64c123422p+0,
+                                         0x1.306fe0a31b715p+0,
+                                         0x1.2387a6e756238p+0,
+                                         0x1.172b83c7d517bp+0,
+                                         0x1.0b5586cf9890fp+0,
+                                         1.0);
+  const __m512d table_hi = _mm512_set_pd(0x1.ea4afa2a490dap+0,
+                                         0x1.d5818dcfba487p+0,
+                                         0x1.c199bdd85529cp+0,
+                                         0x1.ae89f995ad3adp+0,
+                                         0x1.9c49182a3f090p+0,
+                                         0x1.8ace5422aa0dbp+0,
+                                         0x1.7a11473eb0187p+0,
+                                         0x1.6a09e667f3bcdp+0);
+  // + 1.5 * 2^48 rounds to a multiple of 1/16; the low 4 mantissa bits of the sum are then j.
+  constexpr double kShifter = 0x1.8p48;
   VecD8 r[kCount], t[kCount];
 #pragma GCC unroll 8
   for (int c = 0; c < kCount; ++c) {
     const VecD8 kd = v[c] + kShifter;
     r[c] = kd - kShifter;
-    t[c] = (VecD8)_mm512_permutexvar_pd((__m512i)kd, table);
+    t[c] = (VecD8)_mm512_permutex2var_pd(table_lo, (__m512i)kd, table_hi);
   }
 #pragma GCC unroll 8
   for (int c = 0; c < kCount; ++c) {
     const VecD8 f = v[c] - r[c];
     const VecD8 f2 = f * f;
-    const VecD8 f4 = f2 * f2;
-    const VecD8 p =
-        ((1.0 + f * c1) + f2 * (c2 + f * c3)) + f4 * ((c4 + f * c5) + f2 * (c6 + f * c7)) + (f4 * f4) * c8;
+    const VecD8 p = ((1.0 + f * c1) + f2 * (c2 + f * c3)) + (f2 * f2) * ((c4 + f * c5) + f2 * (c6 + f * c7));
     v[c] = (VecD8)_mm512_scalef_pd((__m512d)(t[c] * p), (__m512d)r[c]);
   }
 #else
