@@ -407,28 +407,22 @@ struct KroneckerModel {
 namespace {
 using internal::KroneckerModel;
 
-// In memory, on any target; `work` has room for 2 Padded(r) doubles.
+// In memory, on any target; `work` has room for 2 Padded(r) doubles. The tail is the vector one lane by
+// lane in scalars: s[q % 16] is lane q % 8 of chain (q / 8) % 2, and P_q is formed where it is used
+// (no vector load of values just stored one by one, which store forwarding cannot serve).
 double KroneckerNumerator(const KroneckerModel& km, const double* mu, const double* w, double* work) {
-  const int r = km.r, end = Padded(r);
   const double* mu_b = mu + km.offset[1];
   const double* mu_c = mu + km.offset[2];
-  ContractLeadingAxis(mu + km.offset[0], km.n_a, w, r, work, /*may_overread=*/false);
-  double* p = work + end;
-  for (int q = 0; q < end; ++q) {
-    const std::int64_t* ix = km.index + 2 * (q - q % kLanes) + q % kLanes;
-    p[q] = q < r ? mu_b[ix[0]] * mu_c[ix[kLanes]] : 0.0;
-    if (q >= r) work[q] = 0.0;
+  ContractLeadingAxis(mu + km.offset[0], km.n_a, w, km.r, work, /*may_overread=*/false);
+  double s[2 * kLanes] = {};
+  for (int i = 0, q = 0; i < km.n_b; ++i) {
+    const double b = mu_b[i];
+    for (int k = 0; k < km.n_c; ++k, ++q)
+      s[q & (2 * kLanes - 1)] = MultiplyAdd(work[q], b * mu_c[k], s[q & (2 * kLanes - 1)]);
   }
-  VecD s0 = {}, s1 = {};
-  for (int k = 0; k * kLanes < end; ++k) {
-    const VecD term_l = LoadV(work + k * kLanes), term_p = LoadV(p + k * kLanes);
-    if (k % 2 == 0) {
-      s0 += term_l * term_p;
-    } else {
-      s1 += term_l * term_p;
-    }
-  }
-  return HorizontalSum(s0 + s1);
+  double lanes[kLanes];
+  for (int t = 0; t < kLanes; ++t) lanes[t] = s[t] + s[kLanes + t];
+  return PairwiseSum8(lanes);
 }
 
 // f(std::integral_constant<int, i>) for i = kBegin, kBegin + 1, ... < kEnd while it returns true.
