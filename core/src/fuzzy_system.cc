@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "nf/core/check.h"
+#include "nf/core/lane_vector.h"
 #include "nf/core/vector_exp.h"
 
 namespace nf {
@@ -50,6 +51,9 @@ inline int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
 
 // Memberships use exp on GCC/Clang vector extensions (kLanes doubles per operation, nf/core/vector_exp.h):
 // GCC 12 does not if-convert the scalar form, and a scalar exp per set would cost most of an evaluation.
+// With AVX-512 a VecD is one register; on narrower targets it is LaneVector's native parts (the same
+// arithmetic lane by lane; a vector_size(64) type would live in memory there).
+#if defined(__AVX512F__)
 typedef double VecD __attribute__((vector_size(kLanes * sizeof(double))));
 typedef std::int64_t VecI __attribute__((vector_size(kLanes * sizeof(double))));
 typedef std::uint64_t VecU __attribute__((vector_size(kLanes * sizeof(double))));
@@ -63,6 +67,20 @@ inline VecD LoadV(const double* p) {
   return v;
 }
 inline void StoreV(double* p, VecD v) { std::memcpy(p, &v, sizeof(v)); }
+#else
+#if defined(__AVX__)
+constexpr int kPartBytes = 32;
+#else
+constexpr int kPartBytes = 16;
+#endif
+typedef internal::LaneVector<double, kPartBytes> VecD;
+typedef internal::LaneVector<std::int64_t, kPartBytes> VecI;
+typedef internal::LaneVector<std::uint64_t, kPartBytes> VecU;
+
+inline VecD Broadcast(double v) { return VecD::Splat(v); }
+inline VecD LoadV(const double* p) { return VecD::Load(p); }
+inline void StoreV(double* p, VecD v) { v.Store(p); }
+#endif
 // a[0] + ... + a[7] pairwise, in a fixed order (the lanes of a vector, or lane vectors of 8 points).
 template <typename T>
 inline T PairwiseSum8(const T* a) {
@@ -87,10 +105,14 @@ inline bool AnyLane(VecI v) {
 #endif
 }
 
+// mask ? a : b lane by lane (mask from a comparison), as bitwise operations: GCC lowers a ?: of vectors
+// of 8 doubles element by element, through memory, on targets whose vector registers are narrower.
+inline VecD Select(VecI mask, VecD a, VecD b) { return (VecD)(((VecI)a & mask) | ((VecI)b & ~mask)); }
+
 // v with the lanes from `count` on set to 0.
 inline VecD FirstLanes(VecD v, int count) {
   const VecI lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  return lane < count ? v : VecD{};
+  return (VecD)((VecI)v & (lane < count));
 }
 // sum_i mu_j[i] over the n sets of one input in GaussianProductMemberships' order (lane t of the blocks
 // of kLanes sets summed over the blocks, then the lanes pairwise).
@@ -112,14 +134,14 @@ inline void NormalizeMemberships(const double* mu_j, int n, double* nu_j) {
 inline VecD MembershipExponent2(VecD x, VecD center, VecD scale, VecD log2_height) {
   const VecD z = (x - center) * scale;
   const VecD t = log2_height - z * z;
-  return t < Broadcast(kMinExponent2) ? Broadcast(kMinExponent2) : t;
+  return Select(t < Broadcast(kMinExponent2), Broadcast(kMinExponent2), t);
 }
 
 // exp(in[t]) for in[t] <= 0; 0 below -708 (where exp is subnormal).
 inline VecD ExpV(VecD in) {
   const VecI underflow = in < Broadcast(-708.0);
-  const VecD r = internal::VectorExp<VecD, VecU>(underflow ? Broadcast(-708.0) : in);
-  return underflow ? Broadcast(0.0) : r;
+  const VecD r = internal::VectorExp<VecD, VecU>(Select(underflow, Broadcast(-708.0), in));
+  return (VecD)((VecI)r & ~underflow);
 }
 
 inline void ExpNonPositive(const double* x, double* y, int count) {
@@ -1341,7 +1363,7 @@ void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::R
       for (int j = 0; j < m; ++j) {
         const VecD raw = LoadV(xcs[j] + g);
         const VecD lo = Broadcast(inputs_[j].lo), hi = Broadcast(inputs_[j].hi);
-        xv[j] = raw < lo ? lo : (hi < raw ? hi : raw);               // std::clamp, lane by lane
+        xv[j] = Select(raw < lo, lo, Select(hi < raw, hi, raw));     // std::clamp, lane by lane
         clamped_lanes -= (xv[j] != raw) & (lane_index + g < count);  // -1 where clamped
         StoreV(xcs[j] + g, xv[j]);
       }

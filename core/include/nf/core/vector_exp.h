@@ -27,7 +27,7 @@ namespace nf::internal {
 // independent dependency chains are interleaved in the instruction stream (the processor overlaps only
 // what is close together in it); each lane's value is VectorExp's.
 template <typename VecD, typename VecU, int kCount>
-inline void VectorExpN(VecD* v) {
+__attribute__((always_inline)) inline void VectorExpN(VecD* v) {
   VecD kd[kCount], p[kCount];
   // + 1.5 * 2^52 rounds to an integer.
 #pragma GCC unroll 8
@@ -67,7 +67,7 @@ inline VecD VectorExp(VecD v) {
 
 // Exp2N8: see the top of this file. VecD8 / VecU8 are vectors of 8 doubles / uint64.
 template <typename VecD8, typename VecU8, int kCount>
-inline void Exp2N8(VecD8* v) {
+__attribute__((always_inline)) inline void Exp2N8(VecD8* v) {
   static_assert(sizeof(VecD8) == 8 * sizeof(double), "Exp2N8 works on vectors of 8 doubles");
   constexpr double kLn2 = 0.6931471805599453094;
 #if defined(__AVX512F__)
@@ -113,7 +113,10 @@ inline void Exp2N8(VecD8* v) {
   VecD8 r[kCount];
 #pragma GCC unroll 8
   for (int c = 0; c < kCount; ++c) {
-    v[c] = v[c] < -1100.0 ? VecD8{} - 1100.0 : v[c];
+    // v = max(v, -1100) as bitwise select (a vector ?: of 8 doubles is lowered lane by lane on
+    // targets whose vectors are narrower).
+    const VecU8 low = (VecU8)(v[c] < -1100.0);
+    v[c] = (VecD8)(((VecU8)(VecD8{} - 1100.0) & low) | ((VecU8)v[c] & ~low));
     r[c] = (v[c] + kShifter) - kShifter;
     v[c] = (v[c] - r[c]) * kLn2;
   }
