@@ -105,14 +105,20 @@ inline bool AnyLane(VecI v) {
 #endif
 }
 
-// mask ? a : b lane by lane (mask from a comparison), as bitwise operations: GCC lowers a ?: of vectors
-// of 8 doubles element by element, through memory, on targets whose vector registers are narrower.
-inline VecD Select(VecI mask, VecD a, VecD b) { return (VecD)(((VecI)a & mask) | ((VecI)b & ~mask)); }
+// mask ? a : b lane by lane (mask from a comparison): a masked blend with AVX-512; elsewhere bitwise
+// operations on LaneVector's parts.
+inline VecD Select(VecI mask, VecD a, VecD b) {
+#if defined(__AVX512F__)
+  return mask ? a : b;
+#else
+  return (VecD)(((VecI)a & mask) | ((VecI)b & ~mask));
+#endif
+}
 
 // v with the lanes from `count` on set to 0.
 inline VecD FirstLanes(VecD v, int count) {
   const VecI lane = {0, 1, 2, 3, 4, 5, 6, 7};
-  return (VecD)((VecI)v & (lane < count));
+  return Select(lane < count, v, VecD{});
 }
 // sum_i mu_j[i] over the n sets of one input in GaussianProductMemberships' order (lane t of the blocks
 // of kLanes sets summed over the blocks, then the lanes pairwise).
@@ -141,7 +147,7 @@ inline VecD MembershipExponent2(VecD x, VecD center, VecD scale, VecD log2_heigh
 inline VecD ExpV(VecD in) {
   const VecI underflow = in < Broadcast(-708.0);
   const VecD r = internal::VectorExp<VecD, VecU>(Select(underflow, Broadcast(-708.0), in));
-  return (VecD)((VecI)r & ~underflow);
+  return Select(underflow, Broadcast(0.0), r);
 }
 
 inline void ExpNonPositive(const double* x, double* y, int count) {
