@@ -728,30 +728,13 @@ double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t 
   return sse;
 }
 
-template <template <int> class Kernel, typename... Args>
+// Kernel<blocks>::Run(args...) for blocks in 1 .. kMaxKroneckerBlocks (larger: the last).
+template <template <int> class Kernel, int kBlocks = 1, typename... Args>
 auto DispatchBlocks(int blocks, Args&&... args) {
-  switch (blocks) {
-    case 1:
-      return Kernel<1>::Run(args...);
-    case 2:
-      return Kernel<2>::Run(args...);
-    case 3:
-      return Kernel<3>::Run(args...);
-    case 4:
-      return Kernel<4>::Run(args...);
-    case 5:
-      return Kernel<5>::Run(args...);
-    case 6:
-      return Kernel<6>::Run(args...);
-    case 7:
-      return Kernel<7>::Run(args...);
-    case 8:
-      return Kernel<8>::Run(args...);
-    case 9:
-      return Kernel<9>::Run(args...);
-    default:
-      return Kernel<10>::Run(args...);
+  if constexpr (kBlocks < kMaxKroneckerBlocks) {
+    if (blocks != kBlocks) return DispatchBlocks<Kernel, kBlocks + 1>(blocks, args...);
   }
+  return Kernel<kBlocks>::Run(args...);
 }
 template <int kBlocks>
 struct NumeratorKernel {
@@ -779,7 +762,6 @@ struct EpochKernel {
     return KroneckerEpoch<kBlocks>(args...);
   }
 };
-static_assert(kMaxKroneckerBlocks == 10, "DispatchBlocks covers 1 .. 10 blocks");
 template <int... kBlocks>
 constexpr auto EvaluateKernelTable(std::integer_sequence<int, kBlocks...>) {
   return std::array{&EvaluateKernelRegisters<kBlocks + 1>::Run...};

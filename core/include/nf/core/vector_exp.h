@@ -11,9 +11,10 @@
 // 2^v = 2^floor(r) 2^(j/16) 2^f with r = v rounded to a multiple of 1/16, j = 16 (r - floor(r)) and
 // |f| = |v - r| <= 1/32; 2^(j/16) from a 16-entry table (one two-register permute), 2^f = exp(f ln 2) by
 // its Taylor polynomial of degree 7 (truncation < 2e-18 relative) in Estrin's scheme, 2^floor(r) applied by
-// vscalefpd (exact, gradual underflow). Relative error below 2^-51 (4 ulp at most). AVX-512F when the target has it (a table
-// permute and a scale instruction, no range fix-ups); otherwise 2^(v - r) = exp((v - r) ln 2) by VectorExp
-// for the nearest integer r, times 2^r in two normal halves (gradual underflow as well).
+// vscalefpd (exact, gradual underflow). Relative error below 2^-51 (4 ulp at most). AVX-512F when the
+// target has it (a table permute and a scale instruction, no range fix-ups); otherwise 2^(v - r) =
+// exp((v - r) ln 2) by VectorExp for the nearest integer r, times 2^r in two normal halves (gradual
+// underflow as well).
 #ifndef NF_CORE_VECTOR_EXP_H_
 #define NF_CORE_VECTOR_EXP_H_
 
