@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 #include "nf/core/check.h"
@@ -227,9 +228,13 @@ constexpr int kLanes = 4;
 // columns), block after block. Several blocks at once: their accumulators are independent dependency
 // chains, interleaved (each block alone is latency-bound), and each outer_prev / outer_cur vector loaded
 // serves all of them; every block's sums are those it would get alone (bit for bit).
+template <bool kUpdate>
+using ConclusionPointer = std::conditional_t<kUpdate, double*, const double*>;
+
 template <bool kUpdate, int kBlocks>
-inline void UpdateAndContractBlocks(double* w, int n12, const double* a, const double* outer_prev, double step,
-                                    const double* c, const double* outer_cur, Vec4* y_vec, double* y_tail) {
+inline void UpdateAndContractBlocks(ConclusionPointer<kUpdate> w, int n12, const double* a,
+                                    const double* outer_prev, double step, const double* c,
+                                    const double* outer_cur, Vec4* y_vec, double* y_tail) {
   const int nv = n12 / kLanes * kLanes;
   double s[kBlocks];
   Vec4 acc[kBlocks];
@@ -246,10 +251,10 @@ inline void UpdateAndContractBlocks(double* w, int n12, const double* a, const d
     std::memcpy(&ov, outer_cur + m, sizeof(ov));
 #pragma GCC unroll 4
     for (int b = 0; b < kBlocks; ++b) {
-      double* wb = w + b * n12 + m;
+      const auto wb = w + b * n12 + m;
       Vec4 wv;
       std::memcpy(&wv, wb, sizeof(wv));
-      if (kUpdate) {
+      if constexpr (kUpdate) {
         wv = wv + s[b] * pv;
         std::memcpy(wb, &wv, sizeof(wv));
       }
@@ -259,9 +264,9 @@ inline void UpdateAndContractBlocks(double* w, int n12, const double* a, const d
   for (int m = nv; m < n12; ++m) {
 #pragma GCC unroll 4
     for (int b = 0; b < kBlocks; ++b) {
-      double* wb = w + b * n12 + m;
+      const auto wb = w + b * n12 + m;
       double wm = *wb;
-      if (kUpdate) *wb = wm = wm + s[b] * outer_prev[m];
+      if constexpr (kUpdate) *wb = wm = wm + s[b] * outer_prev[m];
       tail[b] += outer_cur[m] * wm;
     }
   }
@@ -276,8 +281,8 @@ inline void UpdateAndContractBlocks(double* w, int n12, const double* a, const d
 // n12): if kUpdate, w[i0, m] += (step a[i0]) outer_prev[m]; returns sum_i0 c[i0] sum_m outer_cur[m] w[i0, m]
 // (after the update). `a`, `c`: memberships of input 0 of the previous / current point.
 template <bool kUpdate>
-double UpdateAndContract(double* w, int n0, int n12, const double* a, const double* outer_prev, double step,
-                         const double* c, const double* outer_cur) {
+double UpdateAndContract(ConclusionPointer<kUpdate> w, int n0, int n12, const double* a,
+                         const double* outer_prev, double step, const double* c, const double* outer_cur) {
   Vec4 y_vec = {};
   double y_tail = 0.0;
   int i0 = 0;
@@ -295,7 +300,7 @@ double UpdateAndContract(double* w, int n0, int n12, const double* a, const doub
 }  // namespace
 
 double FeedbackErrorLearningController::FusedStep(bool update, double step, double t) {
-  Eigen::VectorXd& w = model_.mutable_conclusions();
+  const Eigen::VectorXd& w = model_.conclusions();
   const int n0 = mu_offset_[1] - mu_offset_[0], n1 = mu_offset_[2] - mu_offset_[1];
   const int n2 = mu_offset_[3] - mu_offset_[2], n12 = n1 * n2;
   {
@@ -335,8 +340,14 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
       // Check the candidate conclusions exactly before applying them: they are computed by the very
       // update below, into a copy, which replaces the conclusions only if every one passes.
       candidate_ = w;
-      const double y = scale_cur_ * UpdateAndContract<true>(candidate_.data(), n0, n12, a, outer_prev_.data(),
-                                                            scaled_step, mu_cur_.data(), outer_cur_.data());
+      const double y = scale_cur_ * UpdateAndContract<true>(candidate_.data(),
+                                                            n0,
+                                                            n12,
+                                                            a,
+                                                            outer_prev_.data(),
+                                                            scaled_step,
+                                                            mu_cur_.data(),
+                                                            outer_cur_.data());
       Eigen::Index worst_rule = 0;
       double worst = 0.0;
       for (Eigen::Index l = 0; l < candidate_.size(); ++l) {
@@ -352,7 +363,7 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
         }
       }
       if (worst <= limit) {
-        w.swap(candidate_);
+        model_.EditConclusions([&](Eigen::Ref<Eigen::VectorXd> omega) { omega.swap(candidate_); });
         max_abs_bound_ = worst;
         ++status_.updates;
         return y;
@@ -369,14 +380,17 @@ double FeedbackErrorLearningController::FusedStep(bool update, double step, doub
   const double* c = mu_cur_.data();
   if (update) {
     ++status_.updates;  // eq. (37) with the anterior activation, fused with the inference
-    return scale_cur_ *
-           UpdateAndContract<true>(w.data(), n0, n12, a, outer_prev_.data(), scaled_step, c, outer_cur_.data());
+    return scale_cur_ * model_.EditConclusions([&](Eigen::Ref<Eigen::VectorXd> omega) {
+      return UpdateAndContract<true>(
+          omega.data(), n0, n12, a, outer_prev_.data(), scaled_step, c, outer_cur_.data());
+    });
   }
-  return scale_cur_ * UpdateAndContract<false>(w.data(), n0, n12, a, outer_prev_.data(), 0.0, c, outer_cur_.data());
+  return scale_cur_ *
+         UpdateAndContract<false>(w.data(), n0, n12, a, outer_prev_.data(), 0.0, c, outer_cur_.data());
 }
 
 void FeedbackErrorLearningController::Trip(double t, const std::string& what, bool restore_snapshot) {
-  if (restore_snapshot) model_.mutable_conclusions() = snapshot_;
+  if (restore_snapshot) model_.EditConclusions([&](Eigen::Ref<Eigen::VectorXd> omega) { omega = snapshot_; });
   if (learner_ != nullptr) learner_->ResetOnlineState();
   status_.learning_enabled = false;
   status_.diverged = true;

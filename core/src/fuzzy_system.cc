@@ -543,19 +543,14 @@ inline void KroneckerProducts(const KroneckerModel& km, VecD b0, VecD b1, VecD c
 
 // mu_a(std::integral_constant<int, i>): mu_a[i] in every lane (i a constant, so that a lane of a register
 // is broadcast by an immediate permute).
-// The conclusions are w[i * r + q] (the model's own layout: the last block is read masked) or, if
-// kPadded, w[i * kBlocks * kLanes + q] with 0 past r (KroneckerEpoch's copy: whole vectors only).
-template <int kBlocks, bool kPadded = false, typename MuA>
+// The conclusions are in padded rows, w[i * kBlocks * kLanes + q] with 0 past r (the model's
+// padded_conclusions_: whole, aligned vectors only).
+template <int kBlocks, typename MuA>
 __attribute__((always_inline)) inline double KroneckerNumeratorRegisters(const KroneckerModel& km,
                                                                          const double* w, MuA mu_a, VecD b0,
                                                                          VecD b1, VecD c0) {
-  const int r = km.r, n = km.n_a;
-  const std::ptrdiff_t stride = kPadded ? kBlocks * kLanes : r;
-  const __mmask8 last = LastBlockMask(kBlocks, r);
-  auto row = [&](int i, int k) {
-    const double* src = w + i * stride + k * kLanes;
-    return !kPadded && k == kBlocks - 1 ? (VecD)_mm512_maskz_loadu_pd(last, src) : LoadV(src);
-  };
+  const int n = km.n_a;
+  auto row = [&](int i, int k) { return LoadV(w + (i * kBlocks + k) * kLanes); };
   VecD even[kBlocks], odd[kBlocks];
   const VecD a0 = mu_a(std::integral_constant<int, 0>{});
 #pragma GCC unroll 16
@@ -593,7 +588,7 @@ __attribute__((always_inline)) inline double KroneckerNumeratorRegisters(const K
   return HorizontalSum(s0 + s1);
 }
 
-// From memberships in memory (flat, at km.offset).
+// From memberships in memory (flat, at km.offset), the conclusions in padded rows.
 template <int kBlocks>
 double KroneckerNumeratorFromMemory(const KroneckerModel& km, const double* mu, const double* w) {
   const double* mu_a = mu + km.offset[0];
@@ -608,29 +603,19 @@ double KroneckerNumeratorFromMemory(const KroneckerModel& km, const double* mu, 
 }
 
 // eq. (35)'s rank-1 update w[i, q] += (step nu_a[i]) P_q of every rule, with P from the normalised
-// memberships nu (NormalizeMemberships, flat at km.offset) in registers and w laid out as in
-// KroneckerNumeratorRegisters.
-template <int kBlocks, bool kPadded = false>
+// memberships nu (NormalizeMemberships, flat at km.offset) in registers, w in padded rows (P's lanes past
+// r are 0, so the padding stays 0).
+template <int kBlocks>
 inline void KroneckerUpdateRegisters(const KroneckerModel& km, const double* mu, double step, double* w) {
-  const int r = km.r;
-  const std::ptrdiff_t stride = kPadded ? kBlocks * kLanes : r;
-  const __mmask8 last = LastBlockMask(kBlocks, r);
   const double* mu_a = mu + km.offset[0];
   const double* mu_b = mu + km.offset[1];
   VecD p[kBlocks];
   KroneckerProducts<kBlocks>(km, LoadV(mu_b), LoadV(mu_b + kLanes), LoadV(mu + km.offset[2]), p);
   for (int i = 0; i < km.n_a; ++i) {
     const VecD f = Broadcast(step * mu_a[i]);
-    double* row = w + i * stride;
+    double* row = w + i * kBlocks * kLanes;
 #pragma GCC unroll 16
-    for (int k = 0; k + 1 < kBlocks; ++k) StoreV(row + k * kLanes, LoadV(row + k * kLanes) + f * p[k]);
-    double* tail = row + (kBlocks - 1) * kLanes;
-    if constexpr (kPadded) {
-      StoreV(tail, LoadV(tail) + f * p[kBlocks - 1]);
-    } else {
-      const VecD updated = (VecD)_mm512_maskz_loadu_pd(last, tail) + f * p[kBlocks - 1];
-      _mm512_mask_storeu_pd(tail, last, (__m512d)updated);
-    }
+    for (int k = 0; k < kBlocks; ++k) StoreV(row + k * kLanes, LoadV(row + k * kLanes) + f * p[k]);
   }
 }
 
@@ -642,7 +627,7 @@ inline void KroneckerUpdateRegisters(const KroneckerModel& km, const double* mu,
 // the memberships in `mu` (flat, at km.offset) unless it is null, sum_l d_l in *den and the number of
 // clamped coordinates in *clamped. Sets *general (and the value is not to be used) if some input's
 // memberships underflow or sum_l d_l is 0 or not finite: the general path then rescales or falls back.
-template <int kBlocks, bool kPadded = false>
+template <int kBlocks>
 __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const KroneckerModel& km,
                                                                         const double* x, const double* w,
                                                                         double* mu, double* den_out,
@@ -673,7 +658,7 @@ __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const Kr
     StoreV(mu + km.offset[1] + kLanes, e[2]);  // overwritten by c's where b has one block
     StoreV(mu + km.offset[2], e[3]);
   }
-  const double num = KroneckerNumeratorRegisters<kBlocks, kPadded>(
+  const double num = KroneckerNumeratorRegisters<kBlocks>(
       km,
       w,
       [&](auto i) {
@@ -691,10 +676,12 @@ __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const Kr
   return num / den;
 }
 
-// OnlineGradientEpoch where km.evaluate is set: the conclusions copied into rows padded to whole
-// vectors (so that every load of an evaluation finds the update's store of the same vector), then per
+// OnlineGradientEpoch where km.evaluate is set, on the model's padded rows of conclusions alone (whole
+// vectors, so that every load of an evaluation finds the update's store of the same vector): per
 // sample KroneckerEvaluateRegisters and KroneckerUpdateRegisters, the same arithmetic as
-// OnlineGradientStep. A sample that needs the general path goes through `general_step(k, w_padded)`.
+// OnlineGradientStep. The evaluation is called through km.evaluate, not inlined (which measured slower:
+// the one loop body then holds both kernels' registers). A sample that needs the general path goes
+// through `general_step(k, w_padded)`.
 // Returns the sum of squared errors before the steps.
 template <int kBlocks, typename GeneralStep>
 double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t x_stride,
@@ -706,8 +693,7 @@ double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t 
     double den = 0.0;
     std::int64_t clamped = 0;
     bool general = false;
-    const double y = KroneckerEvaluateRegisters<kBlocks, true>(
-        km, x + k * x_stride, w_padded, mu, &den, &clamped, &general);
+    const double y = km.evaluate(km, x + k * x_stride, w_padded, mu, &den, &clamped, &general);
     if (general) {
       sse += general_step(k, w_padded);
       continue;
@@ -721,7 +707,7 @@ double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t 
     NormalizeMemberships(mu + km.offset[0], km.n_a, nu + km.offset[0]);
     NormalizeMemberships(mu + km.offset[1], km.n_b, nu + km.offset[1]);
     NormalizeMemberships(mu + km.offset[2], km.n_c, nu + km.offset[2]);
-    KroneckerUpdateRegisters<kBlocks, true>(km, nu, step, w_padded);
+    KroneckerUpdateRegisters<kBlocks>(km, nu, step, w_padded);
   }
   stats->evaluations += evaluations;
   stats->clamped_inputs += clamped_total;
@@ -751,8 +737,8 @@ struct EvaluateKernelRegisters {
 };
 template <int kBlocks>
 struct UpdateKernel {
-  static void Run(const KroneckerModel& km, const double* mu, double scale, double* w) {
-    KroneckerUpdateRegisters<kBlocks>(km, mu, scale, w);
+  static void Run(const KroneckerModel& km, const double* mu, double scale, double* w_padded) {
+    KroneckerUpdateRegisters<kBlocks>(km, mu, scale, w_padded);
   }
 };
 template <int kBlocks>
@@ -772,7 +758,7 @@ constexpr auto kEvaluateKernels = EvaluateKernelTable(std::make_integer_sequence
 #endif
 
 // The register kernel of a Kronecker model (km.evaluate) at one point, with EvaluationStats; sets
-// *general (and returns 0) where the general path must take over.
+// *general (and returns 0) where the general path must take over. w: the padded rows.
 inline double EvaluateKronecker(const KroneckerModel& km, const double* x, const double* w, double* mu,
                                 EvaluationStats* stats, bool* general) {
   double den = 0.0;
@@ -786,6 +772,20 @@ inline double EvaluateKronecker(const KroneckerModel& km, const double* x, const
   return y;
 }
 }  // namespace
+
+namespace internal {
+RefreshOnCopy::RefreshOnCopy(const RefreshOnCopy& other) {
+  const FuzzySystem& model = static_cast<const FuzzySystem&>(other);
+  model.conclusions();
+  model.PaddedConclusions();
+}
+RefreshOnCopy& RefreshOnCopy::operator=(const RefreshOnCopy& other) {
+  const FuzzySystem& model = static_cast<const FuzzySystem&>(other);
+  model.conclusions();
+  model.PaddedConclusions();
+  return *this;
+}
+}  // namespace internal
 
 void EvaluationStats::Merge(const EvaluationStats& other) {
   evaluations += other.evaluations;
@@ -836,6 +836,7 @@ void FuzzySystem::SetPartition(int j, Partition partition) {
                     "FuzzySystem::SetPartition(): input name '" << partition.name << "' repeats");
   }
   inputs_[j] = std::move(partition);
+  conclusions();  // up to date before RebuildCache copies them into padded rows
   RebuildCache();
 }
 
@@ -849,6 +850,25 @@ void FuzzySystem::set_conclusions(const Eigen::VectorXd& conclusions) {
                                                                   << ", expected a finite number");
   }
   conclusions_ = conclusions;
+  copies_.set_behind(padded_conclusions_.empty() ? internal::CopyState::kNone : internal::CopyState::kSecond);
+}
+
+void FuzzySystem::RefreshConclusions() const {
+  copies_.Bring(internal::CopyState::kFirst, [&] {
+    const KroneckerModel& km = *kronecker_;
+    const std::ptrdiff_t stride = km.blocks * kLanes;
+    for (int i = 0; i < km.n_a; ++i)
+      std::copy_n(padded_conclusions_.data() + i * stride, km.r, conclusions_.data() + i * km.r);
+  });
+}
+
+void FuzzySystem::RefreshPaddedConclusions() const {
+  copies_.Bring(internal::CopyState::kSecond, [&] {
+    const KroneckerModel& km = *kronecker_;
+    const std::ptrdiff_t stride = km.blocks * kLanes;
+    for (int i = 0; i < km.n_a; ++i)
+      std::copy_n(conclusions_.data() + i * km.r, km.r, padded_conclusions_.data() + i * stride);
+  });
 }
 
 int FuzzySystem::RuleSetIndex(int rule, int j) const {
@@ -943,6 +963,13 @@ void FuzzySystem::RebuildCache() {
 #endif
     kronecker_ = std::move(km);
   }
+  padded_conclusions_.clear();
+#if defined(__AVX512F__)
+  if (kronecker_ != nullptr && kronecker_->registers) {
+    padded_conclusions_.assign(static_cast<std::size_t>(kronecker_->n_a) * kronecker_->blocks * kLanes, 0.0);
+  }
+#endif
+  copies_.set_behind(padded_conclusions_.empty() ? internal::CopyState::kNone : internal::CopyState::kSecond);
   uniform_.assign(m, UniformGaussianCache{});
   for (int j = 0; j < m; ++j) {
     const Partition& p = inputs_[j];
@@ -1148,7 +1175,7 @@ double FuzzySystem::ProductNumerator(const double* mu, double* work) const {
   if (kronecker_ != nullptr) {
 #if defined(__AVX512F__)
     if (kronecker_->registers)
-      return DispatchBlocks<NumeratorKernel>(kronecker_->blocks, *kronecker_, mu, conclusions_.data());
+      return DispatchBlocks<NumeratorKernel>(kronecker_->blocks, *kronecker_, mu, PaddedConclusions());
 #endif
     return KroneckerNumerator(*kronecker_, mu, conclusions_.data(), work);
   }
@@ -1175,7 +1202,7 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
   if (kronecker_ != nullptr && kronecker_->evaluate != nullptr && t_norm_ == TNorm::kProduct) {
     bool general = false;
-    const double y = EvaluateKronecker(*kronecker_, x_in, conclusions_.data(), mu, stats, &general);
+    const double y = EvaluateKronecker(*kronecker_, x_in, PaddedConclusions(), mu, stats, &general);
     if (!general) return y;
   }
   return EvaluateGeneral(x_in, mu, work, stats);
@@ -1183,6 +1210,7 @@ double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
 
 double FuzzySystem::EvaluateGeneral(const double* x_in, double* mu, double* work,
                                     EvaluationStats* stats) const {
+  conclusions();  // up to date (the register kernels read the padded rows only)
   const int m = num_inputs();
   const bool product = t_norm_ == TNorm::kProduct;
   double xc[kMaxInputs];
@@ -1256,7 +1284,7 @@ double FuzzySystem::Evaluate(std::span<const double> x, EvaluationStats* stats) 
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(strides_[0]) * inputs_[0].size());
   if (kronecker_ != nullptr && kronecker_->evaluate != nullptr && t_norm_ == TNorm::kProduct) {
     bool general = false;
-    const double y = EvaluateKronecker(*kronecker_, x.data(), conclusions_.data(), nullptr, stats, &general);
+    const double y = EvaluateKronecker(*kronecker_, x.data(), PaddedConclusions(), nullptr, stats, &general);
     if (!general) return y;
     Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
     return EvaluateGeneral(x.data(), s.mu.data(), s.work.data(), stats);
@@ -1267,6 +1295,7 @@ double FuzzySystem::Evaluate(std::span<const double> x, EvaluationStats* stats) 
 
 void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::Ref<Eigen::VectorXd> y,
                                 EvaluationStats* stats) const {
+  conclusions();  // up to date
   NF_DEMAND(x.cols() == num_inputs());
   NF_DEMAND(y.size() == x.rows());
   const int m = num_inputs();
@@ -1470,6 +1499,7 @@ double FuzzySystem::FiringStrengths(std::span<const double> x, Eigen::VectorXd* 
 
 double FuzzySystem::NormalizedBasis(std::span<const double> x, Eigen::VectorXd* phi,
                                     EvaluationStats* stats) const {
+  conclusions();  // up to date
   NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
   const int m = num_inputs();
   Scratch& s = ThreadScratch(set_offsets_.back(), contraction_size_);
@@ -1520,6 +1550,7 @@ double FuzzySystem::NormalizedBasis(std::span<const double> x, Eigen::VectorXd* 
 
 double FuzzySystem::EvaluateWithGradient(std::span<const double> x, ModelGradient* gradient,
                                          EvaluationStats* stats) const {
+  conclusions();  // up to date
   NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
   const int m = num_inputs();
   const int num_sets = set_offsets_.back();
@@ -1685,8 +1716,9 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
   if (!std::isfinite(step)) return y;
   if (t_norm_ != TNorm::kProduct || local.empty_firing > 0) {
     thread_local Eigen::VectorXd phi;
-    NormalizedBasis(x, &phi);
+    NormalizedBasis(x, &phi);  // (brings conclusions_ up to date)
     conclusions_.noalias() += step * phi;
+    if (!padded_conclusions_.empty()) copies_.set_behind(internal::CopyState::kSecond);
     return y;
   }
   // EvaluateKernel left the (possibly rescaled) memberships of every input in s.mu. phi = d / sum d is the
@@ -1700,7 +1732,8 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
 #if defined(__AVX512F__)
   if (kronecker_ != nullptr &&
       kronecker_->registers) {  // the same products and multiply-adds, P in registers
-    DispatchBlocks<UpdateKernel>(kronecker_->blocks, *kronecker_, nu, step, conclusions_.data());
+    DispatchBlocks<UpdateKernel>(kronecker_->blocks, *kronecker_, nu, step, PaddedConclusions());
+    copies_.set_behind(internal::CopyState::kFirst);  // conclusions() copies the rows back when asked
     return y;
   }
 #endif
@@ -1750,26 +1783,19 @@ double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
   double sse = 0.0;
 #if defined(__AVX512F__)
   if (kronecker_ != nullptr && kronecker_->evaluate != nullptr && t_norm_ == TNorm::kProduct) {
+    // The steps run on the padded rows alone (as OnlineGradientStep's); conclusions_ is brought up to
+    // date when asked (conclusions()).
     const KroneckerModel& km = *kronecker_;
-    const int stride = km.blocks * kLanes;
-    thread_local internal::AlignedDoubles padded;
-    padded.assign(static_cast<std::size_t>(km.n_a) * stride, 0.0);
-    auto copy_in = [&] {
-      for (int i = 0; i < km.n_a; ++i)
-        std::copy_n(conclusions_.data() + i * km.r, km.r, padded.data() + i * stride);
-    };
-    auto copy_out = [&] {
-      for (int i = 0; i < km.n_a; ++i)
-        std::copy_n(padded.data() + i * stride, km.r, conclusions_.data() + i * km.r);
-    };
-    copy_in();
+    double* w_padded = PaddedConclusions();
+    copies_.set_behind(internal::CopyState::kFirst);
     alignas(64) double mu[4 * kLanes], nu[4 * kLanes];
-    // A sample the register kernel leaves to the general path: one OnlineGradientStep on the model itself.
+    // A sample the register kernel leaves to the general path: one OnlineGradientStep on the model itself,
+    // after which the padded rows are brought up to date (if it changed conclusions_) and lead again.
     auto general_step = [&](std::ptrdiff_t k, double*) {
-      copy_out();
       const double y = OnlineGradientStep(
           std::span<const double>(x.data() + k * x.outerStride(), 3), targets[k], alpha, &local);
-      copy_in();
+      PaddedConclusions();
+      copies_.set_behind(internal::CopyState::kFirst);
       return (targets[k] - y) * (targets[k] - y);
     };
     sse = DispatchBlocks<EpochKernel>(km.blocks,
@@ -1779,12 +1805,11 @@ double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                       targets.data(),
                                       static_cast<std::ptrdiff_t>(x.rows()),
                                       alpha,
-                                      padded.data(),
+                                      w_padded,
                                       mu,
                                       nu,
                                       &local,
                                       general_step);
-    copy_out();
     if (stats != nullptr) stats->Merge(local);
     return sse;
   }
@@ -1799,6 +1824,7 @@ double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
 }
 
 double FuzzySystem::EvaluateNaive(std::span<const double> x) const {
+  conclusions();  // up to date
   NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
   const int m = num_inputs();
   std::vector<double> xc(m);
@@ -1819,6 +1845,8 @@ double FuzzySystem::EvaluateNaive(std::span<const double> x) const {
 }
 
 bool FuzzySystem::operator==(const FuzzySystem& other) const {
+  conclusions();  // both up to date
+  other.conclusions();
   if (output_name_ != other.output_name_ || t_norm_ != other.t_norm_ ||
       inputs_.size() != other.inputs_.size() || conclusions_.size() != other.conclusions_.size()) {
     return false;

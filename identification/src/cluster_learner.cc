@@ -33,19 +33,21 @@ LearnerSummary ClusterLearner::Fit(const Dataset& data, FuzzySystem* model,
   denominators_ = Eigen::VectorXd::Zero(rules);
   Eigen::VectorXd d(rules);
   for (int k = 0; k < data.num_samples(); ++k) {
-    model->FiringStrengths(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &d);  // eq. (9)
-    numerators_ += data.outputs[k] * d;                                                                   // (10-11)
+    // eq. (9), then (10-11)
+    model->FiringStrengths(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &d);
+    numerators_ += data.outputs[k] * d;
     denominators_ += d;
   }
-  Eigen::VectorXd& omega = model->mutable_conclusions();
   int kept = 0;
-  for (int l = 0; l < rules; ++l) {
-    if (denominators_[l] > options_.min_firing_sum) {
-      omega[l] = numerators_[l] / denominators_[l];  // eq. (13)
-    } else {
-      ++kept;
+  model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> omega) {
+    for (int l = 0; l < rules; ++l) {
+      if (denominators_[l] > options_.min_firing_sum) {
+        omega[l] = numerators_[l] / denominators_[l];  // eq. (13)
+      } else {
+        ++kept;
+      }
     }
-  }
+  });
   summary.iterations = 1;
   summary.num_parameters_tuned = rules;
   summary.final_cost = HalfMeanSquaredError(*model, data);

@@ -42,11 +42,14 @@ std::vector<double> FuzzyResidualBlock::Centers(const FuzzySystem& model) {
 
 bool FuzzyResidualBlock::Apply(const double* conclusions, const double* widths, const double* centers,
                                FuzzySystem* model) {
-  Eigen::VectorXd& omega = model->mutable_conclusions();
-  for (Eigen::Index l = 0; l < omega.size(); ++l) {
-    if (!std::isfinite(conclusions[l])) return false;
-    omega[l] = conclusions[l];
-  }
+  const bool finite = model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> omega) {
+    for (Eigen::Index l = 0; l < omega.size(); ++l) {
+      if (!std::isfinite(conclusions[l])) return false;
+      omega[l] = conclusions[l];
+    }
+    return true;
+  });
+  if (!finite) return false;
   int index = 0;
   for (int j = 0; j < model->num_inputs(); ++j) {
     Partition p = model->input(j);

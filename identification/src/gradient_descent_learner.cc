@@ -137,14 +137,14 @@ LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* mod
       summary.iterations = epoch;
       summary.final_cost = summary.initial_cost;
       summary.wall_time_seconds = watch.Seconds();
-      model->mutable_conclusions() = start;
+      model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = start; });
       return summary;  // model unchanged
     }
     // Per-sample mode reports the mean a-priori error of the epoch (no extra pass); batch the exact cost.
     const double cost = batch ? epoch_cost(omega) : 0.5 * sse / n;
     summary.cost_history.push_back(cost);
     summary.iterations = epoch;
-    model->mutable_conclusions() = unpad(omega);
+    model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = unpad(omega); });
     IterationInfo info{epoch, cost, watch.Seconds(), model};
     if (internal::NotifyCallbacks(callbacks, info)) {
       summary.termination_type = TerminationType::kUserSuccess;
@@ -158,7 +158,7 @@ LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* mod
     }
     previous = cost;
   }
-  model->mutable_conclusions() = unpad(omega);
+  model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = unpad(omega); });
   summary.final_cost = HalfMeanSquaredError(*model, data);
   summary.wall_time_seconds = watch.Seconds();
   return summary;
@@ -169,11 +169,12 @@ bool GradientDescentLearner::Update(std::span<const double> x, double error, Fuz
   model->NormalizedBasis(x, &phi_);
   const double step = options_.alpha * error;
   if (!std::isfinite(step)) return false;
-  Eigen::VectorXd& omega = model->mutable_conclusions();
+  const Eigen::VectorXd& omega = model->conclusions();
   for (Eigen::Index l = 0; l < phi_.size(); ++l) {
     if (!std::isfinite(omega[l] + step * phi_[l])) return false;
   }
-  omega.noalias() += step * phi_;  // eq. (35) / (37) with error = desired - predicted
+  // eq. (35) / (37) with error = desired - predicted
+  model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w.noalias() += step * phi_; });
   return true;
 }
 

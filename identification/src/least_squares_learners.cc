@@ -255,7 +255,7 @@ LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model
       return summary;
     }
     const Eigen::VectorXd previous = trial.conclusions();
-    trial.mutable_conclusions() = omega;
+    trial.EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = omega; });
     trial.EvaluateBatch(data.inputs, predictions);
     const Eigen::VectorXd residuals = predictions - data.outputs;
     const double cost = 0.5 * residuals.squaredNorm() / data.num_samples();
@@ -278,7 +278,7 @@ LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model
       }
     }
   }
-  model->mutable_conclusions() = trial.conclusions();
+  model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = trial.conclusions(); });
   summary.final_cost = summary.cost_history.back();  // the cost of exactly this model, computed above
   summary.wall_time_seconds = watch.Seconds();
   return summary;

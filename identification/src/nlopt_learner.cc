@@ -5,10 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlopt.hpp>
 #include <span>
 #include <utility>
-
-#include <nlopt.hpp>
 
 #include "learner_util.h"
 #include "nf/core/options.h"
@@ -20,9 +19,15 @@ namespace {
 // The bijective name <-> algorithm table (pagmo2's nlopt wrapper keeps the same).
 const std::vector<std::pair<std::string, nlopt::algorithm>>& AlgorithmTable() {
   static const std::vector<std::pair<std::string, nlopt::algorithm>> table = {
-      {"GN_CRS2_LM", nlopt::GN_CRS2_LM}, {"GN_ISRES", nlopt::GN_ISRES},       {"LD_LBFGS", nlopt::LD_LBFGS},
-      {"LD_MMA", nlopt::LD_MMA},         {"LD_SLSQP", nlopt::LD_SLSQP},       {"LN_BOBYQA", nlopt::LN_BOBYQA},
-      {"LN_COBYLA", nlopt::LN_COBYLA},   {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD}, {"LN_SBPLX", nlopt::LN_SBPLX},
+      {"GN_CRS2_LM", nlopt::GN_CRS2_LM},
+      {"GN_ISRES", nlopt::GN_ISRES},
+      {"LD_LBFGS", nlopt::LD_LBFGS},
+      {"LD_MMA", nlopt::LD_MMA},
+      {"LD_SLSQP", nlopt::LD_SLSQP},
+      {"LN_BOBYQA", nlopt::LN_BOBYQA},
+      {"LN_COBYLA", nlopt::LN_COBYLA},
+      {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD},
+      {"LN_SBPLX", nlopt::LN_SBPLX},
   };
   return table;
 }
@@ -49,7 +54,8 @@ bool NloptLearner::Options::IsValid(std::string* error) const {
   NF_OPTION_GT(regularization, 0.0);
   NF_OPTION_GT(min_width_fraction, 0.0);
   NF_OPTION_LE_OPTION(min_width_fraction, max_width_fraction);
-  NF_OPTION_CHECK(tune_centers || tune_widths, "tune_centers and tune_widths are both false: nothing to tune");
+  NF_OPTION_CHECK(tune_centers || tune_widths,
+                  "tune_centers and tune_widths are both false: nothing to tune");
   return true;
 }
 
@@ -65,7 +71,8 @@ namespace {
 double Spacing(const Partition& p) { return (p.hi - p.lo) / std::max(1, p.size() - 1); }
 }  // namespace
 
-void NloptLearner::Bounds(const FuzzySystem& model, std::vector<double>* lower, std::vector<double>* upper) const {
+void NloptLearner::Bounds(const FuzzySystem& model, std::vector<double>* lower,
+                          std::vector<double>* upper) const {
   lower->clear();
   upper->clear();
   for (const auto& p : model.inputs()) {
@@ -93,8 +100,8 @@ std::vector<double> NloptLearner::Encode(const FuzzySystem& model) const {
     }
     if (options_.tune_widths) {
       for (const auto& s : p.sets) {
-        theta.push_back(std::clamp(s.width, options_.min_width_fraction * Spacing(p),
-                                   options_.max_width_fraction * Spacing(p)));
+        theta.push_back(std::clamp(
+            s.width, options_.min_width_fraction * Spacing(p), options_.max_width_fraction * Spacing(p)));
       }
     }
   }
@@ -119,8 +126,9 @@ void NloptLearner::Decode(const std::vector<double>& theta, FuzzySystem* model) 
   }
 }
 
-double NloptLearner::Objective(const std::vector<double>& theta, const Dataset& data, const Eigen::VectorXd& omega_ref,
-                               double lambda, FuzzySystem* model, std::vector<double>* gradient) const {
+double NloptLearner::Objective(const std::vector<double>& theta, const Dataset& data,
+                               const Eigen::VectorXd& omega_ref, double lambda, FuzzySystem* model,
+                               std::vector<double>* gradient) const {
   for (double t : theta) {
     if (!std::isfinite(t)) return std::numeric_limits<double>::infinity();
   }
@@ -133,7 +141,7 @@ double NloptLearner::Objective(const std::vector<double>& theta, const Dataset& 
   if (!SolveConclusionsNormalEquations(*model, data, Eigen::VectorXd(), lambda, omega_ref, &omega)) {
     return std::numeric_limits<double>::infinity();
   }
-  model->mutable_conclusions() = omega;
+  model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = omega; });
   const int n = data.num_samples();
   const double reg = 0.5 * lambda * (omega - omega_ref).squaredNorm();
   if (gradient == nullptr) return HalfMeanSquaredError(*model, data) + reg;
@@ -146,8 +154,8 @@ double NloptLearner::Objective(const std::vector<double>& theta, const Dataset& 
   ModelGradient mg;
   double sse = 0.0;
   for (int k = 0; k < n; ++k) {
-    const double r = model->EvaluateWithGradient(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()),
-                                                 &mg) -
+    const double r = model->EvaluateWithGradient(
+                         std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &mg) -
                      data.outputs[k];
     sse += r * r;
     for (int j = 0; j < model->num_inputs(); ++j) {
@@ -178,7 +186,8 @@ double NloptLearner::Objective(const std::vector<double>& theta, const Dataset& 
   return 0.5 * sse / n + reg;
 }
 
-LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model, const std::vector<LearnerCallback*>& callbacks) {
+LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model,
+                                 const std::vector<LearnerCallback*>& callbacks) {
   internal::Stopwatch watch;
   LearnerSummary summary;
   summary.iteration_unit = "evaluations";
@@ -223,11 +232,23 @@ LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model, const 
     double best = std::numeric_limits<double>::infinity();
     std::vector<double> best_theta;
     bool stopped = false;
-  } state{this, &data, &omega_ref, lambda, *model, &callbacks, &watch, &summary, &opt, std::numeric_limits<double>::infinity(), {}, false};
+  } state{this,
+          &data,
+          &omega_ref,
+          lambda,
+          *model,
+          &callbacks,
+          &watch,
+          &summary,
+          &opt,
+          std::numeric_limits<double>::infinity(),
+          {},
+          false};
   auto function = [](unsigned n, const double* x, double* grad, void* user) -> double {
     auto* s = static_cast<State*>(user);
     std::vector<double> theta(x, x + n), g;
-    const double f = s->self->Objective(theta, *s->data, *s->omega_ref, s->lambda, &s->work, grad != nullptr ? &g : nullptr);
+    const double f = s->self->Objective(
+        theta, *s->data, *s->omega_ref, s->lambda, &s->work, grad != nullptr ? &g : nullptr);
     if (grad != nullptr) {
       for (unsigned i = 0; i < n; ++i) grad[i] = i < g.size() ? g[i] : 0.0;
     }
@@ -250,8 +271,12 @@ LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model, const 
   try {
     const nlopt::result result = opt.optimize(theta, f);
     switch (result) {
-      case nlopt::MAXEVAL_REACHED: summary.message = "evaluation budget reached"; break;
-      case nlopt::MAXTIME_REACHED: summary.message = "time budget reached"; break;
+      case nlopt::MAXEVAL_REACHED:
+        summary.message = "evaluation budget reached";
+        break;
+      case nlopt::MAXTIME_REACHED:
+        summary.message = "time budget reached";
+        break;
       default:
         summary.termination_type = TerminationType::kConvergence;
         summary.message = "nlopt result " + std::to_string(static_cast<int>(result));

@@ -26,16 +26,16 @@ LearnerSpecs RlsLearner::specs() const {
   return s;
 }
 
-bool RlsLearner::Step(const Eigen::VectorXd& phi, double error, Eigen::VectorXd* omega) {
+bool RlsLearner::Step(const Eigen::VectorXd& phi, double error, Eigen::Ref<Eigen::VectorXd> omega) {
   const Eigen::Index r = phi.size();
   if (covariance_.rows() != r) covariance_ = options_.initial_covariance * Eigen::MatrixXd::Identity(r, r);
   p_phi_.noalias() = covariance_.selfadjointView<Eigen::Lower>() * phi;
   const double denominator = options_.forgetting_factor + phi.dot(p_phi_);
   if (!(denominator > 0.0) || !std::isfinite(denominator) || !std::isfinite(error)) return false;
   const Eigen::VectorXd gain = p_phi_ / denominator;
-  const Eigen::VectorXd next = *omega + error * gain;
+  const Eigen::VectorXd next = omega + error * gain;
   if (!next.allFinite()) return false;
-  *omega = next;
+  omega = next;
   // P <- (P - k phi' P) / lambda = (P - p_phi p_phi' / denominator) / lambda (lower triangle kept).
   covariance_.selfadjointView<Eigen::Lower>().rankUpdate(p_phi_, -1.0 / denominator);
   if (options_.forgetting_factor < 1.0) {
@@ -47,7 +47,8 @@ bool RlsLearner::Step(const Eigen::VectorXd& phi, double error, Eigen::VectorXd*
   return true;
 }
 
-LearnerSummary RlsLearner::Fit(const Dataset& data, FuzzySystem* model, const std::vector<LearnerCallback*>& callbacks) {
+LearnerSummary RlsLearner::Fit(const Dataset& data, FuzzySystem* model,
+                               const std::vector<LearnerCallback*>& callbacks) {
   internal::Stopwatch watch;
   LearnerSummary summary;
   summary.iteration_unit = "passes";
@@ -68,7 +69,7 @@ LearnerSummary RlsLearner::Fit(const Dataset& data, FuzzySystem* model, const st
       basis.Basis(k, phi.data());
       const double e = data.outputs[k] - phi.dot(omega);
       sse += e * e;
-      if (!Step(phi, e, &omega)) {
+      if (!Step(phi, e, omega)) {
         covariance_ = saved_covariance;
         summary.termination_type = TerminationType::kFailure;
         summary.message = "non-finite update at sample " + std::to_string(k);
@@ -77,7 +78,7 @@ LearnerSummary RlsLearner::Fit(const Dataset& data, FuzzySystem* model, const st
         return summary;
       }
     }
-    model->mutable_conclusions() = omega;
+    model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = omega; });
     const double cost = 0.5 * sse / data.num_samples();
     summary.cost_history.push_back(cost);
     summary.iterations = pass;
@@ -95,7 +96,7 @@ LearnerSummary RlsLearner::Fit(const Dataset& data, FuzzySystem* model, const st
 bool RlsLearner::Update(std::span<const double> x, double error, FuzzySystem* model) {
   phi_.resize(model->num_rules());
   model->NormalizedBasis(x, &phi_);
-  return Step(phi_, error, &model->mutable_conclusions());
+  return model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> omega) { return Step(phi_, error, omega); });
 }
 
 }  // namespace nf

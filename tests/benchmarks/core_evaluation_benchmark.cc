@@ -47,7 +47,9 @@ nf::FuzzySystem ChapterModel() {
                         "omega");
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
-  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = omega(rng);
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l) w[l] = omega(rng);
+  });
   return model;
 }
 

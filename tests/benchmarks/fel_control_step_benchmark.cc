@@ -46,7 +46,9 @@ nf::FuzzySystem ChapterModel() {
                         "omega");
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
-  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = omega(rng);
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l) w[l] = omega(rng);
+  });
   return model;
 }
 
@@ -136,7 +138,7 @@ void BM_NaiveRuleLoopStep(benchmark::State& state) {
   const std::vector<nf::ControllerInput> in = Inputs();
   nf::FuzzySystem model = ChapterModel();
   const int rules = model.num_rules();
-  Eigen::VectorXd& w = model.mutable_conclusions();
+  Eigen::VectorXd w = model.conclusions();  // the loop's own conclusions
   std::vector<double> d(rules, 0.0), d_prev(rules, 0.0);
   double sum_prev = 0.0;
   int k = 0;

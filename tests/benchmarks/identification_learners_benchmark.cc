@@ -123,12 +123,11 @@ void BM_GdEpochNaive(benchmark::State& state) {
   Eigen::VectorXd phi(Model().num_rules());
   Timed(state, "gd_epoch_naive", [&] {
     nf::FuzzySystem m = Model();
-    Eigen::VectorXd& w = m.mutable_conclusions();
     for (int k = 0; k < d.num_samples(); ++k) {
       const double y = m.NormalizedBasis(std::span<const double>(d.inputs.row(k).data(), 3), &phi);
-      w.noalias() += (0.8 * (d.outputs[k] - y)) * phi;
+      m.EditConclusions([&](auto& w) { w.noalias() += (0.8 * (d.outputs[k] - y)) * phi; });
     }
-    benchmark::DoNotOptimize(w.data());
+    benchmark::DoNotOptimize(m.conclusions().data());
   });
 }
 

@@ -154,7 +154,9 @@ FuzzySystem ChapterLikeModel() {
                     "omega");
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
-  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = omega(rng);
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l) w[l] = omega(rng);
+  });
   return model;
 }
 

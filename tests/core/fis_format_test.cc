@@ -40,7 +40,9 @@ TEST(FisFormatTest, Layout) {
   FuzzySystem model({Partition::Uniform("y_ref", -0.1, 0.1, 2), Partition::Uniform("v", -1, 1, 3)},
                     "omega",
                     TNorm::kMinimum);
-  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = 0.5 * l;
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l) w[l] = 0.5 * l;
+  });
   const std::string text = ModelToFis(model);
   EXPECT_THAT(text, HasSubstr("[System]\nName='omega'\nType='sugeno'\n"));
   EXPECT_THAT(text, HasSubstr("NumInputs=2\nNumOutputs=1\nNumRules=6\nAndMethod='min'\n"));
@@ -91,7 +93,9 @@ TEST(FisFormatTest, RejectsMalformedFilesNamingLineAndExpectation) {
   FuzzySystem model(
       {Partition::Uniform("a", 0, 1, 2), Partition::Uniform("b", 0, 1, 3, MembershipShape::kTriangular)},
       "y");
-  for (int l = 0; l < 6; ++l) model.mutable_conclusions()[l] = l;
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < 6; ++l) w[l] = l;
+  });
   const std::string good = ModelToFis(model);
   ASSERT_TRUE(ModelFromFis(good, "m.fis") == model);
   // Lines: 2 [System], 3-13 its keys, 15 [Input1], 19-20 its MFs, 22 [Input2], 26-28 its MFs,

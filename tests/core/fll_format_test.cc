@@ -59,7 +59,9 @@ TEST(FllFormatTest, FileRoundTripAndLayout) {
                      Partition::Uniform("y", -0.1, 0.1, 11),
                      Partition::Uniform("v", -1, 1, 7)},
                     "omega");
-  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = 0.001 * l - 0.2;
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l) w[l] = 0.001 * l - 0.2;
+  });
   const std::string path = (dir / "m.fll").string();
   ExportFll(model, path);
   EXPECT_TRUE(ImportFll(path) == model);
@@ -130,7 +132,9 @@ TEST(FllFormatTest, RejectsMalformedFilesNamingLineAndExpectation) {
   FuzzySystem model(
       {Partition::Uniform("a", 0, 1, 2), Partition::Uniform("b", 0, 1, 3, MembershipShape::kTriangular)},
       "y");
-  for (int l = 0; l < 6; ++l) model.mutable_conclusions()[l] = l;
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < 6; ++l) w[l] = l;
+  });
   const std::string good = ModelToFll(model);
   ASSERT_TRUE(ModelFromFll(good, "m.fll") == model);
   // Line numbers of the valid file: 1 comment, 2 Engine, 3 InputVariable a, 7-8 terms of a, 9 b, 13-15

@@ -230,7 +230,7 @@ TEST(FuzzySystemTest, EvaluateIsEquationFive) {
   FuzzySystem model({Partition::Uniform("a", 0, 1, 2, MembershipShape::kGaussian, 1.0),
                      Partition::Uniform("b", 0, 2, 2, MembershipShape::kGaussian, 0.5)},
                     "y");
-  model.mutable_conclusions() << 1.0, 2.0, 3.0, 4.0;
+  model.EditConclusions([&](auto& w) { w << 1.0, 2.0, 3.0, 4.0; });
   const double x[] = {0.25, 0.5};
   const double a0 = std::exp(-0.5 * 0.25 * 0.25), a1 = std::exp(-0.5 * 0.75 * 0.75);
   const double b0 = std::exp(-0.5 * 0.5 * 0.5), b1 = std::exp(-0.5 * 1.5 * 1.5);
@@ -344,8 +344,8 @@ TEST_P(GradientTest, MatchesCentralDifferences) {
     // Conclusions.
     for (int l = 0; l < model.num_rules(); ++l) {
       FuzzySystem p = model, q = model;
-      p.mutable_conclusions()[l] += h;
-      q.mutable_conclusions()[l] -= h;
+      p.EditConclusions([&](auto& w) { w[l] += h; });
+      q.EditConclusions([&](auto& w) { w[l] -= h; });
       EXPECT_NEAR(g.d_conclusions[l], (p.Evaluate(x) - q.Evaluate(x)) / (2 * h), 1e-7) << "rule " << l;
     }
     // Membership parameters; a derivative is skipped only where a kink of min / bounded difference /
@@ -421,7 +421,7 @@ TEST(FuzzySystemPolicyTest, UnderflowNeverGivesNanOrInf) {
                        Partition::Uniform("b", 0, 10, 2, MembershipShape::kGaussian, 0.001)},
                       "y",
                       t);
-    model.mutable_conclusions() << 1, 2, 3, 4, 5, 6;
+    model.EditConclusions([&](auto& w) { w << 1, 2, 3, 4, 5, 6; });
     EvaluationStats stats;
     const double x[] = {2.4, 1e9};  // nearest centres: a = 0, b = 10 -> rule 1
     const double y = model.Evaluate(x, &stats);
@@ -478,7 +478,9 @@ TEST(FuzzySystemPolicyTest, SubnormalProductOfSumsIsRescaled) {
           Partition::Uniform("x" + std::to_string(j), 0, 1, sets, MembershipShape::kGaussian, 0.02));
     }
     FuzzySystem model(inputs, "y");
-    for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = sets == 1 ? 5.0 : l;
+    model.EditConclusions([&](auto& w) {
+      for (int l = 0; l < model.num_rules(); ++l) w[l] = sets == 1 ? 5.0 : l;
+    });
     const double x[] = {sets == 1 ? 1.0 : 0.125, sets == 1 ? 1.0 : 0.125, sets == 1 ? 0.0 : 0.125};
     const double reference = LogDomainReference(model, x);
     EvaluationStats stats;
@@ -511,7 +513,7 @@ TEST(FuzzySystemPolicyTest, TrianglesWithGapsFallBackToTheNearestSet) {
   a.hi = 10;
   a.sets = {MembershipFunction::Triangular(0, 1, 2), MembershipFunction::Triangular(7, 8, 9)};
   FuzzySystem model({a}, "y", TNorm::kProduct);
-  model.mutable_conclusions() << -1, 1;
+  model.EditConclusions([&](auto& w) { w << -1, 1; });
   EvaluationStats stats;
   const double left[] = {3.0}, right[] = {6.5}, inside[] = {8.5};
   EXPECT_EQ(model.Evaluate(left, &stats), -1.0);
@@ -568,7 +570,7 @@ TEST(FuzzySystemTest, OnlineGradientStepIsEquationThirtyFive) {
       const double target = scale * (2.0 * unit(rng) - 1.0);
       Eigen::VectorXd phi;
       const double y_ref = reference.NormalizedBasis(x, &phi);
-      reference.mutable_conclusions() += 0.5 * (target - y_ref) * phi;
+      reference.EditConclusions([&](auto& w) { w += 0.5 * (target - y_ref) * phi; });
       EvaluationStats stats;
       const double y = model.OnlineGradientStep(x, target, 0.5, &stats);
       EXPECT_NEAR(y, y_ref, 1e-12 * scale) << "trial " << trial;
@@ -624,7 +626,7 @@ TEST(FuzzySystemTest, EqualityIsBitwise) {
   FuzzySystem a = RandomModel(o, &rng);
   FuzzySystem b = a;
   EXPECT_TRUE(a == b);
-  b.mutable_conclusions()[0] = std::nextafter(b.mutable_conclusions()[0], 1e300);
+  b.EditConclusions([](auto& w) { w[0] = std::nextafter(w[0], 1e300); });
   EXPECT_FALSE(a == b);
   b = a;
   b.set_output_name("other");

@@ -59,7 +59,9 @@ FuzzySystem WideModel(int num_inputs, TNorm t_norm, MembershipShape shape, std::
   }
   FuzzySystem model(std::move(inputs), "y", t_norm);
   const double scale = std::pow(10.0, 4.0 * unit(*rng) - 2.0);
-  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = scale * (1.0 + unit(*rng));
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l) w[l] = scale * (1.0 + unit(*rng));
+  });
   return model;
 }
 
@@ -280,7 +282,7 @@ TEST(FuzzyliteLibraryTest, EngineAgreesWithMachEpsZero) {
 // keep their points clear of it. (Pins down the behaviour the tests rely on.)
 TEST(FuzzyliteLibraryTest, DefaultMachEpsDropsWeakRules) {
   FuzzySystem model({Partition::Uniform("a", 0, 1, 2, MembershipShape::kGaussian, 0.1)}, "y");
-  model.mutable_conclusions() << 1.0, 2.0;
+  model.EditConclusions([&](auto& w) { w << 1.0, 2.0; });
   std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(ModelToFll(model)));
   const double x[] = {0.45};  // mu_1 = exp(-0.5 (0.55 / 0.1)^2) ~ 2.7e-7 < 1e-6, mu_0 ~ 4e-5
   engine->getInputVariable(0)->setValue(x[0]);

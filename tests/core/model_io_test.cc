@@ -1,14 +1,14 @@
 #include "nf/core/model_io.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <bit>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "core/random_models.h"
 #include "nf/core/atomic_file.h"
@@ -36,7 +36,9 @@ class ModelIoTest : public ::testing::Test {
   // A small valid document to corrupt.
   static nlohmann::json ValidDocument() {
     FuzzySystem model({Partition::Uniform("a", 0, 1, 2), Partition::Uniform("b", -1, 1, 4)}, "omega");
-    for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = 0.5 * l;
+    model.EditConclusions([&](auto& w) {
+      for (int l = 0; l < model.num_rules(); ++l) w[l] = 0.5 * l;
+    });
     return ModelToJson(model);
   }
   // Writes `text`, loads it and returns the error message (fails the test if it loads).
@@ -91,7 +93,7 @@ TEST_F(ModelIoTest, SaveThenLoadIsBitExact) {
           v = std::bit_cast<double>(any_bits(rng));
         } while (!std::isfinite(v));
       }
-      model.mutable_conclusions()[l] = v;
+      model.EditConclusions([&](auto& w) { w[l] = v; });
     }
     // Parameters with awkward last bits.
     std::vector<Partition> inputs = model.inputs();
@@ -105,7 +107,8 @@ TEST_F(ModelIoTest, SaveThenLoadIsBitExact) {
     }
     for (int j = 0; j < model.num_inputs(); ++j) {
       // Keep centres sorted after the perturbation.
-      std::sort(inputs[j].sets.begin(), inputs[j].sets.end(),
+      std::sort(inputs[j].sets.begin(),
+                inputs[j].sets.end(),
                 [](const MembershipFunction& a, const MembershipFunction& b) { return a.center < b.center; });
       model.SetPartition(j, inputs[j]);
     }
@@ -157,8 +160,8 @@ TEST_F(ModelIoTest, RejectsInvalidJsonWithLine) {
 TEST_F(ModelIoTest, RejectsMissingKey) {
   nlohmann::json doc = ValidDocument();
   doc["inputs"][1]["sets"][2].erase("width");
-  EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("bad.json"), HasSubstr("inputs[1].sets[2].width"),
-                                    HasSubstr("missing key")));
+  EXPECT_THAT(LoadError(doc),
+              AllOf(HasSubstr("bad.json"), HasSubstr("inputs[1].sets[2].width"), HasSubstr("missing key")));
   doc = ValidDocument();
   doc.erase("conclusions");
   EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("conclusions"), HasSubstr("missing key")));
@@ -167,8 +170,9 @@ TEST_F(ModelIoTest, RejectsMissingKey) {
 TEST_F(ModelIoTest, RejectsWrongType) {
   nlohmann::json doc = ValidDocument();
   doc["inputs"][0]["sets"][1]["center"] = "0.5";
-  EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("inputs[0].sets[1].center"), HasSubstr("\"0.5\""),
-                                    HasSubstr("expected a number")));
+  EXPECT_THAT(
+      LoadError(doc),
+      AllOf(HasSubstr("inputs[0].sets[1].center"), HasSubstr("\"0.5\""), HasSubstr("expected a number")));
   doc = ValidDocument();
   doc["inputs"] = {{"name", "a"}};
   EXPECT_THAT(LoadError(doc), HasSubstr("expected"));
@@ -180,8 +184,10 @@ TEST_F(ModelIoTest, RejectsWrongType) {
 TEST_F(ModelIoTest, RejectsNonPositiveWidth) {
   nlohmann::json doc = ValidDocument();
   doc["inputs"][1]["sets"][3]["width"] = -0.25;
-  EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("bad.json"), HasSubstr("inputs[1].sets[3].width"),
-                                    HasSubstr("-0.25"), HasSubstr("> 0")));
+  EXPECT_THAT(
+      LoadError(doc),
+      AllOf(
+          HasSubstr("bad.json"), HasSubstr("inputs[1].sets[3].width"), HasSubstr("-0.25"), HasSubstr("> 0")));
   doc["inputs"][1]["sets"][3]["width"] = 0;
   EXPECT_THAT(LoadError(doc), HasSubstr("inputs[1].sets[3].width: found 0"));
 }
@@ -189,15 +195,15 @@ TEST_F(ModelIoTest, RejectsNonPositiveWidth) {
 TEST_F(ModelIoTest, RejectsUnsortedCentres) {
   nlohmann::json doc = ValidDocument();
   doc["inputs"][1]["sets"][2]["center"] = -0.9;
-  EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("inputs[1].sets[2].center"), HasSubstr("-0.9"),
-                                    HasSubstr("sorted")));
+  EXPECT_THAT(LoadError(doc),
+              AllOf(HasSubstr("inputs[1].sets[2].center"), HasSubstr("-0.9"), HasSubstr("sorted")));
 }
 
 TEST_F(ModelIoTest, RejectsWrongNumberOfConclusions) {
   nlohmann::json doc = ValidDocument();
   doc["conclusions"].push_back(1.0);
-  EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("conclusions"), HasSubstr("9 values, expected 8"),
-                                    HasSubstr("2 x 4")));
+  EXPECT_THAT(LoadError(doc),
+              AllOf(HasSubstr("conclusions"), HasSubstr("9 values, expected 8"), HasSubstr("2 x 4")));
 }
 
 TEST_F(ModelIoTest, RejectsUnknownTNormAndShape) {
@@ -206,14 +212,15 @@ TEST_F(ModelIoTest, RejectsUnknownTNormAndShape) {
   EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("t_norm"), HasSubstr("\"max\""), HasSubstr("\"product\"")));
   doc = ValidDocument();
   doc["inputs"][0]["sets"][0]["shape"] = "bell";
-  EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("inputs[0].sets[0].shape"), HasSubstr("bell"),
-                                    HasSubstr("gaussian")));
+  EXPECT_THAT(LoadError(doc),
+              AllOf(HasSubstr("inputs[0].sets[0].shape"), HasSubstr("bell"), HasSubstr("gaussian")));
 }
 
 TEST_F(ModelIoTest, RejectsWrongFormatAndVersion) {
   nlohmann::json doc = ValidDocument();
   doc["format_version"] = 2;
-  EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("format_version"), HasSubstr("found 2"), HasSubstr("expected 1")));
+  EXPECT_THAT(LoadError(doc),
+              AllOf(HasSubstr("format_version"), HasSubstr("found 2"), HasSubstr("expected 1")));
   doc = ValidDocument();
   doc["format"] = "fll";
   EXPECT_THAT(LoadError(doc), AllOf(HasSubstr("format"), HasSubstr("nfdrive-model")));

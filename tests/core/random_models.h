@@ -19,7 +19,7 @@ struct RandomModelOptions {
   // Uniform grids (the fast recurrence) or jittered centres with individual widths.
   bool uniform = true;
   double width_fraction = 0.6;
-  bool random_heights = false;  // heights in [0.5, 0.95] instead of 1
+  bool random_heights = false;        // heights in [0.5, 0.95] instead of 1
   bool positive_conclusions = false;  // in [1, 2]; otherwise in [-1, 1] scaled by 10^U(-2, 2)
 };
 
@@ -47,9 +47,10 @@ inline FuzzySystem RandomModel(const RandomModelOptions& o, std::mt19937_64* rng
   }
   FuzzySystem model(std::move(inputs), "y", o.t_norm);
   const double scale = std::pow(10.0, 4.0 * unit(*rng) - 2.0);
-  for (int l = 0; l < model.num_rules(); ++l) {
-    model.mutable_conclusions()[l] = o.positive_conclusions ? 1.0 + unit(*rng) : scale * (2.0 * unit(*rng) - 1.0);
-  }
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l)
+      w[l] = o.positive_conclusions ? 1.0 + unit(*rng) : scale * (2.0 * unit(*rng) - 1.0);
+  });
   return model;
 }
 

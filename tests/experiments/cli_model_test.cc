@@ -23,14 +23,15 @@ using testing::Slurp;
 using testing::TempDir;
 namespace fs = std::filesystem;
 
-
 // The chapter's inverse-model structure, small: omega = h(y_ref, y, v), with triangles on v.
 FuzzySystem TestModel() {
   FuzzySystem model({Partition::Uniform("y_ref", -0.1, 0.1, 3),
                      Partition::Uniform("y", -0.1, 0.1, 4),
                      Partition::Uniform("v", -1.0, 1.0, 3, MembershipShape::kTriangular)},
                     "omega");
-  for (int l = 0; l < model.num_rules(); ++l) model.mutable_conclusions()[l] = 0.01 * l - 0.1;
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l) w[l] = 0.01 * l - 0.1;
+  });
   return model;
 }
 

@@ -12,7 +12,7 @@ namespace {
 // One epoch over two samples in order, by hand with eq. (35) and phi = d / sum d from the core.
 TEST(GradientDescentLearner, OneSequentialEpochIsEquation35) {
   FuzzySystem model = testing::StartSystem();
-  model.mutable_conclusions().setLinSpaced(-1.0, 2.0);
+  model.EditConclusions([&](auto& w) { w.setLinSpaced(-1.0, 2.0); });
   Dataset data = testing::TargetData(2);
   FuzzySystem expected = model;
   const double alpha = 0.8;
@@ -20,7 +20,7 @@ TEST(GradientDescentLearner, OneSequentialEpochIsEquation35) {
     Eigen::VectorXd phi;
     const std::vector<double> x = {data.inputs(k, 0), data.inputs(k, 1)};
     const double y_hat = expected.NormalizedBasis(x, &phi);
-    expected.mutable_conclusions() -= alpha * (y_hat - data.outputs[k]) * phi;
+    expected.EditConclusions([&](auto& w) { w -= alpha * (y_hat - data.outputs[k]) * phi; });
   }
   GradientDescentLearner::Options options;
   options.max_epochs = 1;

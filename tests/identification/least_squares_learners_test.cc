@@ -40,7 +40,7 @@ TEST(LsConclusions, MatchesIndependentNormalEquationsSolve) {
   const Dataset data = testing::TargetData(400, 3, 0.1);
   for (const double lambda : {0.0, 1e-6, 1e-2}) {
     FuzzySystem model = testing::StartSystem();
-    model.mutable_conclusions().setConstant(0.5);
+    model.EditConclusions([&](auto& w) { w.setConstant(0.5); });
     const Eigen::VectorXd reference = model.conclusions();
     LsConclusionsLearner::Options options;
     options.regularization = lambda;
@@ -71,7 +71,7 @@ TEST(LsConclusions, RegularizationHoldsRulesWithoutData) {
     data.outputs[k] = target.Evaluate(std::vector<double>{data.inputs(k, 0), data.inputs(k, 1)});
   }
   FuzzySystem model = testing::StartSystem();
-  model.mutable_conclusions().setConstant(1.0);
+  model.EditConclusions([&](auto& w) { w.setConstant(1.0); });
   LsConclusionsLearner(LsConclusionsLearner::Options{}).Fit(data, &model);
   const int far_rule = model.RuleIndex(std::vector<int>{3, 1});
   EXPECT_NEAR(model.conclusions()[far_rule], 1.0, 0.5);
@@ -112,7 +112,7 @@ struct NumericResiduals {
 TEST(FuzzyResidualBlock, AnalyticJacobiansMatchCeresNumericDiff) {
   const Dataset data = testing::TargetData(30);
   FuzzySystem model = testing::TargetSystem();
-  model.mutable_conclusions().array() += 0.3;
+  model.EditConclusions([&](auto& w) { w.array() += 0.3; });
   for (const bool centers : {false, true}) {
     FuzzyResidualBlock block(model, &data, 5, 25, true, centers);
     std::vector<double> omega(model.conclusions().data(), model.conclusions().data() + model.num_rules());
@@ -243,8 +243,8 @@ TEST(LsConclusions, DefaultRegularizationIsDocumentedAndRelative) {
   // Relative: scaling the outputs (and the start) by 1000 scales the solution by 1000.
   Dataset data = testing::TargetData(80);
   FuzzySystem a = testing::StartSystem(), b = testing::StartSystem();
-  a.mutable_conclusions().setConstant(1.0);
-  b.mutable_conclusions().setConstant(1000.0);
+  a.EditConclusions([&](auto& w) { w.setConstant(1.0); });
+  b.EditConclusions([&](auto& w) { w.setConstant(1000.0); });
   LsConclusionsLearner(options).Fit(data, &a);
   data.outputs *= 1000.0;
   LsConclusionsLearner(options).Fit(data, &b);

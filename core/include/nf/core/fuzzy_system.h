@@ -39,12 +39,15 @@
 #define NF_CORE_FUZZY_SYSTEM_H_
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "nf/core/partition.h"
@@ -70,7 +73,42 @@ struct CacheAlignedAllocator {
   }
 };
 using AlignedDoubles = std::vector<double, CacheAlignedAllocator<double>>;
+// Which of two copies of the same values is behind the other (kNone: neither). Copies by value; Bring
+// may run in const methods on several threads at once (one of them copies, under the mutex, which is
+// not copied).
+class CopyState {
+ public:
+  enum Behind : int { kNone, kFirst, kSecond };
+  CopyState() = default;
+  CopyState(const CopyState& other) : behind_(other.behind()) {}
+  CopyState& operator=(const CopyState& other) {
+    behind_.store(other.behind(), std::memory_order_release);
+    return *this;
+  }
+  Behind behind() const { return static_cast<Behind>(behind_.load(std::memory_order_acquire)); }
+  void set_behind(Behind which) { behind_.store(which, std::memory_order_release); }
+  // If `which` is behind: calls update() (which brings it up to date) and records that neither is.
+  template <typename Update>
+  void Bring(Behind which, Update&& update) const {
+    if (behind() != which) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (behind_.load(std::memory_order_relaxed) != which) return;
+    update();
+    behind_.store(kNone, std::memory_order_release);
+  }
+
+ private:
+  mutable std::atomic<int> behind_{kNone};
+  mutable std::mutex mutex_;
+};
 struct KroneckerModel;  // fuzzy_system.cc
+// FuzzySystem's first base: copying it brings both copies of the source's conclusions up to date before
+// any member is copied, so that a copy never reads one while a const call on another thread refreshes it.
+struct RefreshOnCopy {
+  RefreshOnCopy() = default;
+  RefreshOnCopy(const RefreshOnCopy& other);
+  RefreshOnCopy& operator=(const RefreshOnCopy& other);
+};
 }  // namespace internal
 
 using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -94,7 +132,7 @@ struct ModelGradient {
   std::vector<Eigen::VectorXd> d_heights;
 };
 
-class FuzzySystem {
+class FuzzySystem : private internal::RefreshOnCopy {
  public:
   FuzzySystem() = default;
   // All conclusions start at 0. Throws InputError if a partition is invalid, names repeat, there are
@@ -115,11 +153,28 @@ class FuzzySystem {
   // Replaces input j's partition (same number of sets). Throws InputError if it is invalid.
   void SetPartition(int j, Partition partition);
 
-  // omega, eq. (5); size num_rules(), indexed as documented above.
-  const Eigen::VectorXd& conclusions() const { return conclusions_; }
-  Eigen::VectorXd& mutable_conclusions() { return conclusions_; }
+  // omega, eq. (5); size num_rules(), indexed as documented above. Where the padded copy described at
+  // EditConclusions exists, OnlineGradientStep and OnlineGradientEpoch update only it, and the next call
+  // of conclusions() copies it back (safe among const calls on several threads). So a reference obtained
+  // earlier shows changes made by non-const calls once conclusions() has been called again.
+  const Eigen::VectorXd& conclusions() const {
+    if (copies_.behind() == internal::CopyState::kFirst) RefreshConclusions();
+    return conclusions_;
+  }
   // Throws InputError if the size is wrong or a value is not finite.
   void set_conclusions(const Eigen::VectorXd& conclusions);
+  // Changes the conclusions in place: calls edit(w), w an Eigen::Ref<Eigen::VectorXd> to them (fixed
+  // size; values are not checked). On AVX-512 targets the three-input models of ProductNumerator's
+  // register kernels also keep the conclusions in rows padded to whole, aligned vectors; they are brought
+  // up to date by the next evaluation. So w must not be used after edit returns. Returns what edit
+  // returns.
+  template <typename Edit>
+  decltype(auto) EditConclusions(Edit&& edit) {
+    conclusions();  // up to date
+    Eigen::Ref<Eigen::VectorXd> w(conclusions_);
+    if (!padded_conclusions_.empty()) copies_.set_behind(internal::CopyState::kSecond);
+    return edit(w);
+  }
 
   // The set index of input j used by rule l, and the inverse mapping.
   int RuleSetIndex(int rule, int j) const;
@@ -154,8 +209,7 @@ class FuzzySystem {
                             EvaluationStats* stats = nullptr);
 
   // OnlineGradientStep for every row of x in turn (targets[k] the target of row k): the same conclusions,
-  // bit for bit, as calling it row by row, faster (on AVX-512 targets the three-input models of
-  // ProductNumerator's register kernels keep the conclusions in rows padded to whole vectors meanwhile).
+  // bit for bit, as calling it row by row, faster where the padded copy of EditConclusions exists.
   // Returns the sum of squared errors (target - Y(x))^2 before each step. Requires targets.size() ==
   // x.rows() and x.cols() == num_inputs().
   double OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
@@ -170,12 +224,24 @@ class FuzzySystem {
   bool operator==(const FuzzySystem& other) const;
 
  private:
+  friend struct internal::RefreshOnCopy;
   void RebuildCache();
+  // conclusions_ from padded_conclusions_ where they are behind (thread-safe; conclusions()).
+  void RefreshConclusions() const;
+  // padded_conclusions_, brought up to date from conclusions_ where they are behind (thread-safe).
+  double* PaddedConclusions() const {
+    if (copies_.behind() == internal::CopyState::kSecond) RefreshPaddedConclusions();
+    return padded_conclusions_.data();
+  }
+  void RefreshPaddedConclusions() const;
 
   std::vector<Partition> inputs_;
   std::string output_name_ = "y";
   TNorm t_norm_ = TNorm::kProduct;
-  Eigen::VectorXd conclusions_;
+  // Read through conclusions(): behind padded_conclusions_ where copies_ says so.
+  mutable Eigen::VectorXd conclusions_;
+  // kFirst: conclusions_ is behind padded_conclusions_; kSecond: padded_conclusions_ is behind.
+  internal::CopyState copies_;
   // Cached strides and per-input uniform-grid recurrence constants (implementation detail).
   std::vector<int> strides_;
   struct UniformGaussianCache {
@@ -202,6 +268,12 @@ class FuzzySystem {
   // evaluation keeps in vector registers where n_a, n_b, n_c <= 8, 16, 8. Immutable, shared by copies;
   // null for other shapes.
   std::shared_ptr<const internal::KroneckerModel> kronecker_;
+  // Where ProductNumerator's register kernels run (AVX-512, kronecker_->registers): the conclusions in
+  // n_a rows of kronecker_->blocks whole vectors, 0 past r, each row on a cache line, so that no load of
+  // a row crosses one. OnlineGradientStep and OnlineGradientEpoch change these rows alone, every other
+  // change conclusions_ alone (copies_ records which is behind; the other is copied when it is next
+  // needed). Read through PaddedConclusions(). Else empty.
+  mutable internal::AlignedDoubles padded_conclusions_;
 
   // Memberships of input j at the clamped value x into mu[0, n_j). If `scalable` (product t-norm) they
   // may be multiplied by a common positive factor so that the largest is about its height; returns true

@@ -47,7 +47,7 @@ class RlsLearner : public Learner {
   void ResetOnlineState() override { covariance_.resize(0, 0); }
 
  private:
-  bool Step(const Eigen::VectorXd& phi, double error, Eigen::VectorXd* omega);
+  bool Step(const Eigen::VectorXd& phi, double error, Eigen::Ref<Eigen::VectorXd> omega);
   Options options_;
   Eigen::MatrixXd covariance_;
   Eigen::VectorXd phi_, p_phi_;
