@@ -779,13 +779,16 @@ RefreshOnCopy::RefreshOnCopy(const RefreshOnCopy& other) {
   model.conclusions();
   model.PaddedConclusions();
 }
-RefreshOnCopy& RefreshOnCopy::operator=(const RefreshOnCopy& other) {
-  const FuzzySystem& model = static_cast<const FuzzySystem&>(other);
-  model.conclusions();
-  model.PaddedConclusions();
+}  // namespace internal
+
+static_assert(std::is_nothrow_move_constructible_v<FuzzySystem> &&
+                  std::is_nothrow_move_assignable_v<FuzzySystem>,
+              "containers of models move them, not copy");
+
+FuzzySystem& FuzzySystem::operator=(const FuzzySystem& other) {
+  if (this != &other) *this = FuzzySystem(other);
   return *this;
 }
-}  // namespace internal
 
 void EvaluationStats::Merge(const EvaluationStats& other) {
   evaluations += other.evaluations;

@@ -1,8 +1,8 @@
 // Three-input models evaluate their numerator as a contraction over the first input dotted with the
 // Kronecker product of the other two (internal::KroneckerModel): in vector registers where the shape allows
 // it (AVX-512), from memory otherwise, in lanes of 8 points in EvaluateBatch, and with the conclusions in
-// padded rows (kept beside the model's own layout for the register kernels, and alone during
-// OnlineGradientEpoch). Every one of these must agree with the rule-by-rule loop, and with
+// padded rows (kept beside the model's own layout for the register kernels; the online gradient steps
+// change them alone). Every one of these must agree with the rule-by-rule loop, and with
 // each other bit for bit, on every shape: the register shapes at their limits (8 x 16 x 8 sets, 80 rules
 // per set of the first input), the shapes just past them, and one that has no Kronecker tail at all.
 #include <gtest/gtest.h>
@@ -181,86 +181,105 @@ TEST(KroneckerTailTest, PaddedConclusionsFollowEveryChange) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (const Shape& s : kShapes) {
-    FuzzySystem model = ShapedModel(s, MembershipShape::kGaussian, false, 0.6, &rng);
-    const RowMatrixXd x = Points(model, 40, &rng);
-    const std::string shape = std::to_string(s.a) + "x" + std::to_string(s.b) + "x" + std::to_string(s.c);
-    // The batch first: it must bring the conclusions up to date itself.
-    auto expect_coherent = [&](const std::string& after) {
-      Eigen::VectorXd batch(x.rows());
-      model.EvaluateBatch(x, batch);
-      FuzzySystem fresh(model.inputs(), model.output_name(), model.t_norm());
-      fresh.set_conclusions(model.conclusions());
-      for (int k = 0; k < x.rows(); ++k) {
-        const std::span<const double> xk(x.row(k).data(), 3);
-        const double y = model.Evaluate(xk);
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(y), std::bit_cast<std::uint64_t>(batch[k]))
-            << shape << " after " << after << ", point " << k;
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(y), std::bit_cast<std::uint64_t>(fresh.Evaluate(xk)))
-            << shape << " after " << after << ", point " << k;
-      }
-    };
-    expect_coherent("construction");
-    model.EditConclusions([&](auto& w) {
-      for (Eigen::Index l = 0; l < w.size(); l += 3) w[l] = 500.0 * unit(rng);
-    });
-    expect_coherent("EditConclusions");
-    model.set_conclusions(Eigen::VectorXd::LinSpaced(model.num_rules(), -300.0, 700.0));
-    expect_coherent("set_conclusions");
-    for (int k = 0; k < x.rows(); ++k)
-      model.OnlineGradientStep(std::span<const double>(x.row(k).data(), 3), 1000.0 * unit(rng), 0.4);
-    expect_coherent("OnlineGradientStep");
-    for (int k = 0; k < x.rows(); ++k)
-      model.OnlineGradientStep(std::span<const double>(x.row(k).data(), 3), 1000.0 * unit(rng), 0.4);
-    // Const calls on two threads at once, one on the model and one on a copy it makes, where one of the
-    // model's two copies of the conclusions is behind (AVX-512): both see the same, current values.
-    auto expect_race_free = [&](const std::string& after) {
-      const FuzzySystem& shared = model;
-      Eigen::VectorXd seen[2];
-      Eigen::VectorXd batch[2] = {Eigen::VectorXd(x.rows()), Eigen::VectorXd(x.rows())};
-      std::vector<double> single[2];
-      std::thread threads[2];
-      for (int t = 0; t < 2; ++t) {
-        threads[t] = std::thread([&, t] {
-          const FuzzySystem* m = &shared;
-          std::optional<FuzzySystem> copy;
-          if (t == 1) m = &copy.emplace(shared);
-          for (int k = 0; k < x.rows(); ++k)
-            single[t].push_back(m->Evaluate(std::span<const double>(x.row(k).data(), 3)));
-          m->EvaluateBatch(x, batch[t]);
-          seen[t] = m->conclusions();
-        });
-      }
-      for (std::thread& thread : threads) thread.join();
-      for (int t = 0; t < 2; ++t) {
-        ASSERT_TRUE(seen[t] == model.conclusions()) << shape << " after " << after << ", thread " << t;
-        ASSERT_TRUE(batch[t] == batch[0]) << shape << " after " << after << ", thread " << t;
+    for (const MembershipShape set_shape : {MembershipShape::kGaussian, MembershipShape::kTriangular}) {
+      FuzzySystem model = ShapedModel(s, set_shape, false, 0.6, &rng);
+      const RowMatrixXd x = Points(model, 40, &rng);
+      const std::string shape = std::to_string(s.a) + "x" + std::to_string(s.b) + "x" + std::to_string(s.c) +
+                                " " + MembershipShapeToString(set_shape);
+      // The batch first: it must bring the conclusions up to date itself.
+      auto expect_coherent = [&](const std::string& after) {
+        Eigen::VectorXd batch(x.rows());
+        model.EvaluateBatch(x, batch);
+        FuzzySystem fresh(model.inputs(), model.output_name(), model.t_norm());
+        fresh.set_conclusions(model.conclusions());
         for (int k = 0; k < x.rows(); ++k) {
-          ASSERT_EQ(std::bit_cast<std::uint64_t>(single[t][k]), std::bit_cast<std::uint64_t>(batch[0][k]))
-              << shape << " after " << after << ", thread " << t << ", point " << k;
+          const std::span<const double> xk(x.row(k).data(), 3);
+          const double y = model.Evaluate(xk);
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(y), std::bit_cast<std::uint64_t>(batch[k]))
+              << shape << " after " << after << ", point " << k;
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(y), std::bit_cast<std::uint64_t>(fresh.Evaluate(xk)))
+              << shape << " after " << after << ", point " << k;
         }
+      };
+      expect_coherent("construction");
+      model.EditConclusions([&](auto& w) {
+        for (Eigen::Index l = 0; l < w.size(); l += 3) w[l] = 500.0 * unit(rng);
+      });
+      expect_coherent("EditConclusions");
+      model.EditConclusions([&](auto& w) {
+        w[0] += 1.0;
+        model.Evaluate(std::span<const double>(x.row(0).data(), 3));  // brings the padded rows up to date
+        w[w.size() - 1] += 2.0;                                       // ... which this puts behind again
+      });
+      expect_coherent("EditConclusions with an evaluation inside");
+      model.set_conclusions(Eigen::VectorXd::LinSpaced(model.num_rules(), -300.0, 700.0));
+      expect_coherent("set_conclusions");
+      for (int k = 0; k < x.rows(); ++k)
+        model.OnlineGradientStep(std::span<const double>(x.row(k).data(), 3), 1000.0 * unit(rng), 0.4);
+      expect_coherent("OnlineGradientStep");
+      for (int k = 0; k < x.rows(); ++k)
+        model.OnlineGradientStep(std::span<const double>(x.row(k).data(), 3), 1000.0 * unit(rng), 0.4);
+      // Const calls on two threads at once, one on the model and one on a copy it makes, where one of the
+      // model's two copies of the conclusions is behind (AVX-512): both see the same, current values.
+      auto expect_race_free = [&](const std::string& after) {
+        const FuzzySystem& shared = model;
+        Eigen::VectorXd seen[2];
+        Eigen::VectorXd batch[2] = {Eigen::VectorXd(x.rows()), Eigen::VectorXd(x.rows())};
+        std::vector<double> single[2];
+        std::thread threads[2];
+        for (int t = 0; t < 2; ++t) {
+          threads[t] = std::thread([&, t] {
+            const FuzzySystem* m = &shared;
+            std::optional<FuzzySystem> copy;
+            if (t == 1) m = &copy.emplace(shared);
+            for (int k = 0; k < x.rows(); ++k)
+              single[t].push_back(m->Evaluate(std::span<const double>(x.row(k).data(), 3)));
+            m->EvaluateBatch(x, batch[t]);
+            seen[t] = m->conclusions();
+          });
+        }
+        for (std::thread& thread : threads) thread.join();
+        for (int t = 0; t < 2; ++t) {
+          ASSERT_TRUE(seen[t] == model.conclusions()) << shape << " after " << after << ", thread " << t;
+          ASSERT_TRUE(batch[t] == batch[0]) << shape << " after " << after << ", thread " << t;
+          for (int k = 0; k < x.rows(); ++k) {
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(single[t][k]), std::bit_cast<std::uint64_t>(batch[0][k]))
+                << shape << " after " << after << ", thread " << t << ", point " << k;
+          }
+        }
+      };
+      expect_race_free("OnlineGradientStep");
+      model.EditConclusions([&](auto& w) { w *= 0.5; });
+      expect_race_free("EditConclusions");
+      Eigen::VectorXd targets(x.rows());
+      for (int k = 0; k < x.rows(); ++k) targets[k] = 1000.0 * unit(rng);
+      model.OnlineGradientEpoch(x, targets, 0.4);
+      expect_coherent("OnlineGradientEpoch");
+      Partition moved = model.input(1);
+      moved.sets[0].center +=
+          0.25 * (moved.sets.size() > 1 ? moved.sets[1].center - moved.sets[0].center : 0.1);
+      model.SetPartition(1, moved);
+      expect_coherent("SetPartition");
+      model.set_t_norm(TNorm::kMinimum);  // OnlineGradientStep's dense path
+      model.OnlineGradientStep(std::span<const double>(x.row(0).data(), 3), 900.0, 0.4);
+      model.set_t_norm(TNorm::kProduct);
+      expect_coherent("OnlineGradientStep with the minimum t-norm");
+      {
+        // A move takes both copies and the record of which is behind; the moved-from model stays usable.
+        const std::span<const double> x0(x.row(0).data(), 3);
+        FuzzySystem donor = model, stepped = model;
+        donor.OnlineGradientStep(x0, 900.0, 0.4);
+        stepped.OnlineGradientStep(x0, 900.0, 0.4);
+        FuzzySystem taker = std::move(donor);
+        EXPECT_TRUE(taker == stepped) << shape;
+        donor.conclusions();  // NOLINT(bugprone-use-after-move): valid, unspecified
       }
-    };
-    expect_race_free("OnlineGradientStep");
-    model.EditConclusions([&](auto& w) { w *= 0.5; });
-    expect_race_free("EditConclusions");
-    Eigen::VectorXd targets(x.rows());
-    for (int k = 0; k < x.rows(); ++k) targets[k] = 1000.0 * unit(rng);
-    model.OnlineGradientEpoch(x, targets, 0.4);
-    expect_coherent("OnlineGradientEpoch");
-    Partition moved = model.input(1);
-    moved.sets[0].center +=
-        0.25 * (moved.sets.size() > 1 ? moved.sets[1].center - moved.sets[0].center : 0.1);
-    model.SetPartition(1, moved);
-    expect_coherent("SetPartition");
-    model.set_t_norm(TNorm::kMinimum);  // OnlineGradientStep's dense path
-    model.OnlineGradientStep(std::span<const double>(x.row(0).data(), 3), 900.0, 0.4);
-    model.set_t_norm(TNorm::kProduct);
-    expect_coherent("OnlineGradientStep with the minimum t-norm");
-    FuzzySystem copy = ShapedModel(s, MembershipShape::kGaussian, false, 0.6, &rng);
-    copy = model;
-    copy.OnlineGradientStep(std::span<const double>(x.row(1).data(), 3), -900.0, 0.4);
-    std::swap(copy, model);
-    expect_coherent("copy assignment and a step on the copy");
+      FuzzySystem copy = ShapedModel(s, MembershipShape::kGaussian, false, 0.6, &rng);
+      copy = model;
+      copy.OnlineGradientStep(std::span<const double>(x.row(1).data(), 3), -900.0, 0.4);
+      std::swap(copy, model);
+      expect_coherent("copy assignment and a step on the copy");
+    }
   }
 }
 

@@ -73,16 +73,23 @@ struct CacheAlignedAllocator {
   }
 };
 using AlignedDoubles = std::vector<double, CacheAlignedAllocator<double>>;
-// Which of two copies of the same values is behind the other (kNone: neither). Copies by value; Bring
-// may run in const methods on several threads at once (one of them copies, under the mutex, which is
-// not copied).
+// Which of two copies of the same values is behind the other (kNone: neither). Copies by value (a
+// moved-from one says kNone, as its owner's moved-from copies are empty); Bring may run in const methods
+// on several threads at once (one of them copies, under the mutex, which is not copied).
 class CopyState {
  public:
   enum Behind : int { kNone, kFirst, kSecond };
   CopyState() = default;
-  CopyState(const CopyState& other) : behind_(other.behind()) {}
-  CopyState& operator=(const CopyState& other) {
+  CopyState(const CopyState& other) noexcept : behind_(other.behind()) {}
+  CopyState(CopyState&& other) noexcept : behind_(other.behind()) { other.set_behind(kNone); }
+  CopyState& operator=(const CopyState& other) noexcept {
     behind_.store(other.behind(), std::memory_order_release);
+    return *this;
+  }
+  CopyState& operator=(CopyState&& other) noexcept {
+    const Behind which = other.behind();
+    other.set_behind(kNone);
+    behind_.store(which, std::memory_order_release);
     return *this;
   }
   Behind behind() const { return static_cast<Behind>(behind_.load(std::memory_order_acquire)); }
@@ -102,12 +109,16 @@ class CopyState {
   mutable std::mutex mutex_;
 };
 struct KroneckerModel;  // fuzzy_system.cc
-// FuzzySystem's first base: copying it brings both copies of the source's conclusions up to date before
-// any member is copied, so that a copy never reads one while a const call on another thread refreshes it.
-struct RefreshOnCopy {
+// FuzzySystem's first base: copy-constructing it brings both copies of the source's conclusions up to
+// date before any member is copied, so that a copy never reads one while a const call on another thread
+// refreshes it. (A move changes its source, so no const call may run on that meanwhile.)
+class RefreshOnCopy {
+ protected:
   RefreshOnCopy() = default;
   RefreshOnCopy(const RefreshOnCopy& other);
-  RefreshOnCopy& operator=(const RefreshOnCopy& other);
+  RefreshOnCopy(RefreshOnCopy&&) noexcept {}
+  RefreshOnCopy& operator=(const RefreshOnCopy&) = delete;  // FuzzySystem copies, then moves
+  RefreshOnCopy& operator=(RefreshOnCopy&&) noexcept { return *this; }
 };
 }  // namespace internal
 
@@ -135,6 +146,11 @@ struct ModelGradient {
 class FuzzySystem : private internal::RefreshOnCopy {
  public:
   FuzzySystem() = default;
+  FuzzySystem(const FuzzySystem& other) = default;
+  FuzzySystem(FuzzySystem&& other) noexcept = default;
+  // A copy, then a move: `this` is unchanged if the copy throws.
+  FuzzySystem& operator=(const FuzzySystem& other);
+  FuzzySystem& operator=(FuzzySystem&& other) noexcept = default;
   // All conclusions start at 0. Throws InputError if a partition is invalid, names repeat, there are
   // no inputs, there are more than 64 inputs, or the number of rules exceeds 2^26.
   FuzzySystem(std::vector<Partition> inputs, std::string output_name, TNorm t_norm = TNorm::kProduct);
@@ -154,9 +170,10 @@ class FuzzySystem : private internal::RefreshOnCopy {
   void SetPartition(int j, Partition partition);
 
   // omega, eq. (5); size num_rules(), indexed as documented above. Where the padded copy described at
-  // EditConclusions exists, OnlineGradientStep and OnlineGradientEpoch update only it, and the next call
-  // of conclusions() copies it back (safe among const calls on several threads). So a reference obtained
-  // earlier shows changes made by non-const calls once conclusions() has been called again.
+  // EditConclusions exists, OnlineGradientStep's rank-1 update and OnlineGradientEpoch's register path
+  // change only it, and the next call of conclusions() copies it back (safe among const calls on several
+  // threads). So a reference obtained earlier shows such changes once conclusions() has been called
+  // again, and reading it after them races with const calls on other threads (which may copy back).
   const Eigen::VectorXd& conclusions() const {
     if (copies_.behind() == internal::CopyState::kFirst) RefreshConclusions();
     return conclusions_;
@@ -165,14 +182,19 @@ class FuzzySystem : private internal::RefreshOnCopy {
   void set_conclusions(const Eigen::VectorXd& conclusions);
   // Changes the conclusions in place: calls edit(w), w an Eigen::Ref<Eigen::VectorXd> to them (fixed
   // size; values are not checked). On AVX-512 targets the three-input models of ProductNumerator's
-  // register kernels also keep the conclusions in rows padded to whole, aligned vectors; they are brought
-  // up to date by the next evaluation. So w must not be used after edit returns. Returns what edit
-  // returns.
+  // register kernels also keep the conclusions in rows padded to whole, aligned vectors; once edit has
+  // returned (or thrown) they are marked behind and brought up to date by the next evaluation. So w must
+  // not be used after edit returns. Returns what edit returns, by value.
   template <typename Edit>
-  decltype(auto) EditConclusions(Edit&& edit) {
+  auto EditConclusions(Edit&& edit) {
     conclusions();  // up to date
+    struct MarkPaddedBehind {
+      FuzzySystem* model;
+      ~MarkPaddedBehind() {
+        if (!model->padded_conclusions_.empty()) model->copies_.set_behind(internal::CopyState::kSecond);
+      }
+    } mark{this};
     Eigen::Ref<Eigen::VectorXd> w(conclusions_);
-    if (!padded_conclusions_.empty()) copies_.set_behind(internal::CopyState::kSecond);
     return edit(w);
   }
 
@@ -209,7 +231,8 @@ class FuzzySystem : private internal::RefreshOnCopy {
                             EvaluationStats* stats = nullptr);
 
   // OnlineGradientStep for every row of x in turn (targets[k] the target of row k): the same conclusions,
-  // bit for bit, as calling it row by row, faster where the padded copy of EditConclusions exists.
+  // bit for bit, as calling it row by row, faster where the register kernel applies (AVX-512, three
+  // inputs, every set Gaussian, product t-norm: the steps then run on the padded copy of EditConclusions).
   // Returns the sum of squared errors (target - Y(x))^2 before each step. Requires targets.size() ==
   // x.rows() and x.cols() == num_inputs().
   double OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
@@ -224,7 +247,7 @@ class FuzzySystem : private internal::RefreshOnCopy {
   bool operator==(const FuzzySystem& other) const;
 
  private:
-  friend struct internal::RefreshOnCopy;
+  friend class internal::RefreshOnCopy;
   void RebuildCache();
   // conclusions_ from padded_conclusions_ where they are behind (thread-safe; conclusions()).
   void RefreshConclusions() const;
@@ -270,9 +293,9 @@ class FuzzySystem : private internal::RefreshOnCopy {
   std::shared_ptr<const internal::KroneckerModel> kronecker_;
   // Where ProductNumerator's register kernels run (AVX-512, kronecker_->registers): the conclusions in
   // n_a rows of kronecker_->blocks whole vectors, 0 past r, each row on a cache line, so that no load of
-  // a row crosses one. OnlineGradientStep and OnlineGradientEpoch change these rows alone, every other
-  // change conclusions_ alone (copies_ records which is behind; the other is copied when it is next
-  // needed). Read through PaddedConclusions(). Else empty.
+  // a row crosses one. OnlineGradientStep's rank-1 update and OnlineGradientEpoch's register path change
+  // these rows alone, every other change conclusions_ alone (copies_ records which is behind; the other is
+  // copied when it is next needed). Read through PaddedConclusions(). Else empty.
   mutable internal::AlignedDoubles padded_conclusions_;
 
   // Memberships of input j at the clamped value x into mu[0, n_j). If `scalable` (product t-norm) they
