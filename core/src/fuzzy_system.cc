@@ -681,7 +681,7 @@ __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const Kr
 // sample KroneckerEvaluateRegisters and KroneckerUpdateRegisters, the same arithmetic as
 // OnlineGradientStep. The evaluation is called through km.evaluate, not inlined (which measured slower:
 // the one loop body then holds both kernels' registers). A sample that needs the general path goes
-// through `general_step(k, w_padded)`.
+// through `general_step(k)`.
 // Returns the sum of squared errors before the steps.
 template <int kBlocks, typename GeneralStep>
 double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t x_stride,
@@ -695,7 +695,7 @@ double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t 
     bool general = false;
     const double y = km.evaluate(km, x + k * x_stride, w_padded, mu, &den, &clamped, &general);
     if (general) {
-      sse += general_step(k, w_padded);
+      sse += general_step(k);
       continue;
     }
     ++evaluations;
@@ -853,25 +853,33 @@ void FuzzySystem::set_conclusions(const Eigen::VectorXd& conclusions) {
                                                                   << ", expected a finite number");
   }
   conclusions_ = conclusions;
-  copies_.set_behind(padded_conclusions_.empty() ? internal::CopyState::kNone : internal::CopyState::kSecond);
+  MarkPaddedBehind();
 }
+
+namespace {
+// The n_a rows of r conclusions from `from` to `to`, rows `from_stride` and `to_stride` doubles apart.
+void CopyRows(const KroneckerModel& km, const double* from, std::ptrdiff_t from_stride, double* to,
+              std::ptrdiff_t to_stride) {
+  for (int i = 0; i < km.n_a; ++i) std::copy_n(from + i * from_stride, km.r, to + i * to_stride);
+}
+}  // namespace
 
 void FuzzySystem::RefreshConclusions() const {
   copies_.Bring(internal::CopyState::kFirst, [&] {
     const KroneckerModel& km = *kronecker_;
-    const std::ptrdiff_t stride = km.blocks * kLanes;
-    for (int i = 0; i < km.n_a; ++i)
-      std::copy_n(padded_conclusions_.data() + i * stride, km.r, conclusions_.data() + i * km.r);
+    CopyRows(km, padded_conclusions_.data(), km.blocks * kLanes, conclusions_.data(), km.r);
   });
 }
 
 void FuzzySystem::RefreshPaddedConclusions() const {
   copies_.Bring(internal::CopyState::kSecond, [&] {
     const KroneckerModel& km = *kronecker_;
-    const std::ptrdiff_t stride = km.blocks * kLanes;
-    for (int i = 0; i < km.n_a; ++i)
-      std::copy_n(conclusions_.data() + i * km.r, km.r, padded_conclusions_.data() + i * stride);
+    CopyRows(km, conclusions_.data(), km.r, padded_conclusions_.data(), km.blocks * kLanes);
   });
+}
+
+void FuzzySystem::MarkPaddedBehind() {
+  copies_.set_behind(padded_conclusions_.empty() ? internal::CopyState::kNone : internal::CopyState::kSecond);
 }
 
 int FuzzySystem::RuleSetIndex(int rule, int j) const {
@@ -972,7 +980,7 @@ void FuzzySystem::RebuildCache() {
     padded_conclusions_.assign(static_cast<std::size_t>(kronecker_->n_a) * kronecker_->blocks * kLanes, 0.0);
   }
 #endif
-  copies_.set_behind(padded_conclusions_.empty() ? internal::CopyState::kNone : internal::CopyState::kSecond);
+  MarkPaddedBehind();
   uniform_.assign(m, UniformGaussianCache{});
   for (int j = 0; j < m; ++j) {
     const Partition& p = inputs_[j];
@@ -1721,7 +1729,7 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
     thread_local Eigen::VectorXd phi;
     NormalizedBasis(x, &phi);  // (brings conclusions_ up to date)
     conclusions_.noalias() += step * phi;
-    if (!padded_conclusions_.empty()) copies_.set_behind(internal::CopyState::kSecond);
+    MarkPaddedBehind();
     return y;
   }
   // EvaluateKernel left the (possibly rescaled) memberships of every input in s.mu. phi = d / sum d is the
@@ -1794,7 +1802,7 @@ double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
     alignas(64) double mu[4 * kLanes], nu[4 * kLanes];
     // A sample the register kernel leaves to the general path: one OnlineGradientStep on the model itself,
     // after which the padded rows are brought up to date (if it changed conclusions_) and lead again.
-    auto general_step = [&](std::ptrdiff_t k, double*) {
+    auto general_step = [&](std::ptrdiff_t k) {
       const double y = OnlineGradientStep(
           std::span<const double>(x.data() + k * x.outerStride(), 3), targets[k], alpha, &local);
       PaddedConclusions();

@@ -188,11 +188,9 @@ class FuzzySystem : private internal::RefreshOnCopy {
   template <typename Edit>
   auto EditConclusions(Edit&& edit) {
     conclusions();  // up to date
-    struct MarkPaddedBehind {
+    struct MarkOnExit {
       FuzzySystem* model;
-      ~MarkPaddedBehind() {
-        if (!model->padded_conclusions_.empty()) model->copies_.set_behind(internal::CopyState::kSecond);
-      }
+      ~MarkOnExit() { model->MarkPaddedBehind(); }
     } mark{this};
     Eigen::Ref<Eigen::VectorXd> w(conclusions_);
     return edit(w);
@@ -257,6 +255,8 @@ class FuzzySystem : private internal::RefreshOnCopy {
     return padded_conclusions_.data();
   }
   void RefreshPaddedConclusions() const;
+  // After a change of conclusions_: the padded rows (if any) are behind.
+  void MarkPaddedBehind();
 
   std::vector<Partition> inputs_;
   std::string output_name_ = "y";

@@ -72,11 +72,6 @@ struct LaneVector {
   }
 };
 
-template <typename T>
-struct IsLaneVector : std::false_type {};
-template <typename T, int B>
-struct IsLaneVector<LaneVector<T, B>> : std::true_type {};
-
 #define NF_LANE_VECTOR_BINARY(op)                                                                           \
   template <typename T, int B>                                                                              \
   __attribute__((always_inline)) inline LaneVector<T, B> operator op(LaneVector<T, B> a,                    \
