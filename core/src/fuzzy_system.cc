@@ -13,6 +13,10 @@
 #include <type_traits>
 #include <utility>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #include "nf/core/check.h"
 #include "nf/core/lane_vector.h"
 #include "nf/core/vector_exp.h"
@@ -42,9 +46,9 @@ constexpr int kLanes = 8;
 // Most vectors of scratch EvaluateBatch's lane-wise contraction may use (8 MiB).
 constexpr std::int64_t kMaxLaneWork = 1 << 17;
 constexpr bool kUseVectorExp = true;
-// Three-input models with at most this many vectors of rules per set of the first input use the
-// Kronecker tail (internal::KroneckerModel).
-constexpr int kMaxKroneckerBlocks = 10;
+// Most sets of the second input of a three-input model the register kernels of the Kronecker tail
+// (internal::KroneckerModel) unroll: one vector of rules each.
+constexpr int kMaxKroneckerBlocks = 16;
 // Most sets of the first input the register kernels unroll.
 constexpr int kMaxKroneckerRows = 8;
 inline int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
@@ -140,7 +144,12 @@ inline void NormalizeMemberships(const double* mu_j, int n, double* nu_j) {
 inline VecD MembershipExponent2(VecD x, VecD center, VecD scale, VecD log2_height) {
   const VecD z = (x - center) * scale;
   const VecD t = log2_height - z * z;
+#if defined(__AVX512F__)
+  // vmaxpd (one instruction; GCC does not turn the select below into it). t is never NaN.
+  return (VecD)__builtin_ia32_maxpd512_mask(t, Broadcast(kMinExponent2), t, 0xFF, _MM_FROUND_CUR_DIRECTION);
+#else
   return Select(t < Broadcast(kMinExponent2), Broadcast(kMinExponent2), t);
+#endif
 }
 
 // exp(in[t]) for in[t] <= 0; 0 below -708 (where exp is subnormal).
@@ -208,6 +217,22 @@ void ExpandGrid(TNorm t_norm, const double* mu, const int* offsets, const int* s
     }
     s *= n;
   }
+}
+
+// x as it is, through an empty asm: GCC contracts a product into the addition that consumes it, even
+// across statements, and may do so in one kernel and not in another; a product passed through Unfused
+// is rounded on its own in all of them.
+inline double Unfused(double x) {
+  asm("" : "+x"(x));
+  return x;
+}
+inline VecD Unfused(VecD x) {
+#if defined(__AVX512F__)
+  asm("" : "+v"(x));
+#else
+  for (auto& part : x.part) asm("" : "+x"(part));
+#endif
+  return x;
 }
 
 // c + a * b for the scalar kernels below, fused exactly where the vector kernels' `s += a * b` is (targets
@@ -363,16 +388,16 @@ VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offs
   if (m == 1) return last(conclusion);
   VecD* bufs[2] = {work, work + strides[0]};
   level(0, strides[0], conclusion, bufs[0]);
-  if (kronecker) {  // KroneckerNumerator's tail: chain (q / 8) % 2, lane q % 8 of q is s[q % 16]
-    const int n_c = sizes[2];
+  if (kronecker) {  // KroneckerNumerator's tail: u[i % 2][k] sums L_{i,k} mu_b[i] (n_c <= kLanes)
+    const int n_b = sizes[1], n_c = sizes[2];
     const VecD* l = bufs[0];
-    VecD s[2 * kLanes] = {};
-    for (int i2 = 0, q = 0; i2 < sizes[1]; ++i2) {
-      const VecD b = mu_v(1, i2);
-      for (int i3 = 0; i3 < n_c; ++i3, ++q) s[q & (2 * kLanes - 1)] += l[q] * (b * mu_v(2, i3));
+    VecD u[2][kLanes] = {};
+    for (int i = 0; i < n_b; ++i) {
+      const VecD b = mu_v(1, i);
+      for (int k = 0; k < n_c; ++k) u[i & 1][k] += l[i * n_c + k] * b;
     }
-    VecD lanes[kLanes];
-    for (int t = 0; t < kLanes; ++t) lanes[t] = s[t] + s[kLanes + t];
+    VecD lanes[kLanes] = {};
+    for (int k = 0; k < n_c; ++k) lanes[k] = Unfused((u[0][k] + u[1][k]) * mu_v(2, k));
     return PairwiseSum8(lanes);
   }
   int which = 0;
@@ -405,24 +430,20 @@ inline double Dot(const double* a, const double* b, int n) {
 }  // namespace
 
 namespace internal {
-// What the Kronecker tail of a three-input model (inputs a, b, c; r = n_b n_c <= kMaxKroneckerBlocks
-// kLanes rules per set of a) needs besides the memberships and the conclusions, built by RebuildCache.
-// With L the conclusion array (n_a x r) contracted with mu_a in ContractLeadingAxis's order and
-// P_q = mu_b[q / n_c] mu_c[q % n_c], the numerator is sum_q L_q P_q, accumulated in two vector chains (the
-// even and the odd blocks of kLanes q) whose sum's lanes are then added pairwise. Past r, L and P are 0
-// and add exactly nothing (a chain that starts at +0 never holds -0).
+// What the Kronecker tail of a three-input model (inputs a, b, c with n_c <= kLanes sets of c) needs
+// besides the memberships and the conclusions, built by RebuildCache. With L the conclusion array
+// (n_a x r, r = n_b n_c) contracted with mu_a in ContractLeadingAxis's order and L_{i,k} its column
+// i n_c + k, the numerator is sum_k mu_c[k] sum_i mu_b[i] L_{i,k}: for each k two chains of multiply-adds
+// from +0 over the sets of b (even i, odd i), their sum times mu_c[k] is lane k of kLanes (0 from n_c on),
+// and the lanes are added pairwise (PairwiseSum8). mu_b factors out of n_c terms, mu_c out of n_b, so
+// the tail costs one multiply-add per rule. The register kernels hold lane k of a vector for set k of c
+// and one vector per set of b (a block).
 struct KroneckerModel {
   int n_a = 0, n_b = 0, n_c = 0, r = 0;
-  int blocks = 0;          // ceil(r / kLanes)
+  int blocks = 0;          // n_b: the padded rows' vectors per set of a
   int offset[3] = {};      // FuzzySystem::set_offsets_
-  bool registers = false;  // n_a <= kMaxKroneckerRows, n_b <= 2 kLanes, n_c <= kLanes (AVX-512 kernels)
+  bool registers = false;  // n_a <= kMaxKroneckerRows, n_b <= kMaxKroneckerBlocks (AVX-512 kernels)
   double lo[3] = {}, hi[3] = {};
-  // Lane t of block k (q = 8 k + t): q / n_c at [16 k + t], q % n_c at [16 k + 8 + t] (0 past r).
-  alignas(64) std::int64_t index[2 * kLanes * kMaxKroneckerBlocks] = {};
-  // Where EvaluateBatch's point-interleaved memberships (rows of kLaneRow doubles, flat layout) hold P_q's
-  // two factors: rows offset[1] + q / n_c and offset[2] + q % n_c, as offsets in doubles.
-  static constexpr int kLaneRow = 16;
-  std::ptrdiff_t lane_row[2][kLanes * kMaxKroneckerBlocks] = {};
   // KroneckerEvaluateRegisters<blocks> (AVX-512 targets with `registers`, every set Gaussian; else null).
   double (*evaluate)(const KroneckerModel&, const double* x, const double* w, double* mu, double* den,
                      std::int64_t* clamped, bool* general) = nullptr;
@@ -435,21 +456,19 @@ struct KroneckerModel {
 namespace {
 using internal::KroneckerModel;
 
-// In memory, on any target; `work` has room for 2 Padded(r) doubles. The tail is the vector one lane by
-// lane in scalars: s[q % 16] is lane q % 8 of chain (q / 8) % 2, and P_q is formed where it is used
-// (no vector load of values just stored one by one, which store forwarding cannot serve).
+// In memory, on any target; `work` has room for Padded(r) doubles.
 double KroneckerNumerator(const KroneckerModel& km, const double* mu, const double* w, double* work) {
   const double* mu_b = mu + km.offset[1];
   const double* mu_c = mu + km.offset[2];
   ContractLeadingAxis(mu + km.offset[0], km.n_a, w, km.r, work, /*may_overread=*/false);
-  double s[2 * kLanes] = {};
-  for (int i = 0, q = 0; i < km.n_b; ++i) {
+  double u[2][kLanes] = {};
+  for (int i = 0; i < km.n_b; ++i) {
     const double b = mu_b[i];
-    for (int k = 0; k < km.n_c; ++k, ++q)
-      s[q & (2 * kLanes - 1)] = MultiplyAdd(work[q], b * mu_c[k], s[q & (2 * kLanes - 1)]);
+    double* chain = u[i & 1];
+    for (int k = 0; k < km.n_c; ++k) chain[k] = MultiplyAdd(work[i * km.n_c + k], b, chain[k]);
   }
-  double lanes[kLanes];
-  for (int t = 0; t < kLanes; ++t) lanes[t] = s[t] + s[kLanes + t];
+  double lanes[kLanes] = {};
+  for (int k = 0; k < km.n_c; ++k) lanes[k] = Unfused((u[0][k] + u[1][k]) * mu_c[k]);
   return PairwiseSum8(lanes);
 }
 
@@ -462,44 +481,45 @@ inline void StaticForWhile(F&& f) {
 }
 
 // NumeratorLanes' Kronecker case (the same operations per lane) with kNa sets of a held in registers and
-// the 2 kLanes accumulators s[q % 16] too: column q's contraction over a goes straight into its term of
-// the dot product, 2 kLanes columns per step. Row k of the point-interleaved memberships at
-// mu[k * kMuStride].
-template <int kMuStride, int kNa>
+// the 2 n_c chains too: each column's contraction over a goes straight into its chain. Row k of the
+// point-interleaved memberships at mu[k * kMuStride].
+template <int kMuStride, int kNa, int kNc>
 VecD KroneckerNumeratorLanes(const KroneckerModel& km, const double* w, const double* mu) {
-  static_assert(kMuStride == KroneckerModel::kLaneRow);
-  const int r = km.r;
+  const int r = km.r, n_b = km.n_b;
+  constexpr int n_c = kNc;
   VecD a[kNa];
 #pragma GCC unroll 8
   for (int i = 0; i < kNa; ++i) a[i] = LoadV(mu + (km.offset[0] + i) * kMuStride);
-  VecD s[2 * kLanes] = {};
-  auto column = [&](int q, VecD& acc) {
-    const double* wq = w + q;
-    // even starts at +0 so that GCC fuses each product into the sum that follows it (given a0 w0 + a2 w2
-    // it may round either product first); the sign of an all-zero L_q never reaches the sum.
-    VecD even = {}, odd = {};
-    even += a[0] * Broadcast(wq[0]);
-    int i = 1;
+  VecD u0[n_c] = {}, u1[n_c] = {};
+  auto set_of_b = [&](int i, VecD* u) {
+    const VecD b = LoadV(mu + (km.offset[1] + i) * kMuStride);
+#pragma GCC unroll 8
+    for (int k = 0; k < n_c; ++k) {
+      const double* wq = w + i * n_c + k;
+      // even starts at +0 so that GCC fuses each product into the sum that follows it (given a0 w0 + a2 w2
+      // it may round either product first); the sign of an all-zero L never reaches a chain.
+      VecD even = {}, odd = {};
+      even += a[0] * Broadcast(wq[0]);
+      int j = 1;
 #pragma GCC unroll 4
-    for (; i + 1 < kNa; i += 2) {
-      odd += a[i] * Broadcast(wq[i * r]);
-      even += a[i + 1] * Broadcast(wq[(i + 1) * r]);
+      for (; j + 1 < kNa; j += 2) {
+        odd += a[j] * Broadcast(wq[j * r]);
+        even += a[j + 1] * Broadcast(wq[(j + 1) * r]);
+      }
+      if (j < kNa) odd += a[j] * Broadcast(wq[j * r]);
+      u[k] += (even + odd) * b;
     }
-    if (i < kNa) odd += a[i] * Broadcast(wq[i * r]);
-    const VecD p = LoadV(mu + km.lane_row[0][q]) * LoadV(mu + km.lane_row[1][q]);
-    acc += (even + odd) * p;
   };
-  int q = 0;
-  for (; q + 2 * kLanes <= r; q += 2 * kLanes) {
-#pragma GCC unroll 16
-    for (int t = 0; t < 2 * kLanes; ++t) column(q + t, s[t]);
+  int i = 0;
+  for (; i + 2 <= n_b; i += 2) {
+    set_of_b(i, u0);
+    set_of_b(i + 1, u1);
   }
-#pragma GCC unroll 16
-  for (int t = 0; t < 2 * kLanes; ++t) {
-    if (q + t < r) column(q + t, s[t]);
-  }
-  VecD lanes[kLanes];
-  for (int t = 0; t < kLanes; ++t) lanes[t] = s[t] + s[kLanes + t];
+  if (i < n_b) set_of_b(i, u0);
+  VecD lanes[kLanes] = {};
+#pragma GCC unroll 8
+  for (int k = 0; k < n_c; ++k)
+    lanes[k] = Unfused((u0[k] + u1[k]) * LoadV(mu + (km.offset[2] + k) * kMuStride));
   return PairwiseSum8(lanes);
 }
 
@@ -509,83 +529,65 @@ bool KroneckerNumeratorLanesFor(const KroneckerModel& km, const double* w, const
   bool done = false;
   StaticForWhile<1, kMaxKroneckerRows + 1>([&](auto n) {
     if (km.n_a != n) return true;
-    *num = KroneckerNumeratorLanes<kMuStride, decltype(n)::value>(km, w, mu);
-    done = true;
+    StaticForWhile<1, kLanes + 1>([&](auto n_c) {
+      if (km.n_c != n_c) return true;
+      *num = KroneckerNumeratorLanes<kMuStride, decltype(n)::value, decltype(n_c)::value>(km, w, mu);
+      done = true;
+      return false;
+    });
     return false;
   });
   return done;
 }
 
 #if defined(__AVX512F__)
-// GCC 12 reports the _mm512_undefined_pd() inside _mm512_permutexvar_pd as uninitialized.
+// GCC 12 reports the _mm512_undefined_pd() inside _mm512_scalef_pd (Exp2N8) as uninitialized.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
-// The same in vector registers (km.registers, kBlocks = km.blocks): the rows of w stream through kBlocks
-// pairs of accumulators (even and odd sets, as ContractBlockV), P is built by permutes from the membership
-// vectors, and the last block's lanes past r are masked to 0.
-inline __mmask8 LastBlockMask(int blocks, int r) {
-  return static_cast<__mmask8>(0xFF >> (blocks * kLanes - r));
-}
+// The same in vector registers (km.registers, kBlocks = km.blocks = n_b): lane k of a vector for set k of c,
+// one vector per set of b; the padded rows are 0 in the lanes from n_c on.
 
-// P's blocks from the membership vectors of input b (two: sets 0-7, 8-15) and of input c.
-template <int kBlocks>
-inline void KroneckerProducts(const KroneckerModel& km, VecD b0, VecD b1, VecD c0, VecD* p) {
-#pragma GCC unroll 16
-  for (int k = 0; k < kBlocks; ++k) {
-    __m512i ib, ic;
-    std::memcpy(&ib, km.index + 2 * kLanes * k, sizeof(ib));
-    std::memcpy(&ic, km.index + 2 * kLanes * k + kLanes, sizeof(ic));
-    p[k] = (VecD)_mm512_permutex2var_pd((__m512d)b0, ib, (__m512d)b1) *
-           (VecD)_mm512_permutexvar_pd(ic, (__m512d)c0);
+// f(std::integral_constant<int, i>) for i = kBegin, kBegin + 1, ... < kEnd.
+template <int kBegin, int kEnd, typename F>
+__attribute__((always_inline)) inline void StaticFor(F&& f) {
+  if constexpr (kBegin < kEnd) {
+    f(std::integral_constant<int, kBegin>{});
+    StaticFor<kBegin + 1, kEnd>(f);
   }
-  p[kBlocks - 1] = (VecD)_mm512_maskz_mov_pd(LastBlockMask(kBlocks, km.r), (__m512d)p[kBlocks - 1]);
 }
 
-// mu_a(std::integral_constant<int, i>): mu_a[i] in every lane (i a constant, so that a lane of a register
-// is broadcast by an immediate permute).
-// The conclusions are in padded rows, w[i * kBlocks * kLanes + q] with 0 past r (the model's
-// padded_conclusions_: whole, aligned vectors only).
-template <int kBlocks, typename MuA>
+// mu_a(std::integral_constant<int, i>), mu_b(...): set i's membership in every lane (i a constant, so that
+// a lane of a register is broadcast by a constant permute); c0: c's memberships, 0 in the padding lanes.
+// The conclusions are in padded rows, w[(i * kBlocks + k) * kLanes + t] = the model's w[i r + k n_c + t]
+// for t < n_c, else 0 (the model's padded_conclusions_: whole, aligned vectors only).
+template <int kBlocks, typename MuA, typename MuB>
 __attribute__((always_inline)) inline double KroneckerNumeratorRegisters(const KroneckerModel& km,
-                                                                         const double* w, MuA mu_a, VecD b0,
-                                                                         VecD b1, VecD c0) {
+                                                                         const double* w, MuA mu_a, MuB mu_b,
+                                                                         VecD c0) {
   const int n = km.n_a;
-  auto row = [&](int i, int k) { return LoadV(w + (i * kBlocks + k) * kLanes); };
-  VecD even[kBlocks], odd[kBlocks];
-  const VecD a0 = mu_a(std::integral_constant<int, 0>{});
-#pragma GCC unroll 16
-  for (int k = 0; k < kBlocks; ++k) {
-    even[k] = a0 * row(0, k);
-    odd[k] = VecD{};
-  }
-  // Sets 1, 3, 5, ... into `odd`, 2, 4, ... into `even`, in order (ContractBlockV's chains).
-  StaticForWhile<1, kMaxKroneckerRows>([&](auto set) {
-    constexpr int i = decltype(set)::value;
-    if (i >= n) return false;
-    const VecD u = mu_a(set);
-#pragma GCC unroll 16
-    for (int k = 0; k < kBlocks; ++k) {
-      if constexpr (i % 2 == 1) {
-        odd[k] += u * row(i, k);
-      } else {
-        even[k] += u * row(i, k);
-      }
-    }
-    return true;
+  VecD a[kMaxKroneckerRows];
+  StaticFor<0, kMaxKroneckerRows>([&](auto set) {
+    if (decltype(set)::value < n) a[decltype(set)::value] = mu_a(set);
   });
-  VecD p[kBlocks];
-  KroneckerProducts<kBlocks>(km, b0, b1, c0, p);
-  VecD s0 = {}, s1 = {};
-#pragma GCC unroll 16
-  for (int k = 0; k < kBlocks; ++k) {
-    const VecD l = even[k] + odd[k];
-    if (k % 2 == 0) {
-      s0 += l * p[k];
-    } else {
-      s1 += l * p[k];
-    }
-  }
-  return HorizontalSum(s0 + s1);
+  VecD u[2] = {};
+  StaticFor<0, kBlocks>([&](auto block) {
+    constexpr int k = decltype(block)::value;
+    const double* row = w + k * kLanes;
+    // Sets 1, 3, 5, ... into `odd`, 2, 4, ... into `even`, in order (ContractBlockV's chains).
+    VecD even = a[0] * LoadV(row), odd = {};
+    StaticForWhile<1, kMaxKroneckerRows>([&](auto set) {
+      constexpr int i = decltype(set)::value;
+      if (i >= n) return false;
+      if constexpr (i % 2 == 1) {
+        odd += a[i] * LoadV(row + i * kBlocks * kLanes);
+      } else {
+        even += a[i] * LoadV(row + i * kBlocks * kLanes);
+      }
+      return true;
+    });
+    u[k % 2] += (even + odd) * mu_b(block);
+  });
+  return HorizontalSum(Unfused((u[0] + u[1]) * c0));
 }
 
 // From memberships in memory (flat, at km.offset), the conclusions in padded rows.
@@ -597,20 +599,21 @@ double KroneckerNumeratorFromMemory(const KroneckerModel& km, const double* mu, 
       km,
       w,
       [&](auto i) { return Broadcast(mu_a[decltype(i)::value]); },
-      LoadV(mu_b),
-      LoadV(mu_b + kLanes),
-      LoadV(mu + km.offset[2]));
+      [&](auto i) { return Broadcast(mu_b[decltype(i)::value]); },
+      FirstLanes(LoadV(mu + km.offset[2]), km.n_c));
 }
 
-// eq. (35)'s rank-1 update w[i, q] += (step nu_a[i]) P_q of every rule, with P from the normalised
-// memberships nu (NormalizeMemberships, flat at km.offset) in registers, w in padded rows (P's lanes past
-// r are 0, so the padding stays 0).
+// eq. (35)'s rank-1 update w[i, q] += (step nu_a[i]) P_q of every rule, P_{k n_c + t} = nu_b[k] nu_c[t],
+// from the normalised memberships nu (NormalizeMemberships, flat at km.offset: 0 in the padding lanes, so
+// that the padding of the rows stays 0), w in padded rows.
 template <int kBlocks>
 inline void KroneckerUpdateRegisters(const KroneckerModel& km, const double* mu, double step, double* w) {
   const double* mu_a = mu + km.offset[0];
   const double* mu_b = mu + km.offset[1];
+  const VecD c = LoadV(mu + km.offset[2]);
   VecD p[kBlocks];
-  KroneckerProducts<kBlocks>(km, LoadV(mu_b), LoadV(mu_b + kLanes), LoadV(mu + km.offset[2]), p);
+#pragma GCC unroll 16
+  for (int k = 0; k < kBlocks; ++k) p[k] = Broadcast(mu_b[k]) * c;
   for (int i = 0; i < km.n_a; ++i) {
     const VecD f = Broadcast(step * mu_a[i]);
     double* row = w + i * kBlocks * kLanes;
@@ -665,8 +668,11 @@ __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const Kr
         constexpr int t = decltype(i)::value;
         return __builtin_shufflevector(e[0], e[0], t, t, t, t, t, t, t, t);
       },
-      e[1],
-      e[2],
+      [&](auto i) {
+        constexpr int t = decltype(i)::value % kLanes;
+        const VecD block = decltype(i)::value < kLanes ? e[1] : e[2];
+        return __builtin_shufflevector(block, block, t, t, t, t, t, t, t, t);
+      },
       e[3]);
   const double sum_a = HorizontalSum(e[0]), sum_b = HorizontalSum(e[1] + e[2]), sum_c = HorizontalSum(e[3]);
   const double den = sum_a * sum_b * sum_c;
@@ -857,24 +863,42 @@ void FuzzySystem::set_conclusions(const Eigen::VectorXd& conclusions) {
 }
 
 namespace {
-// The n_a rows of r conclusions from `from` to `to`, rows `from_stride` and `to_stride` doubles apart.
-void CopyRows(const KroneckerModel& km, const double* from, std::ptrdiff_t from_stride, double* to,
-              std::ptrdiff_t to_stride) {
-  for (int i = 0; i < km.n_a; ++i) std::copy_n(from + i * from_stride, km.r, to + i * to_stride);
+// The conclusions from the model's layout to the padded rows (to_padded) or back: the n_c rules of set
+// k of b and set i of a at w[i r + k n_c] there, at padded[(i n_b + k) kLanes] here (one masked vector
+// per block where there are padded rows: AVX-512 targets).
+void CopyRows(const KroneckerModel& km, const double* from, double* to, bool to_padded) {
+#if defined(__AVX512F__)
+  const __mmask8 lanes = static_cast<__mmask8>((1u << km.n_c) - 1);
+#endif
+  for (int i = 0, block = 0; i < km.n_a; ++i) {
+    for (int k = 0; k < km.n_b; ++k, ++block) {
+      const std::ptrdiff_t model = static_cast<std::ptrdiff_t>(i) * km.r + k * km.n_c;
+      const std::ptrdiff_t padded = static_cast<std::ptrdiff_t>(block) * kLanes;
+#if defined(__AVX512F__)
+      if (to_padded) {
+        _mm512_store_pd(to + padded, _mm512_maskz_loadu_pd(lanes, from + model));
+      } else {
+        _mm512_mask_storeu_pd(to + model, lanes, _mm512_load_pd(from + padded));
+      }
+#else
+      std::copy_n(from + (to_padded ? model : padded), km.n_c, to + (to_padded ? padded : model));
+#endif
+    }
+  }
 }
 }  // namespace
 
 void FuzzySystem::RefreshConclusions() const {
   copies_.Bring(internal::CopyState::kFirst, [&] {
     const KroneckerModel& km = *kronecker_;
-    CopyRows(km, padded_conclusions_.data(), km.blocks * kLanes, conclusions_.data(), km.r);
+    CopyRows(km, padded_conclusions_.data(), conclusions_.data(), /*to_padded=*/false);
   });
 }
 
 void FuzzySystem::RefreshPaddedConclusions() const {
   copies_.Bring(internal::CopyState::kSecond, [&] {
     const KroneckerModel& km = *kronecker_;
-    CopyRows(km, conclusions_.data(), km.r, padded_conclusions_.data(), km.blocks * kLanes);
+    CopyRows(km, conclusions_.data(), padded_conclusions_.data(), /*to_padded=*/true);
   });
 }
 
@@ -936,26 +960,19 @@ void FuzzySystem::RebuildCache() {
   // Room to over-read past each level; each half starts on a cache line.
   contraction_size_ = 2 * Padded(contraction_size_ + 2 * kLanes);
   kronecker_.reset();
-  if (m == 3 && strides_[0] <= kMaxKroneckerBlocks * kLanes) {
+  if (m == 3 && inputs_[2].size() <= kLanes) {
     auto km = std::make_unique<KroneckerModel>();
     const int r = strides_[0], n_b = inputs_[1].size(), n_c = inputs_[2].size();
     km->n_a = inputs_[0].size();
     km->n_b = n_b;
     km->n_c = n_c;
     km->r = r;
-    km->blocks = (r + kLanes - 1) / kLanes;
-    km->registers = km->n_a <= kMaxKroneckerRows && n_b <= 2 * kLanes && n_c <= kLanes;
+    km->blocks = n_b;
+    km->registers = km->n_a <= kMaxKroneckerRows && n_b <= kMaxKroneckerBlocks;
     for (int j = 0; j < 3; ++j) {
       km->offset[j] = set_offsets_[j];
       km->lo[j] = inputs_[j].lo;
       km->hi[j] = inputs_[j].hi;
-    }
-    for (int q = 0; q < r; ++q) {
-      const int k = q / kLanes, t = q % kLanes;
-      km->index[2 * kLanes * k + t] = q / n_c;
-      km->index[2 * kLanes * k + kLanes + t] = q % n_c;
-      km->lane_row[0][q] = (set_offsets_[1] + q / n_c) * KroneckerModel::kLaneRow;
-      km->lane_row[1][q] = (set_offsets_[2] + q % n_c) * KroneckerModel::kLaneRow;
     }
     for (int c = 0; c < 4 && km->registers && all_gaussian_; ++c) {
       const int j = c == 0 ? 0 : (c < 3 ? 1 : 2);

@@ -1,10 +1,11 @@
-// Three-input models evaluate their numerator as a contraction over the first input dotted with the
-// Kronecker product of the other two (internal::KroneckerModel): in vector registers where the shape allows
-// it (AVX-512), from memory otherwise, in lanes of 8 points in EvaluateBatch, and with the conclusions in
-// padded rows (kept beside the model's own layout for the register kernels; the online gradient steps
-// change them alone). Every one of these must agree with the rule-by-rule loop, and with
-// each other bit for bit, on every shape: the register shapes at their limits (8 x 16 x 8 sets, 80 rules
-// per set of the first input), the shapes just past them, and one that has no Kronecker tail at all.
+// Three-input models with at most 8 sets of the last input evaluate their numerator as a contraction over
+// the first input whose columns are dotted with the Kronecker product of the other two inputs'
+// memberships (internal::KroneckerModel): in vector registers where the shape allows it (AVX-512), from
+// memory otherwise, in lanes of 8 points in EvaluateBatch, and with the conclusions in padded rows (kept
+// beside the model's own layout for the register kernels; the online gradient steps change them alone).
+// Every one of these must agree with the rule-by-rule loop, and with each other bit for bit, on every
+// shape: the register shapes at their limits (8 x 16 x 8 sets), the shapes just past them, and shapes
+// with no Kronecker tail at all.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,14 +30,18 @@ struct Shape {
   int a, b, c;
 };
 
-// Shapes: the chapter's, the register limits, one past each limit, 1 rule per set of the first input,
-// a partial last block, more than 80 rules per set of the first input (the general contraction), and
-// fewer than 8 with more than 8 sets of the first input (the memory path's short rows).
+// Shapes: the chapter's, the register limits, one past each limit (9 sets of the first input or 17 of
+// the second: the tail from memory; 9 or 20 of the last: no tail, the general contraction), 1 rule per
+// set of the first input, fewer than 8 sets of the last, and fewer than 8 rules per set of the first
+// with more than 8 sets of it (the memory path's short rows).
 const Shape kShapes[] = {{7, 11, 7},
+                         {8, 16, 8},
                          {8, 10, 8},
                          {8, 16, 5},
                          {9, 8, 8},
+                         {9, 17, 8},
                          {3, 17, 4},
+                         {2, 4, 9},
                          {2, 4, 20},
                          {5, 1, 1},
                          {1, 16, 5},

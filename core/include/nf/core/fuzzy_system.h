@@ -24,13 +24,14 @@
 // numerator is a tensor contraction of the conclusion array with the per-input membership vectors, and
 // sum_l d_l = prod_j sum_i mu_ji. Gaussian memberships are 2^t with t = log2(height) - log2(e) z^2 / 2,
 // from a vectorised exp2 (8 sets per vector operation, nf/core/vector_exp.h). Three-input models with at
-// most 80 rules per set of the first input contract over the first input only and dot the result with
-// the Kronecker product of the other two inputs' memberships; with at most 8, 16 and 8 sets (and AVX-512)
-// one evaluation keeps all of it in vector registers. EvaluateBatch works on
-// blocks of 16 points with one point per vector lane: the memberships of 8 points per operation, then
-// the contraction of 8 points at once (each broadcast conclusion serving all of them; for the Kronecker
-// shapes each column's contraction goes straight into its term of the dot product, with the sets of
-// the first input and the dot product's accumulators in registers). Per lane it does
+// most 8 sets of the last input contract over the first input only and dot the result with the
+// Kronecker product of the other two inputs' memberships, factored: sum_k mu_c[k] sum_i mu_b[i] L_{i,k},
+// one multiply-add per rule past the contraction; with at most 8, 16 and 8 sets (and AVX-512) one
+// evaluation keeps all of it in vector registers. EvaluateBatch works on blocks of 16 points with one
+// point per vector lane: the memberships of 8 points per operation, then the contraction of 8 points at
+// once (each broadcast conclusion serving all of them; for the Kronecker shapes each column's
+// contraction goes straight into its sum over the sets of the second input, with the sets of the first
+// input and those sums in registers). Per lane it does
 // Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit (on every target:
 // multiply-adds are fused in all kernels or in none).
 //
@@ -286,16 +287,16 @@ class FuzzySystem : private internal::RefreshOnCopy {
   internal::AlignedDoubles gaussian_inv_width2_, gaussian_log2_height_;
   // Size of the scratch needed by the tensor contraction.
   int contraction_size_ = 0;
-  // Three inputs (a, b, c) with r = n_b n_c <= 80 rules per set of the first: the numerator is the
-  // contraction over the first input, then dotted with mu_b (x) mu_c (ProductNumerator), which one
-  // evaluation keeps in vector registers where n_a, n_b, n_c <= 8, 16, 8. Immutable, shared by copies;
-  // null for other shapes.
+  // Three inputs (a, b, c) with n_c <= 8 sets of the last: the numerator is the contraction over the
+  // first input, then dotted with mu_b (x) mu_c (ProductNumerator), which one evaluation keeps in vector
+  // registers where n_a, n_b <= 8, 16. Immutable, shared by copies; null for other shapes.
   std::shared_ptr<const internal::KroneckerModel> kronecker_;
   // Where ProductNumerator's register kernels run (AVX-512, kronecker_->registers): the conclusions in
-  // n_a rows of kronecker_->blocks whole vectors, 0 past r, each row on a cache line, so that no load of
-  // a row crosses one. OnlineGradientStep's rank-1 update and OnlineGradientEpoch's register path change
-  // these rows alone, every other change conclusions_ alone (copies_ records which is behind; the other is
-  // copied when it is next needed). Read through PaddedConclusions(). Else empty.
+  // n_a rows of n_b whole vectors (the n_c rules of one set of a and one of b each, 0 in the lanes past
+  // n_c), each row on a cache line, so that no load of a row crosses one. OnlineGradientStep's rank-1 update
+  // and OnlineGradientEpoch's register path change these rows alone, every other change conclusions_ alone
+  // (copies_ records which is behind; the other is copied when it is next needed). Read through
+  // PaddedConclusions(). Else empty.
   mutable internal::AlignedDoubles padded_conclusions_;
 
   // Memberships of input j at the clamped value x into mu[0, n_j). If `scalable` (product t-norm) they

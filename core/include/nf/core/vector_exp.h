@@ -9,12 +9,12 @@
 //
 // Exp2N8(v) = 2^v[t] for vectors of 8 doubles, v[t] in [-2100, 1023] (below -1075 the result is 0):
 // 2^v = 2^floor(r) 2^(j/16) 2^f with r = v rounded to a multiple of 1/16, j = 16 (r - floor(r)) and
-// |f| = |v - r| <= 1/32; 2^(j/16) from a 16-entry table (one two-register permute), 2^f = exp(f ln 2) by
-// its Taylor polynomial of degree 7 (truncation < 2e-18 relative) in Estrin's scheme, 2^floor(r) applied by
-// vscalefpd (exact, gradual underflow). Relative error below 2^-51 (4 ulp at most). AVX-512F when the
-// target has it (a table permute and a scale instruction, no range fix-ups); otherwise 2^(v - r) =
-// exp((v - r) ln 2) by VectorExp for the nearest integer r, times 2^r in two normal halves (gradual
-// underflow as well).
+// |f| = |v - r| <= 1/32; 2^(j/16) from a 16-entry table (one two-register permute), 2^f by a polynomial of
+// degree 6 (the Taylor polynomial of degree 7 economised; below 8e-18 relative) in Estrin's scheme,
+// 2^floor(r) applied by vscalefpd (exact, gradual underflow). Relative error below 2^-51 (4 ulp at most).
+// AVX-512F when the target has it (a table permute and a scale instruction, no range fix-ups);
+// otherwise 2^(v - r) = exp((v - r) ln 2) by VectorExp for the nearest integer r, times 2^r in two normal
+// halves (gradual underflow as well).
 #ifndef NF_CORE_VECTOR_EXP_H_
 #define NF_CORE_VECTOR_EXP_H_
 
@@ -70,10 +70,12 @@ inline VecD VectorExp(VecD v) {
 template <typename VecD8, typename VecU8, int kCount>
 __attribute__((always_inline)) inline void Exp2N8(VecD8* v) {
   static_assert(sizeof(VecD8) == 8 * sizeof(double), "Exp2N8 works on vectors of 8 doubles");
-  constexpr double kLn2 = 0.6931471805599453094;
 #if defined(__AVX512F__)
-  constexpr double c1 = kLn2, c2 = c1 * kLn2 / 2, c3 = c2 * kLn2 / 3, c4 = c3 * kLn2 / 4, c5 = c4 * kLn2 / 5,
-                   c6 = c5 * kLn2 / 6, c7 = c6 * kLn2 / 7;
+  // 2^f = sum_k c_k f^k on |f| <= h = 1/32: the Taylor polynomial of degree 7 (c_k = ln(2)^k / k!) with
+  // its f^7 term economised (x^7 = (T_7(x) + 112 x^5 - 56 x^3 + 7 x) / 64, x = f / h, |T_7| <= 1): one
+  // multiply-add fewer, c_0 = 1 (2^0 = 1 exactly), relative error below 8e-18 before rounding.
+  constexpr double c1 = 0x1.62e42fefa39fdp-1, c2 = 0x1.ebfbdff82c58fp-3, c3 = 0x1.c6b08d6e8a398p-5,
+                   c4 = 0x1.3b2ab6fba4e77p-7, c5 = 0x1.5d89be4b23409p-10, c6 = 0x1.430912f86c787p-13;
   // 2^(j/16), j = 0 .. 7 and 8 .. 15 (correctly rounded), indexed by the low 4 bits of a lane.
   const __m512d table_lo = _mm512_set_pd(0x1.5ab07dd485429p+0,
                                          0x1.4bfdad5362a27p+0,
@@ -93,24 +95,21 @@ __attribute__((always_inline)) inline void Exp2N8(VecD8* v) {
                                          0x1.6a09e667f3bcdp+0);
   // + 1.5 * 2^48 rounds to a multiple of 1/16; the low 4 mantissa bits of the sum are then j.
   constexpr double kShifter = 0x1.8p48;
-  VecD8 r[kCount], t[kCount];
 #pragma GCC unroll 8
   for (int c = 0; c < kCount; ++c) {
     const VecD8 kd = v[c] + kShifter;
-    r[c] = kd - kShifter;
-    t[c] = (VecD8)_mm512_permutex2var_pd(table_lo, (__m512i)kd, table_hi);
-  }
-#pragma GCC unroll 8
-  for (int c = 0; c < kCount; ++c) {
-    const VecD8 f = v[c] - r[c];
+    const VecD8 r = kd - kShifter;
+    const VecD8 t = (VecD8)_mm512_permutex2var_pd(table_lo, (__m512i)kd, table_hi);
+    const VecD8 f = v[c] - r;
     const VecD8 f2 = f * f;
-    const VecD8 p = ((1.0 + f * c1) + f2 * (c2 + f * c3)) + (f2 * f2) * ((c4 + f * c5) + f2 * (c6 + f * c7));
-    v[c] = (VecD8)_mm512_scalef_pd((__m512d)(t[c] * p), (__m512d)r[c]);
+    const VecD8 p = ((1.0 + f * c1) + f2 * (c2 + f * c3)) + (f2 * f2) * ((c4 + f * c5) + f2 * c6);
+    v[c] = (VecD8)_mm512_scalef_pd((__m512d)(t * p), (__m512d)r);
   }
 #else
   // r = v rounded to an integer, 2^(v - r) = exp((v - r) ln 2) with |v - r| <= 1/2, then 2^r in two
   // halves (each a normal power of two) so that results below 2^-1022 underflow gradually.
   constexpr double kShifter = 0x1.8p52;
+  constexpr double kLn2 = 0.6931471805599453094;
   VecD8 r[kCount];
 #pragma GCC unroll 8
   for (int c = 0; c < kCount; ++c) {
