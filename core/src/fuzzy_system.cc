@@ -46,8 +46,8 @@ constexpr int kLanes = 8;
 // Most vectors of scratch EvaluateBatch's lane-wise contraction may use (8 MiB).
 constexpr std::int64_t kMaxLaneWork = 1 << 17;
 constexpr bool kUseVectorExp = true;
-// Most sets of the second input of a three-input model the register kernels of the Kronecker tail
-// (internal::KroneckerModel) unroll: one vector of rules each.
+// Most blocks (vectors of rules per set of the first input) the register kernels of the Kronecker tail
+// (internal::KroneckerModel) unroll.
 constexpr int kMaxKroneckerBlocks = 16;
 // Most sets of the first input the register kernels unroll.
 constexpr int kMaxKroneckerRows = 8;
@@ -145,7 +145,8 @@ inline VecD MembershipExponent2(VecD x, VecD center, VecD scale, VecD log2_heigh
   const VecD z = (x - center) * scale;
   const VecD t = log2_height - z * z;
 #if defined(__AVX512F__)
-  // vmaxpd (one instruction; GCC does not turn the select below into it). t is never NaN.
+  // vmaxpd (one instruction; GCC does not turn the select below into it): the same for every t but NaN
+  // (from a NaN input), which becomes kMinExponent2 here and stays NaN below.
   return (VecD)__builtin_ia32_maxpd512_mask(t, Broadcast(kMinExponent2), t, 0xFF, _MM_FROUND_CUR_DIRECTION);
 #else
   return Select(t < Broadcast(kMinExponent2), Broadcast(kMinExponent2), t);
@@ -223,7 +224,11 @@ void ExpandGrid(TNorm t_norm, const double* mu, const int* offsets, const int* s
 // across statements, and may do so in one kernel and not in another; a product passed through Unfused
 // is rounded on its own in all of them.
 inline double Unfused(double x) {
+#if defined(__AVX512F__)
+  asm("" : "+v"(x));
+#else
   asm("" : "+x"(x));
+#endif
   return x;
 }
 inline VecD Unfused(VecD x) {
@@ -388,16 +393,20 @@ VecD NumeratorLanes(int m, const int* sizes, const int* strides, const int* offs
   if (m == 1) return last(conclusion);
   VecD* bufs[2] = {work, work + strides[0]};
   level(0, strides[0], conclusion, bufs[0]);
-  if (kronecker) {  // KroneckerNumerator's tail: u[i % 2][k] sums L_{i,k} mu_b[i] (n_c <= kLanes)
+  if (kronecker) {  // KroneckerNumerator's tail (internal::KroneckerModel's lanes, n_c <= kLanes)
     const int n_b = sizes[1], n_c = sizes[2];
+    const int width = static_cast<int>(std::bit_ceil(static_cast<unsigned>(n_c))), group = kLanes / width;
     const VecD* l = bufs[0];
     VecD u[2][kLanes] = {};
     for (int i = 0; i < n_b; ++i) {
       const VecD b = mu_v(1, i);
-      for (int k = 0; k < n_c; ++k) u[i & 1][k] += l[i * n_c + k] * b;
+      VecD* chain = u[(i / group) & 1] + (i % group) * width;
+      for (int k = 0; k < n_c; ++k) chain[k] += l[i * n_c + k] * b;
     }
     VecD lanes[kLanes] = {};
-    for (int k = 0; k < n_c; ++k) lanes[k] = Unfused((u[0][k] + u[1][k]) * mu_v(2, k));
+    for (int t = 0; t < kLanes; ++t) {
+      if (t % width < n_c) lanes[t] = Unfused((u[0][t] + u[1][t]) * mu_v(2, t % width));
+    }
     return PairwiseSum8(lanes);
   }
   int which = 0;
@@ -433,17 +442,28 @@ namespace internal {
 // What the Kronecker tail of a three-input model (inputs a, b, c with n_c <= kLanes sets of c) needs
 // besides the memberships and the conclusions, built by RebuildCache. With L the conclusion array
 // (n_a x r, r = n_b n_c) contracted with mu_a in ContractLeadingAxis's order and L_{i,k} its column
-// i n_c + k, the numerator is sum_k mu_c[k] sum_i mu_b[i] L_{i,k}: for each k two chains of multiply-adds
-// from +0 over the sets of b (even i, odd i), their sum times mu_c[k] is lane k of kLanes (0 from n_c on),
-// and the lanes are added pairwise (PairwiseSum8). mu_b factors out of n_c terms, mu_c out of n_b, so
-// the tail costs one multiply-add per rule. The register kernels hold lane k of a vector for set k of c
-// and one vector per set of b (a block).
+// i n_c + k, the numerator is sum_k mu_c[k] sum_i mu_b[i] L_{i,k}, in kLanes lanes: each set of b has
+// `width` lanes (the least power of two >= n_c), `group` = kLanes / width sets of b share a block, and
+// lane t of block j is set t % width of c and set group j + t / width of b. Per lane, two chains of
+// multiply-adds from +0 run over the blocks (the even ones, the odd ones); their sum times mu_c[t % width]
+// is the lane's term (0 where t % width >= n_c), and the lanes are added pairwise (PairwiseSum8). mu_b
+// factors out of n_c terms and mu_c out of n_b, so the tail costs one multiply-add per column of L. The
+// register kernels and the padded rows hold one block per vector.
 struct KroneckerModel {
   int n_a = 0, n_b = 0, n_c = 0, r = 0;
-  int blocks = 0;          // n_b: the padded rows' vectors per set of a
+  int width = 0;           // lanes per set of b
+  int group = 0;           // sets of b per block: kLanes / width
+  int blocks = 0;          // ceil(n_b / group): the padded rows' vectors per set of a
   int offset[3] = {};      // FuzzySystem::set_offsets_
-  bool registers = false;  // n_a <= kMaxKroneckerRows, n_b <= kMaxKroneckerBlocks (AVX-512 kernels)
+  bool registers = false;  // n_a <= kMaxKroneckerRows, n_b <= 2 kLanes (AVX-512 kernels)
   double lo[3] = {}, hi[3] = {};
+  // Where `registers`: block j's lane t holds set b_set[j][t] of b (set 0 where group j + t / width is
+  // past n_b: the rows are 0 there), and a rule where bit t of rule_lanes[j] is set; lane t holds set
+  // c_set[t] of c, a rule where bit t of c_lanes is set.
+  alignas(64) std::int64_t b_set[kMaxKroneckerBlocks][kLanes] = {};
+  std::uint8_t rule_lanes[kMaxKroneckerBlocks] = {};
+  alignas(64) std::int64_t c_set[kLanes] = {};
+  std::uint8_t c_lanes = 0;
   // KroneckerEvaluateRegisters<blocks> (AVX-512 targets with `registers`, every set Gaussian; else null).
   double (*evaluate)(const KroneckerModel&, const double* x, const double* w, double* mu, double* den,
                      std::int64_t* clamped, bool* general) = nullptr;
@@ -464,11 +484,13 @@ double KroneckerNumerator(const KroneckerModel& km, const double* mu, const doub
   double u[2][kLanes] = {};
   for (int i = 0; i < km.n_b; ++i) {
     const double b = mu_b[i];
-    double* chain = u[i & 1];
+    double* chain = u[(i / km.group) & 1] + (i % km.group) * km.width;
     for (int k = 0; k < km.n_c; ++k) chain[k] = MultiplyAdd(work[i * km.n_c + k], b, chain[k]);
   }
   double lanes[kLanes] = {};
-  for (int k = 0; k < km.n_c; ++k) lanes[k] = Unfused((u[0][k] + u[1][k]) * mu_c[k]);
+  for (int t = 0; t < kLanes; ++t) {
+    if (t % km.width < km.n_c) lanes[t] = Unfused((u[0][t] + u[1][t]) * mu_c[t % km.width]);
+  }
   return PairwiseSum8(lanes);
 }
 
@@ -480,46 +502,55 @@ inline void StaticForWhile(F&& f) {
   }
 }
 
-// NumeratorLanes' Kronecker case (the same operations per lane) with kNa sets of a held in registers and
-// the 2 n_c chains too: each column's contraction over a goes straight into its chain. Row k of the
-// point-interleaved memberships at mu[k * kMuStride].
+// NumeratorLanes' Kronecker case (the same operations per lane) for kNa sets of a and kNc of c, the
+// sets of a and the 2 kLanes chains in registers: each column's contraction over a goes straight into its
+// chain. Row k of the point-interleaved memberships at mu[k * kMuStride].
 template <int kMuStride, int kNa, int kNc>
 VecD KroneckerNumeratorLanes(const KroneckerModel& km, const double* w, const double* mu) {
+  constexpr int kWidth = static_cast<int>(std::bit_ceil(static_cast<unsigned>(kNc)));
+  constexpr int kGroup = kLanes / kWidth;
   const int r = km.r, n_b = km.n_b;
-  constexpr int n_c = kNc;
   VecD a[kNa];
 #pragma GCC unroll 8
   for (int i = 0; i < kNa; ++i) a[i] = LoadV(mu + (km.offset[0] + i) * kMuStride);
-  VecD u0[n_c] = {}, u1[n_c] = {};
-  auto set_of_b = [&](int i, VecD* u) {
-    const VecD b = LoadV(mu + (km.offset[1] + i) * kMuStride);
+  VecD u0[kLanes] = {}, u1[kLanes] = {};
+  auto block = [&](int j, VecD* u) {
 #pragma GCC unroll 8
-    for (int k = 0; k < n_c; ++k) {
-      const double* wq = w + i * n_c + k;
-      // even starts at +0 so that GCC fuses each product into the sum that follows it (given a0 w0 + a2 w2
-      // it may round either product first); the sign of an all-zero L never reaches a chain.
-      VecD even = {}, odd = {};
-      even += a[0] * Broadcast(wq[0]);
-      int j = 1;
+    for (int g = 0; g < kGroup; ++g) {
+      const int i = j * kGroup + g;
+      if (i == n_b) break;
+      const VecD b = LoadV(mu + (km.offset[1] + i) * kMuStride);
+#pragma GCC unroll 8
+      for (int k = 0; k < kNc; ++k) {
+        const double* wq = w + i * kNc + k;
+        // even starts at +0 so that GCC fuses each product into the sum that follows it (given a0 w0 +
+        // a2 w2 it may round either product first); the sign of an all-zero L never reaches a chain.
+        VecD even = {}, odd = {};
+        even += a[0] * Broadcast(wq[0]);
+        int s = 1;
 #pragma GCC unroll 4
-      for (; j + 1 < kNa; j += 2) {
-        odd += a[j] * Broadcast(wq[j * r]);
-        even += a[j + 1] * Broadcast(wq[(j + 1) * r]);
+        for (; s + 1 < kNa; s += 2) {
+          odd += a[s] * Broadcast(wq[s * r]);
+          even += a[s + 1] * Broadcast(wq[(s + 1) * r]);
+        }
+        if (s < kNa) odd += a[s] * Broadcast(wq[s * r]);
+        u[g * kWidth + k] += (even + odd) * b;
       }
-      if (j < kNa) odd += a[j] * Broadcast(wq[j * r]);
-      u[k] += (even + odd) * b;
     }
   };
-  int i = 0;
-  for (; i + 2 <= n_b; i += 2) {
-    set_of_b(i, u0);
-    set_of_b(i + 1, u1);
+  const int blocks = km.blocks;
+  int j = 0;
+  for (; j + 2 <= blocks; j += 2) {
+    block(j, u0);
+    block(j + 1, u1);
   }
-  if (i < n_b) set_of_b(i, u0);
+  if (j < blocks) block(j, u0);
   VecD lanes[kLanes] = {};
 #pragma GCC unroll 8
-  for (int k = 0; k < n_c; ++k)
-    lanes[k] = Unfused((u0[k] + u1[k]) * LoadV(mu + (km.offset[2] + k) * kMuStride));
+  for (int t = 0; t < kLanes; ++t) {
+    if (t % kWidth < kNc)
+      lanes[t] = Unfused((u0[t] + u1[t]) * LoadV(mu + (km.offset[2] + t % kWidth) * kMuStride));
+  }
   return PairwiseSum8(lanes);
 }
 
@@ -544,8 +575,8 @@ bool KroneckerNumeratorLanesFor(const KroneckerModel& km, const double* w, const
 // GCC 12 reports the _mm512_undefined_pd() inside _mm512_scalef_pd (Exp2N8) as uninitialized.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
-// The same in vector registers (km.registers, kBlocks = km.blocks = n_b): lane k of a vector for set k of c,
-// one vector per set of b; the padded rows are 0 in the lanes from n_c on.
+// The same in vector registers (km.registers; kBlocks = km.blocks, kGroup = km.group), one block per
+// vector; the padded rows are 0 in the lanes that hold no rule.
 
 // f(std::integral_constant<int, i>) for i = kBegin, kBegin + 1, ... < kEnd.
 template <int kBegin, int kEnd, typename F>
@@ -556,10 +587,12 @@ __attribute__((always_inline)) inline void StaticFor(F&& f) {
   }
 }
 
-// mu_a(std::integral_constant<int, i>), mu_b(...): set i's membership in every lane (i a constant, so that
-// a lane of a register is broadcast by a constant permute); c0: c's memberships, 0 in the padding lanes.
-// The conclusions are in padded rows, w[(i * kBlocks + k) * kLanes + t] = the model's w[i r + k n_c + t]
-// for t < n_c, else 0 (the model's padded_conclusions_: whole, aligned vectors only).
+// mu_a(std::integral_constant<int, i>): set i of a's membership in every lane (i a constant, so that a
+// lane of a register is broadcast by a constant permute); mu_b(std::integral_constant<int, j>): lane t
+// the membership of set km.b_set[j][t] of b; c0: lane t that of set km.c_set[t] of c, 0 outside c_lanes.
+// The conclusions are in padded rows, w[(i * kBlocks + j) * kLanes + t] = the model's w[i r + b n_c + c]
+// for lane t of block j (sets b and c), 0 where the lane holds no rule (the model's padded_conclusions_:
+// whole, aligned vectors only).
 template <int kBlocks, typename MuA, typename MuB>
 __attribute__((always_inline)) inline double KroneckerNumeratorRegisters(const KroneckerModel& km,
                                                                          const double* w, MuA mu_a, MuB mu_b,
@@ -573,8 +606,9 @@ __attribute__((always_inline)) inline double KroneckerNumeratorRegisters(const K
   StaticFor<0, kBlocks>([&](auto block) {
     constexpr int k = decltype(block)::value;
     const double* row = w + k * kLanes;
-    // Sets 1, 3, 5, ... into `odd`, 2, 4, ... into `even`, in order (ContractBlockV's chains).
-    VecD even = a[0] * LoadV(row), odd = {};
+    // Sets 1, 3, 5, ... into `odd`, 2, 4, ... into `even`, in order (ContractBlockV's chains); the first
+    // product rounded on its own, so that the multiply-add of set 2 fuses set 2's.
+    VecD even = Unfused(a[0] * LoadV(row)), odd = {};
     StaticForWhile<1, kMaxKroneckerRows>([&](auto set) {
       constexpr int i = decltype(set)::value;
       if (i >= n) return false;
@@ -590,30 +624,53 @@ __attribute__((always_inline)) inline double KroneckerNumeratorRegisters(const K
   return HorizontalSum(Unfused((u[0] + u[1]) * c0));
 }
 
-// From memberships in memory (flat, at km.offset), the conclusions in padded rows.
-template <int kBlocks>
+// Block j's lanes of the 16 values b0, b1 (b's sets 0-7, 8-15) and the lanes of c's 8 values c0, for
+// kGroup > 1 (else the set of b is j in every lane, the set of c the lane).
+inline VecD BlockOfB(const KroneckerModel& km, int j, VecD b0, VecD b1) {
+  return (VecD)_mm512_permutex2var_pd((__m512d)b0, _mm512_load_si512(km.b_set[j]), (__m512d)b1);
+}
+inline VecD LanesOfC(const KroneckerModel& km, VecD c0) {
+  return (VecD)_mm512_maskz_permutexvar_pd(km.c_lanes, _mm512_load_si512(km.c_set), (__m512d)c0);
+}
+
+// From memberships in memory (flat, at km.offset; b's two vectors may reach into c's), the conclusions in
+// padded rows.
+template <int kBlocks, int kGroup>
 double KroneckerNumeratorFromMemory(const KroneckerModel& km, const double* mu, const double* w) {
   const double* mu_a = mu + km.offset[0];
   const double* mu_b = mu + km.offset[1];
+  const VecD c0 = LoadV(mu + km.offset[2]);
   return KroneckerNumeratorRegisters<kBlocks>(
       km,
       w,
       [&](auto i) { return Broadcast(mu_a[decltype(i)::value]); },
-      [&](auto i) { return Broadcast(mu_b[decltype(i)::value]); },
-      FirstLanes(LoadV(mu + km.offset[2]), km.n_c));
+      [&](auto j) {
+        if constexpr (kGroup == 1) return Broadcast(mu_b[decltype(j)::value]);
+        return BlockOfB(km, decltype(j)::value, LoadV(mu_b), LoadV(mu_b + kLanes));
+      },
+      kGroup == 1 ? FirstLanes(c0, km.n_c) : LanesOfC(km, c0));
 }
 
-// eq. (35)'s rank-1 update w[i, q] += (step nu_a[i]) P_q of every rule, P_{k n_c + t} = nu_b[k] nu_c[t],
-// from the normalised memberships nu (NormalizeMemberships, flat at km.offset: 0 in the padding lanes, so
-// that the padding of the rows stays 0), w in padded rows.
-template <int kBlocks>
+// eq. (35)'s rank-1 update w[i, q] += (step nu_a[i]) P_q of every rule, P_{b n_c + c} = nu_b[b] nu_c[c],
+// from the normalised memberships nu (NormalizeMemberships, flat at km.offset: 0 in the padding lanes; b's
+// two vectors may reach into c's), w in padded rows (P is 0 in the lanes that hold no rule, so the
+// padding stays 0).
+template <int kBlocks, int kGroup>
 inline void KroneckerUpdateRegisters(const KroneckerModel& km, const double* mu, double step, double* w) {
   const double* mu_a = mu + km.offset[0];
   const double* mu_b = mu + km.offset[1];
   const VecD c = LoadV(mu + km.offset[2]);
   VecD p[kBlocks];
+  if constexpr (kGroup == 1) {
 #pragma GCC unroll 16
-  for (int k = 0; k < kBlocks; ++k) p[k] = Broadcast(mu_b[k]) * c;
+    for (int k = 0; k < kBlocks; ++k) p[k] = Broadcast(mu_b[k]) * c;
+  } else {
+    const VecD b0 = LoadV(mu_b), b1 = LoadV(mu_b + kLanes), lanes_of_c = LanesOfC(km, c);
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlocks; ++k) {
+      p[k] = (VecD)_mm512_maskz_mov_pd(km.rule_lanes[k], (__m512d)(BlockOfB(km, k, b0, b1) * lanes_of_c));
+    }
+  }
   for (int i = 0; i < km.n_a; ++i) {
     const VecD f = Broadcast(step * mu_a[i]);
     double* row = w + i * kBlocks * kLanes;
@@ -630,7 +687,7 @@ inline void KroneckerUpdateRegisters(const KroneckerModel& km, const double* mu,
 // the memberships in `mu` (flat, at km.offset) unless it is null, sum_l d_l in *den and the number of
 // clamped coordinates in *clamped. Sets *general (and the value is not to be used) if some input's
 // memberships underflow or sum_l d_l is 0 or not finite: the general path then rescales or falls back.
-template <int kBlocks>
+template <int kBlocks, int kGroup>
 __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const KroneckerModel& km,
                                                                         const double* x, const double* w,
                                                                         double* mu, double* den_out,
@@ -668,12 +725,15 @@ __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const Kr
         constexpr int t = decltype(i)::value;
         return __builtin_shufflevector(e[0], e[0], t, t, t, t, t, t, t, t);
       },
-      [&](auto i) {
-        constexpr int t = decltype(i)::value % kLanes;
-        const VecD block = decltype(i)::value < kLanes ? e[1] : e[2];
-        return __builtin_shufflevector(block, block, t, t, t, t, t, t, t, t);
+      [&](auto j) {
+        if constexpr (kGroup == 1) {
+          constexpr int t = decltype(j)::value % kLanes;
+          const VecD block = decltype(j)::value < kLanes ? e[1] : e[2];
+          return __builtin_shufflevector(block, block, t, t, t, t, t, t, t, t);
+        }
+        return BlockOfB(km, decltype(j)::value, e[1], e[2]);
       },
-      e[3]);
+      kGroup == 1 ? e[3] : LanesOfC(km, e[3]));
   const double sum_a = HorizontalSum(e[0]), sum_b = HorizontalSum(e[1] + e[2]), sum_c = HorizontalSum(e[3]);
   const double den = sum_a * sum_b * sum_c;
   *clamped = outside;
@@ -689,7 +749,7 @@ __attribute__((always_inline)) inline double KroneckerEvaluateRegisters(const Kr
 // the one loop body then holds both kernels' registers). A sample that needs the general path goes
 // through `general_step(k)`.
 // Returns the sum of squared errors before the steps.
-template <int kBlocks, typename GeneralStep>
+template <int kBlocks, int kGroup, typename GeneralStep>
 double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t x_stride,
                       const double* targets, std::ptrdiff_t count, double alpha, double* w_padded, double* mu,
                       double* nu, EvaluationStats* stats, GeneralStep general_step) {
@@ -713,53 +773,56 @@ double KroneckerEpoch(const KroneckerModel& km, const double* x, std::ptrdiff_t 
     NormalizeMemberships(mu + km.offset[0], km.n_a, nu + km.offset[0]);
     NormalizeMemberships(mu + km.offset[1], km.n_b, nu + km.offset[1]);
     NormalizeMemberships(mu + km.offset[2], km.n_c, nu + km.offset[2]);
-    KroneckerUpdateRegisters<kBlocks>(km, nu, step, w_padded);
+    KroneckerUpdateRegisters<kBlocks, kGroup>(km, nu, step, w_padded);
   }
   stats->evaluations += evaluations;
   stats->clamped_inputs += clamped_total;
   return sse;
 }
 
-// Kernel<blocks>::Run(args...) for blocks in 1 .. kMaxKroneckerBlocks (larger: the last).
-template <template <int> class Kernel, int kBlocks = 1, typename... Args>
-auto DispatchBlocks(int blocks, Args&&... args) {
-  if constexpr (kBlocks < kMaxKroneckerBlocks) {
-    if (blocks != kBlocks) return DispatchBlocks<Kernel, kBlocks + 1>(blocks, args...);
+// Kernel<blocks, group>::Run(args...) for group in 1, 2, 4, 8 and blocks in 1 .. kMaxKroneckerBlocks / group
+// (km.registers; larger: the last).
+template <template <int, int> class Kernel, int kGroup = 1, int kBlocks = 1, typename... Args>
+auto DispatchShape(int group, int blocks, Args&&... args) {
+  if constexpr (kGroup < kLanes) {
+    if (group != kGroup) return DispatchShape<Kernel, 2 * kGroup, 1>(group, blocks, args...);
   }
-  return Kernel<kBlocks>::Run(args...);
+  if constexpr (kBlocks < kMaxKroneckerBlocks / kGroup) {
+    if (blocks != kBlocks) return DispatchShape<Kernel, kGroup, kBlocks + 1>(group, blocks, args...);
+  }
+  return Kernel<kBlocks, kGroup>::Run(args...);
 }
-template <int kBlocks>
+template <int kBlocks, int kGroup>
 struct NumeratorKernel {
   static double Run(const KroneckerModel& km, const double* mu, const double* w) {
-    return KroneckerNumeratorFromMemory<kBlocks>(km, mu, w);
+    return KroneckerNumeratorFromMemory<kBlocks, kGroup>(km, mu, w);
   }
 };
-template <int kBlocks>
+template <int kBlocks, int kGroup>
 struct EvaluateKernelRegisters {
   static double Run(const KroneckerModel& km, const double* x, const double* w, double* mu, double* den,
                     std::int64_t* clamped, bool* general) {
-    return KroneckerEvaluateRegisters<kBlocks>(km, x, w, mu, den, clamped, general);
+    return KroneckerEvaluateRegisters<kBlocks, kGroup>(km, x, w, mu, den, clamped, general);
   }
 };
-template <int kBlocks>
+// KroneckerModel::evaluate's value.
+template <int kBlocks, int kGroup>
+struct EvaluateKernelPointer {
+  static auto Run() { return &EvaluateKernelRegisters<kBlocks, kGroup>::Run; }
+};
+template <int kBlocks, int kGroup>
 struct UpdateKernel {
   static void Run(const KroneckerModel& km, const double* mu, double scale, double* w_padded) {
-    KroneckerUpdateRegisters<kBlocks>(km, mu, scale, w_padded);
+    KroneckerUpdateRegisters<kBlocks, kGroup>(km, mu, scale, w_padded);
   }
 };
-template <int kBlocks>
+template <int kBlocks, int kGroup>
 struct EpochKernel {
   template <typename... Args>
   static double Run(Args&&... args) {
-    return KroneckerEpoch<kBlocks>(args...);
+    return KroneckerEpoch<kBlocks, kGroup>(args...);
   }
 };
-template <int... kBlocks>
-constexpr auto EvaluateKernelTable(std::integer_sequence<int, kBlocks...>) {
-  return std::array{&EvaluateKernelRegisters<kBlocks + 1>::Run...};
-}
-// EvaluateKernelRegisters<b>::Run at [b - 1].
-constexpr auto kEvaluateKernels = EvaluateKernelTable(std::make_integer_sequence<int, kMaxKroneckerBlocks>{});
 #pragma GCC diagnostic pop
 #endif
 
@@ -863,25 +926,23 @@ void FuzzySystem::set_conclusions(const Eigen::VectorXd& conclusions) {
 }
 
 namespace {
-// The conclusions from the model's layout to the padded rows (to_padded) or back: the n_c rules of set
-// k of b and set i of a at w[i r + k n_c] there, at padded[(i n_b + k) kLanes] here (one masked vector
-// per block where there are padded rows: AVX-512 targets).
+// The conclusions from the model's layout to the padded rows (to_padded) or back: the n_c rules of set b
+// of b and set a of a at w[a r + b n_c] there, from lane (b % group) width of padded[(a blocks + b / group)
+// kLanes] here (a masked vector each where there are padded rows: AVX-512 targets).
 void CopyRows(const KroneckerModel& km, const double* from, double* to, bool to_padded) {
 #if defined(__AVX512F__)
   const __mmask8 lanes = static_cast<__mmask8>((1u << km.n_c) - 1);
 #endif
-  for (int i = 0, block = 0; i < km.n_a; ++i) {
-    for (int k = 0; k < km.n_b; ++k, ++block) {
-      const std::ptrdiff_t model = static_cast<std::ptrdiff_t>(i) * km.r + k * km.n_c;
-      const std::ptrdiff_t padded = static_cast<std::ptrdiff_t>(block) * kLanes;
+  for (int a = 0; a < km.n_a; ++a) {
+    for (int b = 0; b < km.n_b; ++b) {
+      const std::ptrdiff_t model = static_cast<std::ptrdiff_t>(a) * km.r + b * km.n_c;
+      const std::ptrdiff_t padded =
+          (static_cast<std::ptrdiff_t>(a) * km.blocks + b / km.group) * kLanes + (b % km.group) * km.width;
+      const std::ptrdiff_t source = to_padded ? model : padded, target = to_padded ? padded : model;
 #if defined(__AVX512F__)
-      if (to_padded) {
-        _mm512_store_pd(to + padded, _mm512_maskz_loadu_pd(lanes, from + model));
-      } else {
-        _mm512_mask_storeu_pd(to + model, lanes, _mm512_load_pd(from + padded));
-      }
+      _mm512_mask_storeu_pd(to + target, lanes, _mm512_maskz_loadu_pd(lanes, from + source));
 #else
-      std::copy_n(from + (to_padded ? model : padded), km.n_c, to + (to_padded ? padded : model));
+      std::copy_n(from + source, km.n_c, to + target);
 #endif
     }
   }
@@ -967,8 +1028,21 @@ void FuzzySystem::RebuildCache() {
     km->n_b = n_b;
     km->n_c = n_c;
     km->r = r;
-    km->blocks = n_b;
-    km->registers = km->n_a <= kMaxKroneckerRows && n_b <= kMaxKroneckerBlocks;
+    km->width = static_cast<int>(std::bit_ceil(static_cast<unsigned>(n_c)));
+    km->group = kLanes / km->width;
+    km->blocks = (n_b + km->group - 1) / km->group;
+    km->registers = km->n_a <= kMaxKroneckerRows && n_b <= 2 * kLanes;
+    for (int j = 0; j < km->blocks && km->registers; ++j) {
+      for (int t = 0; t < kLanes; ++t) {
+        const int b = j * km->group + t / km->width;
+        km->b_set[j][t] = b < n_b ? b : 0;
+        if (b < n_b && t % km->width < n_c) km->rule_lanes[j] |= static_cast<std::uint8_t>(1u << t);
+      }
+    }
+    for (int t = 0; t < kLanes; ++t) {
+      km->c_set[t] = t % km->width;
+      if (t % km->width < n_c) km->c_lanes |= static_cast<std::uint8_t>(1u << t);
+    }
     for (int j = 0; j < 3; ++j) {
       km->offset[j] = set_offsets_[j];
       km->lo[j] = inputs_[j].lo;
@@ -987,7 +1061,8 @@ void FuzzySystem::RebuildCache() {
       }
     }
 #if defined(__AVX512F__)
-    if (km->registers && all_gaussian_) km->evaluate = kEvaluateKernels[km->blocks - 1];
+    if (km->registers && all_gaussian_)
+      km->evaluate = DispatchShape<EvaluateKernelPointer>(km->group, km->blocks);
 #endif
     kronecker_ = std::move(km);
   }
@@ -1203,7 +1278,8 @@ double FuzzySystem::ProductNumerator(const double* mu, double* work) const {
   if (kronecker_ != nullptr) {
 #if defined(__AVX512F__)
     if (kronecker_->registers)
-      return DispatchBlocks<NumeratorKernel>(kronecker_->blocks, *kronecker_, mu, PaddedConclusions());
+      return DispatchShape<NumeratorKernel>(
+          kronecker_->group, kronecker_->blocks, *kronecker_, mu, PaddedConclusions());
 #endif
     return KroneckerNumerator(*kronecker_, mu, conclusions_.data(), work);
   }
@@ -1760,7 +1836,8 @@ double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target,
 #if defined(__AVX512F__)
   if (kronecker_ != nullptr &&
       kronecker_->registers) {  // the same products and multiply-adds, P in registers
-    DispatchBlocks<UpdateKernel>(kronecker_->blocks, *kronecker_, nu, step, PaddedConclusions());
+    DispatchShape<UpdateKernel>(
+        kronecker_->group, kronecker_->blocks, *kronecker_, nu, step, PaddedConclusions());
     copies_.set_behind(internal::CopyState::kFirst);  // conclusions() copies the rows back when asked
     return y;
   }
@@ -1826,18 +1903,19 @@ double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
       copies_.set_behind(internal::CopyState::kFirst);
       return (targets[k] - y) * (targets[k] - y);
     };
-    sse = DispatchBlocks<EpochKernel>(km.blocks,
-                                      km,
-                                      x.data(),
-                                      static_cast<std::ptrdiff_t>(x.outerStride()),
-                                      targets.data(),
-                                      static_cast<std::ptrdiff_t>(x.rows()),
-                                      alpha,
-                                      w_padded,
-                                      mu,
-                                      nu,
-                                      &local,
-                                      general_step);
+    sse = DispatchShape<EpochKernel>(km.group,
+                                     km.blocks,
+                                     km,
+                                     x.data(),
+                                     static_cast<std::ptrdiff_t>(x.outerStride()),
+                                     targets.data(),
+                                     static_cast<std::ptrdiff_t>(x.rows()),
+                                     alpha,
+                                     w_padded,
+                                     mu,
+                                     nu,
+                                     &local,
+                                     general_step);
     if (stats != nullptr) stats->Merge(local);
     return sse;
   }

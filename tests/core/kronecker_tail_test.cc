@@ -32,24 +32,13 @@ struct Shape {
 
 // Shapes: the chapter's, the register limits, one past each limit (9 sets of the first input or 17 of
 // the second: the tail from memory; 9 or 20 of the last: no tail, the general contraction), 1 rule per
-// set of the first input, fewer than 8 sets of the last, and fewer than 8 rules per set of the first
-// with more than 8 sets of it (the memory path's short rows).
-const Shape kShapes[] = {{7, 11, 7},
-                         {8, 16, 8},
-                         {8, 10, 8},
-                         {8, 16, 5},
-                         {9, 8, 8},
-                         {9, 17, 8},
-                         {3, 17, 4},
-                         {2, 4, 9},
-                         {2, 4, 20},
-                         {5, 1, 1},
-                         {1, 16, 5},
-                         {4, 9, 1},
-                         {6, 3, 3},
-                         {7, 12, 7},
-                         {9, 1, 3},
-                         {10, 7, 1}};
+// set of the first input, 1 to 4 sets of the last (2 to 8 sets of the second per vector, whole and
+// partial last blocks), and fewer than 8 rules per set of the first with more than 8 sets of it (the
+// memory path's short rows).
+const Shape kShapes[] = {{7, 11, 7}, {8, 16, 8}, {8, 10, 8}, {8, 16, 5}, {9, 8, 8},  {9, 17, 8},
+                         {3, 17, 4}, {2, 4, 9},  {2, 4, 20}, {8, 16, 1}, {8, 16, 2}, {8, 16, 3},
+                         {3, 5, 2},  {2, 15, 4}, {6, 7, 1},  {5, 1, 1},  {1, 16, 5}, {4, 9, 1},
+                         {6, 3, 3},  {7, 12, 7}, {9, 1, 3},  {10, 7, 1}};
 
 FuzzySystem ShapedModel(const Shape& s, MembershipShape shape, bool irregular, double width_fraction,
                         std::mt19937_64* rng) {

@@ -26,12 +26,12 @@
 // from a vectorised exp2 (8 sets per vector operation, nf/core/vector_exp.h). Three-input models with at
 // most 8 sets of the last input contract over the first input only and dot the result with the
 // Kronecker product of the other two inputs' memberships, factored: sum_k mu_c[k] sum_i mu_b[i] L_{i,k},
-// one multiply-add per rule past the contraction; with at most 8, 16 and 8 sets (and AVX-512) one
-// evaluation keeps all of it in vector registers. EvaluateBatch works on blocks of 16 points with one
-// point per vector lane: the memberships of 8 points per operation, then the contraction of 8 points at
-// once (each broadcast conclusion serving all of them; for the Kronecker shapes each column's
-// contraction goes straight into its sum over the sets of the second input, with the sets of the first
-// input and those sums in registers). Per lane it does
+// one multiply-add per column of the contraction (n_b n_c) after it; with at most 8, 16 and 8 sets, every
+// set Gaussian and AVX-512, one evaluation keeps all of it in vector registers. EvaluateBatch works on
+// blocks of 16 points with one point per vector lane: the memberships of 8 points per operation, then
+// the contraction of 8 points at once (each broadcast conclusion serving all of them; for the Kronecker
+// shapes each column's contraction goes straight into its sum over the sets of the second input, with
+// those sums, and up to 8 sets of the first input, in registers). Per lane it does
 // Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit (on every target:
 // multiply-adds are fused in all kernels or in none).
 //
@@ -292,11 +292,11 @@ class FuzzySystem : private internal::RefreshOnCopy {
   // registers where n_a, n_b <= 8, 16. Immutable, shared by copies; null for other shapes.
   std::shared_ptr<const internal::KroneckerModel> kronecker_;
   // Where ProductNumerator's register kernels run (AVX-512, kronecker_->registers): the conclusions in
-  // n_a rows of n_b whole vectors (the n_c rules of one set of a and one of b each, 0 in the lanes past
-  // n_c), each row on a cache line, so that no load of a row crosses one. OnlineGradientStep's rank-1 update
-  // and OnlineGradientEpoch's register path change these rows alone, every other change conclusions_ alone
-  // (copies_ records which is behind; the other is copied when it is next needed). Read through
-  // PaddedConclusions(). Else empty.
+  // n_a rows of kronecker_->blocks whole vectors (the rules of one set of a and of 1 to 8 sets of b each,
+  // 0 in the lanes that hold no rule), each vector on a cache line, so that no load crosses one.
+  // OnlineGradientStep's rank-1 update and OnlineGradientEpoch's register path change these rows alone, every
+  // other change conclusions_ alone (copies_ records which is behind; the other is copied when it is next
+  // needed). Read through PaddedConclusions(). Else empty.
   mutable internal::AlignedDoubles padded_conclusions_;
 
   // Memberships of input j at the clamped value x into mu[0, n_j). If `scalable` (product t-norm) they

@@ -10,8 +10,8 @@
 // Exp2N8(v) = 2^v[t] for vectors of 8 doubles, v[t] in [-2100, 1023] (below -1075 the result is 0):
 // 2^v = 2^floor(r) 2^(j/16) 2^f with r = v rounded to a multiple of 1/16, j = 16 (r - floor(r)) and
 // |f| = |v - r| <= 1/32; 2^(j/16) from a 16-entry table (one two-register permute), 2^f by a polynomial of
-// degree 6 (the Taylor polynomial of degree 7 economised; below 8e-18 relative) in Estrin's scheme,
-// 2^floor(r) applied by vscalefpd (exact, gradual underflow). Relative error below 2^-51 (4 ulp at most).
+// degree 6 (the Taylor polynomial of degree 7 economised; below 9e-18 relative) in Estrin's scheme,
+// 2^floor(r) applied by vscalefpd (exact, gradual underflow). Relative error below 6e-16 (4 ulp at most).
 // AVX-512F when the target has it (a table permute and a scale instruction, no range fix-ups);
 // otherwise 2^(v - r) = exp((v - r) ln 2) by VectorExp for the nearest integer r, times 2^r in two normal
 // halves (gradual underflow as well).
@@ -73,7 +73,8 @@ __attribute__((always_inline)) inline void Exp2N8(VecD8* v) {
 #if defined(__AVX512F__)
   // 2^f = sum_k c_k f^k on |f| <= h = 1/32: the Taylor polynomial of degree 7 (c_k = ln(2)^k / k!) with
   // its f^7 term economised (x^7 = (T_7(x) + 112 x^5 - 56 x^3 + 7 x) / 64, x = f / h, |T_7| <= 1): one
-  // multiply-add fewer, c_0 = 1 (2^0 = 1 exactly), relative error below 8e-18 before rounding.
+  // multiply-add fewer, c_0 = 1 (2^0 = 1 exactly), relative error below 9e-18 (the coefficients as
+  // rounded here; 8e-18 unrounded) before the rounding of the evaluation.
   constexpr double c1 = 0x1.62e42fefa39fdp-1, c2 = 0x1.ebfbdff82c58fp-3, c3 = 0x1.c6b08d6e8a398p-5,
                    c4 = 0x1.3b2ab6fba4e77p-7, c5 = 0x1.5d89be4b23409p-10, c6 = 0x1.430912f86c787p-13;
   // 2^(j/16), j = 0 .. 7 and 8 .. 15 (correctly rounded), indexed by the low 4 bits of a lane.
