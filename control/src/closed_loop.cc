@@ -6,8 +6,7 @@
 
 #include "config_util.h"
 #include "nf/control/analysis.h"
-#include "nf/control/electro_hydraulic_plant.h"
-#include "nf/control/open_loop_controller.h"
+#include "nf/control/sample_loop.h"
 #include "nf/core/check.h"
 #include "nf/core/options.h"
 
@@ -17,72 +16,11 @@ using control_internal::FailFromIsValid;
 
 #define NF_READ_FIELD(reader, config, field) (reader)->Read(#field, &(config).field)
 
-void ReadElectroHydraulic(YamlReader* r, ElectroHydraulicParams* p) {
-  NF_READ_FIELD(r, *p, motor_inertia);
-  NF_READ_FIELD(r, *p, motor_viscous_friction);
-  NF_READ_FIELD(r, *p, current_loop_time_constant);
-  NF_READ_FIELD(r, *p, torque_limit);
-  NF_READ_FIELD(r, *p, speed_limit_rpm);
-  NF_READ_FIELD(r, *p, speed_kp);
-  NF_READ_FIELD(r, *p, speed_ki);
-  NF_READ_FIELD(r, *p, anti_windup_time_constant);
-  NF_READ_FIELD(r, *p, pump_displacement);
-  NF_READ_FIELD(r, *p, pump_efficiency_hm);
-  NF_READ_FIELD(r, *p, leakage_coefficient);
-  NF_READ_FIELD(r, *p, relief_pressure);
-  NF_READ_FIELD(r, *p, relief_conductance);
-  NF_READ_FIELD(r, *p, line_volume);
-  NF_READ_FIELD(r, *p, bulk_modulus);
-  NF_READ_FIELD(r, *p, bore_diameter);
-  NF_READ_FIELD(r, *p, rod_diameter);
-  NF_READ_FIELD(r, *p, piston_mass);
-  NF_READ_FIELD(r, *p, load_mass);
-  NF_READ_FIELD(r, *p, gravity_load);
-  NF_READ_FIELD(r, *p, static_friction);
-  NF_READ_FIELD(r, *p, coulomb_friction);
-  NF_READ_FIELD(r, *p, stribeck_velocity);
-  NF_READ_FIELD(r, *p, viscous_friction);
-  NF_READ_FIELD(r, *p, stroke);
-  NF_READ_FIELD(r, *p, end_stop_stiffness);
-  NF_READ_FIELD(r, *p, end_stop_damping);
-  NF_READ_FIELD(r, *p, stick_velocity);
-  NF_READ_FIELD(r, *p, initial_position);
-  NF_READ_FIELD(r, *p, integration_step);
-}
-
-void ReadSimple(YamlReader* r, SimplePlantParams* p) {
-  NF_READ_FIELD(r, *p, motor_time_constant);
-  NF_READ_FIELD(r, *p, speed_limit_rpm);
-  NF_READ_FIELD(r, *p, dead_zone_lower_rpm);
-  NF_READ_FIELD(r, *p, dead_zone_upper_rpm);
-  NF_READ_FIELD(r, *p, backlash_width_rpm);
-  NF_READ_FIELD(r, *p, gain_positive);
-  NF_READ_FIELD(r, *p, gain_negative);
-  NF_READ_FIELD(r, *p, velocity_time_constant);
-  NF_READ_FIELD(r, *p, stroke);
-  NF_READ_FIELD(r, *p, initial_position);
-  NF_READ_FIELD(r, *p, integration_step);
-}
-
 bool IsMultiple(double period, double step) {
   const double n = std::round(period / step);
   return n >= 1.0 && std::abs(n * step - period) <= 1e-9 * period;
 }
 }  // namespace
-
-PlantConfig ReadPlantConfig(YamlReader* reader) {
-  PlantConfig c;
-  reader->ReadChoice("model", {"electro_hydraulic", "simple"}, &c.model);
-  std::string error;
-  if (c.model == "simple") {
-    ReadSimple(reader, &c.simple);
-    if (!c.simple.IsValid(&error)) FailFromIsValid(reader, error);
-  } else {
-    ReadElectroHydraulic(reader, &c.electro_hydraulic);
-    if (!c.electro_hydraulic.IsValid(&error)) FailFromIsValid(reader, error);
-  }
-  return c;
-}
 
 SensorConfig ReadSensorConfig(YamlReader* reader) {
   SensorConfig c;
@@ -97,36 +35,18 @@ SensorConfig ReadSensorConfig(YamlReader* reader) {
   return c;
 }
 
-ControllerConfig ReadControllerConfig(YamlReader* reader) {
-  ControllerConfig c;
-  reader->ReadChoice("type", {"open_loop", "proportional"}, &c.type);
-  std::string error;
-  if (c.type == "proportional") {
-    NF_READ_FIELD(reader, c.proportional, gain);
-    NF_READ_FIELD(reader, c.proportional, saturation_rpm);
-    if (!c.proportional.IsValid(&error)) FailFromIsValid(reader, error);
-  } else {
-    reader->Read("saturation_rpm", &c.open_loop_saturation_rpm);
-    if (!(c.open_loop_saturation_rpm > 0.0)) reader->Fail("saturation_rpm", "expected > 0");
-    if (!reader->Has("profile"))
-      reader->Fail("profile", "expected a motor-speed profile (a reference map in rpm)");
-    YamlReader profile = reader->Child("profile");
-    c.profile = ReadReferenceConfig(&profile);
-  }
-  return c;
-}
-
 std::uint64_t ReferenceSeed(std::uint64_t run_seed) { return control_internal::Mix(run_seed, 0x5245465FULL); }
 std::uint64_t SensorSeed(std::uint64_t run_seed) { return control_internal::Mix(run_seed, 0x53454E53ULL); }
 
-ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed) {
+ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed,
+                                      const std::vector<PlantEntry>* extra_plants) {
   ClosedLoopConfig c;
   reader->Read("duration", &c.duration);
   if (!(c.duration > 0.0)) reader->Fail("duration", "expected > 0 s");
   reader->Read("sampling_period", &c.sampling_period);
   if (!(c.sampling_period > 0.0)) reader->Fail("sampling_period", "expected > 0 s");
   YamlReader plant = reader->Child("plant");
-  c.plant = ReadPlantConfig(&plant);
+  c.plant = ReadPlantConfig(&plant, extra_plants);
   if (!IsMultiple(c.sampling_period, c.plant.integration_step())) {
     std::ostringstream msg;
     msg << "expected a positive multiple of the plant's integration step " << c.plant.integration_step()
@@ -145,23 +65,6 @@ ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed) {
   return c;
 }
 
-std::unique_ptr<Plant> MakePlant(const PlantConfig& config) {
-  if (config.model == "simple") return std::make_unique<SimplePlant>(config.simple);
-  NF_THROW_UNLESS(config.model == "electro_hydraulic",
-                  "MakePlant(): model = '" << config.model << "', expected 'electro_hydraulic' or 'simple'");
-  return std::make_unique<ElectroHydraulicPlant>(config.electro_hydraulic);
-}
-
-std::unique_ptr<Controller> MakeController(const ControllerConfig& config, std::uint64_t seed) {
-  if (config.type == "open_loop") {
-    return std::make_unique<OpenLoopController>(Reference(config.profile, ReferenceSeed(seed)),
-                                                config.open_loop_saturation_rpm);
-  }
-  NF_THROW_UNLESS(config.type == "proportional",
-                  "MakeController(): type = '" << config.type << "', expected 'proportional' or 'open_loop'");
-  return std::make_unique<ProportionalController>(config.proportional);
-}
-
 Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& reference, Controller* controller,
                     double duration, double sampling_period, Eigen::VectorXd* state) {
   Trace trace;
@@ -170,54 +73,9 @@ Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& refer
 }
 
 namespace {
-// The sample loop of RunClosedLoopInto (trace sized and y_ref filled): sized once, then written through
-// raw pointers, so there are no per-sample capacity checks and the compiler keeps the column pointers in
-// registers (push_back reloads each vector's end through memory).
-template <typename PlantT, typename ControllerT>
-void RunSamples(const PlantT& plant, Sensors* sensors, ControllerT* controller, long n, double sampling_period,
-                Eigen::VectorXd* state, Trace* trace) {
-  double* const t_col = trace->t.data();
-  const double* const y_ref_col = trace->y_ref.data();
-  double* const y_col = trace->y.data();
-  double* const v_col = trace->v.data();
-  double* const omega_ref_col = trace->omega_ref.data();
-  double* const omega_col = trace->omega.data();
-  double* const omega_p_col = trace->omega_p.data();
-  double* const omega_comp_col = trace->omega_comp.data();
-  double* const p_load_col = trace->p_load.data();
-  double* const y_sensor_col = trace->y_sensor.data();
-  double* const v_sensor_col = trace->v_sensor.data();
-  double* const omega_sensor_col = trace->omega_sensor.data();
-  for (long k = 0; k < n; ++k) {
-    const double t = k * sampling_period;
-    const PlantOutputs truth = plant.Outputs(*state);
-    const SensorReading seen = sensors->Measure(truth);
-    ControllerInput in;
-    in.t = t;
-    in.y_ref = y_ref_col[k];
-    in.y = seen.y;
-    in.v = seen.v;
-    in.omega = seen.omega;
-    const ControllerOutput out = controller->Step(in);
-    t_col[k] = t;
-    y_col[k] = truth.y;
-    v_col[k] = truth.v;
-    omega_ref_col[k] = out.omega_ref;
-    omega_col[k] = truth.omega;
-    omega_p_col[k] = out.omega_p;
-    omega_comp_col[k] = out.omega_comp;
-    p_load_col[k] = truth.p_load;
-    y_sensor_col[k] = seen.y;
-    v_sensor_col[k] = seen.v;
-    omega_sensor_col[k] = seen.omega;
-    plant.Advance(out.omega_ref, sampling_period, state);
-  }
-}
-}  // namespace
-
-void RunClosedLoopInto(const Plant& plant, Sensors* sensors, const Reference& reference,
-                       Controller* controller, double duration, double sampling_period,
-                       Eigen::VectorXd* state, Trace* trace_out) {
+void RunLoop(SampleLoop sample_loop, const Plant& plant, Sensors* sensors, const Reference& reference,
+             Controller* controller, double duration, double sampling_period, Eigen::VectorXd* state,
+             Trace* trace_out) {
   NF_DEMAND(sensors != nullptr && controller != nullptr && state != nullptr && trace_out != nullptr);
   NF_THROW_UNLESS(sampling_period > 0.0 && IsMultiple(sampling_period, plant.integration_step()),
                   "RunClosedLoop(): sampling_period = " << sampling_period
@@ -230,15 +88,15 @@ void RunClosedLoopInto(const Plant& plant, Sensors* sensors, const Reference& re
   trace.ResizeForOverwrite(static_cast<int>(n));
   // The reference does not depend on the loop: all of it first (Reference::Sample, vectorised sines).
   reference.Sample(sampling_period, n, trace.y_ref.data());
-  // The commonest fast pairing runs without virtual calls (SimplePlant and ProportionalController are
-  // final and inline): the loop is one chain of dependent steps, measure -> control -> plant.
-  const auto* simple = dynamic_cast<const SimplePlant*>(&plant);
-  auto* proportional = dynamic_cast<ProportionalController*>(controller);
-  if (simple != nullptr && proportional != nullptr) {
-    RunSamples(*simple, sensors, proportional, n, sampling_period, state, &trace);
-  } else {
-    RunSamples(plant, sensors, controller, n, sampling_period, state, &trace);
-  }
+  sample_loop(plant, sensors, controller, n, sampling_period, state, &trace);
+}
+}  // namespace
+
+void RunClosedLoopInto(const Plant& plant, Sensors* sensors, const Reference& reference,
+                       Controller* controller, double duration, double sampling_period,
+                       Eigen::VectorXd* state, Trace* trace) {
+  RunLoop(
+      &SampleLoopFor<Plant>, plant, sensors, reference, controller, duration, sampling_period, state, trace);
 }
 
 Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller,
@@ -251,7 +109,7 @@ Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller,
 void RunClosedLoopInto(const ClosedLoopConfig& config, Controller* controller,
                        const ClosedLoopOptions& options, Trace* trace) {
   NF_DEMAND(controller != nullptr && trace != nullptr);
-  const std::unique_ptr<Plant> plant = MakePlant(config.plant);
+  const std::unique_ptr<Plant> plant = config.plant.Make();
   Sensors sensors(config.sensors, config.sampling_period, SensorSeed(options.seed));
   const Reference reference(config.reference, ReferenceSeed(options.seed));
   Eigen::VectorXd state = plant->InitialState();
@@ -263,8 +121,15 @@ void RunClosedLoopInto(const ClosedLoopConfig& config, Controller* controller,
     state = *options.initial_state;
   }
   controller->Reset();
-  RunClosedLoopInto(
-      *plant, &sensors, reference, controller, config.duration, config.sampling_period, &state, trace);
+  RunLoop(config.plant.sample_loop(),
+          *plant,
+          &sensors,
+          reference,
+          controller,
+          config.duration,
+          config.sampling_period,
+          &state,
+          trace);
   if (options.final_state != nullptr) *options.final_state = state;
 }
 

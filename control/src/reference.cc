@@ -17,13 +17,114 @@ namespace {
 using control_internal::FailFromIsValid;
 using control_internal::SplitMix64;
 
+bool IsPeriodic(const std::string& type) { return type == "sine" || type == "square" || type == "triangle"; }
+
+// The keys of each type (the `type` key aside), read in this order.
+void ReadConstant(YamlReader* r, ReferenceConfig* c) { r->Read("value", &c->value); }
+
+void ReadPeriodic(YamlReader* r, ReferenceConfig* c) {
+  r->Read("offset", &c->offset);
+  r->Read("amplitude", &c->amplitude);
+  r->Read("frequency", &c->frequency);
+  r->Read("phase", &c->phase);
+}
+
+void ReadSeed(YamlReader* r, ReferenceConfig* c) {
+  if (r->Has("seed")) {
+    std::uint64_t seed = 0;
+    r->Read("seed", &seed);
+    c->seed = seed;
+  }
+}
+
+void ReadMultiSine(YamlReader* r, ReferenceConfig* c) {
+  r->Read("offset", &c->offset);
+  r->Read("components", &c->components);
+  r->Read("amplitude_range", &c->amplitude_range);
+  r->Read("frequency_range", &c->frequency_range);
+  r->Read("max_total_amplitude", &c->max_total_amplitude);
+  ReadSeed(r, c);
+}
+
+void ReadSteps(YamlReader* r, ReferenceConfig* c) {
+  r->Require("times", &c->times);
+  r->Require("values", &c->values);
+}
+
+void ReadPrbs(YamlReader* r, ReferenceConfig* c) {
+  r->Read("offset", &c->offset);
+  r->Read("amplitude", &c->amplitude);
+  r->Read("bit_period", &c->bit_period);
+  ReadSeed(r, c);
+}
+
+void ReadCsv(YamlReader* r, ReferenceConfig* c) {
+  std::string file;
+  r->Require("file", &file);
+  r->Read("time_column", &c->time_column);
+  r->Read("column", &c->column);
+  std::filesystem::path path(file);
+  if (path.is_relative()) path = std::filesystem::path(r->file()).parent_path() / path;
+  c->file = path.string();
+  try {
+    const CsvTable table = CsvTable::Read(c->file);
+    table.ColumnIndex(c->time_column);
+    table.ColumnIndex(c->column);
+  } catch (const InputError& e) {
+    r->Fail("file",
+            std::string("expected a readable CSV with columns '") + c->time_column + "' and '" + c->column +
+                "': " + e.what());
+  }
+}
+
+struct ReferenceType {
+  const char* name;
+  Reference::Kind kind;
+  void (*read)(YamlReader* reader, ReferenceConfig* config);
+  // The key blamed when the reference leaves its bounds (CheckReferenceInside), and whether the type
+  // has an `offset` that may be the cause instead.
+  const char* range_key;
+  bool has_offset;
+};
+
+// Keep this list sorted by name (ReferenceConfig::type documents the types).
+const std::vector<ReferenceType>& Table() {
+  using Kind = Reference::Kind;
+  static const std::vector<ReferenceType> table = {
+      {"constant", Kind::kConstant, ReadConstant, "value", false},
+      {"csv", Kind::kCsv, ReadCsv, "file", false},
+      {"multi_sine", Kind::kMultiSine, ReadMultiSine, "amplitude_range", true},
+      {"prbs", Kind::kPrbs, ReadPrbs, "amplitude", true},
+      {"sine", Kind::kSine, ReadPeriodic, "amplitude", true},
+      {"square", Kind::kSquare, ReadPeriodic, "amplitude", true},
+      {"steps", Kind::kSteps, ReadSteps, "values", false},
+      {"triangle", Kind::kTriangle, ReadPeriodic, "amplitude", true},
+  };
+  return table;
+}
+
+// The entry of `type`, or null.
+const ReferenceType* FindType(const std::string& type) {
+  for (const ReferenceType& t : Table()) {
+    if (t.name == type) return &t;
+  }
+  return nullptr;
+}
+
 const std::vector<std::string>& Types() {
-  static const std::vector<std::string> types = {
-      "constant", "csv", "multi_sine", "prbs", "sine", "square", "steps", "triangle"};
+  static const std::vector<std::string> types = [] {
+    std::vector<std::string> names;
+    for (const ReferenceType& t : Table()) names.push_back(t.name);
+    return names;
+  }();
   return types;
 }
 
-bool IsPeriodic(const std::string& type) { return type == "sine" || type == "square" || type == "triangle"; }
+std::string TypesList() {
+  std::string list;
+  for (const std::string& name : Types()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
 
 // x[i] <- sin(x[i]) for i < n. The sine and multi-sine references take every sine from here, one value
 // (Value) or a run's worth (Sample), so that both give the same bits: with glibc's vector math library
@@ -67,9 +168,7 @@ inline double Phase(double frequency, double t, double phase) {
 }  // namespace
 
 bool ReferenceConfig::IsValid(std::string* error) const {
-  NF_OPTION_CHECK(std::find(Types().begin(), Types().end(), type) != Types().end(),
-                  "type = '" + type +
-                      "', expected one of constant, csv, multi_sine, prbs, sine, square, steps, triangle");
+  NF_OPTION_CHECK(FindType(type) != nullptr, "type = '" + type + "', expected one of " + TypesList());
   if (IsPeriodic(type) || type == "prbs") NF_OPTION_GE(amplitude, 0.0);
   if (IsPeriodic(type)) NF_OPTION_GT(frequency, 0.0);
   if (type == "prbs") NF_OPTION_GT(bit_period, 0.0);
@@ -96,50 +195,7 @@ bool ReferenceConfig::IsValid(std::string* error) const {
 ReferenceConfig ReadReferenceConfig(YamlReader* reader) {
   ReferenceConfig c;
   reader->ReadChoice("type", Types(), &c.type);
-  const std::string& type = c.type;
-  if (type == "constant") reader->Read("value", &c.value);
-  if (IsPeriodic(type) || type == "multi_sine" || type == "prbs") reader->Read("offset", &c.offset);
-  if (IsPeriodic(type) || type == "prbs") reader->Read("amplitude", &c.amplitude);
-  if (IsPeriodic(type)) {
-    reader->Read("frequency", &c.frequency);
-    reader->Read("phase", &c.phase);
-  }
-  if (type == "multi_sine") {
-    reader->Read("components", &c.components);
-    reader->Read("amplitude_range", &c.amplitude_range);
-    reader->Read("frequency_range", &c.frequency_range);
-    reader->Read("max_total_amplitude", &c.max_total_amplitude);
-  }
-  if (type == "steps") {
-    reader->Require("times", &c.times);
-    reader->Require("values", &c.values);
-  }
-  if (type == "prbs") reader->Read("bit_period", &c.bit_period);
-  if (type == "multi_sine" || type == "prbs") {
-    if (reader->Has("seed")) {
-      std::uint64_t seed = 0;
-      reader->Read("seed", &seed);
-      c.seed = seed;
-    }
-  }
-  if (type == "csv") {
-    std::string file;
-    reader->Require("file", &file);
-    reader->Read("time_column", &c.time_column);
-    reader->Read("column", &c.column);
-    std::filesystem::path path(file);
-    if (path.is_relative()) path = std::filesystem::path(reader->file()).parent_path() / path;
-    c.file = path.string();
-    try {
-      const CsvTable table = CsvTable::Read(c.file);
-      table.ColumnIndex(c.time_column);
-      table.ColumnIndex(c.column);
-    } catch (const InputError& e) {
-      reader->Fail("file",
-                   std::string("expected a readable CSV with columns '") + c.time_column + "' and '" +
-                       c.column + "': " + e.what());
-    }
-  }
+  FindType(c.type)->read(reader, &c);
   std::string error;
   if (!c.IsValid(&error)) FailFromIsValid(reader, error);
   return c;
@@ -149,15 +205,7 @@ Reference::Reference(const ReferenceConfig& config, std::uint64_t seed)
     : config_(config), seed_(config.seed.value_or(seed)) {
   std::string error;
   NF_THROW_UNLESS(config_.IsValid(&error), "Reference: invalid reference config: " << error);
-  const std::string& type = config_.type;
-  kind_ = type == "constant"     ? Kind::kConstant
-          : type == "sine"       ? Kind::kSine
-          : type == "square"     ? Kind::kSquare
-          : type == "triangle"   ? Kind::kTriangle
-          : type == "multi_sine" ? Kind::kMultiSine
-          : type == "steps"      ? Kind::kSteps
-          : type == "prbs"       ? Kind::kPrbs
-                                 : Kind::kCsv;
+  kind_ = FindType(config_.type)->kind;
   if (config_.type == "multi_sine") {
     SplitMix64 rng(seed_);
     const auto& ar = config_.amplitude_range;
@@ -283,13 +331,9 @@ void CheckReferenceInside(const Reference& reference, double lo, double hi, doub
   const Reference::Range r = reference.RangeOver(duration, dt);
   const double tol = 1e-12 * std::max(1.0, hi - lo);
   if (r.min >= lo - tol && r.max <= hi + tol) return;
-  const std::string& type = reference.config().type;
-  std::string key = "amplitude";
-  if (type == "constant") key = "value";
-  if (type == "multi_sine") key = "amplitude_range";
-  if (type == "steps") key = "values";
-  if (type == "csv") key = "file";
-  if (type != "constant" && type != "steps" && type != "csv" && reader->Has("offset") &&
+  const ReferenceType& type = *FindType(reference.config().type);
+  std::string key = type.range_key;
+  if (type.has_offset && reader->Has("offset") &&
       (reference.config().offset < lo || reference.config().offset > hi)) {
     key = "offset";
   }

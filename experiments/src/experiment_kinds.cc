@@ -16,7 +16,8 @@ std::string RunContext::Output(const std::string& name) {
 }
 
 const std::vector<ExperimentKind>& ExperimentKinds() {
-  // Sorted by name; one line per kind (its function is in experiments/src/kinds/<area>_kinds.cc).
+  // Keep this list sorted by name; one line per kind (its function is in
+  // experiments/src/kinds/<area>_kinds.cc, declared in kinds.h).
   static const std::vector<ExperimentKind> kinds = {
       {"acquisition", "training and test data under P control with multi-sine references (Fig. 13)", RunAcquisition},
       {"closed_loop", "P position control of the simulated rig with a reference (Figs. 10, 11)", RunClosedLoopExperiment},
@@ -28,13 +29,21 @@ const std::vector<ExperimentKind>& ExperimentKinds() {
   return kinds;
 }
 
-const ExperimentKind& FindExperimentKind(const std::string& name, const std::string& where) {
-  const auto& kinds = ExperimentKinds();
-  for (const auto& kind : kinds) {
-    if (kind.name == name) return kind;
+const ExperimentKind& FindExperimentKind(const std::string& name, const std::string& where,
+                                         const std::vector<ExperimentKind>* extra_kinds) {
+  std::vector<const ExperimentKind*> kinds;
+  if (extra_kinds != nullptr) {
+    for (const auto& kind : *extra_kinds) kinds.push_back(&kind);
   }
+  for (const auto& kind : ExperimentKinds()) kinds.push_back(&kind);
+  for (const ExperimentKind* kind : kinds) {
+    if (kind->name == name) return *kind;
+  }
+  std::vector<std::string> names;
+  for (const ExperimentKind* kind : kinds) names.push_back(kind->name);
+  std::sort(names.begin(), names.end());
   std::ostringstream valid;
-  for (const auto& kind : kinds) valid << (valid.tellp() > 0 ? ", " : "") << kind.name;
+  for (const auto& n : names) valid << (valid.tellp() > 0 ? ", " : "") << n;
   std::ostringstream message;
   message << where << ": unknown experiment kind '" << name << "'; valid kinds: " << valid.str();
   throw InputError(message.str());

@@ -189,16 +189,6 @@ std::string FindWallTimeMetric(const nlohmann::json& json, const std::string& pr
   return "";
 }
 
-const ExperimentKind& LookUpKind(const std::string& name, const std::string& where,
-                                 const std::vector<ExperimentKind>* extra) {
-  if (extra) {
-    for (const auto& kind : *extra) {
-      if (kind.name == name) return kind;
-    }
-  }
-  return FindExperimentKind(name, where);
-}
-
 // The common part of a top-level and a nested run: reads the common keys, runs the kind, checks that
 // every key was read, evaluates the claims, writes metrics.json and resolved_config.yaml into
 // context->out_dir. Returns the header fields (kind, figure, title) for the manifest.
@@ -214,7 +204,7 @@ nlohmann::json Execute(const YAML::Node& resolved, RunContext* context, std::opt
   std::uint64_t config_seed = 1;
   reader.Read("seed", &config_seed);
   const std::vector<Claim> claims = ParseClaims(reader.Node("claims"), reader.Where("claims"));
-  const ExperimentKind& kind = LookUpKind(kind_name, reader.Where("kind"), context->extra_kinds);
+  const ExperimentKind& kind = FindExperimentKind(kind_name, reader.Where("kind"), context->extra_kinds);
   context->seed = seed.value_or(config_seed);
   fs::create_directories(context->out_dir);
   kind.run(&reader, context);

@@ -30,7 +30,7 @@ std::map<std::string, Factor>& Factors() {
 
 nf::ClosedLoopConfig LoopConfig(const std::string& model, double duration) {
   nf::ClosedLoopConfig c;
-  c.plant.model = model;
+  c.plant = nf::DefaultPlantConfig(model);
   c.duration = duration;
   c.reference.type = "sine";
   c.reference.offset = 0.1;

@@ -168,7 +168,7 @@ void BM_NaiveRuleLoopStep(benchmark::State& state) {
 
 nf::ClosedLoopConfig SquareLoop(const std::string& plant) {
   nf::ClosedLoopConfig c;
-  c.plant.model = plant;
+  c.plant = nf::DefaultPlantConfig(plant);
   c.duration = 8.0;
   c.reference.type = "square";
   c.reference.offset = 0.10;

@@ -10,12 +10,19 @@
 #include <memory>
 
 #include "nf/control/analysis.h"
+#include "nf/control/electro_hydraulic_plant.h"
+#include "nf/control/simple_plant.h"
 #include "nf/control/open_loop_controller.h"
 #include "nf/core/check.h"
 #include "nf/core/csv_table.h"
 
 namespace nf {
 namespace {
+
+ControllerConfig ProportionalWithGain(double gain) {
+  YamlReader reader(YAML::Load("{type: proportional, gain: " + std::to_string(gain) + "}"), "test");
+  return ReadControllerConfig(&reader);
+}
 using ::testing::HasSubstr;
 
 ClosedLoopConfig ReadConfig(const std::string& yaml, std::uint64_t seed = 0) {
@@ -118,7 +125,7 @@ TEST(ClosedLoopTest, OpenLoopSineDriftsToOneEndOfTheStroke) {
 
 TEST(ClosedLoopTest, SimplePlantLoopRuns) {
   ClosedLoopConfig c = SineConfig(0.08, 0.25, 8.0);
-  c.plant.model = "simple";
+  c.plant = DefaultPlantConfig("simple");
   ProportionalController p{ProportionalControllerConfig{}};
   const Trace trace = RunClosedLoop(c, &p, 3);
   const TrackingErrors e = AnalyzeTracking(trace, 0.2, 4.0);
@@ -156,7 +163,7 @@ class OpaqueProportional : public Controller {
 TEST(ClosedLoopTest, InlinedSimpleLoopGivesTheGenericLoopsTraceBitForBit) {
   for (const char* reference : {"sine", "multi_sine"}) {
     ClosedLoopConfig c = SineConfig(0.08, 0.25, 6.0);
-    c.plant.model = "simple";
+    c.plant = DefaultPlantConfig("simple");
     c.reference.type = reference;
     if (c.reference.type == "multi_sine") {
       c.reference.components = 3;
@@ -234,21 +241,27 @@ reference: {type: sine, offset: 0.1, amplitude: 0.05, frequency: 0.5}
 )");
   EXPECT_DOUBLE_EQ(c.duration, 3.0);
   EXPECT_DOUBLE_EQ(c.sampling_period, 0.002);
-  EXPECT_DOUBLE_EQ(c.plant.electro_hydraulic.load_mass, 10.0);
+  EXPECT_DOUBLE_EQ(c.plant.params<ElectroHydraulicPlant>().load_mass, 10.0);
   EXPECT_EQ(c.sensors.velocity_mode, "measured");
   EXPECT_EQ(c.reference.type, "sine");
   ProportionalController p{ProportionalControllerConfig{}};
   EXPECT_EQ(RunClosedLoop(c, &p, 0).size(), 1500);
   const ClosedLoopConfig simple = ReadConfig("plant: {model: simple, gain_positive: 1.0e-4}\n");
-  EXPECT_EQ(simple.plant.model, "simple");
-  EXPECT_DOUBLE_EQ(simple.plant.simple.gain_positive, 1.0e-4);
+  EXPECT_EQ(simple.plant.model(), "simple");
+  EXPECT_DOUBLE_EQ(simple.plant.params<SimplePlant>().gain_positive, 1.0e-4);
 }
 
 TEST(ClosedLoopTest, ControllerConfigs) {
   YamlReader p(YAML::Load("{type: proportional, gain: 5.0e4}"), "c.yaml");
   const ControllerConfig pc = ReadControllerConfig(&p);
   p.Finish();
-  EXPECT_DOUBLE_EQ(pc.proportional.gain, 5.0e4);
+  {
+    ControllerInput in;
+    in.y_ref = 0.11;
+    in.y = 0.1;
+    EXPECT_EQ(pc.type(), "proportional");
+    EXPECT_NEAR(pc.Make()->Step(in).omega_ref, 5.0e4 * 0.01, 1e-9);  // the gain read
+  }
   YamlReader o(
       YAML::Load("{type: open_loop, profile: {type: sine, offset: 0, amplitude: 5000, frequency: 1}}"),
       "c.yaml");
@@ -340,7 +353,7 @@ TEST(ClosedLoopTest, HalvingTheIntegrationStepChangesTheClosedLoopTrajectoryLitt
   coarse.sensors.position_noise_std = 0.0;
   coarse.sensors.omega_noise_std = 0.0;
   ClosedLoopConfig fine = coarse;
-  fine.plant.electro_hydraulic.integration_step = coarse.plant.electro_hydraulic.integration_step / 2.0;
+  fine.plant.mutable_params<ElectroHydraulicPlant>().integration_step = coarse.plant.integration_step() / 2.0;
   ProportionalController p{ProportionalControllerConfig{}};
   const Trace a = RunClosedLoop(coarse, &p, 1), b = RunClosedLoop(fine, &p, 1);
   ASSERT_EQ(a.size(), b.size());
@@ -371,8 +384,7 @@ TEST(ClosedLoopTest, TraceCsvHeaderIsExactlyTheContract) {
 class PlantContractTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PlantContractTest, HonoursThePlantInterface) {
-  PlantConfig config;
-  config.model = GetParam();
+  const PlantConfig config = DefaultPlantConfig(GetParam());
   const std::unique_ptr<Plant> plant = MakePlant(config);
   EXPECT_EQ(plant->name(), GetParam());
   Eigen::VectorXd x = plant->InitialState();
@@ -436,7 +448,7 @@ TEST(FrequencyResponseTest, PControlledRigHasABandwidthNearOneHertz) {
   options.frequencies = {0.2, 0.5, 0.7, 1.0, 1.4};
   options.periods = 1;
   const double stiff = MeasureFrequencyResponse(loop, controller, options, 1).bandwidth_hz;
-  controller.proportional.gain = 3.5e4;
+  controller = ProportionalWithGain(3.5e4);
   const double soft = MeasureFrequencyResponse(loop, controller, options, 1).bandwidth_hz;
   EXPECT_GT(soft, 0.2);
   EXPECT_LT(soft, 0.8 * stiff);
@@ -450,7 +462,7 @@ TEST(FrequencyResponseTest, PControlledRigHasABandwidthNearOneHertz) {
   options = FrequencyResponseOptions{};
   options.frequencies = {0.1, 1.0};
   options.amplitude = 0.01;
-  controller.proportional.gain = 7.0e4;
+  controller = ProportionalWithGain(7.0e4);
   EXPECT_THROW(MeasureFrequencyResponse(loop, controller, options, 1), InputError);
 }
 

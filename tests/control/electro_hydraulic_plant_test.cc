@@ -32,8 +32,8 @@ Trace Sweep(double amplitude_rpm, double period, double duration) {
   ClosedLoopConfig c;
   // Long stroke: away from the stops the dynamics do not depend on the position, and a slow sweep needs
   // more travel than the rig's 0.2 m.
-  c.plant.electro_hydraulic.stroke = 20.0;
-  c.plant.electro_hydraulic.initial_position = 10.0;
+  c.plant.set_stroke(20.0);
+  c.plant.set_initial_position(10.0);
   c.duration = duration;
   ReferenceConfig profile;
   profile.type = "triangle";

@@ -21,7 +21,7 @@ namespace {
 // quantisation; the speed as measured).
 ClosedLoopConfig SquareWaveLoop(double duration) {
   ClosedLoopConfig c;
-  c.plant.model = "simple";
+  c.plant = DefaultPlantConfig("simple");
   c.sensors.position_resolution = 0.0;
   c.sensors.position_noise_std = 0.0;
   c.sensors.velocity_mode = "measured";
@@ -35,7 +35,7 @@ ClosedLoopConfig SquareWaveLoop(double duration) {
   c.sampling_period = 1e-3;
   // Start at rest on the lower level, so that every step of the square wave (which starts upper) has the
   // same size and the periods compare.
-  c.plant.simple.initial_position = 0.05;
+  c.plant.set_initial_position(0.05);
   return c;
 }
 

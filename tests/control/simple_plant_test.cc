@@ -14,9 +14,9 @@ namespace {
 
 TEST(SimplePlantTest, SweepRecoversTheDeadZoneBacklashAndGains) {
   ClosedLoopConfig c;
-  c.plant.model = "simple";
-  c.plant.simple.stroke = 20.0;
-  c.plant.simple.initial_position = 10.0;
+  c.plant = DefaultPlantConfig("simple");
+  c.plant.set_stroke(20.0);
+  c.plant.set_initial_position(10.0);
   c.duration = 32.0;
   ReferenceConfig profile;
   profile.type = "triangle";
@@ -27,7 +27,7 @@ TEST(SimplePlantTest, SweepRecoversTheDeadZoneBacklashAndGains) {
   const Trace trace = RunClosedLoop(c, &controller, 0);
   const SweepCharacteristic s = AnalyzeSweep(trace.omega, trace.omega_ref, trace.v, 1e-4);
   ASSERT_TRUE(s.valid) << s.message;
-  const SimplePlantParams& p = c.plant.simple;
+  const SimplePlantParams& p = c.plant.params<SimplePlant>();
   const double half = p.backlash_width_rpm / 2.0;
   // The motor lag (10 ms at 750 rpm/s) and the speed lag (5 ms) shift every edge by about 12 rpm in the
   // sweep direction.

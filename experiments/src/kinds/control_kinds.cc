@@ -57,13 +57,8 @@ SweepOptions ReadSweepOptions(YamlReader* reader) {
 // position, and a slow sweep needs more travel than 0.2 m).
 Trace SimulateSweep(PlantConfig plant, const SensorConfig& sensors, const ReferenceConfig& profile,
                     double duration, double period, std::uint64_t seed) {
-  if (plant.model == "simple") {
-    plant.simple.stroke = 20.0;
-    plant.simple.initial_position = 10.0;
-  } else {
-    plant.electro_hydraulic.stroke = 20.0;
-    plant.electro_hydraulic.initial_position = 10.0;
-  }
+  plant.set_stroke(20.0);
+  plant.set_initial_position(10.0);
   ClosedLoopConfig c;
   c.plant = plant;
   c.sensors = sensors;
@@ -450,7 +445,7 @@ void RunAcquisition(YamlReader* config, RunContext* context) {
   config->Read("sampling_period", &period);
   YamlReader controller_reader = config->Child("controller");
   const ControllerConfig controller_config = ReadControllerConfig(&controller_reader);
-  if (controller_config.type != "proportional") {
+  if (controller_config.type() != "proportional") {
     controller_reader.Fail("type", "expected 'proportional' (section 5.1: coarse P control for acquisition)");
   }
   YamlReader plant_reader = config->Child("plant");

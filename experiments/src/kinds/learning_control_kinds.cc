@@ -382,7 +382,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
   context->metrics["controller_mode"] = settings.mode;
   context->metrics["sampling_period_s"] = loop.sampling_period;
   context->metrics["duration_s"] = loop.duration;
-  context->metrics["plant"] = loop.plant.model;
+  context->metrics["plant"] = loop.plant.model();
   context->metrics["gain_rpm_per_m"] = settings.options.p_gain;
   if (source) {
     context->metrics["model_source"] = source->description;

@@ -1,6 +1,7 @@
 // The closed-loop harness: plant + sensors + sampled controller + reference, for a given duration, with a
-// zero-order hold between samples (the chapter's PC with A/D and D/A, Fig. 5). Also the config structs of
-// the plant, sensors, reference and controller, read strictly from YAML, for every kind that simulates.
+// zero-order hold between samples (the chapter's PC with A/D and D/A, Fig. 5), and its config, read
+// strictly from YAML, for every kind that simulates. The harness knows plants and controllers only
+// through their interfaces and tables (plant_registry.h, controller_registry.h).
 //
 // At each sample t_k = k T (k = 0 .. N-1, N = round(duration / T)):
 //   1. the sensors measure the true plant outputs,  2. the reference gives y_ref(t_k),
@@ -11,15 +12,13 @@
 // YAML (the map handed to ReadClosedLoopConfig; every key optional, in-class defaults otherwise):
 //   duration: 20.0            # simulated time [s], > 0
 //   sampling_period: 0.001    # controller period T [s], > 0, a multiple of the plant's integration step
-//   plant:                    # ReadPlantConfig
-//     model: electro_hydraulic   # or: simple
-//     <any ElectroHydraulicParams / SimplePlantParams field>: value
+//   plant:                    # ReadPlantConfig (plant_registry.h)
+//     model: electro_hydraulic   # a name of the plant table: electro_hydraulic, simple
+//     <any field of that plant's parameters (ElectroHydraulicParams, SimplePlantParams)>: value
 //   sensors: {<SensorConfig field>: value}
 //   reference: {type: sine, offset: 0.1, amplitude: 0.08, frequency: 0.25}   # ReadReferenceConfig
-// and, read separately by ReadControllerConfig (so that other controllers can use their own keys):
-//   controller: {type: proportional, gain: 7.0e4, saturation_rpm: 3000}
-//   controller: {type: open_loop, saturation_rpm: 3000, profile: {type: sine, offset: 0, amplitude: 2000,
-//   ...}}
+// The `controller:` map is read separately, by ReadControllerConfig (controller_registry.h), so that
+// other controllers can use their own keys.
 //
 // Errors are InputError naming file:line, the key, the value and the expectation: unknown keys, negative
 // masses or areas, stroke <= 0, a period that is not a multiple of the step, a reference leaving the stroke.
@@ -33,40 +32,16 @@
 #include <vector>
 
 #include "nf/control/controller.h"
-#include "nf/control/electro_hydraulic_params.h"
+#include "nf/control/controller_registry.h"
 #include "nf/control/plant.h"
+#include "nf/control/plant_registry.h"
 #include "nf/control/proportional_controller.h"
 #include "nf/control/reference.h"
 #include "nf/control/sensors.h"
-#include "nf/control/simple_plant.h"
 #include "nf/control/trace.h"
 #include "nf/core/yaml_reader.h"
 
 namespace nf {
-
-struct PlantConfig {
-  // "electro_hydraulic" (ElectroHydraulicPlant) or "simple" (SimplePlant).
-  std::string model = "electro_hydraulic";
-  ElectroHydraulicParams electro_hydraulic;
-  SimplePlantParams simple;
-
-  double stroke() const { return model == "simple" ? simple.stroke : electro_hydraulic.stroke; }
-  double integration_step() const {
-    return model == "simple" ? simple.integration_step : electro_hydraulic.integration_step;
-  }
-  double initial_position() const {
-    return model == "simple" ? simple.initial_position : electro_hydraulic.initial_position;
-  }
-};
-
-struct ControllerConfig {
-  // "proportional" or "open_loop".
-  std::string type = "proportional";
-  ProportionalControllerConfig proportional;  // gain, saturation_rpm
-  // open_loop: motor-speed profile [rpm] and saturation [rpm].
-  ReferenceConfig profile;
-  double open_loop_saturation_rpm = 3000.0;
-};
 
 struct ClosedLoopConfig {
   PlantConfig plant;
@@ -78,19 +53,14 @@ struct ClosedLoopConfig {
   double sampling_period = 1e-3;
 };
 
-// Each reads the keys of the map it is given (for ReadPlantConfig: the `plant:` map itself) and checks
-// them (IsValid), throwing InputError at the offending key.
-PlantConfig ReadPlantConfig(YamlReader* reader);
+// Reads the keys of the `sensors:` map and checks them (IsValid), throwing InputError at the offending key.
 SensorConfig ReadSensorConfig(YamlReader* reader);
-ControllerConfig ReadControllerConfig(YamlReader* reader);
 // Reads duration, sampling_period, plant, sensors and reference from `reader` (see the YAML above), and
 // checks the cross-field rules: the period is a multiple of the step, the reference stays inside the
 // stroke over the duration (the reference's random parts drawn with `seed`, as RunClosedLoop will).
-ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed = 0);
-
-std::unique_ptr<Plant> MakePlant(const PlantConfig& config);
-// proportional -> ProportionalController; open_loop -> OpenLoopController (profile seeded with `seed`).
-std::unique_ptr<Controller> MakeController(const ControllerConfig& config, std::uint64_t seed = 0);
+// `extra_plants` are plants besides the table's (plant_registry.h).
+ClosedLoopConfig ReadClosedLoopConfig(YamlReader* reader, std::uint64_t seed = 0,
+                                      const std::vector<PlantEntry>* extra_plants = nullptr);
 
 // Seeds of the parts of a run, derived from the run's seed (distinct streams).
 std::uint64_t ReferenceSeed(std::uint64_t run_seed);
@@ -110,7 +80,8 @@ struct ClosedLoopOptions {
 // plant's step or the config is invalid.
 Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, const ClosedLoopOptions& options);
 Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std::uint64_t seed = 0);
-// The same with prebuilt parts (the plant state starts at *state and ends there).
+// The same with prebuilt parts (the plant state starts at *state and ends there), through the Plant
+// interface (virtual calls per sample; the config overloads run the plant's own SampleLoop).
 Trace RunClosedLoop(const Plant& plant, Sensors* sensors, const Reference& reference, Controller* controller,
                     double duration, double sampling_period, Eigen::VectorXd* state);
 // The same, recording into *trace (cleared first, its capacity kept): a caller that simulates many runs
@@ -151,7 +122,7 @@ struct FrequencyResponse {
 FrequencyResponseOptions ReadFrequencyResponseOptions(YamlReader* reader);
 // Throws InputError for invalid options, a sine that leaves the stroke, or a response too small to
 // normalise (ratio < 0.2 at the lowest frequency: the amplitude does not get the piston out of the dead
-// zone; with the default plant and P gain, 10 mm is too small, 20-50 mm give 0.9-1.0 Hz).
+// zone).
 FrequencyResponse MeasureFrequencyResponse(const ClosedLoopConfig& loop, const ControllerConfig& controller,
                                            const FrequencyResponseOptions& options, std::uint64_t seed = 0);
 

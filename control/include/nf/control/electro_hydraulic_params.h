@@ -18,25 +18,21 @@
 // level, so the piston stops only at a smaller |ω| (about +790 / -577 rpm): the hysteresis. Above the
 // dead zone v ≈ (D·ω - C_L·p(v)) / A, with a different area per direction: the per-direction slopes.
 //
-// Provenance. Every value marked "(issue 3)" below is the prototype's starting set from the issue,
-// kept unchanged: J, B_m, τ_i, K_p, K_i, D, η_hm, C_L, bore, rod, V, β, M, load mass, gravity load, F_s,
-// F_c, v_s, b, end-stop stiffness and damping (and the position gain 7.0e4 rpm/m, which lives in
-// ProportionalControllerConfig). The chapter's own figures are the torque limit, the speed limit, the
-// 40 bar circuit pressure and the 0.20 m stroke. The issue leaves open, and this file adds:
+// Provenance. The prototype's starting set: J, B_m, τ_i, K_p, K_i, D, η_hm, C_L, bore, rod, V, β, M,
+// load mass, gravity load, F_s, F_c, v_s, b, end-stop stiffness and damping (and the position gain
+// 7.0e4 rpm/m, which lives in ProportionalControllerConfig). The chapter's own figures are the torque
+// limit, the speed limit, the 40 bar circuit pressure and the 0.20 m stroke. Modelling choices beyond
+// that set:
 //   - anti_windup_time_constant (5 ms), relief_conductance (1e-10 m³/(s·Pa)), stick_velocity (1e-6 m/s),
 //     initial_position (mid-stroke) and integration_step (1e-4 s, RK4), each with its reason below;
-//   - the Stribeck curve's shape, F_c + (F_s - F_c) exp(-(v/v_s)²) (Gaussian; the issue gives v_s only);
+//   - the Stribeck curve's shape, F_c + (F_s - F_c) exp(-(v/v_s)²) (Gaussian around the given v_s);
 //   - the load pressure is one state p = p_A - p_B over the two line volumes (V/2β per side in series),
 //     not two chamber pressures: the pump is a closed circuit and the rod-side area difference enters only
 //     through A(v) (bore extending, annulus retracting).
 //   - The gravity load (63 N) is a constant force opposing extension, with or without the inertial load.
-// Verification (measured on the outputs, experiments/configs/paper/fig08_dead_zone.yaml, seed 1): dead
-// zone -710 / +911 rpm at breakaway, edge hysteresis 69 / 54 rpm, holds from rest: no motion at -700 and
-// +900 rpm, 32 mm and 28 mm in 2 s at -750 and +950 rpm; -0.230 / +0.196 m/s at ∓3000 rpm; slope ratio
-// retracting/extending 1.07. Fig. 9 drift 19 mm per 2 s period, lower end stop after 5.8 periods
-// (fig09_open_loop_drift.yaml). Closed-loop bandwidth with the P gain 7.0e4 rpm/m: 0.91 Hz
-// (fig10_p_control_sine.yaml, bandwidth:). Deviation from the prototype: +0.196 m/s instead of
-// "about +0.20" (2 % low), within the claim's range; no value needed retuning.
+// Verification: the paper configs fig08_dead_zone.yaml, fig09_open_loop_drift.yaml and
+// fig10_p_control_sine.yaml measure the dead zone, hysteresis, holds, speeds, slopes, drift and
+// bandwidth on the outputs and check them against the chapter (`nfdrive reproduce`, report.md).
 //
 // Units are SI unless the field name says otherwise (rpm for the speed limit).
 #ifndef NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
@@ -111,8 +107,7 @@ struct ElectroHydraulicParams {
   // Static (breakaway) friction F_s [N], >= coulomb_friction. Seal friction of a small cylinder; with
   // C_L, D and the areas it places the dead-zone edges (formula above): 369 N gives -706 / +907 rpm.
   double static_friction = 369.0;
-  // Coulomb (sliding) friction F_c [N], >= 0. The drop F_s - F_c = 56 N makes the edge hysteresis
-  // (about 55-70 rpm measured, fig08).
+  // Coulomb (sliding) friction F_c [N], >= 0. The drop F_s - F_c = 56 N makes the edge hysteresis.
   double coulomb_friction = 313.0;
   // Stribeck velocity v_s [m/s], > 0: friction F_c + (F_s - F_c) exp(-(v/v_s)²) + b·v. 5 mm/s: the
   // breakaway peak is gone within 1 % of the top speed, typical of lip seals.

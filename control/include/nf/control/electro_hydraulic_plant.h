@@ -41,6 +41,7 @@ namespace nf {
 
 class ElectroHydraulicPlant final : public Plant {
  public:
+  using Params = ElectroHydraulicParams;
   enum StateIndex { kOmega = 0, kPiIntegrator, kMotorTorque, kPressure, kPosition, kVelocity, kStuck,
                     kNumStates };
 

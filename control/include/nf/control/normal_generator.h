@@ -5,9 +5,8 @@
 // generators", ACM TOMS 47(4), 2021 (state seeded with SplitMix64, as its authors recommend).
 //
 // Why not std::normal_distribution: libstdc++ uses the polar method (a log and a sqrt per pair, plus
-// rejections), about 20 ns per sample, which was a large share of the simple closed loop's time; the
-// ziggurat needs one 64-bit draw, a table lookup and a multiply in about 99% of the draws (the rest: the
-// wedge test with one exp, or the tail beyond r with two logs). The sequence is exact (no approximation
+// rejections); the ziggurat needs one 64-bit draw, a table lookup and a multiply in most draws (the
+// rest: the wedge test with one exp, or the tail beyond r with two logs). The sequence is exact (no approximation
 // of the density) and the same on every platform and standard library for a given seed, unlike
 // std::normal_distribution, whose algorithm the standard leaves open.
 //

@@ -3,7 +3,7 @@
 // steps) and, in rpm, the motor-speed profiles of the open-loop runs (Fig. 9) and of the pump sweep
 // (Fig. 8). Every random choice is made from a seed, once, at construction: Value(t) is a pure function.
 //
-// Types (ReferenceConfig::type) and their keys in YAML:
+// Types (ReferenceConfig::type; one row each in the sorted table of reference.cc) and their keys in YAML:
 //   constant    value
 //   sine        offset, amplitude, frequency [Hz], phase [rad]:   offset + amplitude sin(2π f t + phase)
 //   square      offset, amplitude, frequency, phase:              offset ± amplitude (+ while the sine >= 0)
@@ -17,6 +17,9 @@
 //   csv         file (relative to the config file), time_column (default t), column (default y_ref):
 //               linear interpolation, held constant beyond the ends
 // `seed` (multi_sine, prbs) is optional; when absent the run's seed is used.
+//
+// Adding a type: its fields in ReferenceConfig (with their checks in IsValid), a Kind, its Value and
+// Sample in reference.cc, and one row of the table there (name, kind, key reader).
 #ifndef NF_CONTROL_REFERENCE_H_
 #define NF_CONTROL_REFERENCE_H_
 
@@ -76,8 +79,7 @@ class Reference {
 
   double Value(double t) const;
   // y[k] = Value(k dt) for k = 0 .. n-1, bit for bit, in one pass: the sines of the sine and multi-sine
-  // references are computed a vector at a time (a closed loop of the simple plant spent a fifth of its
-  // time in one scalar sine per sample).
+  // references are computed a vector at a time.
   void Sample(double dt, long n, double* y) const;
   const ReferenceConfig& config() const { return config_; }
   // Bounds of Value over [0, duration], evaluated on a grid of step `dt`: {min, max, t_min, t_max}.
@@ -90,8 +92,10 @@ class Reference {
   const std::vector<double>& frequencies() const { return frequencies_; }
   const std::vector<double>& phases() const { return phases_; }
 
- private:
+  // The type, resolved once from config.type (Value() is called every sample).
   enum class Kind { kConstant, kSine, kSquare, kTriangle, kMultiSine, kSteps, kPrbs, kCsv };
+
+ private:
   ReferenceConfig config_;
   Kind kind_;  // config_.type, resolved once (Value() is called every sample)
   std::uint64_t seed_;

@@ -38,8 +38,8 @@ struct SimplePlantParams {
   double motor_time_constant = 0.01;
   // Speed limit [rpm], > 0.
   double speed_limit_rpm = 3000.0;
-  // Centres of the dead-zone edges [rpm]: lower < 0 < upper. Defaults: the centres of the edges measured
-  // on the ElectroHydraulicPlant's sweep (rising/falling branch: -577/-706 and +907/+790 rpm).
+  // Centres of the dead-zone edges [rpm]: lower < 0 < upper. Defaults: the centres of the
+  // ElectroHydraulicPlant's edges, midway between its breakaway and stopping speeds.
   double dead_zone_lower_rpm = -640.0;
   double dead_zone_upper_rpm = 850.0;
   // Backlash (play) width [rpm], >= 0: the hysteresis of the edges.
@@ -60,6 +60,7 @@ struct SimplePlantParams {
 
 class SimplePlant final : public Plant {
  public:
+  using Params = SimplePlantParams;
   enum StateIndex { kOmega = 0, kBacklash, kVelocity, kPosition, kNumStates };
 
   // Throws InputError if !params.IsValid().

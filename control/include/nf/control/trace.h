@@ -10,8 +10,7 @@
 // Memory: a destroyed trace hands its column buffers to a pool of the thread that destroys it (at most
 // kPoolBytes per thread), and a trace that grows from empty takes them back from its thread's pool. A
 // process that simulates many runs (sweeps, compare, benchmarks) so reuses memory that is already mapped
-// instead of faulting in, zeroing and returning a fresh megabyte per 10 s run, which on a virtual machine
-// cost more than the simple plant's whole simulation.
+// instead of faulting in, zeroing and returning fresh pages for every run.
 #ifndef NF_CONTROL_TRACE_H_
 #define NF_CONTROL_TRACE_H_
 

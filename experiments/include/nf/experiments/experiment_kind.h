@@ -2,8 +2,13 @@
 // the runner (run.cc) reads the common keys, makes the run folder and hands the rest of the config to the
 // kind's function, which reads its own keys strictly, writes its data files and fills the metrics.
 //
-// The table of kinds is in experiment_kinds.cc: one explicit, alphabetically sorted {name, factory}
-// list. An unknown kind is an error that lists the valid names.
+// The table of kinds is in experiment_kinds.cc: one explicit, alphabetically sorted {name, description,
+// function} list. An unknown kind is an error that lists the valid names.
+//
+// Adding a kind: write its function in experiments/src/kinds/<area>_kinds.cc (it reads its own keys
+// from the config, strictly, and fills the metrics; conventions in kinds.h), declare it in kinds.h and
+// add one row to the table. Tests and embedding programs pass extra kinds instead
+// (RunOptions::extra_kinds).
 #ifndef NF_EXPERIMENTS_EXPERIMENT_KIND_H_
 #define NF_EXPERIMENTS_EXPERIMENT_KIND_H_
 
@@ -52,8 +57,10 @@ struct ExperimentKind {
 
 // Sorted by name.
 const std::vector<ExperimentKind>& ExperimentKinds();
-// Throws InputError listing the valid names.
-const ExperimentKind& FindExperimentKind(const std::string& name, const std::string& where);
+// The kind called `name`, searched in `extra_kinds` first, then in the table. Throws InputError (at
+// `where`) listing the valid names.
+const ExperimentKind& FindExperimentKind(const std::string& name, const std::string& where,
+                                         const std::vector<ExperimentKind>* extra_kinds = nullptr);
 
 }  // namespace nf
 

@@ -1,9 +1,8 @@
-// The experiment kinds' entry points, one per `kind:` of a config (table in experiment_kinds.cc).
+// The experiment kinds' entry points, one per `kind:` of a config (table in experiment_kinds.cc; how to
+// add a kind: experiment_kind.h).
 // Each reads its own keys from `config` strictly (the runner calls Finish() afterwards), writes its data
 // files through context->Output(name) and fills context->metrics. A kind that needs another run's output
 // runs that config in-process with RunNestedExperiment (nf/experiments/run.h).
-//
-// Each kind owner may add declarations here for the kinds of its file.
 //
 // Conventions the runner, the figures (scripts/figures.py) and `reproduce` rely on:
 //  - Metrics: stable snake_case names with the unit in the name (`dead_zone_upper_rpm`), nested
@@ -31,16 +30,16 @@
 
 namespace nf {
 
-// experiments/src/kinds/control_kinds.cc (control engineer).
+// experiments/src/kinds/control_kinds.cc.
 void RunPumpSweep(YamlReader* config, RunContext* context);             // kind: pump_sweep
 void RunOpenLoop(YamlReader* config, RunContext* context);              // kind: open_loop
 void RunClosedLoopExperiment(YamlReader* config, RunContext* context);  // kind: closed_loop
 void RunAcquisition(YamlReader* config, RunContext* context);           // kind: acquisition
 
-// experiments/src/kinds/identification_kinds.cc (identification engineer).
+// experiments/src/kinds/identification_kinds.cc.
 void RunIdentification(YamlReader* config, RunContext* context);  // kind: identification
 
-// experiments/src/kinds/learning_control_kinds.cc (learning-control engineer).
+// experiments/src/kinds/learning_control_kinds.cc.
 void RunLearningControl(YamlReader* config, RunContext* context);  // kind: learning_control
 
 }  // namespace nf

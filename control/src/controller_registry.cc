@@ -1,0 +1,87 @@
+#include "nf/control/controller_registry.h"
+
+#include <algorithm>
+
+#include "config_util.h"
+#include "nf/control/closed_loop.h"
+#include "nf/control/open_loop_controller.h"
+#include "nf/control/proportional_controller.h"
+#include "nf/control/reference.h"
+
+namespace nf {
+namespace {
+using control_internal::FailFromIsValid;
+
+#define NF_READ_FIELD(reader, config, field) (reader)->Read(#field, &(config).field)
+
+ControllerConfig ReadProportional(YamlReader* reader) {
+  ProportionalControllerConfig c;
+  NF_READ_FIELD(reader, c, gain);
+  NF_READ_FIELD(reader, c, saturation_rpm);
+  std::string error;
+  if (!c.IsValid(&error)) FailFromIsValid(reader, error);
+  return ControllerConfig("proportional",
+                          [c](std::uint64_t) { return std::make_unique<ProportionalController>(c); });
+}
+
+ControllerConfig ReadOpenLoop(YamlReader* reader) {
+  double saturation_rpm = 3000.0;
+  reader->Read("saturation_rpm", &saturation_rpm);
+  if (!(saturation_rpm > 0.0)) reader->Fail("saturation_rpm", "expected > 0");
+  if (!reader->Has("profile"))
+    reader->Fail("profile", "expected a motor-speed profile (a reference map in rpm)");
+  YamlReader profile_reader = reader->Child("profile");
+  const ReferenceConfig profile = ReadReferenceConfig(&profile_reader);
+  return ControllerConfig("open_loop", [profile, saturation_rpm](std::uint64_t seed) {
+    return std::make_unique<OpenLoopController>(Reference(profile, ReferenceSeed(seed)), saturation_rpm);
+  });
+}
+
+// The controller of a config without `type`.
+constexpr const char* kDefaultController = "proportional";
+
+// Keep this list sorted alphabetically.
+const std::vector<ControllerEntry>& Table() {
+  static const std::vector<ControllerEntry> table = {
+      {"open_loop", "a motor-speed profile in rpm, ignoring the sensors (Fig. 9)", ReadOpenLoop},
+      {"proportional",
+       "speed reference proportional to the position error, saturated (Fig. 5)",
+       ReadProportional},
+  };
+  return table;
+}
+
+std::vector<std::string> Names() {
+  std::vector<std::string> names;
+  for (const ControllerEntry& e : Table()) names.push_back(e.name);
+  return names;
+}
+}  // namespace
+
+ControllerConfig::ControllerConfig()
+    : ControllerConfig(kDefaultController, [](std::uint64_t) {
+        return std::make_unique<ProportionalController>(ProportionalControllerConfig{});
+      }) {}
+
+const std::vector<ControllerEntry>& AvailableControllers() { return Table(); }
+
+std::string ControllerNamesList() {
+  std::string list;
+  for (const std::string& name : Names()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
+
+ControllerConfig ReadControllerConfig(YamlReader* reader) {
+  std::string type = kDefaultController;
+  reader->ReadChoice("type", Names(), &type);
+  const auto& table = Table();
+  const auto it =
+      std::find_if(table.begin(), table.end(), [&](const ControllerEntry& e) { return e.name == type; });
+  return it->read(reader);
+}
+
+std::unique_ptr<Controller> MakeController(const ControllerConfig& config, std::uint64_t seed) {
+  return config.Make(seed);
+}
+
+}  // namespace nf
