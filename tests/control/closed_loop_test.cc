@@ -148,8 +148,8 @@ TEST(ClosedLoopTest, RunningIntoAReusedTraceGivesTheSameTrace) {
   EXPECT_EQ(reused.omega_sensor.size(), fresh.omega_sensor.size());
 }
 
-// A controller the harness cannot see through: it forwards to a ProportionalController, so the loop takes
-// the generic path with virtual calls instead of the inlined SimplePlant + ProportionalController one.
+// A controller the harness cannot see through: it forwards to a ProportionalController, so the sample loop
+// calls it through the Controller interface instead of inlining the ProportionalController.
 class OpaqueProportional : public Controller {
  public:
   std::string name() const override { return "opaque"; }

@@ -1,4 +1,4 @@
-# What sets the time the Fig. 21 loop takes to remove the offset (issue 5): eq. (37) moves the conclusions by
+# What sets the time the Fig. 21 loop takes to remove the offset: eq. (37) moves the conclusions by
 # alpha * omega_p * d_l / sum d once per control period T, so at a fixed alpha the learning speed per second
 # is alpha / T. The chapter gives alpha = 0.02 and "about 16 s" but not its T. This runs the Fig. 21
 # scenario at four control periods, 5 seeds each, and summarises the removal times, the overshoot and the

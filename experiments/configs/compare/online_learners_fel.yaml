@@ -1,10 +1,10 @@
-# The two online learners inside the feedback-error-learning loop (section 7, issue 5) on the Fig. 21
+# The two online learners inside the feedback-error-learning loop (section 7) on the Fig. 21
 # scenario: the chapter's gradient rule eq. (37) (`gd`, alpha = 0.02) against recursive least squares on the
 # conclusions (`rls`) with a 1 s forgetting time, an initial covariance equal to gd's alpha (so that its first
 # steps are gd's) and bounded-trace forgetting (so that its gain never exceeds that initial one; without the
 # bound the covariance winds up on the constant-input plateaus, see identification/.../rls_learner.h).
 # Run: nfdrive compare experiments/configs/compare/online_learners_fel.yaml --out DIR
-# rls updates a 539 x 539 covariance every 1 ms step: about 16x real time against gd's several hundred.
+# rls updates a 539 x 539 covariance every 1 ms step, so its runs take far longer than gd's.
 title: "Online learners in the feedback-error loop (Fig. 21 scenario, alpha = 0.02)"
 seeds: {first: 1, count: 5}   # run seeds: sensor noise and the nested Fig. 13 / Fig. 15 runs (their model)
 scenarios:
