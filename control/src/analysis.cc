@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -246,6 +247,58 @@ double BandwidthFromResponse(const std::vector<double>& frequencies, const std::
                     w * (std::log(frequencies[i]) - std::log(frequencies[i - 1])));
   }
   return 0.0;
+}
+
+MidLevelLags MeasureMidLevelLags(const Trace& trace, double level, double t_start) {
+  const int n = trace.size();
+  // Interpolated crossing times of `x` through `level` in direction `s` (+1 up, -1 down).
+  auto crossings = [&](const std::vector<double>& x, double s) {
+    std::vector<double> out;
+    for (int i = 1; i < n; ++i) {
+      const double a = s * (x[i - 1] - level), b = s * (x[i] - level);
+      if (a < 0.0 && b >= 0.0) out.push_back(trace.t[i - 1] + (trace.t[i] - trace.t[i - 1]) * (-a / (b - a)));
+    }
+    return out;
+  };
+  MidLevelLags out;
+  for (const double s : {1.0, -1.0}) {
+    const std::vector<double> ref = crossings(trace.y_ref, s), pos = crossings(trace.y, s);
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t k = 0; k < ref.size(); ++k) {
+      if (ref[k] < t_start) continue;
+      const auto it = std::lower_bound(pos.begin(), pos.end(), ref[k]);
+      if (it == pos.end() || (k + 1 < ref.size() && *it >= ref[k + 1])) continue;
+      sum += *it - ref[k];
+      ++count;
+    }
+    const double mean = count > 0 ? sum / count : std::numeric_limits<double>::quiet_NaN();
+    (s > 0 ? out.rising_s : out.falling_s) = mean;
+    (s > 0 ? out.rising_crossings : out.falling_crossings) = count;
+  }
+  return out;
+}
+
+DeadZonePressure MeasureDeadZonePressure(const Trace& trace, double lower_rpm, double upper_rpm,
+                                         double turning_rpm, double still_speed, double t_start) {
+  DeadZonePressure out;
+  double inside = 0.0, moving = 0.0;
+  for (int i = 0; i < trace.size(); ++i) {
+    if (trace.t[i] < t_start) continue;
+    const double w = trace.omega[i];
+    if (std::abs(w) >= turning_rpm && w >= lower_rpm && w <= upper_rpm) {
+      inside += std::abs(trace.p_load[i]);
+      ++out.inside_samples;
+    }
+    if (std::abs(trace.v[i]) > still_speed) {
+      moving += std::abs(trace.p_load[i]);
+      ++out.moving_samples;
+    }
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.inside_mean_abs_bar = out.inside_samples > 0 ? inside / out.inside_samples : nan;
+  out.moving_mean_abs_bar = out.moving_samples > 0 ? moving / out.moving_samples : nan;
+  return out;
 }
 
 }  // namespace nf

@@ -149,4 +149,64 @@ std::optional<double> SquareWaveAnalysis::OffsetRemovedTime(std::span<const doub
   return p.t_start;
 }
 
+double MedianRiseTime(const SquareWaveAnalysis& a, std::span<const double> t, std::span<const double> y,
+                      double fraction) {
+  NF_THROW_UNLESS(fraction > 0.0 && fraction < 1.0,
+                  "MedianRiseTime(): fraction = " << fraction << ": expected in (0, 1)");
+  std::vector<double> times;
+  for (std::size_t k = 1; k < a.plateaus.size(); ++k) {
+    const SquareWavePlateau& p = a.plateaus[k];
+    if (!p.complete || !p.after_step) continue;
+    const double from = a.plateaus[k - 1].level_m, step = p.level_m - from;
+    const double s = step > 0.0 ? 1.0 : -1.0;
+    double rise = std::numeric_limits<double>::infinity();
+    for (int i = p.first; i <= p.last; ++i) {
+      if (s * (y[i] - from) >= fraction * std::abs(step)) {
+        rise = t[i] - t[p.first];
+        break;
+      }
+    }
+    times.push_back(rise);
+  }
+  if (times.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(times.begin(), times.end());
+  const std::size_t m = times.size() / 2;
+  const double median = times.size() % 2 == 1 ? times[m] : 0.5 * (times[m - 1] + times[m]);
+  return std::isfinite(median) ? median : std::numeric_limits<double>::quiet_NaN();
+}
+
+double ShortOfLevelFraction(const SquareWaveAnalysis& a) {
+  int steps = 0, short_of_level = 0;
+  for (std::size_t k = 1; k < a.plateaus.size(); ++k) {
+    const SquareWavePlateau& p = a.plateaus[k];
+    if (!p.complete || !p.after_step) continue;
+    const double s = p.level_m > a.plateaus[k - 1].level_m ? 1.0 : -1.0;
+    ++steps;
+    if (s * p.end_error_m > 0.0) ++short_of_level;
+  }
+  return steps > 0 ? static_cast<double>(short_of_level) / steps : std::numeric_limits<double>::quiet_NaN();
+}
+
+double LargestEndErrorDrop(const SquareWaveAnalysis& a, bool upper, double initial_offset_m) {
+  std::vector<double> e = {initial_offset_m};
+  for (const auto& p : a.plateaus) {
+    if (p.complete && p.after_step && p.upper == upper) e.push_back(std::abs(p.end_error_m));
+  }
+  if (e.size() < 2 || !(initial_offset_m > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  double largest = 0.0;
+  for (std::size_t k = 0; k + 1 < e.size(); ++k) largest = std::max(largest, e[k] - e[k + 1]);
+  return largest / initial_offset_m;
+}
+
+double MeanAbsStepEndError(const SquareWaveAnalysis& a) {
+  double sum = 0.0;
+  int count = 0;
+  for (const auto& p : a.plateaus) {
+    if (!p.complete || !p.after_step) continue;
+    sum += std::abs(p.end_error_m);
+    ++count;
+  }
+  return count > 0 ? sum / count : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace nf

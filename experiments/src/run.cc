@@ -108,25 +108,57 @@ std::string EmitYaml(const YAML::Node& node) {
   return std::string(out.c_str()) + "\n";
 }
 
+// One entry of `claims:` or `setup_checks:`: a range on a metric, with where its words come from.
 struct Claim {
-  std::string claim;
+  std::string claim;        // what is tested, one line
+  std::string quote;        // the chapter's words (verbatim pieces joined by "…"); may be empty for a check
+  std::optional<int> line;  // 1-based chapter line where the quote starts
+  std::string source;       // a check without a quote: where its number comes from (e.g. "rig specification")
   std::string metric;
   std::optional<double> min, max;
 };
 
-std::vector<Claim> ParseClaims(const YAML::Node& claims, const std::string& where) {
+// Claims (`key` = "claims") need quote and line; setup checks (`key` = "setup_checks") need quote and
+// line, or a source instead. Errors name the file, the item's line, the key and what is expected.
+std::vector<Claim> ParseClaims(const YAML::Node& claims, const std::string& file, const std::string& key) {
   std::vector<Claim> out;
   if (!claims || claims.IsNull()) return out;
+  const bool is_check = key == "setup_checks";
   NF_THROW_UNLESS(claims.IsSequence(),
-                  where << ": key 'claims': expected a list of {claim, metric, min, max}");
+                  file << ":" << claims.Mark().line + 1 << ": key '" << key
+                       << "': expected a list of {claim, quote, line, metric, min and/or max}");
   for (std::size_t i = 0; i < claims.size(); ++i) {
-    YamlReader item(claims[i], where, "claims[" + std::to_string(i) + "]");
+    NF_THROW_UNLESS(claims[i].IsMap(),
+                    file << ":" << claims[i].Mark().line + 1 << ": key '" << key << "[" << i
+                         << "]': expected a map {claim, quote, line, metric, min and/or max}");
+    YamlReader item(claims[i], file, key + "[" + std::to_string(i) + "]");
     Claim c;
     item.Require("claim", &c.claim);
+    item.Read("quote", &c.quote);
+    int line = 0;
+    if (item.Has("line")) {
+      item.Read("line", &line);
+      if (line < 1) item.Fail("line", "expected the 1-based chapter line where the quote starts (>= 1)");
+      c.line = line;
+    }
+    item.Read("source", &c.source);
     item.Require("metric", &c.metric);
     double bound = 0.0;
     if (item.Has("min")) c.min = (item.Read("min", &bound), bound);
     if (item.Has("max")) c.max = (item.Read("max", &bound), bound);
+    if (item.Has("quote") && c.quote.empty()) item.Fail("quote", "expected the chapter's words, not empty");
+    if (!is_check && c.quote.empty()) {
+      item.Fail("quote", "a claim needs 'quote' (the chapter's exact words) and 'line' (where they start)");
+    }
+    if (!c.quote.empty() && !c.line) {
+      item.Fail("quote", "a quote needs 'line': the 1-based chapter line where it starts");
+    }
+    if (c.line && c.quote.empty()) item.Fail("line", "a line needs 'quote': the chapter's words there");
+    if (is_check && c.quote.empty() && c.source.empty()) {
+      item.Fail("source",
+                "a setup check needs 'quote' and 'line' (where the chapter states the setting) or 'source' "
+                "(where its number comes from, e.g. \"rig specification\")");
+    }
     if (!c.min && !c.max) item.Fail("metric", "a claim needs 'min', 'max' or both");
     if (c.min && c.max && *c.min > *c.max) item.Fail("max", "expected max >= min");
     item.Finish();
@@ -156,7 +188,11 @@ const nlohmann::json* FindMetric(const nlohmann::json& metrics, const std::strin
 nlohmann::json ClaimsJson(const std::vector<Claim>& claims, const nlohmann::json& metrics) {
   nlohmann::json out = nlohmann::json::array();
   for (const Claim& c : claims) {
-    nlohmann::json row = {{"claim", c.claim}, {"metric", c.metric}};
+    nlohmann::json row = {{"claim", c.claim}};
+    if (!c.quote.empty()) row["quote"] = c.quote;
+    if (c.line) row["line"] = *c.line;
+    if (!c.source.empty()) row["source"] = c.source;
+    row["metric"] = c.metric;
     if (c.min) row["min"] = *c.min;
     if (c.max) row["max"] = *c.max;
     const nlohmann::json* value = FindMetric(metrics, c.metric);
@@ -213,7 +249,8 @@ nlohmann::json Execute(const YAML::Node& resolved, RunContext* context, std::opt
   reader.Read("title", &title);
   std::uint64_t config_seed = 1;
   reader.Read("seed", &config_seed);
-  const std::vector<Claim> claims = ParseClaims(reader.Node("claims"), reader.Where("claims"));
+  const std::vector<Claim> claims = ParseClaims(reader.Node("claims"), reader.file(), "claims");
+  const std::vector<Claim> checks = ParseClaims(reader.Node("setup_checks"), reader.file(), "setup_checks");
   const ExperimentKind& kind = LookUpKind(kind_name, reader.Where("kind"), context->extra_kinds);
   context->seed = seed.value_or(config_seed);
   fs::create_directories(context->out_dir);
@@ -221,8 +258,8 @@ nlohmann::json Execute(const YAML::Node& resolved, RunContext* context, std::opt
   reader.Finish();
   NF_DEMAND_MSG(context->metrics.is_object(),
                 "kind " << kind_name << " left metrics that are not a JSON object");
-  NF_DEMAND_MSG(!context->metrics.contains("claims"),
-                "kind " << kind_name << " wrote a metric named 'claims'");
+  NF_DEMAND_MSG(!context->metrics.contains("claims") && !context->metrics.contains("setup_checks"),
+                "kind " << kind_name << " wrote a metric named 'claims' or 'setup_checks'");
   const std::string wall = FindWallTimeMetric(context->metrics, "");
   if (!wall.empty()) {  // a bug of the kind, not of the config: fails the run (std::logic_error, exit 1)
     throw std::logic_error("kind " + kind_name + " wrote the wall time '" + wall +
@@ -231,6 +268,7 @@ nlohmann::json Execute(const YAML::Node& resolved, RunContext* context, std::opt
   }
   nlohmann::json metrics = context->metrics;
   metrics["claims"] = ClaimsJson(claims, context->metrics);
+  metrics["setup_checks"] = ClaimsJson(checks, context->metrics);
   context->metrics = metrics;
   WriteFileAtomically((context->out_dir / "metrics.json").string(), Dump(metrics));
   WriteFileAtomically((context->out_dir / "resolved_config.yaml").string(), EmitYaml(resolved));
@@ -395,8 +433,10 @@ fs::path ResolveConfigPath(const RunContext& context, const std::string& path) {
 }
 
 nlohmann::json EvaluateClaims(const YAML::Node& claims, const nlohmann::json& metrics,
-                              const std::string& where) {
-  return ClaimsJson(ParseClaims(claims, where), metrics);
+                              const std::string& where, const std::string& key) {
+  NF_THROW_UNLESS(key == "claims" || key == "setup_checks",
+                  "EvaluateClaims(): key '" << key << "': expected claims or setup_checks");
+  return ClaimsJson(ParseClaims(claims, where, key), metrics);
 }
 
 std::string DisplayPath(const fs::path& path) {
@@ -476,20 +516,32 @@ RunResult RunExperiment(const std::string& config_path, const RunOptions& option
 void RunExperimentFile(const std::string& config_path, const RunOptions& options) {
   const RunResult result = RunExperiment(config_path, options);
   if (options.quiet) return;
-  int holds = 0, total = 0;
-  std::ostringstream failing;
-  for (const auto& claim : result.metrics["claims"]) {
-    ++total;
-    if (claim["holds"].get<bool>()) {
-      ++holds;
-    } else {
-      failing << "  does not reproduce: " << claim["claim"].get<std::string>() << " ("
-              << claim["metric"].get<std::string>() << " = " << claim["measured"].dump() << ")\n";
+  // "N of M hold" and the rows that do not, for `claims` or `setup_checks`.
+  auto summarise = [&](const char* key, int* holds, std::ostringstream* failing) {
+    int total = 0;
+    if (!result.metrics.contains(key)) return total;
+    for (const auto& claim : result.metrics[key]) {
+      ++total;
+      if (claim["holds"].get<bool>()) {
+        ++*holds;
+      } else {
+        *failing << "  does not " << (std::string(key) == "claims" ? "reproduce" : "hold") << ": "
+                 << claim["claim"].get<std::string>() << " (" << claim["metric"].get<std::string>() << " = "
+                 << claim["measured"].dump() << ")\n";
+      }
     }
-  }
+    return total;
+  };
+  int holds = 0, check_holds = 0;
+  std::ostringstream failing, failing_checks;
+  const int total = summarise("claims", &holds, &failing);
+  const int checks = summarise("setup_checks", &check_holds, &failing_checks);
   std::cout << "nfdrive run: " << config_path << " -> " << result.out_dir.string() << " in " << std::fixed
             << std::setprecision(2) << result.seconds << " s\n";
   if (total > 0) std::cout << "  claims: " << holds << " of " << total << " hold\n" << failing.str();
+  if (checks > 0) {
+    std::cout << "  setup checks: " << check_holds << " of " << checks << " hold\n" << failing_checks.str();
+  }
   std::cout << "  figures: "
             << (result.figures_rendered ? "rendered" : "not rendered: " + result.figure_message) << "\n";
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include "nf/core/check.h"
@@ -43,6 +44,29 @@ double HalfMeanSquaredError(const FuzzySystem& model, const Dataset& data) {
   Eigen::VectorXd y(data.num_samples());
   model.EvaluateBatch(data.inputs, y);
   return 0.5 * (y - data.outputs).squaredNorm() / data.num_samples();
+}
+
+SplitErrors SplitRmsErrors(const Eigen::VectorXd& measured, const Eigen::VectorXd& predicted,
+                           const std::vector<bool>& inside) {
+  NF_DEMAND(measured.size() == predicted.size() &&
+            static_cast<std::size_t>(measured.size()) == inside.size());
+  SplitErrors out;
+  double sum_in = 0.0, sum_out = 0.0;
+  for (Eigen::Index k = 0; k < measured.size(); ++k) {
+    const double e = measured[k] - predicted[k];
+    if (inside[k]) {
+      sum_in += e * e;
+      ++out.inside_samples;
+    } else {
+      sum_out += e * e;
+      ++out.outside_samples;
+    }
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.inside_rms = out.inside_samples > 0 ? std::sqrt(sum_in / out.inside_samples) : nan;
+  out.outside_rms = out.outside_samples > 0 ? std::sqrt(sum_out / out.outside_samples) : nan;
+  out.inside_over_outside = out.outside_rms > 0.0 ? out.inside_rms / out.outside_rms : nan;
+  return out;
 }
 
 nlohmann::json CoverageDiagnostics::ToJson() const {

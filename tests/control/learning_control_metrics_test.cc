@@ -153,5 +153,62 @@ TEST(LearningControlMetricsTest, RejectsBadColumns) {
   EXPECT_THROW(AnalyzeSquareWave(one, one, one, one, one, {}, {}), InputError);
 }
 
+// A hand-made analysis: plateaus with the given levels and end errors, 10 samples each.
+SquareWaveAnalysis Plateaus(const std::vector<double>& levels, const std::vector<double>& end_errors) {
+  SquareWaveAnalysis a;
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    SquareWavePlateau p;
+    p.level_m = levels[k];
+    p.upper = levels[k] > 0.1;
+    p.complete = true;
+    p.after_step = k > 0;
+    p.end_error_m = end_errors[k];
+    p.first = static_cast<int>(10 * k);
+    p.last = p.first + 9;
+    a.plateaus.push_back(p);
+  }
+  return a;
+}
+
+TEST(LearningControlMetricsTest, RiseTimeIsTheTimeToCoverTheShareOfTheStep) {
+  // Level 0 for samples 0-9, then a step to 1 (samples 10-19) with y = (i + 1) / 10 on it, and back to 0
+  // (samples 20-29) with y = 1 - (i + 1) / 5; dt = 0.1 s.
+  SquareWaveAnalysis a = Plateaus({0.0, 1.0, 0.0}, {0.0, 0.0, 0.0});
+  std::vector<double> t(30), y(30, 0.0);
+  for (int i = 0; i < 30; ++i) t[i] = 0.1 * i;
+  for (int i = 0; i < 10; ++i) y[10 + i] = (i + 1) / 10.0;
+  for (int i = 0; i < 10; ++i) y[20 + i] = std::max(0.0, 1.0 - (i + 1) / 5.0);
+  // Up: 0.8 >= 0.75 first at i = 7 -> 0.7 s; down: 1 - y = 0.8 >= 0.75 first at i = 3 -> 0.3 s.
+  EXPECT_NEAR(MedianRiseTime(a, t, y, 0.75), 0.5 * (0.7 + 0.3), 1e-12);
+  // With one of the two steps never getting there, the median is infinite: NaN.
+  for (int i = 0; i < 10; ++i) y[20 + i] = 0.9;
+  EXPECT_TRUE(std::isnan(MedianRiseTime(a, t, y, 0.75)));
+  EXPECT_THROW(MedianRiseTime(a, t, y, 1.0), InputError);
+}
+
+TEST(LearningControlMetricsTest, ShortOfLevelCountsStepsEndingBeforeTheLevel) {
+  // Steps up to 0.15 (short: e > 0), down to 0.05 (short: e < 0), up (past the level: e < 0).
+  const SquareWaveAnalysis a = Plateaus({0.05, 0.15, 0.05, 0.15}, {0.0, 0.01, -0.01, -0.002});
+  EXPECT_NEAR(ShortOfLevelFraction(a), 2.0 / 3.0, 1e-12);
+  EXPECT_TRUE(std::isnan(ShortOfLevelFraction(Plateaus({0.05}, {0.01}))));
+}
+
+TEST(LearningControlMetricsTest, LargestDropIsTheBiggestPlateauToPlateauFallOfOneSide) {
+  // Step plateaus, upper end errors 0.015, 0.005, 0.006 after an initial offset of 0.02: the largest fall
+  // 0.01 = half of it.
+  const SquareWaveAnalysis gradual =
+      Plateaus({0.05, 0.15, 0.05, 0.15, 0.05, 0.15, 0.05}, {-0.01, 0.015, -0.01, 0.005, -0.01, 0.006, 0.0});
+  EXPECT_NEAR(LargestEndErrorDrop(gradual, true, 0.02), 0.5, 1e-12);
+  // Lower: 0.01, 0.01, 0.0 after an initial 0.01 -> one plateau removed all of it.
+  EXPECT_NEAR(LargestEndErrorDrop(gradual, false, 0.01), 1.0, 1e-12);
+  // The first plateau (not entered by a step) does not count; no step plateau of a side, or no initial
+  // offset: NaN.
+  EXPECT_NEAR(LargestEndErrorDrop(Plateaus({0.15, 0.05, 0.15}, {0.0, 0.0, 0.02}), true, 0.02), 0.0, 1e-12);
+  EXPECT_TRUE(std::isnan(LargestEndErrorDrop(Plateaus({0.05, 0.15}, {0.0, 0.02}), false, 0.01)));
+  EXPECT_TRUE(std::isnan(LargestEndErrorDrop(gradual, true, 0.0)));
+  // Mean |end error| of the step plateaus (all but the first).
+  EXPECT_NEAR(MeanAbsStepEndError(gradual), (0.015 + 0.01 + 0.005 + 0.01 + 0.006 + 0.0) / 6.0, 1e-15);
+}
+
 }  // namespace
 }  // namespace nf

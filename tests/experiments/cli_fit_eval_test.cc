@@ -233,14 +233,14 @@ TEST(IdentificationKind, WritesModelPredictionAndStageMetrics) {
   TempDir dir;
   WriteStatic(dir, "train.csv", 400, 1);
   WriteStatic(dir, "test.csv", 200, 2);
-  dir.Write(
-      "ident.yaml",
-      "kind: identification\nfigure: fig15\nseed: 1\n"
-      "data: {train: train.csv, test: test.csv}\n"
-      "inputs: [a, b]\noutput: y\noutput_unit: u\n"
-      "model: {sets: [5, 4], width_fraction: 0.6}\n"
-      "learners:\n  - {name: cluster}\n  - {name: gd, options: {alpha: 0.8, max_epochs: 5}}\n"
-      "claims:\n  - {claim: tuned beats initial, metric: test_nrmse_last_over_first_stage, max: 1.0}\n");
+  dir.Write("ident.yaml",
+            "kind: identification\nfigure: fig15\nseed: 1\n"
+            "data: {train: train.csv, test: test.csv}\n"
+            "inputs: [a, b]\noutput: y\noutput_unit: u\n"
+            "model: {sets: [5, 4], width_fraction: 0.6}\n"
+            "learners:\n  - {name: cluster}\n  - {name: gd, options: {alpha: 0.8, max_epochs: 5}}\n"
+            "claims:\n  - {claim: tuned beats initial, quote: 'the words', line: 1, metric: "
+            "test_nrmse_last_over_first_stage, max: 1.0}\n");
   const Outcome o = Nfdrive(dir, "run ident.yaml --out run --no-figures --quiet");
   ASSERT_EQ(o.status, 0) << o.err;
   nlohmann::json extra;

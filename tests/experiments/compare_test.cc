@@ -26,9 +26,10 @@ namespace fs = std::filesystem;
 
 // Writes a scenario and a compare config (2 variants x 2 scenarios x 3 seeds) into `dir`.
 std::string WriteCompareConfig(const TempDir& dir) {
-  dir.Write("scenario.yaml",
-            "kind: test_trace\nduration: 0.4\nnoise: 0.01\n"
-            "claims:\n  - {claim: small error, metric: rms_error_m, max: 0.011}\n");
+  dir.Write(
+      "scenario.yaml",
+      "kind: test_trace\nduration: 0.4\nnoise: 0.01\n"
+      "claims:\n  - {claim: small error, quote: 'the words', line: 1, metric: rms_error_m, max: 0.011}\n");
   return dir.Write("compare.yaml",
                    "title: Test comparison\n"
                    "seeds: {first: 11, count: 3}\n"

@@ -27,7 +27,7 @@ constexpr const char* kPython = "/usr/bin/python3";
 void MakeFolders(const TempDir& dir, bool all) {
   dir.Write("paper/fig21_test.yaml",
             "kind: test_trace\nfigure: fig21\ntitle: Learning\nduration: 2\nclaims:\n"
-            "  - {claim: small error, metric: rms_error_m, max: 0.05}\n");
+            "  - {claim: small error, quote: 'the words', line: 1, metric: rms_error_m, max: 0.05}\n");
   dir.Write("paper/fig14_test.yaml", "kind: test_prediction\nfigure: fig14\ntitle: Cluster model\n");
   if (all) {
     dir.Write("paper/fig10_test.yaml", "kind: test_trace\nfigure: fig10\nduration: 1\n");

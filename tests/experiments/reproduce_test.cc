@@ -28,16 +28,18 @@ ReproduceOptions Options(const TempDir& dir) {
 
 void WritePaper(const TempDir& dir) {
   dir.Write("paper/_shared.yaml", "kind: test_trace\nduration: 0.3\n");
-  dir.Write("paper/fig01_good.yaml",
-            "base: _shared.yaml\nfigure: fig01\ntitle: Good\nnoise: 0\nclaims:\n"
-            "  - {claim: 'The error is zero.', metric: rms_error_m, max: 1e-12}\n");
-  dir.Write("paper/fig02_bad.yaml",
-            "base: _shared.yaml\nfigure: fig02\ntitle: Bad\nnoise: 0.05\nclaims:\n"
-            "  - {claim: 'The error is below one millimetre.', metric: rms_error_m, "
-            "max: 0.001}\n"
-            "  - {claim: 'Enough samples.', metric: samples, min: 10}\n"
-            "  - {claim: 'It happens.', metric: never_s, max: 3}\n"
-            "  - {claim: 'Typo.', metric: no_such_metric, max: 3}\n");
+  dir.Write(
+      "paper/fig01_good.yaml",
+      "base: _shared.yaml\nfigure: fig01\ntitle: Good\nnoise: 0\nclaims:\n"
+      "  - {claim: 'The error is zero.', quote: 'the words', line: 1, metric: rms_error_m, max: 1e-12}\n");
+  dir.Write(
+      "paper/fig02_bad.yaml",
+      "base: _shared.yaml\nfigure: fig02\ntitle: Bad\nnoise: 0.05\nclaims:\n"
+      "  - {claim: 'The error is below one millimetre.', quote: 'the words', line: 1, metric: rms_error_m, "
+      "max: 0.001}\n"
+      "  - {claim: 'Enough samples.', quote: 'the words', line: 1, metric: samples, min: 10}\n"
+      "  - {claim: 'It happens.', quote: 'the words', line: 1, metric: never_s, max: 3}\n"
+      "  - {claim: 'Typo.', quote: 'the words', line: 1, metric: no_such_metric, max: 3}\n");
 }
 
 TEST(Reproduce, ListsExperimentConfigsSortedWithoutBases) {

@@ -216,13 +216,13 @@ TEST(Run, NeverReplacesAFolderThatIsNotARunFolder) {
 
 TEST(Claims, AreEvaluatedAgainstTheMetrics) {
   TempDir dir;
-  const std::string config =
-      dir.Write("cfg.yaml",
-                "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
-                "  - {claim: 'no error at all', metric: rms_error_m, max: 1e-12}\n"
-                "  - {claim: 'many samples', metric: samples, min: 1000}\n"
-                "  - {claim: 'nested value', metric: nested.scale, min: 0.5, max: 1.5}\n"
-                "  - {claim: 'missing', metric: no.such.metric, min: 0}\n");
+  const std::string config = dir.Write(
+      "cfg.yaml",
+      "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
+      "  - {claim: 'no error at all', quote: 'the words', line: 1, metric: rms_error_m, max: 1e-12}\n"
+      "  - {claim: 'many samples', quote: 'the words', line: 1, metric: samples, min: 1000}\n"
+      "  - {claim: 'nested value', quote: 'the words', line: 1, metric: nested.scale, min: 0.5, max: 1.5}\n"
+      "  - {claim: 'missing', quote: 'the words', line: 1, metric: no.such.metric, min: 0}\n");
   const RunResult result = RunExperiment(config, Options(dir / "out"));
   const auto metrics = nlohmann::json::parse(Slurp(dir / "out" / "metrics.json"));
   ASSERT_EQ(metrics["claims"].size(), 4u);
@@ -238,14 +238,73 @@ TEST(Claims, AreEvaluatedAgainstTheMetrics) {
 
 TEST(Claims, MalformedClaimsAreErrors) {
   TempDir dir;
-  for (const std::string claims : {"claims: {claim: x}\n",
-                                   "claims:\n  - {claim: x, metric: samples}\n",
-                                   "claims:\n  - {claim: x, metric: samples, min: 3, max: 1}\n",
-                                   "claims:\n  - {claim: x, metric: samples, min: 3, typo: 1}\n"}) {
+  for (const std::string claims :
+       {"claims: {claim: x}\n",
+        "claims:\n  - {claim: x, quote: 'the words', line: 1, metric: samples}\n",
+        "claims:\n  - {claim: x, quote: 'the words', line: 1, metric: samples, min: 3, max: 1}\n",
+        "claims:\n  - {claim: x, quote: 'the words', line: 1, metric: samples, min: 3, typo: 1}\n"}) {
     SCOPED_TRACE(claims);
     const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\n" + claims);
     EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "out")); }), HasSubstr("claims"));
   }
+}
+
+TEST(Claims, EveryClaimNeedsQuoteAndLine) {
+  TempDir dir;
+  struct Case {
+    std::string claims, key, expected;
+    int line = 4;  // of the item (or of the key whose value is not a list)
+  };
+  const std::vector<Case> cases = {
+      {"claims:\n  - {claim: x, line: 3, metric: samples, min: 1}\n", "claims[0].quote", "'quote'"},
+      {"claims:\n  - {claim: x, quote: 'the words', metric: samples, min: 1}\n", "claims[0].quote", "'line'"},
+      {"claims:\n  - {claim: x, quote: 'the words', line: 0, metric: samples, min: 1}\n",
+       "claims[0].line",
+       ">= 1"},
+      {"claims:\n  - {claim: x, quote: '', line: 2, metric: samples, min: 1}\n",
+       "claims[0].quote",
+       "not empty"},
+      {"claims:\n  - {claim: x, quote: 'w', line: two, metric: samples, min: 1}\n", "claims[0].line", ""},
+      {"setup_checks:\n  - {claim: x, metric: samples, min: 1}\n", "setup_checks[0].source", "'source'"},
+      {"setup_checks:\n  - {claim: x, line: 4, source: spec, metric: samples, min: 1}\n",
+       "setup_checks[0].line",
+       "'quote'"},
+      {"setup_checks: 3\n", "setup_checks", "expected a list", 3},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.claims);
+    const std::string config = dir.Write("cfg.yaml", "kind: test_trace\nduration: 0.5\n" + c.claims);
+    const std::string error = ErrorOf([&] { RunExperiment(config, Options(dir / "out")); });
+    EXPECT_THAT(error, HasSubstr(config + ":" + std::to_string(c.line) + ":"));  // file and line
+    EXPECT_THAT(error, HasSubstr("'" + c.key + "'"));
+    EXPECT_THAT(error, HasSubstr(c.expected));
+    EXPECT_FALSE(fs::exists(dir / "out"));  // no partial output
+  }
+}
+
+TEST(Claims, QuoteAndLineAndSetupChecksReachMetricsJson) {
+  TempDir dir;
+  const std::string config = dir.Write(
+      "cfg.yaml",
+      "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
+      "  - {claim: 'no error', quote: 'no error at all', line: 12, metric: rms_error_m, max: 1e-12}\n"
+      "setup_checks:\n"
+      "  - {claim: 'enough samples', source: 'rig specification', metric: samples, min: 1000}\n"
+      "  - {claim: 'nested', quote: 'a scale of one', line: 7, metric: nested.scale, min: 0.5}\n");
+  const RunResult result = RunExperiment(config, Options(dir / "out"));
+  const auto metrics = nlohmann::json::parse(Slurp(dir / "out" / "metrics.json"));
+  ASSERT_EQ(metrics["claims"].size(), 1u);
+  EXPECT_EQ(metrics["claims"][0]["quote"], "no error at all");
+  EXPECT_EQ(metrics["claims"][0]["line"], 12);
+  EXPECT_TRUE(metrics["claims"][0]["holds"].get<bool>());
+  ASSERT_EQ(metrics["setup_checks"].size(), 2u);
+  EXPECT_EQ(metrics["setup_checks"][0]["source"], "rig specification");
+  EXPECT_FALSE(metrics["setup_checks"][0].contains("quote"));
+  EXPECT_FALSE(metrics["setup_checks"][0]["holds"].get<bool>());  // about 51 samples < 1000
+  EXPECT_EQ(metrics["setup_checks"][0]["measured"], metrics["samples"]);
+  EXPECT_EQ(metrics["setup_checks"][1]["line"], 7);
+  EXPECT_TRUE(metrics["setup_checks"][1]["holds"].get<bool>());
+  EXPECT_EQ(result.metrics["setup_checks"], metrics["setup_checks"]);
 }
 
 TEST(Nested, RunsAnotherConfigRelativeToTheCallingOne) {

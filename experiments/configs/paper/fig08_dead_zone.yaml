@@ -26,16 +26,72 @@ analysis:
 hold:
   speeds_rpm: [-750, -700, 900, 950]  # constant speeds held from rest (the prototype's observations)
   duration: 2.0             # [s] per hold
+# Claims: `quote` is the chapter's words (chapter line `line`), `claim` what is tested. Ranges come from
+# the words, not from our numbers: the edges are read from an experimental curve to the nearest 100 rpm,
+# so each is allowed 60 rpm (a bit more than half of that step) and their sum (the asymmetry, 200 rpm in
+# the chapter) the two tolerances added, 80 .. 320 rpm; "slightly more" fluid in one direction: a slope
+# ratio above 1.02 (a difference one sees on the figure) and below 1.3 (not more than "slightly"); the
+# "hysteresis effect out of the dead-zone": a speed gap between the branches of at least 1% of the 0.2 m/s
+# full scale; the holds from rest: no motion at the stated edges, motion 50 rpm beyond them.
 claims:
-  - {claim: "asymmetric dead-zone localized between the pump speed values of -700 r.p.m.", metric: dead_zone_lower_rpm, min: -760, max: -640}
-  - {claim: "... and +900 r.p.m.", metric: dead_zone_upper_rpm, min: 840, max: 960}
-  - {claim: "the dead zone is asymmetric: larger for positive speeds (900 - 700 = 200 rpm in the chapter) [rpm]", metric: dead_zone_asymmetry_rpm, min: 100, max: 300}
-  - {claim: "it displays a hysteresis effect (upper edge)", metric: hysteresis_upper_rpm, min: 20}
-  - {claim: "it displays a hysteresis effect (lower edge)", metric: hysteresis_lower_rpm, min: 20}
-  - {claim: "the pump debits slightly more hydraulic fluid when rotating in one direction than rotating to the other", metric: slope_ratio_negative_to_positive, min: 1.02, max: 1.3}
-  - {claim: "about +0.2 m/s at +3000 rpm (prototype)", metric: v_at_max_omega_m_per_s, min: 0.18, max: 0.22}
-  - {claim: "about -0.23 m/s at -3000 rpm (prototype)", metric: v_at_min_omega_m_per_s, min: -0.25, max: -0.21}
-  - {claim: "no motion at -700 rpm (prototype)", metric: hold_minus_700_rpm_moves, max: 0}
-  - {claim: "no motion at +900 rpm (prototype)", metric: hold_plus_900_rpm_moves, max: 0}
-  - {claim: "motion at -750 rpm (prototype)", metric: hold_minus_750_rpm_moves, min: 1}
-  - {claim: "motion at +950 rpm (prototype)", metric: hold_plus_950_rpm_moves, min: 1}
+  - claim: "the dead zone's lower edge is at -700 rpm [rpm]"
+    quote: "The curve shows an asymmetric dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."
+    line: 320
+    metric: dead_zone_lower_rpm
+    min: -760
+    max: -640
+  - claim: "the dead zone's upper edge is at +900 rpm [rpm]"
+    quote: "The curve shows an asymmetric dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."
+    line: 320
+    metric: dead_zone_upper_rpm
+    min: 840
+    max: 960
+  - claim: "the dead zone is asymmetric, larger for positive speeds (upper + lower edge, 200 rpm in the chapter) [rpm]"
+    quote: "As the pump dead-zone is large for positive speeds"
+    line: 354
+    metric: dead_zone_asymmetry_rpm
+    min: 80
+    max: 320
+  - claim: "the characteristic shows hysteresis out of the dead zone (largest speed gap between the rising and falling branches at the same pump speed) [m/s]"
+    quote: "and it displays a hysteresis effect out of the dead-zone"
+    line: 320
+    metric: branch_speed_gap_max_m_per_s
+    min: 0.002
+  - claim: "out of the dead zone the pump sends slightly more fluid in one direction (steeper over shallower slope, either direction)"
+    quote: "Out of the dead-zone, the inclination of the two lines shows that the pump debits slightly more hydraulic fluid when rotating in one direction than rotating to the other."
+    line: 320
+    metric: slope_ratio_larger_to_smaller
+    min: 1.02
+    max: 1.3
+  - claim: "held from rest at -700 rpm (the lower edge) the piston does not move"
+    quote: "an asymmetric dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."
+    line: 320
+    metric: hold_minus_700_rpm_moves
+    max: 0
+  - claim: "held from rest at +900 rpm (the upper edge) the piston does not move"
+    quote: "an asymmetric dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."
+    line: 320
+    metric: hold_plus_900_rpm_moves
+    max: 0
+  - claim: "held from rest at -750 rpm (50 rpm beyond the lower edge) the piston moves"
+    quote: "an asymmetric dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."
+    line: 320
+    metric: hold_minus_750_rpm_moves
+    min: 1
+  - claim: "held from rest at +950 rpm (50 rpm beyond the upper edge) the piston moves"
+    quote: "an asymmetric dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."
+    line: 320
+    metric: hold_plus_950_rpm_moves
+    min: 1
+# Checks of the rig specification the plant was built to (the chapter states no speeds for Fig. 8).
+setup_checks:
+  - claim: "about +0.2 m/s at +3000 rpm [m/s]"
+    source: "rig specification of the prototype (nf/control/electro_hydraulic_params.h)"
+    metric: v_at_max_omega_m_per_s
+    min: 0.18
+    max: 0.22
+  - claim: "about -0.23 m/s at -3000 rpm [m/s]"
+    source: "rig specification of the prototype (nf/control/electro_hydraulic_params.h)"
+    metric: v_at_min_omega_m_per_s
+    min: -0.25
+    max: -0.21

@@ -23,8 +23,28 @@ analysis:
   min_still_duration: 0.01  # [s]
   dead_zone_margin_rpm: 60.0  # [rpm]
 trace_window: [4.0, 9.0]    # [s] trace.csv holds this zoom only (metrics use the whole analysed run)
+# Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: "a set of operating
+# regions": at least two per analysed reference period (one at each reversal, 2 periods); the still
+# regions are the dead zone's: at least 95% of them inside it, and the pump speed while still inside the
+# chapter's -700 / +900 rpm edges with the 60 rpm those edges are allowed in Fig. 8.
 claims:
-  - {claim: "a set of operating regions where, although the pump rotates, the piston does not move", metric: still_intervals_count, min: 4}
-  - {claim: "we mark the speed interval corresponding to the dead-zone ... the corresponding regions where the piston speed is zero", metric: still_fraction_inside_dead_zone, min: 0.95}
-  - {claim: "the pump speed while the piston stands still stays inside the dead zone: below its upper edge (chapter +900 rpm; 60 rpm allowed for the pressure build-up, as dead_zone_margin_rpm) [rpm]", metric: still_omega_max_rpm, max: 960}
-  - {claim: "... and above its lower edge (chapter -700 rpm; same 60 rpm allowance) [rpm]", metric: still_omega_min_rpm, min: -760}
+  - claim: "regions where the pump turns and the piston stands still (count of such intervals)"
+    quote: "there is a set of operating regions where, although the pump rotates, the piston does not move"
+    line: 356
+    metric: still_intervals_count
+    min: 4
+  - claim: "the still regions lie in the dead zone's speed interval (share of the still intervals)"
+    quote: "For the pump speed signal, we mark the speed interval corresponding to the dead-zone. Below, we mark the corresponding regions where the piston speed is zero."
+    line: 356
+    metric: still_fraction_inside_dead_zone
+    min: 0.95
+  - claim: "the pump speed while the piston stands still stays below the upper edge, +900 rpm [rpm]"
+    quote: "an asymmetric dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."
+    line: 320
+    metric: still_omega_max_rpm
+    max: 960
+  - claim: "... and above the lower edge, -700 rpm [rpm]"
+    quote: "an asymmetric dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."
+    line: 320
+    metric: still_omega_min_rpm
+    min: -760

@@ -26,7 +26,47 @@ learners:                   # the chain (each learner starts from the previous m
       alpha: 0.8            # learning rate alpha (dimensionless, (0, 2) for stability)
       max_epochs: 50        # K, passes over the training data (>= 1)
       mode: sequential      # sequential | shuffled | batch
+analysis:                   # errors by operating region, on the test set
+  few_examples_fraction: 0.1  # the tenth of the test samples with the least training data around them
+                            # (sum_l phi_l(x) x rule l's firing over the training set) lies "in a region
+                            # with few examples", (0, 1)
+# Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: "reduces the error
+# signal": the tuned model's test error at least 10% below the initial model's (Fig. 14), both in RMS and
+# in the largest error (the error signal of Figs. 14b / 15b); "to about 10%": a test NRMSE within a
+# quarter of 10% (7.5 .. 12.5%); "continues to present high inference errors" where the examples were few:
+# the RMS error there at least 10% above elsewhere (as in Fig. 14); "prohibits ... overfitting": the test
+# NRMSE after the K-th epoch at most 5% above its lowest value over the K epochs.
 claims:
-  - {claim: "the neuro-fuzzy tuning reduces the error signal to about 10% (test NRMSE, % of the omega range)", metric: test.nrmse_percent, max: 12}
-  - {claim: "the tuned model (Fig. 15) has a smaller test error than the initial model (Fig. 14): NRMSE ratio below", metric: test_nrmse_last_over_first_stage, max: 0.9}
-  - {claim: "regions with few examples keep high inference errors after tuning (rules with almost no data)", metric: num_sparse_rules, min: 1}
+  - claim: "the tuning reduces the error (test NRMSE, tuned / initial model)"
+    quote: "They show the good tuning made by the neuro-fuzzy algorithm that reduces the error signal to about 10%."
+    line: 402
+    metric: test_nrmse_last_over_first_stage
+    max: 0.9
+  - claim: "... and the largest error of the error signal (largest test error, tuned / initial model)"
+    quote: "They show the good tuning made by the neuro-fuzzy algorithm that reduces the error signal to about 10%."
+    line: 402
+    metric: test_max_error_last_over_first_stage
+    max: 0.9
+  - claim: "the tuned error is about 10% (test NRMSE, % of the pump-speed range)"
+    quote: "reduces the error signal to about 10%"
+    line: 402
+    metric: test.nrmse_percent
+    min: 7.5
+    max: 12.5
+  - claim: "where the examples were few, the tuned model keeps high errors (RMS test error in regions with few examples / elsewhere)"
+    quote: "Another aspect of domain regions where the number of acquired examples is small, the neuro-fuzzy algorithm continues to present high inference errors"
+    line: 412
+    metric: test_few_examples_errors.inside_over_outside
+    min: 1.1
+  - claim: "K = 50 and alpha = 0.8 do not overfit (test NRMSE after the last epoch / its lowest over the epochs)"
+    quote: "the number of iterations and the learning rate were chosen in a manner that prohibits the model from incorporating noise dynamics by overfitting"
+    line: 412
+    metric: last_stage_test_nrmse_last_over_min
+    max: 1.05
+setup_checks:
+  - claim: "the gradient-descent stage runs K = 50 epochs"
+    quote: "a number of 50 iterations ($K = 50$), a learning rate of 0.8 ($\\alpha = 0.8$)"
+    line: 402
+    metric: stages.1.iterations
+    min: 50
+    max: 50

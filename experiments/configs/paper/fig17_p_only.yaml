@@ -32,7 +32,35 @@ analysis:
   end_window_s: 0.05        # [s] the plateau end error is the mean error over the plateau's last 50 ms, >= 0
   step_threshold_m: 1.0e-6  # [m] a change of y_ref larger than this between samples is a step, > 0
   offset_fraction: 0.1      # the offset is gone when every later plateau end error is below 10% of P only, (0, 1)
+# Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: "an offset error
+# signal": an offset one sees on Fig. 17a, at least 2.5% of the 0.2 m course (5 mm) on each side; the
+# position "attained by the piston" is short of the reference: on every step plateau the piston ends
+# short of the level (not past it) and never overshoots it by more than 1% of the step; the "asymmetric
+# error evolution ... conditioned by the asymmetric dead-zone" (larger for positive speeds, line 354):
+# the upper offset at least 10% larger than the lower.
 claims:
-  - {claim: "an offset error signal between the reference position and that attained by the piston (upper plateaus) [m]", metric: median_abs_upper_end_error_m, min: 0.005}
-  - {claim: "... and on the lower plateaus [m]", metric: median_abs_lower_end_error_m, min: 0.005}
-  - {claim: "the asymmetric error evolution is conditioned by the asymmetric dead-zone (upper / lower offset)", metric: p_only_error_asymmetry, min: 1.1}
+  - claim: "an offset between the reference and the position the piston attains (upper plateaus) [m]"
+    quote: "The results show an offset error signal between the reference position and that attained by the piston (Fig. 17a)."
+    line: 432
+    metric: median_abs_upper_end_error_m
+    min: 0.005
+  - claim: "... and on the lower plateaus [m]"
+    quote: "The results show an offset error signal between the reference position and that attained by the piston (Fig. 17a)."
+    line: 432
+    metric: median_abs_lower_end_error_m
+    min: 0.005
+  - claim: "the piston stops short of the reference on every step plateau (share of the plateaus)"
+    quote: "an offset error signal between the reference position and that attained by the piston"
+    line: 432
+    metric: short_of_level_fraction
+    min: 1
+  - claim: "... without passing it (largest overshoot over all steps) [% of the step]"
+    quote: "an offset error signal between the reference position and that attained by the piston"
+    line: 432
+    metric: max_overshoot_percent
+    max: 1.0
+  - claim: "the error is asymmetric, larger where the dead zone is larger (upper / lower offset)"
+    quote: "The asymmetric error evolution … shown in Fig. 17b is conditioned by the asymmetric dead-zone in the hydraulic circuit."
+    line: 432
+    metric: p_only_error_asymmetry
+    min: 1.1

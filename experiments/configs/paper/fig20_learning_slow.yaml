@@ -45,9 +45,39 @@ analysis:
   end_window_s: 0.05        # [s] the plateau end error is the mean error over the plateau's last 50 ms, >= 0
   step_threshold_m: 1.0e-6  # [m] a change of y_ref larger than this between samples is a step, > 0
   offset_fraction: 0.1      # the offset is gone when every later plateau end error is below 10% of P only, (0, 1)
+# Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: "slowly increases
+# the pump speed": the pump speed's magnitude at the end of the last plateau of a side at least 10% above
+# its value at the end of the first (the sign it has, as the chapter's Fig. 20b shows a magnitude);
+# "reducing the error signal": the last plateau's offset at least 10% below the first's; "conduct the
+# piston to the reference position": the last offset below 10% of P only's (the offset_fraction).
 claims:
-  - {claim: "the system slowly increases the pump speed [towards the reference] ... to move the piston (upper plateaus, end-of-plateau pump speed, last - first) [rpm]", metric: upper_end_omega_rise_towards_reference_rpm, min: 0}
-  - {claim: "... (lower plateaus) [rpm]", metric: lower_end_omega_rise_towards_reference_rpm, min: 0}
-  - {claim: "... reducing the error signal (upper plateaus: last / first end error)", metric: upper_end_error_last_over_first, max: 0.9}
-  - {claim: "... (lower plateaus: last / first end error)", metric: lower_end_error_last_over_first, max: 0.9}
-  - {claim: "a low learning rate: the adjustment is slow (the offset has not yet stayed below 10% of P only after 40 s; 1 = removed)", metric: offset_removed, max: 0}
+  - claim: "the learning slowly increases the pump speed (upper plateaus: |pump speed| at the plateau end, last / first)"
+    quote: "As the learning mechanism begins to actuate, the system slowly increases the pump speed, as verified in Fig. 20b, to send fluid to the hydraulic circuit and so move the piston."
+    line: 460
+    metric: upper_end_abs_omega_last_over_first
+    min: 1.1
+  - claim: "... (lower plateaus)"
+    quote: "As the learning mechanism begins to actuate, the system slowly increases the pump speed, as verified in Fig. 20b, to send fluid to the hydraulic circuit and so move the piston."
+    line: 460
+    metric: lower_end_abs_omega_last_over_first
+    min: 1.1
+  - claim: "the error falls as the rules are adjusted (upper plateaus: last / first end error)"
+    quote: "adjust the model rules, and then conduct the piston to the reference position reducing the error signal as shown in Fig. 20c"
+    line: 460
+    metric: upper_end_error_last_over_first
+    max: 0.9
+  - claim: "... (lower plateaus)"
+    quote: "adjust the model rules, and then conduct the piston to the reference position reducing the error signal as shown in Fig. 20c"
+    line: 460
+    metric: lower_end_error_last_over_first
+    max: 0.9
+  - claim: "the learning conducts the piston to the reference (last upper offset / P only)"
+    quote: "The pump increases its speed until its magnitude becomes sufficient to remove the actuator out of the dead-zone, adjust the model rules, and then conduct the piston to the reference position"
+    line: 460
+    metric: last_upper_error_over_p_only
+    max: 0.1
+  - claim: "... (last lower offset / P only)"
+    quote: "The pump increases its speed until its magnitude becomes sufficient to remove the actuator out of the dead-zone, adjust the model rules, and then conduct the piston to the reference position"
+    line: 460
+    metric: last_lower_error_over_p_only
+    max: 0.1

@@ -45,10 +45,58 @@ analysis:
   end_window_s: 0.05        # [s] the plateau end error is the mean error over the plateau's last 50 ms, >= 0
   step_threshold_m: 1.0e-6  # [m] a change of y_ref larger than this between samples is a step, > 0
   offset_fraction: 0.1      # the offset is gone when every later plateau end error is below 10% of P only, (0, 1)
+  rise_fraction: 0.8        # the rise time is the time to cover this share of a step, (0, 1): P only stops about
+                            # 900 rpm / P = 13 mm short of a 0.14 m step, so it may never reach 90%
+rate_comparison:            # the same learning run with the low rate of Fig. 20, to compare how fast each
+  learner_options:          # removes the offset (mean end error over the step plateaus)
+    alpha: 0.0005           # learning rate alpha of that run (dimensionless, > 0)
+# Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: "until about 16
+# seconds": the offset gone (every later plateau end error below 10% of P only's, the offset_fraction)
+# from 12 .. 20 s (16 s give or take a quarter); "gradually eliminates": no single plateau removes more
+# than half of a side's first offset; "without overshoots": no step passes its level by more than 1% of
+# the step; "a fast transient": the rise to 80% of a step (rise_fraction) no slower than with P only;
+# "a higher learning rate" (against the low one of Fig. 20, alpha = 0.0005, rate_comparison) is faster:
+# its mean offset over the step plateaus at least 10% below the low rate's; "approximating the piston to
+# the reference": the last offsets below 10% of P only's.
 claims:
-  - {claim: "real-time tuning until about 16 seconds where the compensation signal gradually eliminates the error offset (every later plateau end error below 10% of P only from) [s]", metric: offset_removed_time_s, max: 20}
-  - {claim: "... on the upper plateaus [s]", metric: offset_removed_time_upper_s, max: 20}
-  - {claim: "... on the lower plateaus [s]", metric: offset_removed_time_lower_s, max: 20}
-  - {claim: "a higher learning rate for a fast transient but without overshoots (largest overshoot over all steps) [%]", metric: max_overshoot_percent, max: 1.0}
-  - {claim: "approximating the piston to the reference signal (last upper end error / P only)", metric: last_upper_error_over_p_only, max: 0.1}
-  - {claim: "... (last lower end error / P only)", metric: last_lower_error_over_p_only, max: 0.1}
+  - claim: "the real-time tuning eliminates the offset at about 16 s (every later plateau end error below 10% of P only from) [s]"
+    quote: "These results show the real-time tuning until about 16 seconds where the compensation signal gradually eliminates the error offset"
+    line: 470
+    metric: offset_removed_time_s
+    min: 12
+    max: 20
+  - claim: "the offset goes gradually (upper plateaus: largest drop of the end error from one plateau to the next / first end error)"
+    quote: "where the compensation signal gradually eliminates the error offset"
+    line: 470
+    metric: upper_largest_end_error_drop_fraction
+    max: 0.5
+  - claim: "... (lower plateaus)"
+    quote: "where the compensation signal gradually eliminates the error offset"
+    line: 470
+    metric: lower_largest_end_error_drop_fraction
+    max: 0.5
+  - claim: "no overshoots (largest overshoot over all steps) [% of the step]"
+    quote: "This test uses a higher learning rate ($\\alpha = 0.02$) for a fast transient but without overshoots."
+    line: 470
+    metric: max_overshoot_percent
+    max: 1.0
+  - claim: "a fast transient (median time to 80% of a step, learning / P only)"
+    quote: "This test uses a higher learning rate ($\\alpha = 0.02$) for a fast transient"
+    line: 470
+    metric: rise_time_over_p_only
+    max: 1.0
+  - claim: "the higher rate removes the offset faster than the low rate of Fig. 20 (mean end error over the step plateaus, alpha = 0.02 / alpha = 0.0005)"
+    quote: "This test uses a higher learning rate ($\\alpha = 0.02$) for a fast transient"
+    line: 470
+    metric: mean_abs_step_end_error_over_rate_comparison
+    max: 0.9
+  - claim: "the piston approaches the reference (last upper offset / P only)"
+    quote: "approximating the piston to the reference signal"
+    line: 470
+    metric: last_upper_error_over_p_only
+    max: 0.1
+  - claim: "... (last lower offset / P only)"
+    quote: "approximating the piston to the reference signal"
+    line: 470
+    metric: last_lower_error_over_p_only
+    max: 0.1

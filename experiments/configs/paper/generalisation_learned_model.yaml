@@ -39,8 +39,28 @@ generalisation:
       reference: {type: triangle, offset: 0.10, amplitude: 0.06, frequency: 0.15}  # [m], [m], [Hz]
     - name: steps
       reference: {type: steps, times: [0.0, 3.0, 6.0, 9.0, 12.0, 15.0, 18.0], values: [0.06, 0.13, 0.09, 0.15, 0.05, 0.11, 0.08]}  # [s], [m]: levels picked once, none on the training levels
+# Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: the learned model
+# "generalizing its acquired knowledge for new trajectories" and "improving the ... tracking performance":
+# on each new reference its RMS error at least 10% below the initial model's, and at least 10% below P
+# only's on every reference (so that a difference inside the run-to-run spread does not count).
 claims:
-  - {claim: "online learning improved the model on movements it was not trained on: sine (RMS error, learned / initial model)", metric: references.sine.model_over_baseline_rms_ratio, max: 1.0}
-  - {claim: "... triangle", metric: references.triangle.model_over_baseline_rms_ratio, max: 1.0}
-  - {claim: "... steps", metric: references.steps.model_over_baseline_rms_ratio, max: 1.0}
-  - {claim: "generalization to quite different movements: the learned model tracks better than P only on every reference (worst RMS error ratio)", metric: worst_model_over_p_only_rms_ratio, max: 1.0}
+  - claim: "the knowledge acquired online generalises to a new trajectory: sine (RMS error, learned / initial model)"
+    quote: "The results show that the controller is capable of generalizing its acquired knowledge for new trajectories"
+    line: 40
+    metric: references.sine.model_over_baseline_rms_ratio
+    max: 0.9
+  - claim: "... triangle"
+    quote: "The results show that the controller is capable of generalizing its acquired knowledge for new trajectories"
+    line: 40
+    metric: references.triangle.model_over_baseline_rms_ratio
+    max: 0.9
+  - claim: "... steps"
+    quote: "The results show that the controller is capable of generalizing its acquired knowledge for new trajectories"
+    line: 40
+    metric: references.steps.model_over_baseline_rms_ratio
+    max: 0.9
+  - claim: "on movements quite different from the training ones the learned model tracks better than P only (worst RMS error ratio, learned / P only)"
+    quote: "the ability of the implemented neuro-fuzzy controller in performing learning and generalization properties to quite different movements than those presented during the training stage"
+    line: 478
+    metric: worst_model_over_p_only_rms_ratio
+    max: 0.9

@@ -9,9 +9,13 @@
 //                hold: {speeds_rpm: [...], duration [s]}    constant speeds held from rest
 //                -> sweep.csv (t, omega_ref, omega, v, branch), trace.csv
 //   open_loop    profile: {reference map in rpm} (required), saturation_rpm   -> trace.csv
+//                analysis: {sweep_duration [s] >= 20}        optional: the dead zone's sides measured on a
+//                           sweep -> drift_towards_shorter_dead_zone_side
 //   closed_loop  controller: {type: proportional | open_loop, ...} (ReadControllerConfig)
 //                analysis: {t_start [s], still_speed [m/s], turning_rpm, min_still_duration [s],
-//                           dead_zone_margin_rpm, sweep_duration [s] >= 20}
+//                           dead_zone_margin_rpm, sweep_duration [s] >= 20, circuit_pressure_bar}
+//                -> also lag_rising_s / lag_falling_s / lag_rising_over_falling (MeasureMidLevelLags) and
+//                   dead_zone_load_pressure_* (MeasureDeadZonePressure)
 //                trace_window: [t_begin, t_end]             trace.csv holds this window only
 //                bandwidth: {frequencies [Hz], offset [m], amplitude [m], settle [s], periods}
 //                           -> metric bandwidth_hz, frequency_response.csv (MeasureFrequencyResponse)
@@ -175,6 +179,11 @@ void RunPumpSweep(YamlReader* config, RunContext* context) {
   m["slope_positive_m_per_s_per_krpm"] = 1000.0 * s.positive_slope;
   m["slope_negative_m_per_s_per_krpm"] = 1000.0 * s.negative_slope;
   m["slope_ratio_negative_to_positive"] = s.positive_slope > 0 ? s.negative_slope / s.positive_slope : 0.0;
+  // The same without presuming the direction: the steeper slope over the other (>= 1).
+  m["slope_ratio_larger_to_smaller"] =
+      s.positive_slope > 0 && s.negative_slope > 0
+          ? std::max(s.negative_slope, s.positive_slope) / std::min(s.negative_slope, s.positive_slope)
+          : 0.0;
   m["v_at_max_omega_m_per_s"] = s.speed_at_max_omega;
   m["v_at_min_omega_m_per_s"] = s.speed_at_min_omega;
   m["branches_rising"] = s.rising_branches;
@@ -203,6 +212,15 @@ void RunOpenLoop(YamlReader* config, RunContext* context) {
   YamlReader profile_reader = config->Child("profile");
   const ReferenceConfig profile = ReadReferenceConfig(&profile_reader);
   OpenLoopController controller(Reference(profile, ReferenceSeed(context->seed)), saturation);
+  // Optional: analysis.sweep_duration [s] (>= 20) measures this plant's dead zone on a ±3000 rpm sweep,
+  // for the direction of the drift against the dead zone's sides (section 5: the asymmetric dead zone
+  // sends more fluid for one pump speed direction than for the other).
+  YamlReader open_analysis = config->Child("analysis");
+  double sweep_duration = 0.0;
+  open_analysis.Read("sweep_duration", &sweep_duration);
+  if (open_analysis.Has("sweep_duration") && !(sweep_duration >= 20.0)) {
+    open_analysis.Fail("sweep_duration", "expected >= 20 s (the first complete branches of the 16 s sweep)");
+  }
   const Trace trace = RunClosedLoop(loop, &controller, context->seed);
   trace.WriteCsv(context->Output("trace.csv"));
 
@@ -246,6 +264,25 @@ void RunOpenLoop(YamlReader* config, RunContext* context) {
   const auto [lo, hi] = std::minmax_element(trace.y.begin(), trace.y.end());
   m["position_min_m"] = *lo;
   m["position_max_m"] = *hi;
+  if (sweep_duration > 0.0) {
+    ReferenceConfig sweep_profile;
+    sweep_profile.type = "triangle";
+    sweep_profile.offset = 0.0;
+    sweep_profile.amplitude = 3000.0;
+    sweep_profile.frequency = 1.0 / 16.0;
+    const Trace sweep = SimulateSweep(
+        loop.plant, loop.sensors, sweep_profile, sweep_duration, loop.sampling_period, context->seed);
+    const SweepCharacteristic dz = MeasureSweep(sweep, SweepOptions{});
+    NF_THROW_UNLESS(dz.valid,
+                    context->config_file << ": open_loop: could not measure the dead zone: " << dz.message);
+    PutSweepMetrics(dz, &m);
+    // +1 when the dead zone is shorter on the positive side (more fluid for ω > 0), -1 when shorter on
+    // the negative side; the drift's sign (+1 extending) against it: 1 when the piston drifts towards
+    // the side of the shorter dead zone.
+    const double shorter_side = dz.rising_upper_rpm < -dz.falling_lower_rpm ? 1.0 : -1.0;
+    m["shorter_dead_zone_side"] = shorter_side;
+    m["drift_towards_shorter_dead_zone_side"] = drift * shorter_side > 0.0;
+  }
 }
 
 namespace {
@@ -257,6 +294,7 @@ struct LoopAnalysisOptions {
   double min_still_duration = 0.01;    // [s]
   double dead_zone_margin_rpm = 60.0;  // [rpm] tolerance on "inside the dead zone"
   double sweep_duration = 32.0;        // [s] the sweep that measures the dead zone of the same plant
+  double circuit_pressure_bar = 40.0;  // [bar] the chapter's circuit pressure, the scale of p_load
 };
 
 LoopAnalysisOptions ReadLoopAnalysis(YamlReader* r) {
@@ -271,6 +309,8 @@ LoopAnalysisOptions ReadLoopAnalysis(YamlReader* r) {
   if (!(o.min_still_duration >= 0.0)) r->Fail("min_still_duration", "expected >= 0 s");
   r->Read("dead_zone_margin_rpm", &o.dead_zone_margin_rpm);
   if (!(o.dead_zone_margin_rpm >= 0.0)) r->Fail("dead_zone_margin_rpm", "expected >= 0 rpm");
+  r->Read("circuit_pressure_bar", &o.circuit_pressure_bar);
+  if (!(o.circuit_pressure_bar > 0.0)) r->Fail("circuit_pressure_bar", "expected > 0 bar");
   r->Read("sweep_duration", &o.sweep_duration);
   if (!(o.sweep_duration >= 20.0)) {
     r->Fail("sweep_duration",
@@ -374,6 +414,31 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
           ? static_cast<double>(still.size()) / (analysed * loop.reference.frequency)
           : 0.0;
   m["moving_omega_abs_min_rpm"] = moving_abs_min;
+  // Fig. 10a: the piston's delay behind the reference at the middle of the reference's range, per
+  // direction (a sine reference: its offset; else the midpoint of its extremes).
+  {
+    double level = loop.reference.offset;
+    if (loop.reference.type != "sine") {
+      const auto [rlo, rhi] = std::minmax_element(trace.y_ref.begin(), trace.y_ref.end());
+      level = 0.5 * (*rlo + *rhi);
+    }
+    const MidLevelLags lags = MeasureMidLevelLags(trace, level, o.t_start);
+    auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+    m["lag_rising_s"] = number(lags.rising_s);
+    m["lag_falling_s"] = number(lags.falling_s);
+    m["lag_rising_crossings"] = lags.rising_crossings;
+    m["lag_falling_crossings"] = lags.falling_crossings;
+    m["lag_rising_over_falling"] = number(lags.rising_s / lags.falling_s);
+    // Section 5.1: inside the dead zone (the edges measured on the sweep above) no pressure difference
+    // on the piston; |p_load| there against while the piston moves, and against the circuit pressure.
+    const DeadZonePressure p = MeasureDeadZonePressure(
+        trace, dz.falling_lower_rpm, dz.rising_upper_rpm, o.turning_rpm, o.still_speed, o.t_start);
+    m["dead_zone_load_pressure_mean_abs_bar"] = number(p.inside_mean_abs_bar);
+    m["moving_load_pressure_mean_abs_bar"] = number(p.moving_mean_abs_bar);
+    m["dead_zone_load_pressure_samples"] = p.inside_samples;
+    m["dead_zone_load_pressure_over_circuit"] = number(p.inside_mean_abs_bar / o.circuit_pressure_bar);
+    m["dead_zone_over_moving_load_pressure"] = number(p.inside_mean_abs_bar / p.moving_mean_abs_bar);
+  }
   nlohmann::json intervals = nlohmann::json::array();
   for (const StillInterval& s : still) {
     intervals.push_back({{"t_begin_s", s.t_begin},

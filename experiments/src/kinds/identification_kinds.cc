@@ -23,16 +23,28 @@
 //   learners:                          # the chain, in order (each starts from the previous model)
 //     - {name: cluster}
 //     - {name: gd, options: {alpha: 0.8, max_epochs: 50}}   # options: the learner's (strict)
+//   analysis:                          # optional: test errors by operating region
+//     dead_zone_rpm: [-700, 900]       # measured output inside -> "in the dead zone" (test_dead_zone_errors)
+//     few_examples_fraction: 0.1       # the test samples with the least training data around them
+//   noise_free_data: {from, train, test, decimation}   # optional: the same chain on a second acquisition
 // Files: model.json (with coverage diagnostics), prediction.csv (t, <output>, <output>_hat on the test
 // set; t is the row number if the table has no `t`), learning_curve.csv (learner, iteration, cost).
 // Metrics: train / test {samples, rmse_<unit>, nrmse_percent, max_abs_error_<unit>,
 // max_error_percent_of_range, r2}, per stage the
 // same on the test set, rules, parameters_tuned (the most of any stage), coverage (num_sparse_rules,
 // num_empty_rules) and, with several stages,
-// test_nrmse_last_over_first_stage.
+// test_nrmse_last_over_first_stage and test_max_error_last_over_first_stage (last stage / first stage);
+// last_stage_test_nrmse_per_iteration (test NRMSE [%] after each iteration of the last learner) and
+// last_stage_test_nrmse_last_over_min; test_few_examples_errors and (with analysis.dead_zone_rpm)
+// test_dead_zone_errors: {inside_rms, outside_rms, inside_over_outside, inside_samples, outside_samples}
+// (nf/identification/metrics.h, SplitRmsErrors); with noise_free_data: noise_free.test {...},
+// noise_free_over_noisy_test_nrmse and noise_free_over_noisy_test_max_error.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +56,8 @@
 #include "nf/experiments/run.h"
 #include "nf/identification/dataset_io.h"
 #include "nf/identification/identification_pipeline.h"
+#include "nf/identification/learner.h"
+#include "nf/identification/metrics.h"
 
 namespace nf {
 namespace {
@@ -59,7 +73,7 @@ struct DataSettings {
   std::string description;
 };
 
-DataSettings ReadDataSettings(YamlReader* r, RunContext* context) {
+DataSettings ReadDataSettings(YamlReader* r, RunContext* context, const std::string& subdir = "data_source") {
   DataSettings s;
   std::string from, train, test;
   r->Read("from", &from);
@@ -76,7 +90,7 @@ DataSettings ReadDataSettings(YamlReader* r, RunContext* context) {
   }
   fs::path folder;
   if (!from.empty()) {
-    folder = RunNestedExperiment(from, "data_source", context->seed, context);
+    folder = RunNestedExperiment(from, subdir, context->seed, context);
     s.description = from;
   }
   auto resolve = [&](const std::string& name, const char* key) {
@@ -157,6 +171,41 @@ int MaxLag(const std::vector<std::string>& inputs) {
   return lag;
 }
 
+// The test NRMSE [%] after every iteration of the last learner of the chain (a learner's iterations
+// count up from 1; a count that does not rise starts the next learner's list).
+class TestErrorPerIteration : public LearnerCallback {
+ public:
+  explicit TestErrorPerIteration(const Dataset* test) : test_(test) {}
+  bool OnIteration(const IterationInfo& info) override {
+    if (info.model == nullptr || test_->num_samples() == 0) return false;
+    if (info.iteration <= last_iteration_) nrmse_.clear();
+    last_iteration_ = info.iteration;
+    nrmse_.push_back(EvaluateModel(*info.model, *test_).nrmse_percent);
+    return false;
+  }
+  const std::vector<double>& nrmse() const { return nrmse_; }
+
+ private:
+  const Dataset* test_;
+  int last_iteration_ = 0;
+  std::vector<double> nrmse_;
+};
+
+// Tables of a data setting: the training set (decimated) and the test set (given, or the split).
+std::pair<Dataset, Dataset> LoadData(const DataSettings& data, const std::vector<std::string>& inputs,
+                                     const std::string& output, std::uint64_t seed) {
+  Dataset train = MakeDataset(CsvTable::Read(data.train.string()), inputs, output);
+  Dataset test;
+  if (!data.test.empty()) {
+    test = MakeDataset(CsvTable::Read(data.test.string()), inputs, output);
+  } else {
+    auto [a, b] = SplitDataset(train, data.train_fraction, seed, data.shuffle);
+    train = std::move(a);
+    test = std::move(b);
+  }
+  return {Decimate(train, data.decimation), std::move(test)};
+}
+
 }  // namespace
 
 void RunIdentification(YamlReader* config, RunContext* context) {
@@ -182,6 +231,30 @@ void RunIdentification(YamlReader* config, RunContext* context) {
   YamlReader data_reader = config->Child("data");
   const DataSettings data = ReadDataSettings(&data_reader, context);
   data_reader.Finish();
+  // Optional: errors by operating region (section 6). dead_zone_rpm: [lower, upper] pump speeds; a test
+  // sample whose measured output lies inside is "in the dead zone". few_examples_fraction: the share of
+  // the test samples with the least training data around them, coverage(x) = sum_l phi_l(x) S_l (S_l =
+  // sum over the training samples of rule l's firing strength, phi_l(x) the normalised firing at x), that
+  // lies "in a region with few examples".
+  YamlReader region_reader = config->Child("analysis");
+  std::vector<double> dead_zone;
+  double few_examples_fraction = 0.1;
+  region_reader.Read("dead_zone_rpm", &dead_zone);
+  if (region_reader.Has("dead_zone_rpm") && (dead_zone.size() != 2 || !(dead_zone[0] < dead_zone[1]))) {
+    region_reader.Fail("dead_zone_rpm", "expected [lower, upper] with lower < upper");
+  }
+  region_reader.Read("few_examples_fraction", &few_examples_fraction);
+  if (!(few_examples_fraction > 0.0 && few_examples_fraction < 1.0)) {
+    region_reader.Fail("few_examples_fraction", "expected in (0, 1)");
+  }
+  region_reader.Finish();
+  // Optional: the same chain on a second acquisition (e.g. without sensor noise), same keys as data.
+  std::optional<DataSettings> noise_free;
+  if (config->Has("noise_free_data")) {
+    YamlReader noise_free_reader = config->Child("noise_free_data");
+    noise_free = ReadDataSettings(&noise_free_reader, context, "noise_free_data_source");
+    noise_free_reader.Finish();
+  }
 
   const CsvTable train_table = CsvTable::Read(data.train.string());
   Dataset train = MakeDataset(train_table, inputs, output);
@@ -205,7 +278,8 @@ void RunIdentification(YamlReader* config, RunContext* context) {
   train = Decimate(train, data.decimation);
 
   FuzzySystem model = BuildInitialModel(train, structure);
-  const PipelineResult result = RunLearnerPipeline(train, &test, steps, &model);
+  TestErrorPerIteration per_iteration(&test);
+  const PipelineResult result = RunLearnerPipeline(train, &test, steps, &model, {&per_iteration});
   NF_THROW_UNLESS(result.ok, config->Where("learners") << ": the learner chain failed: " << result.message);
 
   // Files.
@@ -277,6 +351,67 @@ void RunIdentification(YamlReader* config, RunContext* context) {
     const double first = result.stages.front().test->nrmse_percent;
     m["test_nrmse_last_over_first_stage"] =
         first > 0.0 ? result.stages.back().test->nrmse_percent / first : 1.0;
+    const double first_max = result.stages.front().test->max_abs_error;
+    m["test_max_error_last_over_first_stage"] =
+        first_max > 0.0 ? result.stages.back().test->max_abs_error / first_max : 1.0;
+  }
+  // Overfitting (section 6): the test NRMSE after each iteration of the last learner, and the last over
+  // the lowest (1: the test error was still at its minimum when the learner stopped).
+  const std::vector<double>& curve_test = per_iteration.nrmse();
+  m["last_stage_test_nrmse_per_iteration"] = curve_test;
+  if (!curve_test.empty()) {
+    const double lowest = *std::min_element(curve_test.begin(), curve_test.end());
+    m["last_stage_test_nrmse_last_over_min"] = lowest > 0.0 ? curve_test.back() / lowest : 1.0;
+    m["last_stage_test_nrmse_argmin_iteration"] =
+        static_cast<int>(std::min_element(curve_test.begin(), curve_test.end()) - curve_test.begin()) + 1;
+  }
+  // Errors by operating region, on the test set (RMS inside / outside).
+  auto split_json = [](const SplitErrors& e) {
+    auto number = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+    return json{{"inside_rms", number(e.inside_rms)},
+                {"outside_rms", number(e.outside_rms)},
+                {"inside_over_outside", number(e.inside_over_outside)},
+                {"inside_samples", e.inside_samples},
+                {"outside_samples", e.outside_samples}};
+  };
+  if (!dead_zone.empty()) {
+    std::vector<bool> inside(test.num_samples());
+    for (int k = 0; k < test.num_samples(); ++k)
+      inside[k] = test.outputs[k] >= dead_zone[0] && test.outputs[k] <= dead_zone[1];
+    m["dead_zone_rpm"] = dead_zone;
+    m["test_dead_zone_errors"] = split_json(SplitRmsErrors(test.outputs, predicted, inside));
+  }
+  if (test.num_samples() > 0) {
+    std::vector<double> coverage(test.num_samples());
+    Eigen::VectorXd phi;
+    for (int k = 0; k < test.num_samples(); ++k) {
+      const Eigen::VectorXd x = test.inputs.row(k).transpose();
+      model.NormalizedBasis(std::span<const double>(x.data(), x.size()), &phi);
+      coverage[k] = phi.dot(result.coverage.firing_sums);
+    }
+    std::vector<double> sorted = coverage;
+    const std::size_t n_few = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::floor(few_examples_fraction * test.num_samples())));
+    std::nth_element(sorted.begin(), sorted.begin() + (n_few - 1), sorted.end());
+    const double threshold = sorted[n_few - 1];
+    std::vector<bool> inside(test.num_samples());
+    for (int k = 0; k < test.num_samples(); ++k) inside[k] = coverage[k] <= threshold;
+    m["few_examples_fraction"] = few_examples_fraction;
+    m["few_examples_coverage_threshold"] = threshold;
+    m["test_few_examples_errors"] = split_json(SplitRmsErrors(test.outputs, predicted, inside));
+  }
+  if (noise_free) {
+    auto [nf_train, nf_test] = LoadData(*noise_free, inputs, output, context->seed);
+    FuzzySystem nf_model = BuildInitialModel(nf_train, structure);
+    const PipelineResult r = RunLearnerPipeline(nf_train, &nf_test, steps, &nf_model);
+    NF_THROW_UNLESS(
+        r.ok, config->Where("noise_free_data") << ": the learner chain failed on that data: " << r.message);
+    m["noise_free"] = {{"data_from", noise_free->description},
+                       {"test", MetricsJson(*r.test, unit, Range(nf_test.outputs))}};
+    const double noisy = result.test->nrmse_percent;
+    m["noise_free_over_noisy_test_nrmse"] = noisy > 0.0 ? r.test->nrmse_percent / noisy : 1.0;
+    const double noisy_max = result.test->max_abs_error;
+    m["noise_free_over_noisy_test_max_error"] = noisy_max > 0.0 ? r.test->max_abs_error / noisy_max : 1.0;
   }
   timing["learners_s"] = result.seconds;
   context->timing["identification"] = timing;

@@ -15,7 +15,9 @@
 //     learner_options: {alpha: 0.02}         # that learner's options (strict)
 //   model: {file: path.json} | {from: other_config.yaml, name: model.json}   # the initial inverse model
 //   p_only_reference: {run: true} | {upper_error_m: x, lower_error_m: y}      # the P-only figure
-//   analysis: {end_window_s: 0.05, step_threshold_m: 1e-6, offset_fraction: 0.1}
+//   analysis: {end_window_s: 0.05, step_threshold_m: 1e-6, offset_fraction: 0.1, rise_fraction: 0.8}
+//   rate_comparison: {learner_options: {alpha: 0.0005}}   # optional (learning only): the same run with
+//                                          #   these learner options, for the faster-learning comparison
 //   generalisation:                          # optional: no square-wave analysis; instead, per reference,
 //     baseline_name: model_initial.json      #   P only / baseline model / the model (all without learning)
 //     references: [{name: sine, reference: {type: sine, ...}}, ...]
@@ -35,7 +37,12 @@
 //   lower_error_over_p_only; offset_removed, offset_removed_time_s (every later plateau end error below
 //   offset_fraction x the P-only figure of its side; null if never) and the same per side
 //   (offset_removed_time_upper_s / _lower_s); learning {updates, frozen_steps, diverged, message, ...},
-//   learning_diverged, model_change {max_abs_conclusion_change_rpm, rms_conclusion_change_rpm}.
+//   learning_diverged, model_change {max_abs_conclusion_change_rpm, rms_conclusion_change_rpm};
+//   upper_/lower_end_abs_omega_rise_rpm and _last_over_first (|pump speed| at the plateau ends, whatever its
+//   sign), upper_/lower_largest_end_error_drop_fraction, short_of_level_fraction, mean_abs_step_end_error_m,
+//   last_lower_over_last_upper_end_error, median_rise_time_s, p_only_median_rise_time_s,
+//   rise_time_over_p_only; with rate_comparison: rate_comparison {...} and
+//   mean_abs_step_end_error_over_rate_comparison.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -56,6 +63,7 @@
 #include "nf/core/model_io.h"
 #include "nf/experiments/kinds.h"
 #include "nf/experiments/run.h"
+#include "nf/experiments/yaml_json.h"
 #include "nf/identification/learner_registry.h"
 
 namespace nf {
@@ -141,6 +149,7 @@ ModelSource ReadModelSource(YamlReader* r, RunContext* context) {
 struct AnalysisSettings {
   SquareWaveMetricsOptions square;
   double offset_fraction = 0.1;
+  double rise_fraction = 0.8;  // MedianRiseTime's share of the step, (0, 1)
 };
 
 json PlateauJson(const SquareWavePlateau& p) {
@@ -200,20 +209,37 @@ json SquareWaveMetrics(const Trace& trace, const SquareWaveAnalysis& a) {
     const json& errors = up ? upper : lower;
     const json& omegas = up ? upper_omega : lower_omega;
     const std::string side = up ? "upper" : "lower";
-    json ratio = nullptr, rise = nullptr;
+    json ratio = nullptr, rise = nullptr, abs_rise = nullptr, abs_ratio = nullptr;
     if (numbers(errors)) {
       const double first = errors.front().get<double>(), last = errors.back().get<double>();
       if (first != 0.0) ratio = NumberOrNull(std::abs(last) / std::abs(first));
       if (numbers(omegas)) {
         const double s = first >= 0.0 ? 1.0 : -1.0;
         rise = NumberOrNull(s * (omegas.back().get<double>() - omegas.front().get<double>()));
+        // The pump speed's magnitude, whichever its sign (Fig. 20b: "slowly increases the pump speed").
+        const double w_first = std::abs(omegas.front().get<double>()),
+                     w_last = std::abs(omegas.back().get<double>());
+        abs_rise = NumberOrNull(w_last - w_first);
+        if (w_first > 0.0) abs_ratio = NumberOrNull(w_last / w_first);
       }
     }
     m[side + "_end_error_last_over_first"] = ratio;
     m[side + "_end_omega_rise_towards_reference_rpm"] = rise;
+    m[side + "_end_abs_omega_rise_rpm"] = abs_rise;
+    m[side + "_end_abs_omega_last_over_first"] = abs_ratio;
   }
   m["median_abs_upper_end_error_m"] = NumberOrNull(a.MedianAbsEndError(true));
   m["median_abs_lower_end_error_m"] = NumberOrNull(a.MedianAbsEndError(false));
+  m["short_of_level_fraction"] = NumberOrNull(ShortOfLevelFraction(a));
+  m["mean_abs_step_end_error_m"] = NumberOrNull(MeanAbsStepEndError(a));
+  {
+    const json& lo = m["last_lower_end_error_m"];
+    const json& hi = m["last_upper_end_error_m"];
+    m["last_lower_over_last_upper_end_error"] =
+        lo.is_number() && hi.is_number() && hi.get<double>() != 0.0
+            ? NumberOrNull(std::abs(lo.get<double>()) / std::abs(hi.get<double>()))
+            : json(nullptr);
+  }
   json rms = json::array(), ratio = json::array(), ratio_unsat = json::array(), periods = json::array();
   for (const auto& p : a.periods) {
     rms.push_back(p.rms_error_m);
@@ -359,6 +385,10 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
   analysis_reader.Read("end_window_s", &analysis.square.end_window_s);
   analysis_reader.Read("step_threshold_m", &analysis.square.step_threshold_m);
   analysis_reader.Read("offset_fraction", &analysis.offset_fraction);
+  analysis_reader.Read("rise_fraction", &analysis.rise_fraction);
+  if (!(analysis.rise_fraction > 0.0 && analysis.rise_fraction < 1.0)) {
+    analysis_reader.Fail("rise_fraction", "expected in (0, 1)");
+  }
   analysis.square.saturation_rpm = settings.options.omega_max_rpm;
   std::string error;
   if (!analysis.square.IsValid(&error)) analysis_reader.Fail(error.substr(0, error.find(" = ")), error);
@@ -439,6 +469,10 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
                                                  analysis.square);
   json m = SquareWaveMetrics(main.trace, a);
   for (auto it = m.begin(); it != m.end(); ++it) context->metrics[it.key()] = it.value();
+  const double rise = MedianRiseTime(a, main.trace.t, main.trace.y, analysis.rise_fraction);
+  context->metrics["rise_fraction"] = analysis.rise_fraction;
+  context->metrics["median_rise_time_s"] = NumberOrNull(rise);
+  double p_only_rise = rise;
 
   // The P-only figure: this run itself, a P-only run of the same scenario, or given.
   double p_upper = a.MedianAbsEndError(true), p_lower = a.MedianAbsEndError(false);
@@ -475,6 +509,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
       p_source = "P-only run of the same scenario";
       context->metrics["p_only_rms_error_m"] =
           RmsOf(p_run.trace.y_ref, p_run.trace.y, 0, p_run.trace.size() - 1);
+      p_only_rise = MedianRiseTime(pa, p_run.trace.t, p_run.trace.y, analysis.rise_fraction);
     }
   }
   p_reader.Finish();
@@ -501,6 +536,46 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
   };
   context->metrics["last_upper_error_over_p_only"] = ratio("last_upper_end_error_m", p_upper);
   context->metrics["last_lower_error_over_p_only"] = ratio("last_lower_end_error_m", p_lower);
+  // Fig. 21, "gradually": the largest plateau-to-plateau fall of the offset, from P only's on.
+  context->metrics["upper_largest_end_error_drop_fraction"] =
+      NumberOrNull(LargestEndErrorDrop(a, true, p_upper));
+  context->metrics["lower_largest_end_error_drop_fraction"] =
+      NumberOrNull(LargestEndErrorDrop(a, false, p_lower));
+  context->metrics["p_only_median_rise_time_s"] = NumberOrNull(p_only_rise);
+  context->metrics["rise_time_over_p_only"] = NumberOrNull(rise / p_only_rise);
+
+  // Optional: the same learning run with other learner options (e.g. the other learning rate), to
+  // compare how fast each removes the offset: mean |end error| over the step plateaus, this / that.
+  if (config->Has("rate_comparison")) {
+    YamlReader rate_reader = config->Child("rate_comparison");
+    NF_THROW_UNLESS(settings.options.learning,
+                    rate_reader.Where("") << ": key 'rate_comparison' needs controller.mode = learning");
+    LearnerChoice other = settings.learner;
+    if (!rate_reader.Has("learner_options")) {
+      rate_reader.Fail("learner_options",
+                       "expected the learner options of the compared run, e.g. {alpha: 0.0005}");
+    }
+    other.options = rate_reader.Node("learner_options");
+    rate_reader.Finish();
+    YamlReader options(other.options, config->file(), "rate_comparison.learner_options");
+    std::unique_ptr<Learner> other_learner = CreateLearner(other.name, &options);
+    FeedbackErrorLearningController c(settings.options, source->model, std::move(other_learner));
+    const RunOutcome r = Simulate(loop, &c, context->seed);
+    const SquareWaveAnalysis ra = AnalyzeSquareWave(r.trace.t,
+                                                    r.trace.y_ref,
+                                                    r.trace.y,
+                                                    r.trace.omega_p,
+                                                    r.trace.omega_ref,
+                                                    r.trace.omega,
+                                                    analysis.square);
+    const double mine = MeanAbsStepEndError(a), theirs = MeanAbsStepEndError(ra);
+    context->metrics["rate_comparison"] = {
+        {"learner_options", YamlToJson(other.options)},
+        {"mean_abs_step_end_error_m", NumberOrNull(theirs)},
+        {"median_rise_time_s",
+         NumberOrNull(MedianRiseTime(ra, r.trace.t, r.trace.y, analysis.rise_fraction))}};
+    context->metrics["mean_abs_step_end_error_over_rate_comparison"] = NumberOrNull(mine / theirs);
+  }
 }
 
 }  // namespace nf

@@ -79,6 +79,30 @@ double AmplitudeRatio(const std::vector<double>& t, const std::vector<double>& u
 // `ratios` (>= 2); ratios[0] > 0. Returns 0 if the response never falls below -3 dB on the grid.
 double BandwidthFromResponse(const std::vector<double>& frequencies, const std::vector<double>& ratios);
 
+// The time delay of the piston behind its reference at the middle level (Fig. 10a), per direction. A
+// rising crossing is a time t_r where y_ref passes `level` upwards (t >= t_start); its lag is t_y - t_r,
+// where t_y is the first later time where y passes `level` upwards (crossing times interpolated linearly
+// between samples). Falling crossings the same downwards. A crossing whose piston crossing does not come
+// before the next reference crossing of the same direction is left out. NaN where there is none.
+struct MidLevelLags {
+  double rising_s = 0.0;   // mean lag of the rising crossings [s] (the piston extends: ω > 0)
+  double falling_s = 0.0;  // mean lag of the falling crossings [s] (the piston retracts: ω < 0)
+  int rising_crossings = 0, falling_crossings = 0;
+};
+MidLevelLags MeasureMidLevelLags(const Trace& trace, double level, double t_start = 0.0);
+
+// The load pressure on the piston (p_load, bar) while the pump turns inside the dead zone against while
+// the piston moves (section 5.1: "there is no pressure difference on the piston to move it"), from
+// t_start on. Inside: turning_rpm <= |ω| and lower_rpm <= ω <= upper_rpm. Moving: |v| > still_speed.
+// Means of |p_load| over each set of samples [bar]; NaN for an empty set.
+struct DeadZonePressure {
+  double inside_mean_abs_bar = 0.0;
+  double moving_mean_abs_bar = 0.0;
+  int inside_samples = 0, moving_samples = 0;
+};
+DeadZonePressure MeasureDeadZonePressure(const Trace& trace, double lower_rpm, double upper_rpm,
+                                         double turning_rpm, double still_speed, double t_start = 0.0);
+
 }  // namespace nf
 
 #endif  // NF_CONTROL_ANALYSIS_H_

@@ -94,6 +94,29 @@ SquareWaveAnalysis AnalyzeSquareWave(std::span<const double> t, std::span<const 
                                      std::span<const double> omega_ref, std::span<const double> omega,
                                      const SquareWaveMetricsOptions& options);
 
+// The rise time of one step: for a complete plateau entered by a step from level a to level b, the time
+// from the plateau's first sample until s (y - a) first reaches fraction |b - a|, s = sign(b - a)
+// [s]; +infinity if it never does on the plateau. Median over the complete plateaus entered by a step
+// (NaN if there are none, or if the median is a step that never got there). fraction in (0, 1).
+double MedianRiseTime(const SquareWaveAnalysis& a, std::span<const double> t, std::span<const double> y,
+                      double fraction);
+
+// Share of the complete plateaus entered by a step whose end error has the sign of the step, s e > 0
+// with s = sign(b - a): the piston stops short of the level instead of passing it (Fig. 17). NaN if
+// there are none.
+double ShortOfLevelFraction(const SquareWaveAnalysis& a);
+
+// How gradually the offset goes (Fig. 21): the sequence initial_offset_m, then |end_error_m| of each
+// complete plateau of the side entered by a step, in order; the largest decrease from one element to the
+// next, as a share of initial_offset_m (the offset to be removed, e.g. P only's for that side). 0 if the
+// error never decreases, about 1 if one plateau removed the whole offset at once; NaN without such
+// plateaus or for initial_offset_m <= 0.
+double LargestEndErrorDrop(const SquareWaveAnalysis& a, bool upper, double initial_offset_m);
+
+// Mean |end_error_m| over the complete plateaus entered by a step [m] (NaN if there are none): how much
+// offset a run leaves over its whole length, lower for a run that removes it sooner.
+double MeanAbsStepEndError(const SquareWaveAnalysis& a);
+
 // RMS of a - b over [first, last] (b may be empty: RMS of a).
 double RmsOf(std::span<const double> a, std::span<const double> b, int first, int last);
 

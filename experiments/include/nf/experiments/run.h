@@ -83,9 +83,14 @@ std::filesystem::path RunNestedExperiment(const std::string& config_path, const 
 std::filesystem::path ResolveConfigPath(const RunContext& context, const std::string& path);
 
 // Evaluates a config's `claims:` list against metrics: a JSON array of
-// {claim, metric, min?, max?, measured, holds} (holds false with measured null for a missing metric).
+// {claim, quote, line, metric, min?, max?, measured, holds} (holds false with measured null for a missing
+// metric). Every claim needs `quote` (the chapter's words) and `line` (the 1-based chapter line where
+// they start). `where` is the config file named in errors. The run evaluates `setup_checks:` (checks of
+// a setting or a rig specification: quote and line, or a `source` instead) the same way into
+// metrics.json's "setup_checks".
+// `key` is "claims" or "setup_checks" (which of the two rules above applies).
 nlohmann::json EvaluateClaims(const YAML::Node& claims, const nlohmann::json& metrics,
-                              const std::string& where);
+                              const std::string& where, const std::string& key = "claims");
 
 }  // namespace nf
 

@@ -26,6 +26,17 @@ FitMetrics EvaluateModel(const FuzzySystem& model, const Dataset& data, Eigen::V
 // 0.5 * mean (Y(x_k) - y_k)^2: the cost every learner reports.
 double HalfMeanSquaredError(const FuzzySystem& model, const Dataset& data);
 
+// The RMS error measured - predicted over the samples where `inside` is true and over the others, and
+// their ratio (section 6: errors by operating region, e.g. inside the dead zone or where the rules had
+// few examples). Sizes must agree. RMS values are NaN for an empty set, the ratio NaN then or for an
+// outside RMS of 0.
+struct SplitErrors {
+  double inside_rms = 0.0, outside_rms = 0.0, inside_over_outside = 0.0;
+  int inside_samples = 0, outside_samples = 0;
+};
+SplitErrors SplitRmsErrors(const Eigen::VectorXd& measured, const Eigen::VectorXd& predicted,
+                           const std::vector<bool>& inside);
+
 // How well the data cover the rules (the chapter, section 6: rules "where a small number or even no
 // examples were acquired" keep poor conclusions).
 struct CoverageDiagnostics {
