@@ -148,16 +148,17 @@ std::vector<Claim> ParseClaims(const YAML::Node& claims, const std::string& file
     if (item.Has("max")) c.max = (item.Read("max", &bound), bound);
     if (item.Has("quote") && c.quote.empty()) item.Fail("quote", "expected the chapter's words, not empty");
     if (!is_check && c.quote.empty()) {
-      item.Fail("quote", "a claim needs 'quote' (the chapter's exact words) and 'line' (where they start)");
+      item.Fail("quote",
+                "is required: the chapter's exact words, with 'line' (the chapter line where they start)");
     }
     if (!c.quote.empty() && !c.line) {
-      item.Fail("quote", "a quote needs 'line': the 1-based chapter line where it starts");
+      item.Fail("line", "is required with 'quote': the 1-based chapter line where the quote starts");
     }
-    if (c.line && c.quote.empty()) item.Fail("line", "a line needs 'quote': the chapter's words there");
+    if (c.line && c.quote.empty()) item.Fail("quote", "is required with 'line': the chapter's words there");
     if (is_check && c.quote.empty() && c.source.empty()) {
       item.Fail("source",
-                "a setup check needs 'quote' and 'line' (where the chapter states the setting) or 'source' "
-                "(where its number comes from, e.g. \"rig specification\")");
+                "is required in a setup check without 'quote' and 'line': where its number comes from (e.g. "
+                "\"rig specification\")");
     }
     if (!c.min && !c.max) item.Fail("metric", "a claim needs 'min', 'max' or both");
     if (c.min && c.max && *c.min > *c.max) item.Fail("max", "expected max >= min");

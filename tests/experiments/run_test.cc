@@ -256,8 +256,11 @@ TEST(Claims, EveryClaimNeedsQuoteAndLine) {
     int line = 4;  // of the item (or of the key whose value is not a list)
   };
   const std::vector<Case> cases = {
-      {"claims:\n  - {claim: x, line: 3, metric: samples, min: 1}\n", "claims[0].quote", "'quote'"},
-      {"claims:\n  - {claim: x, quote: 'the words', metric: samples, min: 1}\n", "claims[0].quote", "'line'"},
+      {"claims:\n  - {claim: x, line: 3, metric: samples, min: 1}\n", "claims[0].quote", "is required"},
+      {"claims:\n  - {claim: x, metric: samples, min: 1}\n", "claims[0].quote", "'line'"},
+      {"claims:\n  - {claim: x, quote: 'the words', metric: samples, min: 1}\n",
+       "claims[0].line",
+       "is required"},
       {"claims:\n  - {claim: x, quote: 'the words', line: 0, metric: samples, min: 1}\n",
        "claims[0].line",
        ">= 1"},
@@ -265,10 +268,10 @@ TEST(Claims, EveryClaimNeedsQuoteAndLine) {
        "claims[0].quote",
        "not empty"},
       {"claims:\n  - {claim: x, quote: 'w', line: two, metric: samples, min: 1}\n", "claims[0].line", ""},
-      {"setup_checks:\n  - {claim: x, metric: samples, min: 1}\n", "setup_checks[0].source", "'source'"},
+      {"setup_checks:\n  - {claim: x, metric: samples, min: 1}\n", "setup_checks[0].source", "is required"},
       {"setup_checks:\n  - {claim: x, line: 4, source: spec, metric: samples, min: 1}\n",
-       "setup_checks[0].line",
-       "'quote'"},
+       "setup_checks[0].quote",
+       "'line'"},
       {"setup_checks: 3\n", "setup_checks", "expected a list", 3},
   };
   for (const Case& c : cases) {
