@@ -123,5 +123,55 @@ TEST_F(ControlKindsTest, ClosedLoopRunWritesTraceMetricsAndFrequencyResponse) {
   EXPECT_GT(m["still_intervals_count"].get<int>(), 0);
 }
 
+TEST_F(ControlKindsTest, ClosedLoopMeasuresTheLagPerDirectionAndTheDeadZonePressure) {
+  RunExperiment(Write(kLoop), Options());
+  std::ifstream metrics_file(dir_ / "out" / "metrics.json");
+  const nlohmann::json m = nlohmann::json::parse(metrics_file);
+  // 4 s analysed at 0.5 Hz: the reference crosses the middle level upwards at 2 and 4 s and downwards at
+  // 3 s (and at 1 s, the start of the analysis, which may fall either side of it).
+  EXPECT_EQ(m["lag_rising_crossings"].get<int>(), 2);
+  EXPECT_GE(m["lag_falling_crossings"].get<int>(), 1);
+  EXPECT_LE(m["lag_falling_crossings"].get<int>(), 2);
+  EXPECT_GT(m["lag_rising_s"].get<double>(), 0.0);
+  EXPECT_GT(m["lag_falling_s"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(m["lag_rising_over_falling"].get<double>(),
+                   m["lag_rising_s"].get<double>() / m["lag_falling_s"].get<double>());
+  EXPECT_GT(m["dead_zone_load_pressure_samples"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(m["dead_zone_load_pressure_over_circuit"].get<double>(),
+                   m["dead_zone_load_pressure_mean_abs_bar"].get<double>() / 40.0);
+  EXPECT_DOUBLE_EQ(m["dead_zone_over_moving_load_pressure"].get<double>(),
+                   m["dead_zone_load_pressure_mean_abs_bar"].get<double>() /
+                       m["moving_load_pressure_mean_abs_bar"].get<double>());
+  fs::remove_all(dir_ / "out");
+  EXPECT_THAT(ErrorOf("kind: closed_loop\nduration: 5.0\n"
+                      "reference: {type: sine, offset: 0.1, amplitude: 0.05, frequency: 0.5}\n"
+                      "controller: {type: proportional, gain: 7.0e4}\n"
+                      "analysis: {t_start: 1.0, sweep_duration: 20.0, circuit_pressure_bar: 0}\n"),
+              HasSubstr("key 'analysis.circuit_pressure_bar' = '0': expected > 0 bar"));
+}
+
+TEST_F(ControlKindsTest, OpenLoopDriftIsComparedWithTheShorterSideOfTheDeadZone) {
+  constexpr char kOpen[] =
+      "kind: open_loop\nduration: 6.0\nplant: {initial_position: 0.1}\n"
+      "profile: {type: sine, offset: 0.0, amplitude: 2000.0, frequency: 0.5}\n";
+  RunExperiment(Write(std::string(kOpen) + "analysis: {sweep_duration: 20.0}\n"), Options());
+  std::ifstream metrics_file(dir_ / "out" / "metrics.json");
+  const nlohmann::json m = nlohmann::json::parse(metrics_file);
+  const double side =
+      m["dead_zone_upper_rpm"].get<double>() < -m["dead_zone_lower_rpm"].get<double>() ? 1.0 : -1.0;
+  EXPECT_EQ(m["shorter_dead_zone_side"].get<double>(), side);
+  EXPECT_EQ(m["drift_towards_shorter_dead_zone_side"].get<bool>(),
+            m["drift_per_period_mm"].get<double>() * side > 0);
+  EXPECT_NE(m["drift_per_period_mm"].get<double>(), 0.0);
+  // Without analysis.sweep_duration there is no sweep and no such metric; a short sweep is an error.
+  fs::remove_all(dir_ / "out");
+  RunExperiment(Write(kOpen), Options());
+  std::ifstream plain_file(dir_ / "out" / "metrics.json");
+  EXPECT_FALSE(nlohmann::json::parse(plain_file).contains("drift_towards_shorter_dead_zone_side"));
+  fs::remove_all(dir_ / "out");
+  EXPECT_THAT(ErrorOf(std::string(kOpen) + "analysis: {sweep_duration: 10.0}\n"),
+              HasSubstr("key 'analysis.sweep_duration' = '10.0': expected >= 20 s"));
+}
+
 }  // namespace
 }  // namespace nf

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -226,6 +227,57 @@ TEST(CliFit, BadInputExitsWithStatusTwoNamingTheProblemAndWritesNothing) {
   EXPECT_THAT(o.err, HasSubstr("other.csv"));
   EXPECT_THAT(o.err, HasSubstr("'b'"));
   EXPECT_FALSE(fs::exists(dir / "p.csv"));
+}
+
+// The identification kind's optional measurements (section 6): test NRMSE after every epoch, errors by
+// region (a band of the output, the tenth of the test samples with the least training data), and the
+// same chain on a second acquisition.
+TEST(IdentificationKind, MeasuresPerEpochByRegionAndOnASecondAcquisition) {
+  TempDir dir;
+  WriteStatic(dir, "train.csv", 400, 1);
+  WriteStatic(dir, "test.csv", 200, 2);
+  WriteStatic(dir, "train2.csv", 400, 3);
+  WriteStatic(dir, "test2.csv", 200, 4);
+  dir.Write("ident.yaml",
+            "kind: identification\nseed: 1\ndata: {train: train.csv, test: test.csv}\n"
+            "inputs: [a, b]\noutput: y\nmodel: {sets: [5, 4], width_fraction: 0.6}\n"
+            "learners:\n  - {name: cluster}\n  - {name: gd, options: {alpha: 0.8, max_epochs: 5}}\n"
+            "analysis: {dead_zone_rpm: [0.0, 0.5], few_examples_fraction: 0.1}\n"
+            "noise_free_data: {train: train2.csv, test: test2.csv}\n");
+  const Outcome o = Nfdrive(dir, "run ident.yaml --out run --no-figures --quiet");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir / "run/metrics.json"));
+  // One test NRMSE per gd epoch; the last is the final model's.
+  const std::vector<double> curve = m["last_stage_test_nrmse_per_iteration"].get<std::vector<double>>();
+  ASSERT_EQ(curve.size(), 5u);
+  EXPECT_NEAR(curve.back(), m["test"]["nrmse_percent"].get<double>(), 1e-9);
+  EXPECT_DOUBLE_EQ(m["last_stage_test_nrmse_last_over_min"].get<double>(),
+                   curve.back() / *std::min_element(curve.begin(), curve.end()));
+  // The band [0, 0.5] of the measured output, and the 20 least covered of the 200 test samples.
+  const CsvTable test = CsvTable::Read((dir / "test.csv").string());
+  int in_band = 0;
+  for (int r = 0; r < test.num_rows(); ++r)
+    in_band += test.values()(r, 3) >= 0.0 && test.values()(r, 3) <= 0.5;
+  EXPECT_EQ(m["test_dead_zone_errors"]["inside_samples"], in_band);
+  EXPECT_EQ(m["test_dead_zone_errors"]["outside_samples"], 200 - in_band);
+  EXPECT_EQ(m["test_few_examples_errors"]["inside_samples"], 20);
+  const nlohmann::json& few = m["test_few_examples_errors"];
+  EXPECT_DOUBLE_EQ(few["inside_over_outside"].get<double>(),
+                   few["inside_rms"].get<double>() / few["outside_rms"].get<double>());
+  // The second acquisition: its own test metrics and the ratio to this one's.
+  ASSERT_TRUE(m.contains("noise_free"));
+  EXPECT_DOUBLE_EQ(
+      m["noise_free_over_noisy_test_nrmse"].get<double>(),
+      m["noise_free"]["test"]["nrmse_percent"].get<double>() / m["test"]["nrmse_percent"].get<double>());
+  // A bad band is an error naming the key.
+  dir.Write("bad.yaml",
+            "kind: identification\nseed: 1\ndata: {train: train.csv, test: test.csv}\n"
+            "inputs: [a, b]\noutput: y\nmodel: {sets: [3, 3]}\nlearners: [{name: cluster}]\n"
+            "analysis: {dead_zone_rpm: [1.0, 0.5]}\n");
+  const Outcome bad = Nfdrive(dir, "run bad.yaml --out bad --no-figures --quiet");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.err, HasSubstr("key 'analysis.dead_zone_rpm'"));
+  EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
 // The `identification` experiment kind (figs. 14, 15) on a small problem: its files and metrics.
