@@ -52,12 +52,14 @@ rate_comparison:            # the same learning run with the low rate of Fig. 20
     alpha: 0.0005           # learning rate alpha of that run (dimensionless, > 0)
 # Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: "until about 16
 # seconds": the offset gone (every later plateau end error below 10% of P only's, the offset_fraction)
-# from 12 .. 20 s (16 s give or take a quarter); "gradually eliminates": no single plateau removes more
-# than half of a side's first offset; "without overshoots": no step passes its level by more than 1% of
+# from 12 .. 20 s (16 s give or take a quarter); "gradually eliminates": from P only's offset of a side
+# on, no single plateau removes more than half of it; "without overshoots": no step passes its level by more than 1% of
 # the step; "a fast transient": the rise to 80% of a step (rise_fraction) no slower than with P only;
 # "a higher learning rate" (against the low one of Fig. 20, alpha = 0.0005, rate_comparison) is faster:
 # its mean offset over the step plateaus at least 10% below the low rate's; "approximating the piston to
-# the reference": the last offsets below 10% of P only's.
+# the reference": the last offsets below 10% of P only's; the compensation "deviating the feedback
+# controller action": where the command is not clipped, the P controller's share of it,
+# RMS(omega_p) / RMS(omega_ref), exactly 1 under P only, at least 10% below that in the last period.
 claims:
   - claim: "the real-time tuning eliminates the offset at about 16 s (every later plateau end error below 10% of P only from) [s]"
     quote: "These results show the real-time tuning until about 16 seconds where the compensation signal gradually eliminates the error offset"
@@ -65,7 +67,7 @@ claims:
     metric: offset_removed_time_s
     min: 12
     max: 20
-  - claim: "the offset goes gradually (upper plateaus: largest drop of the end error from one plateau to the next / first end error)"
+  - claim: "the offset goes gradually (upper plateaus: largest fall of the end error from one plateau to the next, from P only's offset on / P only's offset)"
     quote: "where the compensation signal gradually eliminates the error offset"
     line: 470
     metric: upper_largest_end_error_drop_fraction
@@ -100,3 +102,8 @@ claims:
     line: 470
     metric: last_lower_error_over_p_only
     max: 0.1
+  - claim: "the compensation takes over the feedback controller's action (last period, unclipped samples: RMS(omega_p) / RMS(omega_ref); 1 with P only)"
+    quote: "The compensation of nonlinearities in the electro-hydraulic system deviating the feedback controller action to drive the piston position to its reference signal is also demonstrated."
+    line: 478
+    metric: last_period_omega_p_rms_ratio_unsaturated
+    max: 0.9

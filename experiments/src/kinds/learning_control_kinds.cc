@@ -38,11 +38,11 @@
 //   offset_fraction x the P-only figure of its side; null if never) and the same per side
 //   (offset_removed_time_upper_s / _lower_s); learning {updates, frozen_steps, diverged, message, ...},
 //   learning_diverged, model_change {max_abs_conclusion_change_rpm, rms_conclusion_change_rpm};
-//   upper_/lower_end_abs_omega_rise_rpm and _last_over_first (|pump speed| at the plateau ends, whatever its
-//   sign), upper_/lower_largest_end_error_drop_fraction, short_of_level_fraction, mean_abs_step_end_error_m,
-//   last_lower_over_last_upper_end_error, median_rise_time_s, p_only_median_rise_time_s,
-//   rise_time_over_p_only; with rate_comparison: rate_comparison {...} and
-//   mean_abs_step_end_error_over_rate_comparison.
+//   period_rms_error_last_over_first; upper_/lower_end_abs_omega_rise_rpm and _last_over_first (|pump speed|
+//   at the plateau ends, whatever its sign), upper_/lower_largest_end_error_drop_fraction,
+//   short_of_level_fraction, mean_abs_step_end_error_m, last_lower_over_last_upper_end_error,
+//   median_rise_time_s, p_only_median_rise_time_s, rise_time_over_p_only; with rate_comparison:
+//   rate_comparison {...} and mean_abs_step_end_error_over_rate_comparison.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -257,6 +257,11 @@ json SquareWaveMetrics(const Trace& trace, const SquareWaveAnalysis& a) {
   m["omega_p_rms_ratio_per_period"] = ratio;
   m["omega_p_rms_ratio_unsaturated_per_period"] = ratio_unsat;
   edge(rms, "first_period_rms_error_m", "last_period_rms_error_m");
+  // How the tracking error evolves over the run: last period's RMS error over the first's.
+  m["period_rms_error_last_over_first"] =
+      numbers(rms) && rms.front().get<double>() > 0.0
+          ? NumberOrNull(rms.back().get<double>() / rms.front().get<double>())
+          : json(nullptr);
   edge(ratio, "first_period_omega_p_rms_ratio", "last_period_omega_p_rms_ratio");
   edge(
       ratio_unsat, "first_period_omega_p_rms_ratio_unsaturated", "last_period_omega_p_rms_ratio_unsaturated");
