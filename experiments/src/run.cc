@@ -141,7 +141,7 @@ std::vector<Claim> ParseClaims(const YAML::Node& claims, const std::string& file
       if (line < 1) item.Fail("line", "expected the 1-based chapter line where the quote starts (>= 1)");
       c.line = line;
     }
-    item.Read("source", &c.source);
+    if (is_check) item.Read("source", &c.source);  // a claim has no source but the chapter
     item.Require("metric", &c.metric);
     double bound = 0.0;
     if (item.Has("min")) c.min = (item.Read("min", &bound), bound);

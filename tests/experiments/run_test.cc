@@ -272,6 +272,9 @@ TEST(Claims, EveryClaimNeedsQuoteAndLine) {
       {"setup_checks:\n  - {claim: x, line: 4, source: spec, metric: samples, min: 1}\n",
        "setup_checks[0].quote",
        "'line'"},
+      {"claims:\n  - {claim: x, quote: 'w', line: 2, source: spec, metric: samples, min: 1}\n",
+       "claims[0].source",
+       "unknown key"},
       {"setup_checks: 3\n", "setup_checks", "expected a list", 3},
   };
   for (const Case& c : cases) {
