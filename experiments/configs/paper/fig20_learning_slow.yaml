@@ -47,7 +47,7 @@ analysis:
   offset_fraction: 0.1      # the offset is gone when every later plateau end error is below 10% of P only, (0, 1)
 # Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: "slowly increases
 # the pump speed": the pump speed's magnitude at the end of the last plateau of a side at least 10% above
-# its value at the end of the first (the sign it has, as the chapter's Fig. 20b shows a magnitude);
+# its value at the end of the first, whatever its sign (the chapter speaks of the speed's magnitude);
 # "reducing the error signal": the last plateau's offset at least 10% below the first's; "conduct the
 # piston to the reference position": the last offset below 10% of P only's (the offset_fraction).
 claims:
