@@ -18,6 +18,11 @@ using control_internal::FailFromIsValid;
 #define NF_READ_FIELD(reader, config, field) (reader)->Read(#field, &(config).field)
 
 void ReadElectroHydraulic(YamlReader* r, ElectroHydraulicParams* p) {
+  std::string mechanism = DeadZoneMechanismToString(p->dead_zone_mechanism);
+  r->ReadChoice("dead_zone_mechanism", {"flow_cutoff", "load_pressure"}, &mechanism);
+  StringToDeadZoneMechanism(mechanism, &p->dead_zone_mechanism);
+  NF_READ_FIELD(r, *p, flow_cutoff_lower_rpm);
+  NF_READ_FIELD(r, *p, flow_cutoff_upper_rpm);
   NF_READ_FIELD(r, *p, motor_inertia);
   NF_READ_FIELD(r, *p, motor_viscous_friction);
   NF_READ_FIELD(r, *p, current_loop_time_constant);

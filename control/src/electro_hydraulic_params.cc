@@ -6,6 +6,27 @@
 
 namespace nf {
 
+const char* DeadZoneMechanismToString(DeadZoneMechanism mechanism) {
+  switch (mechanism) {
+    case DeadZoneMechanism::kLoadPressure:
+      return "load_pressure";
+    case DeadZoneMechanism::kFlowCutoff:
+      return "flow_cutoff";
+  }
+  return "load_pressure";
+}
+
+bool StringToDeadZoneMechanism(const std::string& name, DeadZoneMechanism* mechanism) {
+  if (name == "load_pressure") {
+    *mechanism = DeadZoneMechanism::kLoadPressure;
+  } else if (name == "flow_cutoff") {
+    *mechanism = DeadZoneMechanism::kFlowCutoff;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 double ElectroHydraulicParams::cap_area() const {
   return std::numbers::pi / 4.0 * bore_diameter * bore_diameter;
 }
@@ -47,6 +68,10 @@ bool ElectroHydraulicParams::IsValid(std::string* error) const {
   NF_OPTION_GE(initial_position, 0.0);
   NF_OPTION_LE_OPTION(initial_position, stroke);
   NF_OPTION_GT(integration_step, 0.0);
+  NF_OPTION_LT(flow_cutoff_lower_rpm, 0.0);
+  NF_OPTION_GT(flow_cutoff_upper_rpm, 0.0);
+  NF_OPTION_GT(flow_cutoff_lower_rpm, -speed_limit_rpm);
+  NF_OPTION_LT_OPTION(flow_cutoff_upper_rpm, speed_limit_rpm);
   return true;
 }
 

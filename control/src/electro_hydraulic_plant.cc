@@ -24,6 +24,15 @@ ElectroHydraulicPlant::ElectroHydraulicPlant(const ElectroHydraulicParams& param
   pump_torque_per_pa_ = d_rad_ / params_.pump_efficiency_hm;
   inv_capacitance_ = 2.0 * params_.bulk_modulus / params_.line_volume;
   w_max_ = params_.speed_limit_rpm * kRpmToRadS;
+  flow_cutoff_ = params_.dead_zone_mechanism == DeadZoneMechanism::kFlowCutoff;
+  w_cut_lower_ = params_.flow_cutoff_lower_rpm * kRpmToRadS;
+  w_cut_upper_ = params_.flow_cutoff_upper_rpm * kRpmToRadS;
+}
+
+inline double ElectroHydraulicPlant::FlowCutoffNetFlow(double w, double p) const {
+  if (w > w_cut_upper_) return d_rad_ * (w - w_cut_upper_);
+  if (w < w_cut_lower_) return d_rad_ * (w - w_cut_lower_);
+  return -params_.leakage_coefficient * p;  // bypass open: no delivery, the lines relax
 }
 
 std::vector<std::string> ElectroHydraulicPlant::state_names() const {
@@ -48,7 +57,9 @@ inline double ElectroHydraulicPlant::AppliedForce(const X& x) const {
   return f;
 }
 
-inline ElectroHydraulicPlant::X ElectroHydraulicPlant::Derivative(const X& x, double w_ref, bool stuck) const {
+template <bool kFlowCutoff>
+inline ElectroHydraulicPlant::X ElectroHydraulicPlant::Derivative(const X& x, double w_ref,
+                                                                  bool stuck) const {
   const ElectroHydraulicParams& q = params_;
   X d;
   const double e = w_ref - x.w;
@@ -62,7 +73,11 @@ inline ElectroHydraulicPlant::X ElectroHydraulicPlant::Derivative(const X& x, do
   if (excess > 0.0) q_relief = std::copysign(q.relief_conductance * excess, x.p);
   const double v = stuck ? 0.0 : x.v;
   const double q_piston = (v >= 0.0 ? a_cap_ : a_ann_) * v;
-  d.p = (d_rad_ * x.w - q.leakage_coefficient * x.p - q_relief - q_piston) * inv_capacitance_;
+  if constexpr (kFlowCutoff) {
+    d.p = (FlowCutoffNetFlow(x.w, x.p) - q_relief - q_piston) * inv_capacitance_;
+  } else {  // load_pressure: the pump's flow less the leakage
+    d.p = (d_rad_ * x.w - q.leakage_coefficient * x.p - q_relief - q_piston) * inv_capacitance_;
+  }
   if (stuck) {
     d.y = 0.0;
     d.v = 0.0;
@@ -83,6 +98,7 @@ inline ElectroHydraulicPlant::X ElectroHydraulicPlant::Derivative(const X& x, do
   return d;
 }
 
+template <bool kFlowCutoff>
 void ElectroHydraulicPlant::Step(double w_ref, X* x, bool* stuck) const {
   if (*stuck && std::abs(AppliedForce(*x)) > params_.static_friction) *stuck = false;
   const double h = params_.integration_step;
@@ -90,7 +106,7 @@ void ElectroHydraulicPlant::Step(double w_ref, X* x, bool* stuck) const {
   auto add = [](const X& a, const X& k, double s) {
     return X{a.w + s * k.w, a.xi + s * k.xi, a.tm + s * k.tm, a.p + s * k.p, a.y + s * k.y, a.v + s * k.v};
   };
-  X k1 = Derivative(*x, w_ref, *stuck);
+  X k1 = Derivative<kFlowCutoff>(*x, w_ref, *stuck);
   // Stick-slip: if the speed would reach zero within this step (explicit-Euler prediction) and the applied
   // force cannot overcome stiction, the piston sticks now. Without this, RK4 stages on both sides of
   // v = 0 see opposite friction signs and the speed chatters around zero instead of stopping.
@@ -98,11 +114,11 @@ void ElectroHydraulicPlant::Step(double w_ref, X* x, bool* stuck) const {
       std::abs(AppliedForce(*x)) <= params_.static_friction) {
     *stuck = true;
     x->v = 0.0;
-    k1 = Derivative(*x, w_ref, true);
+    k1 = Derivative<kFlowCutoff>(*x, w_ref, true);
   }
-  const X k2 = Derivative(add(*x, k1, 0.5 * h), w_ref, *stuck);
-  const X k3 = Derivative(add(*x, k2, 0.5 * h), w_ref, *stuck);
-  const X k4 = Derivative(add(*x, k3, h), w_ref, *stuck);
+  const X k2 = Derivative<kFlowCutoff>(add(*x, k1, 0.5 * h), w_ref, *stuck);
+  const X k3 = Derivative<kFlowCutoff>(add(*x, k2, 0.5 * h), w_ref, *stuck);
+  const X k4 = Derivative<kFlowCutoff>(add(*x, k3, h), w_ref, *stuck);
   const double s = h / 6.0;
   x->w += s * (k1.w + 2.0 * k2.w + 2.0 * k3.w + k4.w);
   x->xi += s * (k1.xi + 2.0 * k2.xi + 2.0 * k3.xi + k4.xi);
@@ -129,7 +145,11 @@ void ElectroHydraulicPlant::Advance(double omega_ref, double dt, Eigen::VectorXd
   Eigen::VectorXd& s = *state;
   X x{s[kOmega], s[kPiIntegrator], s[kMotorTorque], s[kPressure], s[kPosition], s[kVelocity]};
   bool stuck = s[kStuck] != 0.0;
-  for (long i = 0; i < steps; ++i) Step(w_ref, &x, &stuck);
+  if (flow_cutoff_) {
+    for (long i = 0; i < steps; ++i) Step<true>(w_ref, &x, &stuck);
+  } else {
+    for (long i = 0; i < steps; ++i) Step<false>(w_ref, &x, &stuck);
+  }
   s[kOmega] = x.w;
   s[kPiIntegrator] = x.xi;
   s[kMotorTorque] = x.tm;

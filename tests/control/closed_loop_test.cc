@@ -501,5 +501,19 @@ TEST(ClosedLoopTest, RunnerRejectsAPeriodThatIsNotAMultipleOfTheStep) {
   EXPECT_THROW(RunClosedLoop(c, &p, 0), InputError);
 }
 
+TEST(ClosedLoopTest, ReadsTheDeadZoneMechanism) {
+  const ClosedLoopConfig c = ReadConfig(
+      "plant: {model: electro_hydraulic, dead_zone_mechanism: flow_cutoff, flow_cutoff_upper_rpm: 950}\n");
+  EXPECT_EQ(c.plant.electro_hydraulic.dead_zone_mechanism, DeadZoneMechanism::kFlowCutoff);
+  EXPECT_DOUBLE_EQ(c.plant.electro_hydraulic.flow_cutoff_upper_rpm, 950.0);
+  EXPECT_DOUBLE_EQ(c.plant.electro_hydraulic.flow_cutoff_lower_rpm, -700.0);
+  EXPECT_EQ(ReadConfig("plant: {model: electro_hydraulic}\n").plant.electro_hydraulic.dead_zone_mechanism,
+            DeadZoneMechanism::kLoadPressure);
+  ExpectConfigError("plant: {model: electro_hydraulic, dead_zone_mechanism: friction}\n",
+                    {"dead_zone_mechanism", "friction", "flow_cutoff", "load_pressure"});
+  ExpectConfigError("plant: {model: electro_hydraulic, flow_cutoff_lower_rpm: 10}\n",
+                    {"flow_cutoff_lower_rpm", "expected < 0"});
+}
+
 }  // namespace
 }  // namespace nf

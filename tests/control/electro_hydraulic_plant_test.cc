@@ -156,5 +156,126 @@ TEST(ElectroHydraulicPlantTest, DerivedAreasMatchTheGeometry) {
   EXPECT_EQ(ElectroHydraulicPlant(p).state_names().size(), 7u);
 }
 
+// ---- The chapter's dead-zone mechanism: the pump's delivered flow vanishes inside the dead zone -------
+
+ElectroHydraulicParams FlowCutoffParams() {
+  ElectroHydraulicParams p;
+  p.dead_zone_mechanism = DeadZoneMechanism::kFlowCutoff;
+  return p;
+}
+
+// Mean piston speed at a constant pump speed over [1 s, 3 s], on a long stroke (no end stop within the
+// hold). A mean, since near the edges the Stribeck friction makes the piston stick and slip.
+double MeanSpeed(const ElectroHydraulicPlant& plant, double omega_rpm) {
+  Eigen::VectorXd x = plant.InitialState();
+  plant.Advance(omega_rpm, 1.0, &x);
+  const double y1 = plant.Outputs(x).y;
+  plant.Advance(omega_rpm, 2.0, &x);
+  return (plant.Outputs(x).y - y1) / 2.0;
+}
+
+ElectroHydraulicParams LongStroke(ElectroHydraulicParams p) {
+  p.stroke = 20.0;
+  p.initial_position = 10.0;
+  return p;
+}
+
+TEST(ElectroHydraulicPlantFlowCutoffTest, MechanismNamesRoundTrip) {
+  for (DeadZoneMechanism m : {DeadZoneMechanism::kLoadPressure, DeadZoneMechanism::kFlowCutoff}) {
+    DeadZoneMechanism back = m == DeadZoneMechanism::kLoadPressure ? DeadZoneMechanism::kFlowCutoff
+                                                                   : DeadZoneMechanism::kLoadPressure;
+    ASSERT_TRUE(StringToDeadZoneMechanism(DeadZoneMechanismToString(m), &back));
+    EXPECT_EQ(back, m);
+  }
+  DeadZoneMechanism m = DeadZoneMechanism::kFlowCutoff;
+  EXPECT_FALSE(StringToDeadZoneMechanism("friction", &m));
+  EXPECT_EQ(m, DeadZoneMechanism::kFlowCutoff);
+}
+
+TEST(ElectroHydraulicPlantFlowCutoffTest, NoFlowAndNoPressureInsideTheDeadZone) {
+  const ElectroHydraulicPlant plant{FlowCutoffParams()};
+  // 50 rpm inside the edges: the speed loop's overshoot on the way up stays inside too.
+  for (double omega : {-650.0, -400.0, 300.0, 600.0, 850.0}) {
+    Eigen::VectorXd x = plant.InitialState();
+    plant.Advance(omega, 2.0, &x);
+    EXPECT_EQ(plant.Outputs(x).y, 0.10) << omega << " rpm";
+    EXPECT_EQ(plant.Outputs(x).v, 0.0) << omega << " rpm";
+    EXPECT_NEAR(plant.Outputs(x).omega, omega, 5.0);
+    EXPECT_LT(std::abs(plant.Outputs(x).p_load), 1e-9) << omega << " rpm: pressure built up";
+  }
+  // The load-pressure mechanism, for contrast, builds pressure against the stuck piston.
+  const ElectroHydraulicPlant load_pressure{ElectroHydraulicParams{}};
+  Eigen::VectorXd x = load_pressure.InitialState();
+  load_pressure.Advance(600.0, 2.0, &x);
+  EXPECT_GT(load_pressure.Outputs(x).p_load, 5.0);
+}
+
+TEST(ElectroHydraulicPlantFlowCutoffTest, PressureRelaxesWhenThePumpReentersTheDeadZone) {
+  const ElectroHydraulicPlant plant{LongStroke(FlowCutoffParams())};
+  for (double outside : {2000.0, -2000.0}) {
+    Eigen::VectorXd x = plant.InitialState();
+    plant.Advance(outside, 0.5, &x);
+    ASSERT_GT(std::abs(plant.Outputs(x).p_load), 5.0);  // moving against friction needs pressure
+    ASSERT_NE(plant.Outputs(x).v, 0.0);
+    plant.Advance(outside > 0 ? 500.0 : -500.0, 1.0, &x);
+    EXPECT_EQ(plant.Outputs(x).v, 0.0) << outside;
+    EXPECT_LT(std::abs(plant.Outputs(x).p_load), 1e-3) << outside;  // bar
+    const double y = plant.Outputs(x).y;
+    plant.Advance(outside > 0 ? 500.0 : -500.0, 1.0, &x);
+    EXPECT_EQ(plant.Outputs(x).y, y);
+  }
+}
+
+TEST(ElectroHydraulicPlantFlowCutoffTest, FlowIsContinuousAtTheEdgesWithTheDisplacementSlope) {
+  const ElectroHydraulicParams params = LongStroke(FlowCutoffParams());
+  const ElectroHydraulicPlant plant{params};
+  // Outside the dead zone the mean piston speed is the delivered flow over the area, v = D/60 (ω - ω_±)
+  // / A: it grows from zero at each edge (continuity), with the same flow slope on both sides. 1 %: the
+  // oil compressed by pressure changes within the window.
+  const double per_rpm = params.pump_displacement / 60.0;  // [m³/s per rpm]
+  for (double delta : {25.0, 100.0, 400.0, 2000.0}) {
+    const double up = MeanSpeed(plant, params.flow_cutoff_upper_rpm + delta);
+    const double down = MeanSpeed(plant, params.flow_cutoff_lower_rpm - delta);
+    EXPECT_NEAR(up, per_rpm * delta / params.cap_area(), 1e-2 * per_rpm * delta / params.cap_area()) << delta;
+    EXPECT_NEAR(
+        down, -per_rpm * delta / params.annulus_area(), 1e-2 * per_rpm * delta / params.annulus_area())
+        << delta;
+  }
+}
+
+TEST(ElectroHydraulicPlantFlowCutoffTest, SweepShowsTheChaptersEdgesAndSlightlyDifferentSlopes) {
+  ClosedLoopConfig c;
+  c.plant.electro_hydraulic = LongStroke(FlowCutoffParams());
+  c.duration = 32.0;
+  ReferenceConfig profile;
+  profile.type = "triangle";
+  profile.offset = 0.0;
+  profile.amplitude = 3000.0;
+  profile.frequency = 1.0 / 16.0;
+  OpenLoopController controller(Reference(profile, 0));
+  const Trace trace = RunClosedLoop(c, &controller, 1);
+  const SweepCharacteristic s = AnalyzeSweep(trace.omega, trace.omega_ref, trace.v);
+  ASSERT_TRUE(s.valid) << s.message;
+  EXPECT_NEAR(s.rising_upper_rpm, 900.0, kDeadZoneEdgeTolerance);
+  EXPECT_NEAR(s.falling_upper_rpm, 900.0, kDeadZoneEdgeTolerance);
+  EXPECT_NEAR(s.falling_lower_rpm, -700.0, kDeadZoneEdgeTolerance);
+  EXPECT_NEAR(s.rising_lower_rpm, -700.0, kDeadZoneEdgeTolerance);
+  // "the pump debits slightly more hydraulic fluid when rotating in one direction": the speed slopes
+  // differ by the area ratio A_cap / A_ann (1.10 with the default bore and rod).
+  const double area_ratio = c.plant.electro_hydraulic.cap_area() / c.plant.electro_hydraulic.annulus_area();
+  EXPECT_NEAR(s.negative_slope / s.positive_slope, area_ratio, 0.02);
+  EXPECT_GT(s.negative_slope, s.positive_slope);
+  EXPECT_LT(s.negative_slope, 1.2 * s.positive_slope);
+}
+
+TEST(ElectroHydraulicPlantFlowCutoffTest, InvalidEdgesThrow) {
+  ElectroHydraulicParams p = FlowCutoffParams();
+  p.flow_cutoff_lower_rpm = 100.0;
+  EXPECT_THROW(ElectroHydraulicPlant{p}, InputError);
+  p = FlowCutoffParams();
+  p.flow_cutoff_upper_rpm = 3500.0;
+  EXPECT_THROW(ElectroHydraulicPlant{p}, InputError);
+}
+
 }  // namespace
 }  // namespace nf

@@ -38,6 +38,13 @@
 // (fig10_p_control_sine.yaml, bandwidth:). Deviation from the prototype: +0.196 m/s instead of
 // "about +0.20" (2 % low), within the claim's range; no value needed retuning.
 //
+// The chapter's own explanation of the dead zone is another one: "the piston stops as the fluid stream
+// q_p debited by the pump is near zero" and "the pump, although rotating, does not debit fluid into the
+// hydraulic system and so there is no pressure difference on the piston to move it" (section 5). The
+// option dead_zone_mechanism = kFlowCutoff models that instead (see DeadZoneMechanism below); the
+// default kLoadPressure is the mechanism described above. Every other parameter keeps its value and its
+// meaning in both, except the leakage path C_L, whose role the flow cut-off takes over.
+//
 // Units are SI unless the field name says otherwise (rpm for the speed limit).
 #ifndef NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
 #define NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
@@ -46,7 +53,43 @@
 
 namespace nf {
 
+// Where the dead zone of Fig. 8 comes from.
+enum class DeadZoneMechanism {
+  // The pump always delivers D·ω/(2π); inside the dead zone the load pressure p = D·ω/(2π C_L) that the
+  // leakage lets build up is too small to break the piston away against static friction and the gravity
+  // load (the derivation above). A stuck piston sees a load pressure of up to about 14 bar.
+  kLoadPressure,
+  // The chapter's mechanism: the pump's delivered flow vanishes between the dead-zone edges ω_- and ω_+
+  // (flow_cutoff_lower_rpm, flow_cutoff_upper_rpm) and grows with the displacement D beyond them, as a
+  // volumetric efficiency η_v(ω) = 1 - ω_±/ω outside and 0 inside:
+  //   q_p(ω) = D/(2π) (ω - ω_+)  for ω > ω_+,
+  //   q_p(ω) = 0                 for ω_- <= ω <= ω_+,          [m³/s, ω in rad/s]
+  //   q_p(ω) = D/(2π) (ω - ω_-)  for ω < ω_-,
+  // continuous at both edges with the same slope D/(2π) outside on both sides (the piston speed's
+  // slopes then differ by the two areas, D/(2π A_cap) and D/(2π A_ann): slightly more speed retracting).
+  // Inside the dead zone the pump's internal bypass is open: the two lines are connected through the
+  // conductance C_L (leakage_coefficient), q_bypass = C_L·p, so that the load pressure relaxes to zero
+  // (time constant V/(2β C_L), about 0.6 ms) and "there is no pressure difference on the piston";
+  // outside it the bypass is closed and q_p is the whole delivered flow (no pressure-driven leakage: the
+  // pump's volumetric losses are η_v). The piston is held inside the dead zone by static friction alone
+  // (the gravity load, 63 N, is below F_s). Nothing else changes: the pump torque is D p/(2π η_hm) in
+  // both mechanisms. The edges are the chapter's -700 / +900 rpm; no other value is fitted to it.
+  kFlowCutoff,
+};
+// "load_pressure" / "flow_cutoff".
+const char* DeadZoneMechanismToString(DeadZoneMechanism mechanism);
+bool StringToDeadZoneMechanism(const std::string& name, DeadZoneMechanism* mechanism);
+
 struct ElectroHydraulicParams {
+  // ---- Dead-zone mechanism (Fig. 8) ----------------------------------------------------------------
+  // See DeadZoneMechanism. The default keeps the load-pressure model.
+  DeadZoneMechanism dead_zone_mechanism = DeadZoneMechanism::kLoadPressure;
+  // Edges of the flow cut-off ω_- < 0 < ω_+ [rpm] (kFlowCutoff only; the chapter: "an asymmetric
+  // dead-zone localized between the pump speed values of -700 r.p.m. and +900 r.p.m."), each inside
+  // ±speed_limit_rpm.
+  double flow_cutoff_lower_rpm = -700.0;
+  double flow_cutoff_upper_rpm = 900.0;
+
   // ---- PM synchronous motor and its electrical drive (Fig. 6) -------------------------------------
   // Rotor plus pump inertia J [kg·m²], > 0. A small servo motor of 1.2 N·m class (~1e-4) plus the pump.
   double motor_inertia = 1.5e-4;
