@@ -19,6 +19,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nf/control/closed_loop.h"
 #include "nf/core/atomic_file.h"
 #include "nf/core/check.h"
 #include "nf/core/version.h"
@@ -237,6 +238,27 @@ nlohmann::json Execute(const YAML::Node& resolved, RunContext* context, std::opt
   return {{"kind", kind_name}, {"figure", figure}, {"title", title}};
 }
 
+// An override of the plant: key `plant` or `plant.*` (RunOptions::sets).
+bool IsPlantOverride(const std::string& assignment) {
+  const std::string key = assignment.substr(0, assignment.find('='));
+  return key == "plant" || key.rfind("plant.", 0) == 0;
+}
+
+// Applies context->plant_sets to `resolved` when its `plant:` map is of model context->plant_model (the
+// first plant met fixes that model).
+void ApplyPlantOverrides(YAML::Node* resolved, RunContext* context) {
+  if (context->plant_sets.empty()) return;
+  const YAML::Node& config = *resolved;  // const: looking up "plant" must not insert it
+  const YAML::Node plant = config["plant"];
+  if (!plant || !plant.IsMap()) return;
+  const YAML::Node model_node = plant["model"];
+  const std::string model = model_node && model_node.IsScalar() ? model_node.Scalar() : PlantConfig{}.model;
+  if (context->plant_model.empty()) context->plant_model = model;
+  if (model != context->plant_model) return;
+  for (const auto& assignment : context->plant_sets) ApplyOverride(assignment, resolved);
+  context->plant_sets_applied = true;
+}
+
 // A folder that an earlier nfdrive run wrote (so it may be replaced).
 bool IsRunFolder(const fs::path& dir) {
   const fs::path manifest = dir / "manifest.json";
@@ -279,8 +301,9 @@ void MoveIntoPlace(const fs::path& staging, const fs::path& destination) {
   fs::remove_all(old);
 }
 
-// Nested runs with the same resolved config and seed give the same files (runs are deterministic), so
-// each is computed once per process and copied afterwards: `reproduce` runs fig13 once, not six times.
+// Nested runs with the same resolved config, seed and plant overrides (which also reach the runs nested
+// further in) give the same files (runs are deterministic), so each is computed once per process and
+// copied afterwards: `reproduce` runs fig13 once per seed and mechanism, not six times.
 class NestedCache {
  public:
   static NestedCache& Get() {
@@ -296,6 +319,7 @@ class NestedCache {
     bool done = false;
     fs::path folder;
     std::vector<std::string> files;
+    bool plant_sets_applied = false;
   };
   std::shared_ptr<Entry> Find(const std::string& key) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -413,7 +437,15 @@ fs::path DefaultOutDir(const std::string& config_path) {
 RunResult RunExperiment(const std::string& config_path, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const std::string start_time = NowUtc();
-  const YAML::Node resolved = ResolveConfig(config_path, options.sets);
+  std::vector<std::string> sets, plant_sets = options.plant_sets;
+  for (const auto& assignment : options.sets) {
+    (IsPlantOverride(assignment) ? plant_sets : sets).push_back(assignment);
+  }
+  YAML::Node resolved = ResolveConfig(config_path, sets);
+  RunContext context;
+  context.plant_sets = plant_sets;
+  context.copy_nested_files = options.copy_nested_files;
+  ApplyPlantOverrides(&resolved, &context);
   const fs::path destination = options.out_dir.empty() ? DefaultOutDir(config_path) : options.out_dir;
   NF_THROW_UNLESS(!fs::exists(destination) || IsRunFolder(destination),
                   destination.string()
@@ -423,12 +455,20 @@ RunResult RunExperiment(const std::string& config_path, const RunOptions& option
   RunResult result;
   result.out_dir = destination;
   try {
-    RunContext context;
     context.config_file = config_path;
     context.out_dir = staging;
     context.quiet = options.quiet;
     context.extra_kinds = &options.extra_kinds;
     const nlohmann::json header = Execute(resolved, &context, options.seed);
+    if (!context.plant_sets_applied) {
+      std::ostringstream what;
+      for (const auto& assignment : plant_sets)
+        what << (what.tellp() > 0 ? ", " : "") << "'" << assignment << "'";
+      NF_THROW_UNLESS(plant_sets.empty(),
+                      "plant override " << what.str() << ": " << config_path
+                                        << " has no 'plant:' map, nor has any run nested in it (of the "
+                                           "same plant model): nothing would apply it");
+    }
     result.metrics = context.metrics;
     nlohmann::json figure_info = {{"rendered", false}};
     const std::string figure = header["figure"].get<std::string>();
@@ -453,6 +493,7 @@ RunResult RunExperiment(const std::string& config_path, const RunOptions& option
         {"title", header["title"]},
         {"seed", context.seed},
         {"overrides", options.sets},
+        {"plant_overrides", plant_sets},
         {"resolved_config", YamlToJson(resolved)},
         {"dependencies", DependencyVersions()},
         {"host", HostName()},
@@ -500,11 +541,20 @@ fs::path RunNestedExperiment(const std::string& config_path, const std::string& 
   NF_THROW_UNLESS(fs::is_regular_file(path),
                   parent->config_file << ": the nested config '" << config_path
                                       << "' does not exist (looked for " << path.string() << ")");
-  const YAML::Node resolved = ResolveConfig(path.string(), {});
+  YAML::Node resolved = ResolveConfig(path.string(), {});
+  RunContext context;
+  context.plant_sets = parent->plant_sets;
+  context.plant_model = parent->plant_model;
+  context.copy_nested_files = parent->copy_nested_files;
+  ApplyPlantOverrides(&resolved, &context);
+  parent->plant_model = context.plant_model;
   const fs::path out = parent->out_dir / subdir;
   const std::string key = fs::absolute(path).lexically_normal().string() + "\n" + std::to_string(seed) +
                           "\n" + std::to_string(reinterpret_cast<std::uintptr_t>(parent->extra_kinds)) +
-                          "\n" + EmitYaml(resolved);
+                          "\n" + (context.copy_nested_files ? "copy" : "no copy") + "\n" +
+                          (context.plant_sets_applied ? "plant overridden" : "") + "\n" +
+                          context.plant_model + "\n" + nlohmann::json(context.plant_sets).dump() + "\n" +
+                          EmitYaml(resolved);
   // Runs active on this thread: a config that nests itself (directly or not) is an error, not a deadlock.
   thread_local std::vector<std::string> active;
   for (const auto& running : active) {
@@ -520,7 +570,6 @@ fs::path RunNestedExperiment(const std::string& config_path, const std::string& 
   auto entry = NestedCache::Get().Find(key);
   std::lock_guard<std::mutex> lock(entry->mutex);
   if (!entry->done) {
-    RunContext context;
     context.config_file = path.string();
     context.out_dir = NestedCache::Get().NewFolder();
     context.quiet = true;
@@ -531,9 +580,18 @@ fs::path RunNestedExperiment(const std::string& config_path, const std::string& 
     context.files.push_back("resolved_config.yaml");
     entry->folder = context.out_dir;
     entry->files = context.files;
+    entry->plant_sets_applied = context.plant_sets_applied;
     entry->done = true;
   }
+  parent->plant_sets_applied = parent->plant_sets_applied || entry->plant_sets_applied;
   fs::create_directories(out);
+  if (!parent->copy_nested_files) {
+    for (const char* file : {"metrics.json", "resolved_config.yaml"}) {
+      fs::copy_file(entry->folder / file, out / file, fs::copy_options::overwrite_existing);
+      parent->files.push_back((fs::path(subdir) / file).string());
+    }
+    return entry->folder;
+  }
   fs::copy(entry->folder, out, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   for (const auto& file : entry->files) parent->files.push_back((fs::path(subdir) / file).string());
   return out;

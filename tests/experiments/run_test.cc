@@ -276,5 +276,83 @@ TEST(Nested, ACycleIsAnError) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// A learning-shaped chain: learn (plant) -> identify (no plant) -> acquire (plant), plus a run of
+// another plant model.
+void WriteChain(const TempDir& dir) {
+  dir.Write("configs/acquire.yaml", "kind: test_plant\nplant: {model: electro_hydraulic}\n");
+  dir.Write("configs/identify.yaml", "kind: test_plant\nfrom: acquire.yaml\n");
+  dir.Write("configs/learn.yaml",
+            "kind: test_plant\nseed: 3\nplant: {model: electro_hydraulic}\nfrom: identify.yaml\n");
+  dir.Write("configs/other.yaml", "kind: test_plant\nplant: {model: simple}\n");
+  dir.Write("configs/mixed.yaml", "kind: test_plant\nplant: {model: electro_hydraulic}\nfrom: other.yaml\n");
+}
+
+TEST(Nested, PlantOverridesReachEveryNestedRunOfTheSamePlant) {
+  TempDir dir;
+  WriteChain(dir);
+  for (const bool through_set : {true, false}) {
+    SCOPED_TRACE(through_set);
+    RunOptions options = Options(dir / (through_set ? "set" : "plant_sets"));
+    if (through_set) {
+      options.sets = {"plant.dead_zone_mechanism=flow_cutoff"};
+    } else {
+      options.plant_sets = {"plant.dead_zone_mechanism=flow_cutoff"};
+    }
+    const RunResult r = RunExperiment((dir / "configs" / "learn.yaml").string(), options);
+    EXPECT_EQ(r.metrics["flow_cutoff"], 1);
+    const fs::path acquire = r.out_dir / "source" / "source";
+    EXPECT_THAT(Slurp(acquire / "resolved_config.yaml"), HasSubstr("dead_zone_mechanism: flow_cutoff"));
+    const auto nested = nlohmann::json::parse(Slurp(acquire / "metrics.json"));
+    EXPECT_EQ(nested["flow_cutoff"], 1);
+    EXPECT_EQ(nested["seed"], 3);  // the outer run's seed, two levels down
+    const auto manifest = nlohmann::json::parse(Slurp(r.out_dir / "manifest.json"));
+    EXPECT_EQ(manifest["plant_overrides"][0], "plant.dead_zone_mechanism=flow_cutoff");
+  }
+  // A config without a plant passes them on to its nested runs.
+  RunOptions options = Options(dir / "identify");
+  options.sets = {"plant.dead_zone_mechanism=flow_cutoff"};
+  const RunResult identify = RunExperiment((dir / "configs" / "identify.yaml").string(), options);
+  EXPECT_EQ(identify.metrics["nested_flow_cutoff"], 1);
+  EXPECT_FALSE(identify.metrics.contains("flow_cutoff"));
+  // Without the override everything keeps the configs' plant.
+  const RunResult plain = RunExperiment((dir / "configs" / "learn.yaml").string(), Options(dir / "plain"));
+  EXPECT_EQ(plain.metrics["nested_flow_cutoff"], -1);  // identify has no plant
+  EXPECT_EQ(nlohmann::json::parse(Slurp(plain.out_dir / "source" / "source" / "metrics.json"))["flow_cutoff"],
+            0);
+  // A nested run of another plant model is another plant: not overridden.
+  options = Options(dir / "mixed");
+  options.sets = {"plant.dead_zone_mechanism=flow_cutoff"};
+  const RunResult mixed = RunExperiment((dir / "configs" / "mixed.yaml").string(), options);
+  EXPECT_EQ(mixed.metrics["flow_cutoff"], 1);
+  EXPECT_EQ(mixed.metrics["nested_flow_cutoff"], 0);
+}
+
+TEST(Nested, APlantOverrideThatNoRunAppliesIsAnError) {
+  TempDir dir;
+  const std::string config = dir.Write("trace.yaml", "kind: test_trace\nduration: 0.3\n");
+  RunOptions options = Options(dir / "out");
+  options.sets = {"plant.dead_zone_mechanism=flow_cutoff"};
+  const std::string error = ErrorOf([&] { RunExperiment(config, options); });
+  EXPECT_THAT(error, HasSubstr("plant override 'plant.dead_zone_mechanism=flow_cutoff'"));
+  EXPECT_THAT(error, HasSubstr("nothing would apply it"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_EQ(testing::CountEntriesContaining(dir.path(), ".partial-"), 0);
+}
+
+TEST(Nested, WithoutCopiesTheNestedFolderHoldsOnlyMetricsAndResolvedConfig) {
+  TempDir dir;
+  dir.Write("configs/data.yaml", "kind: test_trace\nduration: 0.3\n");
+  const std::string config = dir.Write("configs/nest.yaml", "kind: test_nest\nfrom: data.yaml\nseed: 5\n");
+  RunOptions options = Options(dir / "lean");
+  options.copy_nested_files = false;
+  const RunResult lean = RunExperiment(config, options);
+  const RunResult full = RunExperiment(config, Options(dir / "full"));
+  EXPECT_TRUE(lean.metrics["nested_has_trace"].get<bool>());  // the kind still read the nested files
+  EXPECT_EQ(Slurp(dir / "lean" / "metrics.json"), Slurp(dir / "full" / "metrics.json"));
+  EXPECT_EQ(Slurp(dir / "lean" / "data" / "metrics.json"), Slurp(dir / "full" / "data" / "metrics.json"));
+  EXPECT_FALSE(fs::exists(dir / "lean" / "data" / "trace.csv"));
+  EXPECT_TRUE(fs::exists(dir / "full" / "data" / "trace.csv"));
+}
+
 }  // namespace
 }  // namespace nf

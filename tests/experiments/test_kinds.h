@@ -133,9 +133,32 @@ inline void RunTestGeneralisation(YamlReader* config, RunContext* context) {
   }
 }
 
+// test_plant: reads `plant: {model, dead_zone_mechanism}` strictly as the plant kinds do, and optionally
+// runs the config named by `from` nested into `source/`; metrics seed (the run's), flow_cutoff (1 under
+// the flow cut-off, else 0), nested_flow_cutoff (the nested run's flow_cutoff, when `from`).
+inline void RunTestPlant(YamlReader* config, RunContext* context) {
+  if (config->Has("plant")) {
+    YamlReader plant = config->Child("plant");
+    std::string model = "electro_hydraulic", mechanism = "load_pressure";
+    plant.ReadChoice("model", {"electro_hydraulic", "simple"}, &model);
+    plant.ReadChoice("dead_zone_mechanism", {"flow_cutoff", "load_pressure"}, &mechanism);
+    context->metrics["flow_cutoff"] = mechanism == "flow_cutoff" ? 1 : 0;
+  }
+  context->metrics["seed"] = context->seed;
+  std::string from;
+  config->Read("from", &from);
+  if (!from.empty()) {
+    const auto folder = RunNestedExperiment(from, "source", context->seed, context);
+    const auto nested = nlohmann::json::parse(ReadFile((folder / "metrics.json").string()));
+    context->metrics["nested_flow_cutoff"] = nested.value("flow_cutoff", -1);
+    context->metrics["nested_seed"] = nested["seed"];
+  }
+}
+
 inline std::vector<ExperimentKind> TestKinds() {
   return {{"test_generalisation", "generalisation-shaped traces (tests)", RunTestGeneralisation},
           {"test_nest", "nested run (tests)", RunTestNest},
+          {"test_plant", "plant keys and a nested run (tests)", RunTestPlant},
           {"test_prediction", "identification-shaped prediction (tests)", RunTestPrediction},
           {"test_trace", "random trace (tests)", RunTestTrace}};
 }

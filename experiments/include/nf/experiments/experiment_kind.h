@@ -37,6 +37,14 @@ struct RunContext {
   // nested inside other runs (RunNestedExperiment; a cycle of configs is an error).
   const std::vector<ExperimentKind>* extra_kinds = nullptr;
   int nesting_depth = 0;
+  // Plant overrides `plant.KEY=value` (RunOptions::plant_sets) for this run and every run nested in it
+  // whose `plant:` is of model `plant_model` (the first plant met; empty until then);
+  // `plant_sets_applied` becomes true once a run (this one or a nested one) applied them.
+  std::vector<std::string> plant_sets;
+  std::string plant_model;
+  bool plant_sets_applied = false;
+  // Copy the files of nested runs into out_dir (RunOptions::copy_nested_files).
+  bool copy_nested_files = true;
 
   // out_dir / name, recorded in `files`.
   std::string Output(const std::string& name);

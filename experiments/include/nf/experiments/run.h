@@ -28,8 +28,19 @@ struct RunOptions {
   // Overrides the config's `seed`.
   std::optional<std::uint64_t> seed;
   // `a.b=value` overrides, applied in order after the base chain (value parsed as a YAML scalar or flow
-  // collection, e.g. `--set learner.options={alpha: 0.8}`).
+  // collection, e.g. `--set learner.options={alpha: 0.8}`). Those of the plant (key `plant` or
+  // `plant.*`) are plant overrides, as if given in plant_sets.
   std::vector<std::string> sets;
+  // Plant overrides `plant.KEY=value`, e.g. "plant.dead_zone_mechanism=flow_cutoff": applied to the
+  // config's `plant:` map and to that of every run nested in it (RunNestedExperiment, e.g. the
+  // acquisition behind an identification behind a learning run) whose plant is of the same model, so
+  // that one override changes the one plant of the whole chain. A config without a `plant:` map takes
+  // them only through its nested runs. An override that no run applies is an error (InputError).
+  std::vector<std::string> plant_sets;
+  // Copy the files of nested runs into the run folder (e.g. model_source/data_source/train.csv); false:
+  // only their metrics.json and resolved_config.yaml (the kinds still read the files, from a folder of
+  // the process that lives until it exits). Results are the same either way.
+  bool copy_nested_files = true;
   bool quiet = false;
   // Render the figure with Python after the run (the run still succeeds if no interpreter can).
   bool render_figures = true;
@@ -72,9 +83,12 @@ RunResult RunExperiment(const std::string& config_path, const RunOptions& option
 void RunExperimentFile(const std::string& config_path, const RunOptions& options);
 
 // Runs another config's kind in-process into parent->out_dir / subdir (no figure, no atomic rename: the
-// parent's staging folder is already atomic) and returns that folder. A relative `config_path` is
-// resolved against the folder of the calling config (parent->config_file). The nested run writes its
-// metrics.json and resolved_config.yaml there too; parent->files gains its files under `subdir/`.
+// parent's staging folder is already atomic) and returns the folder holding its files (parent->out_dir
+// / subdir, or with parent->copy_nested_files off a folder of the process's nested-run cache). A
+// relative `config_path` is resolved against the folder of the calling config (parent->config_file).
+// The nested run writes its metrics.json and resolved_config.yaml there too; parent->files gains its
+// files under `subdir/`. The nested run gets `seed` (kinds pass their own run's seed) and the parent's
+// plant overrides (parent->plant_sets, see RunOptions::plant_sets).
 std::filesystem::path RunNestedExperiment(const std::string& config_path, const std::string& subdir,
                                           std::uint64_t seed, RunContext* parent);
 
