@@ -113,6 +113,7 @@ struct Claim {
   std::string claim;
   std::string metric;
   std::optional<double> min, max;
+  std::string why;  // optional: the known cause when the claim does not hold
 };
 
 std::vector<Claim> ParseClaims(const YAML::Node& claims, const std::string& where) {
@@ -128,6 +129,7 @@ std::vector<Claim> ParseClaims(const YAML::Node& claims, const std::string& wher
     double bound = 0.0;
     if (item.Has("min")) c.min = (item.Read("min", &bound), bound);
     if (item.Has("max")) c.max = (item.Read("max", &bound), bound);
+    item.Read("why", &c.why);
     if (!c.min && !c.max) item.Fail("metric", "a claim needs 'min', 'max' or both");
     if (c.min && c.max && *c.min > *c.max) item.Fail("max", "expected max >= min");
     item.Finish();
@@ -171,6 +173,7 @@ nlohmann::json ClaimsJson(const std::vector<Claim>& claims, const nlohmann::json
       row["note"] = value ? "metric is not a number" : "metric not found in metrics.json";
     }
     row["holds"] = holds;
+    if (!c.why.empty()) row["why"] = c.why;
     out.push_back(row);
   }
   return out;

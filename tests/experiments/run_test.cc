@@ -236,6 +236,25 @@ TEST(Claims, AreEvaluatedAgainstTheMetrics) {
   EXPECT_EQ(result.metrics["claims"], metrics["claims"]);
 }
 
+TEST(Claims, AnOptionalWhyIsCopiedIntoTheRow) {
+  TempDir dir;
+  const std::string config =
+      dir.Write("cfg.yaml",
+                "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
+                "  - {claim: 'many samples', metric: samples, min: 1000, why: 'a short run'}\n"
+                "  - {claim: 'some samples', metric: samples, min: 1}\n"
+                "  - {claim: 'bad why', metric: samples, min: 1, why: [a, b]}\n");
+  EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "out")); }), HasSubstr("why"));
+  dir.Write("cfg.yaml",
+            "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
+            "  - {claim: 'many samples', metric: samples, min: 1000, why: 'a short run'}\n"
+            "  - {claim: 'some samples', metric: samples, min: 1}\n");
+  const RunResult result = RunExperiment(config, Options(dir / "out"));
+  EXPECT_EQ(result.metrics["claims"][0]["why"], "a short run");
+  EXPECT_FALSE(result.metrics["claims"][0]["holds"].get<bool>());
+  EXPECT_FALSE(result.metrics["claims"][1].contains("why"));
+}
+
 TEST(Claims, MalformedClaimsAreErrors) {
   TempDir dir;
   for (const std::string claims : {"claims: {claim: x}\n",

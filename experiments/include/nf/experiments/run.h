@@ -98,6 +98,7 @@ std::filesystem::path ResolveConfigPath(const RunContext& context, const std::st
 
 // Evaluates a config's `claims:` list against metrics: a JSON array of
 // {claim, metric, min?, max?, measured, holds} (holds false with measured null for a missing metric).
+// A claim's optional `why:` (the known cause when it does not hold) is copied into its row as "why".
 nlohmann::json EvaluateClaims(const YAML::Node& claims, const nlohmann::json& metrics,
                               const std::string& where);
 
