@@ -54,7 +54,7 @@ TEST(Cli, EverySubcommandHasHelp) {
   TempDir dir;
   const std::vector<std::pair<std::string, std::vector<std::string>>> expected = {
       {"run", {"--out", "--seed", "--set", "--no-figures"}},
-      {"reproduce", {"--out", "--only", "--jobs", "--configs"}},
+      {"reproduce", {"--out", "--only", "--jobs", "--configs", "--seeds", "--mechanisms"}},
       {"compare", {"--out", "--jobs", "--no-plots"}},
       {"fit", {}},
       {"learners", {}},
@@ -164,9 +164,17 @@ TEST(Cli, ReproduceOnlyTakesACommaSeparatedListOfFigures) {
     dir.Write(std::string("paper/") + figure + "_short.yaml", config);
   }
   const Outcome o =
-      Nfdrive(dir, "reproduce --configs paper --out repro --only fig14,fig21 --no-figures --quiet");
+      Nfdrive(dir, "reproduce --configs paper --out repro --only fig14,fig21 --seeds 2 --no-figures --quiet");
   ASSERT_EQ(o.status, 0) << o.err;
-  EXPECT_THAT(o.out, HasSubstr("nfdrive reproduce: 2 runs"));
+  EXPECT_THAT(o.out, HasSubstr("nfdrive reproduce: 8 runs (2 seeds)"));
+  EXPECT_THAT(o.out, HasSubstr("flow_cutoff: 0 of 0 claims hold on all seeds"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "repro" / "seeds" / "flow_cutoff" / "fig14_short" / "seed-2" /
+                                  "manifest.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "repro" / "seeds" / "load_pressure" / "fig14_short" / "seed-2" /
+                                  "metrics.json"));
+  EXPECT_FALSE(
+      fs::exists(dir / "repro" / "seeds" / "load_pressure" / "fig14_short" / "seed-2" / "trace.csv"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "repro" / "fig14_short" / "trace.csv"));
   EXPECT_FALSE(fs::exists(dir / "repro" / "fig09_short"));
   EXPECT_TRUE(fs::is_regular_file(dir / "repro" / "fig14_short" / "manifest.json"));
   EXPECT_TRUE(fs::is_regular_file(dir / "repro" / "fig21_short" / "manifest.json"));
@@ -179,13 +187,28 @@ TEST(Cli, ReproduceOnlyTakesACommaSeparatedListOfFigures) {
   EXPECT_FALSE(fs::exists(dir / "repro2"));
 }
 
+TEST(Cli, ReproduceRejectsBadSeedsWithExitTwo) {
+  TempDir dir;
+  dir.Write("paper/fig09_short.yaml", ShortConfig(""));
+  for (const std::string seeds : {"0", "1,1", "two", "3,", "1,-2"}) {
+    SCOPED_TRACE(seeds);
+    const Outcome o = Nfdrive(dir, "reproduce --configs paper --out repro --quiet --seeds '" + seeds + "'");
+    EXPECT_EQ(o.status, 2) << o.err;
+    EXPECT_THAT(o.err, HasSubstr("nfdrive: error: --seeds '" + seeds + "'"));
+  }
+  const Outcome m = Nfdrive(dir, "reproduce --configs paper --out repro --quiet --mechanisms friction");
+  EXPECT_EQ(m.status, 2) << m.err;
+  EXPECT_THAT(m.err, HasSubstr("'friction' is not a dead-zone mechanism"));
+  EXPECT_FALSE(fs::exists(dir / "repro"));
+}
+
 TEST(Cli, WithoutMatplotlibRunsSucceedAndSaySoClearly) {
   TempDir dir;
   dir.Write("paper/fig09_short.yaml", ShortConfig(""));
   // The child inherits the variable (the test process renders nothing itself).
   setenv("NFDRIVE_PYTHON", "/nonexistent/python3", 1);
   const Outcome run = Nfdrive(dir, "run paper/fig09_short.yaml --out out");
-  const Outcome reproduce = Nfdrive(dir, "reproduce --configs paper --out repro --quiet");
+  const Outcome reproduce = Nfdrive(dir, "reproduce --configs paper --out repro --seeds 1 --quiet");
   unsetenv("NFDRIVE_PYTHON");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_THAT(run.out,

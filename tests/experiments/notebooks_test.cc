@@ -40,6 +40,8 @@ void MakeFolders(const TempDir& dir, bool all) {
   repro.quiet = true;
   repro.render_figures = false;
   repro.extra_kinds = testing::TestKinds();
+  repro.seeds = {1};
+  repro.mechanisms = {};  // the test kinds have no plant
   ASSERT_EQ(Reproduce(repro).failed_runs, 0);
   const std::string compare =
       dir.Write("compare.yaml",
