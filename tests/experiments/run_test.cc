@@ -13,6 +13,7 @@ namespace nf {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::Slurp;
 using testing::TempDir;
 namespace fs = std::filesystem;
@@ -371,6 +372,23 @@ TEST(Nested, WithoutCopiesTheNestedFolderHoldsOnlyMetricsAndResolvedConfig) {
   EXPECT_EQ(Slurp(dir / "lean" / "data" / "metrics.json"), Slurp(dir / "full" / "data" / "metrics.json"));
   EXPECT_FALSE(fs::exists(dir / "lean" / "data" / "trace.csv"));
   EXPECT_TRUE(fs::exists(dir / "full" / "data" / "trace.csv"));
+}
+
+// The paper's Fig. 14 identification (no plant of its own) runs its Fig. 13 acquisition on the overridden
+// plant, with the same seed.
+TEST(Nested, ThePaperIdentificationAcquiresOnTheOverriddenPlant) {
+  TempDir dir;
+  const fs::path config = fs::path(NFDRIVE_SOURCE_DIR) / "experiments/configs/paper/fig14_cluster_init.yaml";
+  RunOptions options = Options(dir / "out");
+  options.seed = 2;
+  options.plant_sets = {"plant.dead_zone_mechanism=flow_cutoff"};
+  RunExperiment(config.string(), options);
+  const std::string acquisition = Slurp(dir / "out" / "data_source" / "resolved_config.yaml");
+  EXPECT_THAT(acquisition, HasSubstr("dead_zone_mechanism: flow_cutoff"));
+  EXPECT_THAT(Slurp(dir / "out" / "resolved_config.yaml"), Not(HasSubstr("dead_zone_mechanism")));
+  const auto manifest = nlohmann::json::parse(Slurp(dir / "out" / "manifest.json"));
+  EXPECT_EQ(manifest["seed"], 2);
+  EXPECT_EQ(manifest["plant_overrides"][0], "plant.dead_zone_mechanism=flow_cutoff");
 }
 
 }  // namespace
