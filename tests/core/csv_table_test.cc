@@ -65,9 +65,9 @@ TEST(CsvTableTest, WriteReadRoundTripIsExact) {
     for (int c = 0; c < 3; ++c) EXPECT_EQ(back.values()(r, c), m(r, c));
 }
 
-TEST(CsvTableTest, ReadsSharedDataSets) {
-  const std::string root = std::string(NFDRIVE_SOURCE_DIR) + "/../shared/data/";
-  if (!std::filesystem::exists(root)) GTEST_FAIL() << "shared data missing at " << root;
+TEST(CsvTableTest, ReadsShippedDataSets) {
+  const std::string root = std::string(NFDRIVE_SOURCE_DIR) + "/tests/data/";
+  if (!std::filesystem::exists(root)) GTEST_FAIL() << "test data missing at " << root;
   CsvTable gas = CsvTable::Read(root + "box_jenkins_gas_furnace/gas_furnace.csv");
   EXPECT_EQ(gas.num_rows(), 296);
   EXPECT_EQ(gas.values()(0, 1), 53.8);
