@@ -284,7 +284,7 @@ void ApplyPlantOverrides(YAML::Node* resolved, RunContext* context) {
   const YAML::Node plant = config["plant"];
   if (!plant || !plant.IsMap()) return;
   const YAML::Node model_node = plant["model"];
-  const std::string model = model_node && model_node.IsScalar() ? model_node.Scalar() : PlantConfig{}.model;
+  const std::string model = model_node && model_node.IsScalar() ? model_node.Scalar() : PlantConfig{}.model();
   if (context->plant_model.empty()) context->plant_model = model;
   if (model != context->plant_model) return;
   for (const auto& assignment : context->plant_sets) ApplyOverride(assignment, resolved);
