@@ -196,7 +196,7 @@ TEST(ExperimentKindTableTest, ATestOnlyKindRunsThroughTheRunner) {
                 "plant: {model: test_ideal_piston, initial_position: 0.1}\n"
                 "controller: {type: proportional, gain: 5.0e4}\n"
                 "reference: {type: constant, value: 0.1}\n"
-                "claims:\n  - {claim: stays put, metric: final_position_m, min: 0.0999, max: 0.1001}\n");
+                "claims:\n  - {claim: stays put, quote: the words, line: 1, metric: final_position_m, min: 0.0999, max: 0.1001}\n");
   RunOptions options;
   options.out_dir = dir / "out";
   options.quiet = true;

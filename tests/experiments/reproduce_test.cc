@@ -66,11 +66,11 @@ TEST(Reproduce, ReportSaysPlainlyWhichClaimsDoNotReproduce) {
   const std::string report = Slurp(dir / "out" / "report.md");
   EXPECT_THAT(report, HasSubstr("- Claims: **2 of 5 hold on all seeds**, 2 on most"));
   EXPECT_THAT(report,
-              HasSubstr("| It happens. | `never_s` | ≤ 3 | none (null) | 1 × none | **0/1** | — | — |"));
+              HasSubstr("| It happens. | `never_s` | ≤ 3 | none (null) | 1 × none | **0/1** | “the words” | 1 |"));
   EXPECT_THAT(report, HasSubstr("| Typo. | `no_such_metric` | ≤ 3 | missing (no such metric) |"));
   EXPECT_THAT(report, HasSubstr("- **Does not reproduce on any seed**:"));
   EXPECT_THAT(report, HasSubstr("**fig02** “The error is below one millimetre.” (0/1)"));
-  EXPECT_THAT(report, HasSubstr("| The error is zero. | `rms_error_m` | ≤ 1e-12 | 0 | 0 | 1/1 | — | — |"));
+  EXPECT_THAT(report, HasSubstr("| The error is zero. | `rms_error_m` | ≤ 1e-12 | 0 | 0 | 1/1 | “the words” | 1 |"));
   EXPECT_THAT(report, HasSubstr("Of the 5 claims, 2 hold on every seed, 3 hold on no seed"));
   EXPECT_TRUE(fs::is_regular_file(dir / "out" / "fig01_good" / "manifest.json"));
   EXPECT_TRUE(fs::is_regular_file(dir / "out" / "fig02_bad" / "trace.csv"));
@@ -141,13 +141,13 @@ void WriteSeededPaper(const TempDir& dir) {
   dir.Write("paper/_acquisition.yaml", "kind: test_plant\nplant: {model: electro_hydraulic}\n");
   dir.Write("paper/fig01_plant.yaml",
             "kind: test_plant\nfigure: fig01\nplant: {model: electro_hydraulic}\nclaims:\n"
-            "  - {claim: 'Any seed.', metric: seed, min: 1}\n"
-            "  - {claim: 'Seeds up to 2.', metric: seed, max: 2}\n"
-            "  - {claim: 'The chapter mechanism.', metric: flow_cutoff, min: 1, why: 'a known cause'}\n");
+            "  - {claim: 'Any seed.', quote: 'the words', line: 1, metric: seed, min: 1}\n"
+            "  - {claim: 'Seeds up to 2.', quote: 'the words', line: 1, metric: seed, max: 2}\n"
+            "  - {claim: 'The chapter mechanism.', quote: 'the words', line: 1, metric: flow_cutoff, min: 1, why: 'a known cause'}\n");
   dir.Write("paper/fig02_nest.yaml",
             "kind: test_plant\nfigure: fig02\nfrom: _acquisition.yaml\nclaims:\n"
-            "  - {claim: 'The nested run has the seed.', metric: nested_seed, max: 1}\n"
-            "  - {claim: 'The nested run has the mechanism.', metric: nested_flow_cutoff, min: 1}\n");
+            "  - {claim: 'The nested run has the seed.', quote: 'the words', line: 1, metric: nested_seed, max: 1}\n"
+            "  - {claim: 'The nested run has the mechanism.', quote: 'the words', line: 1, metric: nested_flow_cutoff, min: 1}\n");
 }
 
 TEST(Reproduce, CountsPerClaimOnHowManySeedsItHoldsUnderEachMechanism) {
@@ -211,30 +211,20 @@ TEST(Reproduce, CountsPerClaimOnHowManySeedsItHoldsUnderEachMechanism) {
 
 TEST(Reproduce, ShowsQuoteLineAndSetupChecksWhenTheRowsCarryThem) {
   TempDir dir;
-  dir.Write(
-      "paper/fig05_setup.yaml",
-      "kind: test_setup_checks\nfigure: fig05\nclaims:\n  - {claim: 'Plain.', metric: value, min: 0}\n");
+  dir.Write("paper/fig05_setup.yaml",
+            "kind: test_setup_checks\nfigure: fig05\nclaims:\n"
+            "  - {claim: 'Plain.', quote: 'the words', line: 1, metric: value, min: 0}\n"
+            "setup_checks:\n"
+            "  - {claim: 'Stroke.', quote: 'the piston course limits', line: 388, metric: stroke_m, min: 0.2, "
+            "max: 0.2}\n"
+            "  - {claim: 'Top speed.', source: 'rig specification', metric: v_max, min: 0.25, why: 'a slow rig'}\n");
   ReproduceOptions options = Options(dir);
   options.seeds = {1, 2};
   std::vector<ExperimentKind> kinds = testing::TestKinds();
-  kinds.push_back({"test_setup_checks", "writes setup_checks rows (tests)", [](YamlReader*, RunContext* c) {
+  kinds.push_back({"test_setup_checks", "measures what the setup checks test (tests)", [](YamlReader*, RunContext* c) {
                      c->metrics["value"] = 1.0;
-                     c->metrics["setup_checks"] =
-                         nlohmann::json::array({{{"claim", "Stroke."},
-                                                 {"quote", "the piston course limits"},
-                                                 {"line", 388},
-                                                 {"metric", "stroke_m"},
-                                                 {"min", 0.2},
-                                                 {"max", 0.2},
-                                                 {"measured", 0.2},
-                                                 {"holds", true}},
-                                                {{"claim", "Top speed."},
-                                                 {"source", "rig specification"},
-                                                 {"metric", "v_max"},
-                                                 {"min", 0.25},
-                                                 {"measured", static_cast<double>(c->seed) / 10.0},
-                                                 {"holds", c->seed >= 3},
-                                                 {"why", "a slow rig"}}});
+                     c->metrics["stroke_m"] = 0.2;
+                     c->metrics["v_max"] = static_cast<double>(c->seed) / 10.0;
                    }});
   options.extra_kinds = kinds;
   const ReproduceResult result = Reproduce(options);
@@ -243,7 +233,7 @@ TEST(Reproduce, ShowsQuoteLineAndSetupChecksWhenTheRowsCarryThem) {
   EXPECT_EQ(result.tallies[0].setup_checks, 2);
   EXPECT_EQ(result.tallies[0].setup_checks_on_all_seeds, 1);
   const std::string report = Slurp(dir / "out" / "report.md");
-  EXPECT_THAT(report, HasSubstr("| Plain. | `value` | ≥ 0 | 1 | 1 | 2/2 | — | — |"));
+  EXPECT_THAT(report, HasSubstr("| Plain. | `value` | ≥ 0 | 1 | 1 | 2/2 | “the words” | 1 |"));
   EXPECT_THAT(report,
               HasSubstr("Setup checks (settings and rig specifications, not statements of the chapter)"));
   EXPECT_THAT(

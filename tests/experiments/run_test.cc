@@ -242,14 +242,14 @@ TEST(Claims, AnOptionalWhyIsCopiedIntoTheRow) {
   const std::string config =
       dir.Write("cfg.yaml",
                 "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
-                "  - {claim: 'many samples', metric: samples, min: 1000, why: 'a short run'}\n"
-                "  - {claim: 'some samples', metric: samples, min: 1}\n"
-                "  - {claim: 'bad why', metric: samples, min: 1, why: [a, b]}\n");
+                "  - {claim: 'many samples', quote: 'the words', line: 1, metric: samples, min: 1000, why: 'a short run'}\n"
+                "  - {claim: 'some samples', quote: 'the words', line: 1, metric: samples, min: 1}\n"
+                "  - {claim: 'bad why', quote: 'the words', line: 1, metric: samples, min: 1, why: [a, b]}\n");
   EXPECT_THAT(ErrorOf([&] { RunExperiment(config, Options(dir / "out")); }), HasSubstr("why"));
   dir.Write("cfg.yaml",
             "kind: test_trace\nduration: 0.5\nnoise: 0\nclaims:\n"
-            "  - {claim: 'many samples', metric: samples, min: 1000, why: 'a short run'}\n"
-            "  - {claim: 'some samples', metric: samples, min: 1}\n");
+            "  - {claim: 'many samples', quote: 'the words', line: 1, metric: samples, min: 1000, why: 'a short run'}\n"
+            "  - {claim: 'some samples', quote: 'the words', line: 1, metric: samples, min: 1}\n");
   const RunResult result = RunExperiment(config, Options(dir / "out"));
   EXPECT_EQ(result.metrics["claims"][0]["why"], "a short run");
   EXPECT_FALSE(result.metrics["claims"][0]["holds"].get<bool>());
