@@ -2,7 +2,6 @@
 
 #include <span>
 
-#include "learner_util.h"
 #include "nf/core/options.h"
 #include "nf/identification/metrics.h"
 
@@ -16,18 +15,13 @@ bool ClusterLearner::Options::IsValid(std::string* error) const {
 LearnerSpecs ClusterLearner::specs() const {
   LearnerSpecs s;
   s.tunes_conclusions = true;
+  s.iteration_unit = "passes";
   return s;
 }
 
-LearnerSummary ClusterLearner::Fit(const Dataset& data, FuzzySystem* model,
-                                   const std::vector<LearnerCallback*>& callbacks) {
-  internal::Stopwatch watch;
-  LearnerSummary summary;
-  summary.iteration_unit = "passes";
-  std::string error;
-  const bool valid = options_.IsValid(&error);
-  if (!internal::BeginFit(name(), valid, error, data, *model, &summary)) return summary;
-  summary.initial_cost = HalfMeanSquaredError(*model, data);
+void ClusterLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+                             LearnerSummary* summary) {
+  summary->initial_cost = HalfMeanSquaredError(*model, data);
   const int rules = model->num_rules();
   numerators_ = Eigen::VectorXd::Zero(rules);
   denominators_ = Eigen::VectorXd::Zero(rules);
@@ -48,17 +42,14 @@ LearnerSummary ClusterLearner::Fit(const Dataset& data, FuzzySystem* model,
       }
     }
   });
-  summary.iterations = 1;
-  summary.num_parameters_tuned = rules;
-  summary.final_cost = HalfMeanSquaredError(*model, data);
-  summary.cost_history = {summary.final_cost};
-  summary.termination_type = TerminationType::kConvergence;
-  summary.message = std::to_string(rules - kept) + " rules extracted, " + std::to_string(kept) +
-                    " without data kept their previous conclusion";
-  summary.wall_time_seconds = watch.Seconds();
-  IterationInfo info{1, summary.final_cost, summary.wall_time_seconds, model};
-  internal::NotifyCallbacks(callbacks, info);
-  return summary;
+  summary->iterations = 1;
+  summary->num_parameters_tuned = rules;
+  summary->final_cost = HalfMeanSquaredError(*model, data);
+  summary->cost_history = {summary->final_cost};
+  summary->termination_type = TerminationType::kConvergence;
+  summary->message = std::to_string(rules - kept) + " rules extracted, " + std::to_string(kept) +
+                     " without data kept their previous conclusion";
+  context.Notify(IterationInfo{1, summary->final_cost, 0.0, model});
 }
 
 }  // namespace nf

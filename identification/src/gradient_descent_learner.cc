@@ -24,21 +24,15 @@ bool GradientDescentLearner::Options::IsValid(std::string* error) const {
 
 LearnerSpecs GradientDescentLearner::specs() const {
   LearnerSpecs s;
-  s.online = true;
   s.tunes_conclusions = true;
+  s.iteration_unit = "epochs";
   return s;
 }
 
-LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* model,
-                                           const std::vector<LearnerCallback*>& callbacks) {
-  internal::Stopwatch watch;
-  LearnerSummary summary;
-  summary.iteration_unit = "epochs";
-  std::string error;
-  const bool valid = options_.IsValid(&error);
-  if (!internal::BeginFit(name(), valid, error, data, *model, &summary)) return summary;
+void GradientDescentLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+                                     LearnerSummary* summary) {
   const int n = data.num_samples(), rules = model->num_rules();
-  summary.num_parameters_tuned = rules;
+  summary->num_parameters_tuned = rules;
   const internal::BasisCache basis(*model, data.inputs);  // memberships do not change: cache them once
   const Eigen::VectorXd start = model->conclusions();
   std::vector<int> order(n);
@@ -110,10 +104,10 @@ LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* mod
     }
     return 0.5 * sse / n;
   };
-  summary.initial_cost = epoch_cost(omega);
-  double previous = summary.initial_cost;
-  summary.termination_type = TerminationType::kNoConvergence;
-  summary.message = "epoch budget reached";
+  summary->initial_cost = epoch_cost(omega);
+  double previous = summary->initial_cost;
+  summary->termination_type = TerminationType::kNoConvergence;
+  summary->message = "epoch budget reached";
   for (int epoch = 1; epoch <= options_.max_epochs; ++epoch) {
     if (options_.mode == "shuffled") std::shuffle(order.begin(), order.end(), rng);
     double sse = 0.0;  // per-sample mode: the a-priori errors of this epoch
@@ -131,50 +125,45 @@ LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* mod
     }
     if (batch) omega.noalias() += (options_.alpha / n) * gradient;
     if (!omega.allFinite()) {
-      summary.termination_type = TerminationType::kFailure;
-      summary.message =
+      summary->termination_type = TerminationType::kFailure;
+      summary->message =
           "conclusions became non-finite at epoch " + std::to_string(epoch) + " (alpha too large?)";
-      summary.iterations = epoch;
-      summary.final_cost = summary.initial_cost;
-      summary.wall_time_seconds = watch.Seconds();
+      summary->iterations = epoch;
+      summary->final_cost = summary->initial_cost;
       model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = start; });
-      return summary;  // model unchanged
+      return;  // model unchanged
     }
     // Per-sample mode reports the mean a-priori error of the epoch (no extra pass); batch the exact cost.
     const double cost = batch ? epoch_cost(omega) : 0.5 * sse / n;
-    summary.cost_history.push_back(cost);
-    summary.iterations = epoch;
+    summary->cost_history.push_back(cost);
+    summary->iterations = epoch;
     model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = unpad(omega); });
-    IterationInfo info{epoch, cost, watch.Seconds(), model};
-    if (internal::NotifyCallbacks(callbacks, info)) {
-      summary.termination_type = TerminationType::kUserSuccess;
-      summary.message = "stopped by a callback";
+    if (context.Notify(IterationInfo{epoch, cost, 0.0, model})) {
+      summary->termination_type = TerminationType::kUserSuccess;
+      summary->message = "stopped by a callback";
       break;
     }
     if (options_.tolerance > 0.0 && epoch > 1 && previous - cost <= options_.tolerance * previous) {
-      summary.termination_type = TerminationType::kConvergence;
-      summary.message = "relative cost decrease below tolerance";
+      summary->termination_type = TerminationType::kConvergence;
+      summary->message = "relative cost decrease below tolerance";
       break;
     }
     previous = cost;
   }
   model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = unpad(omega); });
-  summary.final_cost = HalfMeanSquaredError(*model, data);
-  summary.wall_time_seconds = watch.Seconds();
-  return summary;
+  summary->final_cost = HalfMeanSquaredError(*model, data);
 }
 
 bool GradientDescentLearner::Update(std::span<const double> x, double error, FuzzySystem* model) {
-  phi_.resize(model->num_rules());
-  model->NormalizedBasis(x, &phi_);
   const double step = options_.alpha * error;
   if (!std::isfinite(step)) return false;
+  // Each conclusion moves by at most |step| (phi_l <= 1): none can leave the finite range unless the
+  // largest could.
   const Eigen::VectorXd& omega = model->conclusions();
-  for (Eigen::Index l = 0; l < phi_.size(); ++l) {
-    if (!std::isfinite(omega[l] + step * phi_[l])) return false;
-  }
-  // eq. (35) / (37) with error = desired - predicted
-  model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w.noalias() += step * phi_; });
+  const double largest = omega.size() ? omega.cwiseAbs().maxCoeff() : 0.0;
+  if (!std::isfinite(largest + std::abs(step))) return false;
+  // eq. (35) with target - Y(x) = error
+  model->OnlineGradientStep(x, model->Evaluate(x) + error, options_.alpha);
   return true;
 }
 

@@ -3,26 +3,38 @@
 #include <cstdio>
 #include <sstream>
 
-#include "nf/core/check.h"
+#include "learner_util.h"
 
 namespace nf {
 
 const char* TerminationTypeToString(TerminationType type) {
   switch (type) {
-    case TerminationType::kConvergence: return "CONVERGENCE";
-    case TerminationType::kNoConvergence: return "NO_CONVERGENCE";
-    case TerminationType::kUserSuccess: return "USER_SUCCESS";
-    case TerminationType::kUserFailure: return "USER_FAILURE";
-    case TerminationType::kFailure: return "FAILURE";
+    case TerminationType::kConvergence:
+      return "CONVERGENCE";
+    case TerminationType::kNoConvergence:
+      return "NO_CONVERGENCE";
+    case TerminationType::kUserSuccess:
+      return "USER_SUCCESS";
+    case TerminationType::kUserFailure:
+      return "USER_FAILURE";
+    case TerminationType::kFailure:
+      return "FAILURE";
   }
   return "UNKNOWN";
 }
 
 std::string LearnerSummary::BriefReport() const {
   char buffer[256];
-  std::snprintf(buffer, sizeof(buffer), "%s: %s, %d %s, cost %.4g -> %.4g, %.3g s", learner.c_str(),
-                TerminationTypeToString(termination_type), iterations, iteration_unit.c_str(), initial_cost,
-                final_cost, wall_time_seconds);
+  std::snprintf(buffer,
+                sizeof(buffer),
+                "%s: %s, %d %s, cost %.4g -> %.4g, %.3g s",
+                learner.c_str(),
+                TerminationTypeToString(termination_type),
+                iterations,
+                iteration_unit.c_str(),
+                initial_cost,
+                final_cost,
+                wall_time_seconds);
   std::string report = buffer;
   if (termination_type == TerminationType::kFailure || termination_type == TerminationType::kUserFailure) {
     report += " (" + message + ")";
@@ -49,9 +61,82 @@ std::string LearnerSummary::FullReport() const {
   return os.str();
 }
 
-bool Learner::Update(std::span<const double> /*x*/, double /*error*/, FuzzySystem* /*model*/) {
-  NF_DEMAND_MSG(false, "Learner::Update(): learner '" << name() << "' has no online step (specs().online is false)");
-  return false;
+namespace {
+
+// "" if data fits model (names, sizes, finite values), else what is wrong.
+std::string CheckDataMatchesModel(const Dataset& data, const FuzzySystem& model) {
+  std::ostringstream os;
+  if (data.input_names != model.input_names()) {
+    os << "data inputs (";
+    for (size_t i = 0; i < data.input_names.size(); ++i) os << (i ? "," : "") << data.input_names[i];
+    os << ") differ from the model's (";
+    const auto names = model.input_names();
+    for (size_t i = 0; i < names.size(); ++i) os << (i ? "," : "") << names[i];
+    os << ")";
+    return os.str();
+  }
+  if (data.inputs.rows() != data.outputs.size() || data.inputs.cols() != model.num_inputs()) {
+    os << "data has " << data.inputs.rows() << "x" << data.inputs.cols() << " inputs and "
+       << data.outputs.size() << " outputs";
+    return os.str();
+  }
+  if (data.num_samples() < 1) return "data has no samples";
+  if (!data.inputs.allFinite() || !data.outputs.allFinite()) return "data holds a non-finite value";
+  return "";
+}
+
+// "" if the learner can tune every set of model, else the rest of a message after the learner's name.
+std::string CheckSetShapes(const LearnerSpecs& specs, const FuzzySystem& model) {
+  if (!specs.gaussian_sets_only) return "";
+  for (const Partition& p : model.inputs()) {
+    for (const MembershipFunction& s : p.sets) {
+      if (s.shape != MembershipShape::kGaussian) {
+        return " tunes Gaussian sets only; input '" + p.name + "' has triangular sets";
+      }
+    }
+  }
+  return "";
+}
+
+class Context final : public Learner::FitContext {
+ public:
+  explicit Context(const std::vector<LearnerCallback*>* callbacks) : callbacks_(callbacks) {}
+  double Seconds() const override { return watch_.Seconds(); }
+  bool Notify(IterationInfo info) const override {
+    info.elapsed_seconds = watch_.Seconds();
+    bool stop = false;
+    for (LearnerCallback* callback : *callbacks_) {
+      if (callback != nullptr && callback->OnIteration(info)) stop = true;
+    }
+    return stop;
+  }
+
+ private:
+  internal::Stopwatch watch_;
+  const std::vector<LearnerCallback*>* callbacks_;
+};
+
+}  // namespace
+
+LearnerSummary Learner::Fit(const Dataset& data, FuzzySystem* model,
+                            const std::vector<LearnerCallback*>& callbacks) {
+  const Context context(&callbacks);
+  LearnerSummary summary;
+  summary.learner = name();
+  summary.iteration_unit = specs().iteration_unit;
+  summary.termination_type = TerminationType::kFailure;
+  std::string error;
+  if (!OptionsAreValid(&error)) {
+    summary.message = "invalid options: " + error;
+  } else if (const std::string data_error = CheckDataMatchesModel(data, *model); !data_error.empty()) {
+    summary.message = data_error;
+  } else if (const std::string shape_error = CheckSetShapes(specs(), *model); !shape_error.empty()) {
+    summary.message = name() + shape_error;
+  } else {
+    FitImpl(data, model, context, &summary);
+  }
+  summary.wall_time_seconds = context.Seconds();
+  return summary;
 }
 
 }  // namespace nf

@@ -3,54 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace nf::internal {
-
-std::string CheckDataMatchesModel(const Dataset& data, const FuzzySystem& model) {
-  std::ostringstream os;
-  if (data.input_names != model.input_names()) {
-    os << "data inputs (";
-    for (size_t i = 0; i < data.input_names.size(); ++i) os << (i ? "," : "") << data.input_names[i];
-    os << ") differ from the model's (";
-    const auto names = model.input_names();
-    for (size_t i = 0; i < names.size(); ++i) os << (i ? "," : "") << names[i];
-    os << ")";
-    return os.str();
-  }
-  if (data.inputs.rows() != data.outputs.size() || data.inputs.cols() != model.num_inputs()) {
-    os << "data has " << data.inputs.rows() << "x" << data.inputs.cols() << " inputs and "
-       << data.outputs.size() << " outputs";
-    return os.str();
-  }
-  if (data.num_samples() < 1) return "data has no samples";
-  if (!data.inputs.allFinite() || !data.outputs.allFinite()) return "data holds a non-finite value";
-  return "";
-}
-
-bool BeginFit(const std::string& learner, bool options_valid, const std::string& options_error,
-              const Dataset& data, const FuzzySystem& model, LearnerSummary* summary) {
-  summary->learner = learner;
-  summary->termination_type = TerminationType::kFailure;
-  if (!options_valid) {
-    summary->message = "invalid options: " + options_error;
-    return false;
-  }
-  const std::string data_error = CheckDataMatchesModel(data, model);
-  if (!data_error.empty()) {
-    summary->message = data_error;
-    return false;
-  }
-  return true;
-}
-
-bool NotifyCallbacks(const std::vector<LearnerCallback*>& callbacks, const IterationInfo& info) {
-  bool stop = false;
-  for (LearnerCallback* callback : callbacks) {
-    if (callback != nullptr && callback->OnIteration(info)) stop = true;
-  }
-  return stop;
-}
 
 bool NormalizedMemberships(const Partition& partition, double x, double* mu) {
   x = std::clamp(x, partition.lo, partition.hi);

@@ -24,15 +24,6 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-// "" if data fits model (names, sizes, finite values), else a message.
-std::string CheckDataMatchesModel(const Dataset& data, const FuzzySystem& model);
-// Starts a summary: validates options (`options_error` non-empty = invalid) and data. Returns false
-// with summary filled as kFailure if anything is wrong.
-bool BeginFit(const std::string& learner, bool options_valid, const std::string& options_error,
-              const Dataset& data, const FuzzySystem& model, LearnerSummary* summary);
-// Calls every callback; true if one asks to stop.
-bool NotifyCallbacks(const std::vector<LearnerCallback*>& callbacks, const IterationInfo& info);
-
 // The normalised basis phi_l(x_k) of every sample, computed fast for the product t-norm by the
 // separability phi_l = prod_j mu_{j,i_j} / sum_i mu_{j,i} (per-input memberships cached, in the log
 // domain for Gaussian sets so that nothing underflows); other t-norms (and samples where an input

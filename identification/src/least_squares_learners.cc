@@ -221,19 +221,14 @@ double RobustWeight(const std::string& loss, double scale, double r) {
 LearnerSpecs LsConclusionsLearner::specs() const {
   LearnerSpecs s;
   s.tunes_conclusions = true;
+  s.iteration_unit = "solves";
   return s;
 }
 
-LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model,
-                                         const std::vector<LearnerCallback*>& callbacks) {
-  internal::Stopwatch watch;
-  LearnerSummary summary;
-  summary.iteration_unit = "solves";
-  std::string error;
-  const bool valid = options_.IsValid(&error);
-  if (!internal::BeginFit(name(), valid, error, data, *model, &summary)) return summary;
-  summary.initial_cost = HalfMeanSquaredError(*model, data);
-  summary.num_parameters_tuned = model->num_rules();
+void LsConclusionsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+                                   LearnerSummary* summary) {
+  summary->initial_cost = HalfMeanSquaredError(*model, data);
+  summary->num_parameters_tuned = model->num_rules();
   const Eigen::VectorXd reference =
       options_.regularize_to == "zero" ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
   const int iterations = options_.loss == "none" ? 1 : options_.max_iterations;
@@ -242,34 +237,33 @@ LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model
   double lambda = 0.0;  // regularization * MeanBasisEnergy = the mean diagonal of the unweighted gram
   FuzzySystem trial = *model;
   Eigen::VectorXd predictions(data.num_samples());
-  summary.termination_type =
+  summary->termination_type =
       iterations == 1 ? TerminationType::kConvergence : TerminationType::kNoConvergence;
-  summary.message = iterations == 1 ? "normal equations solved" : "IRLS iteration budget reached";
+  summary->message = iterations == 1 ? "normal equations solved" : "IRLS iteration budget reached";
   for (int it = 1; it <= iterations; ++it) {
     BuildNormalEquations(trial, data, weights, &gram, &rhs);
     if (it == 1) lambda = options_.regularization * gram.diagonal().mean();
     if (!SolveRegularized(&gram, std::move(rhs), lambda, reference, &omega)) {
-      summary.termination_type = TerminationType::kFailure;
-      summary.message = "singular normal equations (rules without data and regularization = 0)";
-      summary.wall_time_seconds = watch.Seconds();
-      return summary;
+      summary->termination_type = TerminationType::kFailure;
+      summary->message = "singular normal equations (rules without data and regularization = 0)";
+      return;
     }
     const Eigen::VectorXd previous = trial.conclusions();
     trial.EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = omega; });
     trial.EvaluateBatch(data.inputs, predictions);
     const Eigen::VectorXd residuals = predictions - data.outputs;
     const double cost = 0.5 * residuals.squaredNorm() / data.num_samples();
-    summary.cost_history.push_back(cost);
-    summary.iterations = it;
-    if (internal::NotifyCallbacks(callbacks, IterationInfo{it, cost, watch.Seconds(), &trial})) {
-      summary.termination_type = TerminationType::kUserSuccess;
-      summary.message = "stopped by a callback";
+    summary->cost_history.push_back(cost);
+    summary->iterations = it;
+    if (context.Notify(IterationInfo{it, cost, 0.0, &trial})) {
+      summary->termination_type = TerminationType::kUserSuccess;
+      summary->message = "stopped by a callback";
       break;
     }
     if (iterations > 1) {
       if (it > 1 && (omega - previous).norm() <= 1e-10 * (1.0 + omega.norm())) {
-        summary.termination_type = TerminationType::kConvergence;
-        summary.message = "IRLS converged";
+        summary->termination_type = TerminationType::kConvergence;
+        summary->message = "IRLS converged";
         break;
       }
       weights.resize(data.num_samples());
@@ -279,9 +273,7 @@ LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model
     }
   }
   model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = trial.conclusions(); });
-  summary.final_cost = summary.cost_history.back();  // the cost of exactly this model, computed above
-  summary.wall_time_seconds = watch.Seconds();
-  return summary;
+  summary->final_cost = summary->cost_history.back();  // the cost of exactly this model, computed above
 }
 
 LearnerSpecs LsWidthsLearner::specs() const {
@@ -289,20 +281,21 @@ LearnerSpecs LsWidthsLearner::specs() const {
   s.tunes_conclusions = true;
   s.tunes_widths = true;
   s.tunes_centers = options_.tune_centers;
+  s.gaussian_sets_only = true;
+  s.iteration_unit = "solver iterations";
   return s;
 }
 
 namespace {
 class CallbackBridge : public ceres::IterationCallback {
  public:
-  CallbackBridge(const std::vector<LearnerCallback*>* callbacks, const internal::Stopwatch* watch,
-                 double scale, std::vector<double>* history, bool* stopped)
-      : callbacks_(callbacks), watch_(watch), scale_(scale), history_(history), stopped_(stopped) {}
+  CallbackBridge(const Learner::FitContext* context, double scale, std::vector<double>* history,
+                 bool* stopped)
+      : context_(context), scale_(scale), history_(history), stopped_(stopped) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (s.iteration == 0) return ceres::SOLVER_CONTINUE;
     history_->push_back(s.cost * scale_);
-    if (internal::NotifyCallbacks(*callbacks_,
-                                  IterationInfo{s.iteration, s.cost * scale_, watch_->Seconds(), nullptr})) {
+    if (context_->Notify(IterationInfo{s.iteration, s.cost * scale_, 0.0, nullptr})) {
       *stopped_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
@@ -310,8 +303,7 @@ class CallbackBridge : public ceres::IterationCallback {
   }
 
  private:
-  const std::vector<LearnerCallback*>* callbacks_;
-  const internal::Stopwatch* watch_;
+  const Learner::FitContext* context_;
   double scale_;
   std::vector<double>* history_;
   bool* stopped_;
@@ -343,23 +335,9 @@ class TikhonovCost : public ceres::CostFunction {
 };
 }  // namespace
 
-LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
-                                    const std::vector<LearnerCallback*>& callbacks) {
-  internal::Stopwatch watch;
-  LearnerSummary summary;
-  summary.iteration_unit = "solver iterations";
-  std::string error;
-  bool valid = options_.IsValid(&error);
-  if (!internal::BeginFit(name(), valid, error, data, *model, &summary)) return summary;
-  for (const auto& p : model->inputs()) {
-    for (const auto& s : p.sets) {
-      if (s.shape != MembershipShape::kGaussian) {
-        summary.message = "ls_widths tunes Gaussian sets only; input '" + p.name + "' has triangular sets";
-        return summary;
-      }
-    }
-  }
-  summary.initial_cost = HalfMeanSquaredError(*model, data);
+void LsWidthsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+                              LearnerSummary* summary) {
+  summary->initial_cost = HalfMeanSquaredError(*model, data);
   const int n = data.num_samples();
   std::vector<double> omega(model->conclusions().data(), model->conclusions().data() + model->num_rules());
   std::vector<double> widths = FuzzyResidualBlock::Widths(*model),
@@ -412,37 +390,33 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   solver_options.num_threads = 1;
   solver_options.logging_type = ceres::SILENT;
   bool stopped = false;
-  CallbackBridge bridge(&callbacks, &watch, 1.0, &summary.cost_history, &stopped);
+  CallbackBridge bridge(&context, 1.0, &summary->cost_history, &stopped);
   solver_options.callbacks.push_back(&bridge);
   ceres::Solver::Summary ceres_summary;
   ceres::Solve(solver_options, &problem, &ceres_summary);
-  summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
-  summary.num_parameters_tuned =
+  summary->iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+  summary->num_parameters_tuned =
       static_cast<int>(omega.size() + widths.size() + (options_.tune_centers ? centers.size() : 0));
-  summary.message = "ceres: " + ceres_summary.message;
+  summary->message = "ceres: " + ceres_summary.message;
   if (!ceres_summary.IsSolutionUsable()) {
-    summary.termination_type = TerminationType::kFailure;
-    summary.final_cost = summary.initial_cost;
-    summary.wall_time_seconds = watch.Seconds();
-    return summary;
+    summary->termination_type = TerminationType::kFailure;
+    summary->final_cost = summary->initial_cost;
+    return;
   }
   FuzzySystem trial = *model;
   if (!FuzzyResidualBlock::Apply(
           omega.data(), widths.data(), options_.tune_centers ? centers.data() : nullptr, &trial)) {
-    summary.termination_type = TerminationType::kFailure;
-    summary.message += "; the solution is not a valid partition";
-    summary.final_cost = summary.initial_cost;
-    summary.wall_time_seconds = watch.Seconds();
-    return summary;
+    summary->termination_type = TerminationType::kFailure;
+    summary->message += "; the solution is not a valid partition";
+    summary->final_cost = summary->initial_cost;
+    return;
   }
   *model = std::move(trial);
-  summary.termination_type = stopped ? TerminationType::kUserSuccess
-                             : ceres_summary.termination_type == ceres::CONVERGENCE
-                                 ? TerminationType::kConvergence
-                                 : TerminationType::kNoConvergence;
-  summary.final_cost = HalfMeanSquaredError(*model, data);
-  summary.wall_time_seconds = watch.Seconds();
-  return summary;
+  summary->termination_type = stopped ? TerminationType::kUserSuccess
+                              : ceres_summary.termination_type == ceres::CONVERGENCE
+                                  ? TerminationType::kConvergence
+                                  : TerminationType::kNoConvergence;
+  summary->final_cost = HalfMeanSquaredError(*model, data);
 }
 
 }  // namespace nf

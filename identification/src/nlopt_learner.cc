@@ -9,7 +9,6 @@
 #include <span>
 #include <utility>
 
-#include "learner_util.h"
 #include "nf/core/options.h"
 #include "nf/identification/least_squares_learners.h"
 #include "nf/identification/metrics.h"
@@ -64,6 +63,8 @@ LearnerSpecs NloptLearner::specs() const {
   s.tunes_conclusions = true;
   s.tunes_widths = options_.tune_widths;
   s.tunes_centers = options_.tune_centers;
+  s.gaussian_sets_only = true;
+  s.iteration_unit = "evaluations";
   return s;
 }
 
@@ -186,23 +187,9 @@ double NloptLearner::Objective(const std::vector<double>& theta, const Dataset& 
   return 0.5 * sse / n + reg;
 }
 
-LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model,
-                                 const std::vector<LearnerCallback*>& callbacks) {
-  internal::Stopwatch watch;
-  LearnerSummary summary;
-  summary.iteration_unit = "evaluations";
-  std::string error;
-  const bool valid = options_.IsValid(&error);
-  if (!internal::BeginFit(name(), valid, error, data, *model, &summary)) return summary;
-  for (const auto& p : model->inputs()) {
-    for (const auto& s : p.sets) {
-      if (s.shape != MembershipShape::kGaussian) {
-        summary.message = "nlopt tunes Gaussian sets only; input '" + p.name + "' has triangular sets";
-        return summary;
-      }
-    }
-  }
-  summary.initial_cost = HalfMeanSquaredError(*model, data);
+void NloptLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+                           LearnerSummary* summary) {
+  summary->initial_cost = HalfMeanSquaredError(*model, data);
   const Eigen::VectorXd omega_ref = model->conclusions();
   const double lambda = options_.regularization * MeanBasisEnergy(*model, data);
   nlopt::algorithm algorithm = nlopt::LN_BOBYQA;
@@ -211,7 +198,7 @@ LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model,
   }
   std::vector<double> theta = Encode(*model), lower, upper;
   Bounds(*model, &lower, &upper);
-  summary.num_parameters_tuned = static_cast<int>(theta.size()) + model->num_rules();
+  summary->num_parameters_tuned = static_cast<int>(theta.size()) + model->num_rules();
   nlopt::opt opt(algorithm, static_cast<unsigned>(theta.size()));
   nlopt::srand(options_.seed);
   opt.set_lower_bounds(lower);
@@ -225,8 +212,7 @@ LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model,
     const Eigen::VectorXd* omega_ref;
     double lambda;
     FuzzySystem work;
-    const std::vector<LearnerCallback*>* callbacks;
-    const internal::Stopwatch* watch;
+    const FitContext* context;
     LearnerSummary* summary;
     nlopt::opt* opt;
     double best = std::numeric_limits<double>::infinity();
@@ -237,9 +223,8 @@ LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model,
           &omega_ref,
           lambda,
           *model,
-          &callbacks,
-          &watch,
-          &summary,
+          &context,
+          summary,
           &opt,
           std::numeric_limits<double>::infinity(),
           {},
@@ -258,8 +243,7 @@ LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model,
       s->best = f;
       s->best_theta = theta;
     }
-    if (internal::NotifyCallbacks(*s->callbacks,
-                                  IterationInfo{s->summary->iterations, f, s->watch->Seconds(), &s->work})) {
+    if (s->context->Notify(IterationInfo{s->summary->iterations, f, 0.0, &s->work})) {
       s->stopped = true;
       s->opt->force_stop();
     }
@@ -267,41 +251,38 @@ LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model,
   };
   opt.set_min_objective(function, &state);
   double f = 0.0;
-  summary.termination_type = TerminationType::kNoConvergence;
+  summary->termination_type = TerminationType::kNoConvergence;
   try {
     const nlopt::result result = opt.optimize(theta, f);
     switch (result) {
       case nlopt::MAXEVAL_REACHED:
-        summary.message = "evaluation budget reached";
+        summary->message = "evaluation budget reached";
         break;
       case nlopt::MAXTIME_REACHED:
-        summary.message = "time budget reached";
+        summary->message = "time budget reached";
         break;
       default:
-        summary.termination_type = TerminationType::kConvergence;
-        summary.message = "nlopt result " + std::to_string(static_cast<int>(result));
+        summary->termination_type = TerminationType::kConvergence;
+        summary->message = "nlopt result " + std::to_string(static_cast<int>(result));
     }
   } catch (const nlopt::forced_stop&) {
-    summary.message = "stopped by a callback";
+    summary->message = "stopped by a callback";
   } catch (const nlopt::roundoff_limited&) {
-    summary.message = "roundoff limited: best point kept";
+    summary->message = "roundoff limited: best point kept";
   } catch (const std::exception& e) {
-    summary.message = std::string("nlopt: ") + e.what() + "; best point kept";
+    summary->message = std::string("nlopt: ") + e.what() + "; best point kept";
   }
-  if (state.stopped) summary.termination_type = TerminationType::kUserSuccess;
+  if (state.stopped) summary->termination_type = TerminationType::kUserSuccess;
   if (state.best_theta.empty() || !std::isfinite(state.best)) {
-    summary.termination_type = TerminationType::kFailure;
-    summary.message += "; no finite evaluation";
-    summary.final_cost = summary.initial_cost;
-    summary.wall_time_seconds = watch.Seconds();
-    return summary;
+    summary->termination_type = TerminationType::kFailure;
+    summary->message += "; no finite evaluation";
+    summary->final_cost = summary->initial_cost;
+    return;
   }
   FuzzySystem result = *model;
   Objective(state.best_theta, data, omega_ref, lambda, &result, nullptr);
   *model = std::move(result);
-  summary.final_cost = HalfMeanSquaredError(*model, data);
-  summary.wall_time_seconds = watch.Seconds();
-  return summary;
+  summary->final_cost = HalfMeanSquaredError(*model, data);
 }
 
 }  // namespace nf

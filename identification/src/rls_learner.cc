@@ -21,8 +21,8 @@ bool RlsLearner::Options::IsValid(std::string* error) const {
 
 LearnerSpecs RlsLearner::specs() const {
   LearnerSpecs s;
-  s.online = true;
   s.tunes_conclusions = true;
+  s.iteration_unit = "passes";
   return s;
 }
 
@@ -47,22 +47,16 @@ bool RlsLearner::Step(const Eigen::VectorXd& phi, double error, Eigen::Ref<Eigen
   return true;
 }
 
-LearnerSummary RlsLearner::Fit(const Dataset& data, FuzzySystem* model,
-                               const std::vector<LearnerCallback*>& callbacks) {
-  internal::Stopwatch watch;
-  LearnerSummary summary;
-  summary.iteration_unit = "passes";
-  std::string error;
-  const bool valid = options_.IsValid(&error);
-  if (!internal::BeginFit(name(), valid, error, data, *model, &summary)) return summary;
-  summary.initial_cost = HalfMeanSquaredError(*model, data);
-  summary.num_parameters_tuned = model->num_rules();
+void RlsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+                         LearnerSummary* summary) {
+  summary->initial_cost = HalfMeanSquaredError(*model, data);
+  summary->num_parameters_tuned = model->num_rules();
   const internal::BasisCache basis(*model, data.inputs);
   Eigen::VectorXd omega = model->conclusions();
   const Eigen::MatrixXd saved_covariance = covariance_;
   Eigen::VectorXd phi(model->num_rules());
-  summary.termination_type = TerminationType::kConvergence;
-  summary.message = "one pass per requested pass";
+  summary->termination_type = TerminationType::kConvergence;
+  summary->message = "one pass per requested pass";
   for (int pass = 1; pass <= options_.passes; ++pass) {
     double sse = 0.0;
     for (int k = 0; k < data.num_samples(); ++k) {
@@ -71,26 +65,23 @@ LearnerSummary RlsLearner::Fit(const Dataset& data, FuzzySystem* model,
       sse += e * e;
       if (!Step(phi, e, omega)) {
         covariance_ = saved_covariance;
-        summary.termination_type = TerminationType::kFailure;
-        summary.message = "non-finite update at sample " + std::to_string(k);
-        summary.final_cost = summary.initial_cost;
-        summary.wall_time_seconds = watch.Seconds();
-        return summary;
+        summary->termination_type = TerminationType::kFailure;
+        summary->message = "non-finite update at sample " + std::to_string(k);
+        summary->final_cost = summary->initial_cost;
+        return;
       }
     }
     model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = omega; });
     const double cost = 0.5 * sse / data.num_samples();
-    summary.cost_history.push_back(cost);
-    summary.iterations = pass;
-    if (internal::NotifyCallbacks(callbacks, IterationInfo{pass, cost, watch.Seconds(), model})) {
-      summary.termination_type = TerminationType::kUserSuccess;
-      summary.message = "stopped by a callback";
+    summary->cost_history.push_back(cost);
+    summary->iterations = pass;
+    if (context.Notify(IterationInfo{pass, cost, 0.0, model})) {
+      summary->termination_type = TerminationType::kUserSuccess;
+      summary->message = "stopped by a callback";
       break;
     }
   }
-  summary.final_cost = HalfMeanSquaredError(*model, data);
-  summary.wall_time_seconds = watch.Seconds();
-  return summary;
+  summary->final_cost = HalfMeanSquaredError(*model, data);
 }
 
 bool RlsLearner::Update(std::span<const double> x, double error, FuzzySystem* model) {

@@ -1,10 +1,11 @@
-// Speed of the feedback-error-learning controller (section 7, issue 5) with the chapter's inverse model
+// Speed of the feedback-error-learning controller (section 7) with the chapter's inverse model
 // (y_ref, y, v with 7, 11 and 7 Gaussian sets, 539 rules, product t-norm):
 //  - one control step = the eq. (37) update of the 539 conclusions with the anterior activation, the
 //    divergence guard and the inference of omega_comp (FeedbackErrorLearningController::Step with `gd`,
-//    learning on every step; target <= 200 ns), next to two peers doing the same work in the same run:
-//    fuzzylite's engine (imported from the FLL export) reading each rule's activation degree and updating
-//    its Constant term, and the naive rule loop (one exp per set per rule, no separability);
+//    whose UpdateThenPredict is fused; learning on every step; target <= 200 ns), next to two peers doing the
+//    same work in the same run: fuzzylite's engine (imported from the FLL export) reading each rule's
+//    activation degree and updating its Constant term, and the naive rule loop (one exp per set per rule, no
+//    separability);
 //  - the same step with `rls` (a 539 x 539 covariance update per step; no target, for the record);
 //  - closed-loop learning runs (square wave, gd, alpha = 0.02) on the physical and the simple plant:
 //    simulated seconds per CPU second (target >= 1000x; per wall second too), with the P-only loop of
@@ -66,9 +67,9 @@ std::vector<nf::ControllerInput> Inputs() {
   return in;
 }
 
-std::unique_ptr<nf::Learner> MakeLearner(const std::string& name, const std::string& options) {
+std::unique_ptr<nf::OnlineLearner> MakeLearner(const std::string& name, const std::string& options) {
   nf::YamlReader reader(YAML::Load(options), "benchmark");
-  return nf::CreateLearner(name, &reader);
+  return nf::CreateOnlineLearner(name, &reader);
 }
 
 std::map<std::string, double>& Results() {
@@ -209,7 +210,8 @@ void BM_LoopLearningSimple(benchmark::State& s) { ClosedLoop(s, "simple", true);
 void BM_LoopPOnlySimple(benchmark::State& s) { ClosedLoop(s, "simple", false); }
 
 // Same-run references: one inference of the core library (FuzzySystem::Evaluate), and the generic
-// learner path's update alone (GradientDescentLearner::Update: the dense normalised basis, then axpy).
+// learner path's update alone (GradientDescentLearner::Update: an evaluation, then core's
+// OnlineGradientStep).
 void BM_PartEvaluate(benchmark::State& state) {
   const std::vector<nf::ControllerInput> in = Inputs();
   nf::FuzzySystem model = ChapterModel();

@@ -12,14 +12,14 @@
 #include "nf/core/check.h"
 #include "nf/core/partition.h"
 #include "nf/core/yaml_reader.h"
-#include "nf/identification/learner_registry.h"
+#include "nf/identification/online_learner.h"
 
 namespace nf {
 namespace {
 
-std::unique_ptr<Learner> MakeLearner(const std::string& name, const std::string& options_yaml) {
+std::unique_ptr<OnlineLearner> MakeLearner(const std::string& name, const std::string& options_yaml) {
   YamlReader options(YAML::Load(options_yaml), "test");
-  return CreateLearner(name, &options);
+  return CreateOnlineLearner(name, &options);
 }
 
 // A hand-checkable model with inputs in the order (y, v, y_ref) (to exercise binding by name):
@@ -189,19 +189,100 @@ TEST(FeedbackErrorLearningControllerTest, FusedStepEqualsTheGenericPath) {
   EXPECT_GT((fused.model().conclusions() - ChapterLikeModel().conclusions()).cwiseAbs().maxCoeff(), 1.0);
 }
 
-TEST(FeedbackErrorLearningControllerTest, OnlyGdWithTheDefaultsTakesTheFusedPath) {
+TEST(FeedbackErrorLearningControllerTest, TheOptionsNotTheLearnerChooseTheControlStep) {
   FeedbackErrorLearningController::Options o;
   EXPECT_TRUE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("gd", "{}")).fused());
-  EXPECT_FALSE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("rls", "{}")).fused());
+  EXPECT_TRUE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("rls", "{}")).fused());
+  FuzzySystem min_model = HandModel();
+  min_model.set_t_norm(TNorm::kMinimum);
+  EXPECT_TRUE(FeedbackErrorLearningController(o, min_model, MakeLearner("gd", "{}")).fused());
   o.activation = FelActivation::kCurrent;
   EXPECT_FALSE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("gd", "{}")).fused());
   o = FeedbackErrorLearningController::Options{};
   o.snapshot_period_steps = 10;
   EXPECT_FALSE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("gd", "{}")).fused());
   o = FeedbackErrorLearningController::Options{};
-  FuzzySystem min_model = HandModel();
-  min_model.set_t_norm(TNorm::kMinimum);
-  EXPECT_FALSE(FeedbackErrorLearningController(o, min_model, MakeLearner("gd", "{}")).fused());
+  o.fused_gradient_step = false;
+  EXPECT_FALSE(FeedbackErrorLearningController(o, HandModel(), MakeLearner("rls", "{}")).fused());
+}
+
+// An online learner known only to this test: it records what the controller hands it, adds
+// `gain * error` to every conclusion, and predicts a value of its own in the control step, so that the
+// controller's use of it can be checked without any learner of the registry.
+class RecordingLearner final : public OnlineLearner {
+ public:
+  struct Log {
+    int updates = 0, control_steps = 0, resets = 0;
+    std::vector<double> last_x, last_x_next;
+    double last_error = 0.0;
+  };
+  RecordingLearner(double gain, Log* log) : gain_(gain), log_(log) {}
+  std::string name() const override { return "recording"; }
+  bool Update(std::span<const double> x, double error, FuzzySystem* model) override {
+    ++log_->updates;
+    log_->last_x.assign(x.begin(), x.end());
+    log_->last_error = error;
+    if (!std::isfinite(gain_ * error)) return false;
+    model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w.array() += gain_ * error; });
+    return true;
+  }
+  OnlineStepResult UpdateThenPredict(const OnlineStep& step, FuzzySystem* model) override {
+    ++log_->control_steps;
+    log_->last_x_next.assign(step.x_next.begin(), step.x_next.end());
+    OnlineStepResult result;
+    if (step.update) result = BoundedUpdate(this, step.x, step.error, step.max_abs_conclusion, model);
+    result.prediction = kPrediction + model->conclusions()[0];
+    return result;
+  }
+  void ResetOnlineState() override { ++log_->resets; }
+  static constexpr double kPrediction = 0.125;
+
+ private:
+  double gain_;
+  Log* log_;
+};
+
+TEST(FeedbackErrorLearningControllerTest, DrivesAnyOnlineLearnerThroughTheSameCalls) {
+  for (const bool fused : {true, false}) {
+    SCOPED_TRACE(fused ? "control step" : "update, then evaluate");
+    RecordingLearner::Log log;
+    FeedbackErrorLearningController::Options o = HandOptions();
+    o.fused_gradient_step = fused;
+    o.freeze_when_saturated = false;
+    o.max_abs_conclusion_rpm = 1000.0;
+    FeedbackErrorLearningController c(o, HandModel(), std::make_unique<RecordingLearner>(1.0, &log));
+    EXPECT_EQ(c.name(), "fel(recording)");
+    EXPECT_EQ(log.resets, 1);  // the constructor's Reset()
+    // Model input order is (y, v, y_ref): the controller binds by name.
+    const ControllerOutput o1 = c.Step({0.0, 0.05, 0.15, 0.02, 0.0});
+    EXPECT_EQ(log.updates, 0);
+    const ControllerOutput o2 = c.Step({0.001, 0.06, 0.10, -0.01, 0.0});
+    EXPECT_EQ(log.updates, 1);
+    EXPECT_EQ(log.last_x, (std::vector<double>{0.15, 0.02, 0.05}));  // the previous point
+    EXPECT_DOUBLE_EQ(log.last_error, o2.omega_p);                    // omega_p now, eq. (37)
+    EXPECT_DOUBLE_EQ(c.model().conclusions()[0], 100.0 + o2.omega_p);
+    if (fused) {
+      EXPECT_EQ(log.control_steps, 2);
+      EXPECT_EQ(log.last_x_next, (std::vector<double>{0.10, -0.01, 0.06}));
+      EXPECT_DOUBLE_EQ(o1.omega_comp, RecordingLearner::kPrediction + 100.0);
+      EXPECT_DOUBLE_EQ(o2.omega_comp, RecordingLearner::kPrediction + 100.0 + o2.omega_p);
+    } else {
+      EXPECT_EQ(log.control_steps, 0);
+      EXPECT_DOUBLE_EQ(o2.omega_comp, c.model().Evaluate(std::vector<double>{0.10, -0.01, 0.06}));
+    }
+    EXPECT_EQ(c.learning_status().updates, 1);
+    // A steady error of 0.5 m: omega_p = 500 rpm per step, every conclusion grows by 500 until the guard
+    // refuses the step that would take omega_3 (400 rpm) past 1000 rpm; the model stays as before it.
+    for (int k = 0; k < 5 && !c.learning_status().diverged; ++k)
+      c.Step({0.002 + 0.001 * k, 0.55, 0.05, 0.0, 0.0});
+    ASSERT_TRUE(c.learning_status().diverged);
+    EXPECT_NE(c.learning_status().message.find("omega_3"), std::string::npos) << c.learning_status().message;
+    EXPECT_TRUE((c.model().conclusions().array().abs() <= 1000.0).all());
+    EXPECT_EQ(log.resets, 2);  // the trip forgets the learner's state
+    c.Reset();
+    EXPECT_EQ(log.resets, 3);
+    EXPECT_EQ(c.model().conclusions(), HandModel().conclusions());
+  }
 }
 
 TEST(FeedbackErrorLearningControllerTest, BoundedCovarianceRlsDoesNotWindUpOnAPlateau) {

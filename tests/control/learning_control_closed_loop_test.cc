@@ -47,9 +47,9 @@ FuzzySystem BlankModel(int n) {
                      "omega");
 }
 
-std::unique_ptr<Learner> Make(const std::string& name, const std::string& options) {
+std::unique_ptr<OnlineLearner> Make(const std::string& name, const std::string& options) {
   YamlReader reader(YAML::Load(options), "test");
-  return CreateLearner(name, &reader);
+  return CreateOnlineLearner(name, &reader);
 }
 
 SquareWaveAnalysis Analyze(const Trace& t) {
@@ -70,7 +70,7 @@ struct LoopResult {
   FelLearningStatus status;
 };
 
-LoopResult RunFel(const ClosedLoopConfig& loop, bool compensation, std::unique_ptr<Learner> learner,
+LoopResult RunFel(const ClosedLoopConfig& loop, bool compensation, std::unique_ptr<OnlineLearner> learner,
                   int n = 3) {
   FeedbackErrorLearningController::Options o;
   o.compensation = compensation;

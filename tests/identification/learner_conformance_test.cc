@@ -1,18 +1,24 @@
 // Every registered learner passes this suite (OMPL's PlannerTest): it lowers the cost on a problem with
 // a known optimum, is reproducible when it says it is deterministic, rejects invalid options, and (if
-// online) lowers the error by repeated Update steps on one sample.
+// online) passes the OnlineLearner suite: updates move towards the target, a non-finite or out-of-bound
+// step is refused with the model unchanged, ResetOnlineState forgets, and the control step
+// (UpdateThenPredict, fused or not) agrees with the generic path.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
+#include <random>
 
 #include "identification/test_problems.h"
 #include "nf/core/check.h"
 #include "nf/identification/callbacks.h"
 #include "nf/identification/learner_registry.h"
 #include "nf/identification/metrics.h"
+#include "nf/identification/online_learner.h"
 
 namespace nf {
 namespace {
@@ -66,7 +72,7 @@ TEST_P(DeterministicLearnerConformance, SecondFitFromTheSameStartIsIdentical) {
   const Dataset data = testing::TargetData(120);
   FuzzySystem a = testing::StartSystem(), b = testing::StartSystem();
   learner->Fit(data, &a);
-  learner->ResetOnlineState();
+  if (OnlineLearner* online = learner->online()) online->ResetOnlineState();
   auto fresh = Make(GetParam());
   fresh->Fit(data, &b);
   EXPECT_TRUE(a == b);
@@ -98,18 +104,118 @@ TEST_P(LearnerConformance, CallbacksSeeEveryIterationAndCanStop) {
   EXPECT_GE(static_cast<int>(summary.cost_history.size()), 1);
 }
 
-// Learners that declare online capability (instantiated only over those, below).
-class OnlineLearnerConformance : public ::testing::TestWithParam<std::string> {};
+// The online learners of the registry (instantiated only over those, below).
+class OnlineLearnerConformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<OnlineLearner> MakeOnline() const { return CreateOnlineLearner(GetParam()); }
+};
 
-TEST_P(OnlineLearnerConformance, OnlineUpdateLowersTheErrorOnARepeatedSample) {
-  auto learner = Make(GetParam());
-  ASSERT_TRUE(learner->specs().online);
+TEST_P(OnlineLearnerConformance, UpdateMovesTowardsTheTarget) {
+  auto learner = MakeOnline();
   FuzzySystem model = testing::StartSystem();
   const std::vector<double> x = {-0.3, 1.4};
   const double target = 2.0;
   const double before = std::abs(target - model.Evaluate(x));
-  for (int i = 0; i < 20; ++i) ASSERT_TRUE(learner->Update(x, target - model.Evaluate(x), &model));
+  for (int i = 0; i < 20; ++i) {
+    const double error = std::abs(target - model.Evaluate(x));
+    ASSERT_TRUE(learner->Update(x, target - model.Evaluate(x), &model));
+    ASSERT_LE(std::abs(target - model.Evaluate(x)), error + 1e-12) << "update " << i;
+  }
   EXPECT_LT(std::abs(target - model.Evaluate(x)), 0.1 * before);
+}
+
+TEST_P(OnlineLearnerConformance, RefusesANonFiniteStepAndLeavesTheModelUnchanged) {
+  auto learner = MakeOnline();
+  FuzzySystem model = testing::TargetSystem();
+  const std::vector<double> x = {0.2, 0.9};
+  ASSERT_TRUE(learner->Update(x, 0.5, &model));
+  const FuzzySystem before = model;
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           1e308 * 1e10}) {
+    EXPECT_FALSE(learner->Update(x, bad, &model)) << bad;
+    EXPECT_TRUE(model == before) << bad;
+  }
+  OnlineStep step;
+  step.x = x;
+  step.error = std::numeric_limits<double>::quiet_NaN();
+  step.x_next = x;
+  const OnlineStepResult result = learner->UpdateThenPredict(step, &model);
+  EXPECT_EQ(result.outcome, OnlineStepResult::Outcome::kNonFinite);
+  EXPECT_TRUE(model == before);
+  EXPECT_EQ(result.prediction, model.Evaluate(x));
+}
+
+TEST_P(OnlineLearnerConformance, ResetOnlineStateForgetsEarlierSteps) {
+  auto used = MakeOnline(), fresh = MakeOnline();
+  const Dataset data = testing::TargetData(60);
+  FuzzySystem scratch = testing::StartSystem();
+  for (int k = 0; k < 30; ++k) {
+    const std::span<const double> x(data.inputs.row(k).data(), 2);
+    ASSERT_TRUE(used->Update(x, data.outputs[k] - scratch.Evaluate(x), &scratch));
+  }
+  used->ResetOnlineState();
+  FuzzySystem a = testing::StartSystem(), b = testing::StartSystem();
+  for (int k = 30; k < 60; ++k) {
+    const std::span<const double> x(data.inputs.row(k).data(), 2);
+    ASSERT_TRUE(used->Update(x, data.outputs[k] - a.Evaluate(x), &a));
+    ASSERT_TRUE(fresh->Update(x, data.outputs[k] - b.Evaluate(x), &b));
+  }
+  EXPECT_TRUE(a == b);
+}
+
+// A three-input model of the feedback-error loop's shape (uniform Gaussian grids, product t-norm), on
+// which a learner's fused control step applies.
+FuzzySystem ControlLikeModel() {
+  FuzzySystem model({Partition::Uniform("y_ref", 0.0, 0.2, 5),
+                     Partition::Uniform("y", 0.0, 0.2, 6),
+                     Partition::Uniform("v", -0.25, 0.25, 3)},
+                    "omega");
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
+  model.EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) {
+    for (Eigen::Index l = 0; l < w.size(); ++l) w[l] = omega(rng);
+  });
+  return model;
+}
+
+// The learner's UpdateThenPredict against the generic path (OnlineLearner's own implementation, called
+// non-virtually on a second learner): the same outcomes, predictions and models up to rounding, with
+// the update at the previous point (as in the control loop), steps without update and a bound that
+// refuses some steps.
+TEST_P(OnlineLearnerConformance, ControlStepAgreesWithTheGenericPath) {
+  auto learner = MakeOnline(), generic = MakeOnline();
+  FuzzySystem a = ControlLikeModel(), b = ControlLikeModel();
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> pos(-0.02, 0.22), speed(-0.3, 0.3), error(-50.0, 50.0);
+  std::vector<double> x_prev(3), x(3);
+  int applied = 0, refused = 0;
+  for (int k = 0; k < 2000; ++k) {
+    x = {pos(rng), pos(rng), speed(rng)};
+    OnlineStep step;
+    step.update = k > 0 && k % 7 != 3;
+    step.x = x_prev;
+    step.error = error(rng);
+    step.max_abs_conclusion = k % 100 == 50 ? 1.0 : 1e4;  // the first refuses whatever moves
+    step.x_next = x;
+    const OnlineStepResult ra = learner->UpdateThenPredict(step, &a);
+    const OnlineStepResult rb = generic->OnlineLearner::UpdateThenPredict(step, &b);
+    ASSERT_EQ(ra.outcome, rb.outcome) << "step " << k;
+    const double scale = std::max(1.0, b.conclusions().cwiseAbs().maxCoeff());
+    ASSERT_NEAR(ra.prediction, rb.prediction, 1e-12 * scale) << "step " << k;
+    ASSERT_LT((a.conclusions() - b.conclusions()).cwiseAbs().maxCoeff(), 1e-12 * scale) << "step " << k;
+    if (ra.outcome == OnlineStepResult::Outcome::kOutOfBound) {
+      ++refused;
+      EXPECT_EQ(ra.worst_conclusion, rb.worst_conclusion);
+      EXPECT_NEAR(ra.worst_value, rb.worst_value, 1e-12 * scale);
+    }
+    if (ra.outcome == OnlineStepResult::Outcome::kApplied) ++applied;
+    x_prev = x;
+  }
+  EXPECT_GT(applied, 1000);
+  EXPECT_GT(refused, 5);
+  EXPECT_GT((a.conclusions() - ControlLikeModel().conclusions()).cwiseAbs().maxCoeff(), 1.0);
 }
 
 // The registered learners whose declared capabilities satisfy `keep`.
@@ -122,6 +228,15 @@ std::vector<std::string> Names(Predicate keep) {
   return names;
 }
 
+// The registered learners with an online step.
+std::vector<std::string> OnlineNames() {
+  std::vector<std::string> names;
+  for (const auto& e : AvailableLearners()) {
+    if (CreateLearner(e.name)->online() != nullptr) names.push_back(e.name);
+  }
+  return names;
+}
+
 std::string ParamName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
 
 INSTANTIATE_TEST_SUITE_P(AllLearners, LearnerConformance,
@@ -129,16 +244,24 @@ INSTANTIATE_TEST_SUITE_P(AllLearners, LearnerConformance,
 INSTANTIATE_TEST_SUITE_P(DeterministicLearners, DeterministicLearnerConformance,
                          ::testing::ValuesIn(Names([](const LearnerSpecs& s) { return s.deterministic; })),
                          ParamName);
-INSTANTIATE_TEST_SUITE_P(OnlineLearners, OnlineLearnerConformance,
-                         ::testing::ValuesIn(Names([](const LearnerSpecs& s) { return s.online; })),
+INSTANTIATE_TEST_SUITE_P(OnlineLearners, OnlineLearnerConformance, ::testing::ValuesIn(OnlineNames()),
                          ParamName);
 
 // The capability split above is not empty: the feedback-error loop needs online learners, and every
 // learner of the chapter's pipeline is deterministic.
 TEST(LearnerRegistry, CapabilitiesAsDeclared) {
-  const auto online = Names([](const LearnerSpecs& s) { return s.online; });
+  const auto online = OnlineNames();
   EXPECT_NE(std::find(online.begin(), online.end(), "gd"), online.end());
+  EXPECT_NE(std::find(online.begin(), online.end(), "rls"), online.end());
   EXPECT_EQ(std::find(online.begin(), online.end(), "cluster"), online.end());
+  try {
+    CreateOnlineLearner("cluster");
+    ADD_FAILURE() << "a batch learner was made online";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'cluster' has no online step"), std::string::npos) << what;
+    EXPECT_NE(what.find("gd, rls"), std::string::npos) << what;
+  }
   const auto deterministic = Names([](const LearnerSpecs& s) { return s.deterministic; });
   EXPECT_NE(std::find(deterministic.begin(), deterministic.end(), "cluster"), deterministic.end());
   EXPECT_NE(std::find(deterministic.begin(), deterministic.end(), "gd"), deterministic.end());

@@ -100,9 +100,9 @@ FelSettings ReadFelSettings(YamlReader* r) {
   return s;
 }
 
-std::unique_ptr<Learner> MakeLearner(const LearnerChoice& choice, const std::string& file) {
+std::unique_ptr<OnlineLearner> MakeLearner(const LearnerChoice& choice, const std::string& file) {
   YamlReader options(choice.options, file, "controller.learner_options");
-  return CreateLearner(choice.name, &options);
+  return CreateOnlineLearner(choice.name, &options);
 }
 
 struct ModelSource {
@@ -406,7 +406,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
                            Partition::Uniform("y", 0.0, 1.0, 1),
                            Partition::Uniform("v", -1.0, 1.0, 1)},
                           "omega");
-  std::unique_ptr<Learner> learner;
+  std::unique_ptr<OnlineLearner> learner;
   if (settings.options.learning) learner = MakeLearner(settings.learner, config->file());
   FeedbackErrorLearningController controller(
       settings.options, source ? source->model : placeholder, std::move(learner));

@@ -31,11 +31,14 @@ class ClusterLearner : public Learner {
   explicit ClusterLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "cluster"; }
   LearnerSpecs specs() const override;
-  LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
-                     const std::vector<LearnerCallback*>& callbacks = {}) override;
   // The per-rule numerator and denominator of eq. (13) of the last Fit (for diagnostics and tests).
   const Eigen::VectorXd& numerators() const { return numerators_; }
   const Eigen::VectorXd& denominators() const { return denominators_; }
+
+ protected:
+  bool OptionsAreValid(std::string* error) const override { return options_.IsValid(error); }
+  void FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+               LearnerSummary* summary) override;
 
  private:
   Options options_;

@@ -1,13 +1,17 @@
 // The one interface behind which every learner sits (OMPL's Planner + PlannerSpecs, Ceres' Summary).
 //
-// A learner tunes some parameters of a FuzzySystem: batch learners by Fit() on a Dataset, starting from
-// the model they are given (so learners chain: `cluster` then `gd`); online learners also by Update(),
-// one sample at a time (the feedback-error-learning controller drives them inside the loop).
+// A learner tunes some parameters of a FuzzySystem by Fit() on a Dataset, starting from the model it is
+// given (so learners chain: `cluster` then `gd`). Online learners also implement OnlineLearner
+// (online_learner.h), one sample at a time (the feedback-error-learning controller drives them inside
+// the loop); online() returns that interface.
 // Outcomes are values: Fit() returns a LearnerSummary, never throws for non-convergence.
+//
+// Fit() is the same for every learner: it validates the options and the data, times the fit and
+// passes the callbacks on, and calls the learner's FitImpl() in between. A new learner implements
+// name(), specs(), OptionsAreValid() and FitImpl() (and online() if it has an online step).
 #ifndef NF_IDENTIFICATION_LEARNER_H_
 #define NF_IDENTIFICATION_LEARNER_H_
 
-#include <span>
 #include <string>
 #include <vector>
 
@@ -16,13 +20,17 @@
 
 namespace nf {
 
+class OnlineLearner;
+
 // What a learner can do. Tests and harnesses read these instead of matching names.
 struct LearnerSpecs {
-  bool online = false;             // implements Update()
-  bool tunes_conclusions = false;  // omega_l
-  bool tunes_widths = false;       // membership widths
-  bool tunes_centers = false;      // membership centres
-  bool deterministic = true;       // same data, start and seed -> identical result
+  bool tunes_conclusions = false;   // omega_l
+  bool tunes_widths = false;        // membership widths
+  bool tunes_centers = false;       // membership centres
+  bool deterministic = true;        // same data, start and seed -> identical result
+  bool gaussian_sets_only = false;  // Fit() refuses models with other than Gaussian sets
+  // What LearnerSummary::iterations counts, plural ("epochs", "passes", "solver iterations").
+  const char* iteration_unit = "iterations";
 };
 
 enum class TerminationType {
@@ -38,14 +46,13 @@ struct LearnerSummary {
   std::string learner;  // registry name
   TerminationType termination_type = TerminationType::kFailure;
   std::string message;
-  int iterations = 0;              // epochs, solver iterations or evaluations (the learner says which)
-  double initial_cost = 0.0;       // 0.5 * mean squared error on the training data before / after
+  int iterations = 0;         // epochs, solver iterations or evaluations (the learner says which)
+  double initial_cost = 0.0;  // 0.5 * mean squared error on the training data before / after
   double final_cost = 0.0;
   std::vector<double> cost_history;  // one entry per iteration
   double wall_time_seconds = 0.0;
   int num_parameters_tuned = 0;
-  // What `iterations` counts, plural ("epochs", "evaluations", "solver iterations"). Added by the
-  // identification engineer for BriefReport().
+  // What `iterations` counts, plural (LearnerSpecs::iteration_unit).
   std::string iteration_unit = "iterations";
   // One line: "gd: CONVERGENCE, 50 epochs, cost 1.2e+04 -> 3.4e+02, 0.21 s".
   std::string BriefReport() const;
@@ -80,19 +87,36 @@ class Learner {
 
   virtual std::string name() const = 0;
   virtual LearnerSpecs specs() const = 0;
+  // This learner's online step, or null if it has none (batch learners).
+  virtual OnlineLearner* online() { return nullptr; }
 
-  // Fits `model` to `data` starting from its current parameters. data.input_names must equal
-  // model->input_names() and data.output_name the model's output. On kFailure the model is unchanged.
-  virtual LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
-                             const std::vector<LearnerCallback*>& callbacks = {}) = 0;
+  // Fits `model` to `data` starting from its current parameters. Returns kFailure with the model
+  // unchanged if the options are invalid, the data do not fit the model (data.input_names must equal
+  // model->input_names(); inputs and outputs of matching sizes, at least one sample, all finite) or the
+  // model has sets the learner cannot tune (LearnerSpecs::gaussian_sets_only);
+  // otherwise what FitImpl() reports, with `learner`, `iteration_unit` and `wall_time_seconds` set here.
+  LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
+                     const std::vector<LearnerCallback*>& callbacks = {});
 
-  // Online learners only (specs().online): one adaptation step at input x with the error signal
-  // `error` = desired - predicted (for supervised learning, y - Y(x); inside the feedback-error loop,
-  // the proportional command omega_p, eq. 37). Returns false (and leaves the model alone) if the step
-  // would make a parameter non-finite. Non-online learners abort (NF_DEMAND).
-  virtual bool Update(std::span<const double> x, double error, FuzzySystem* model);
-  // Forgets any online state (e.g. the RLS covariance) so that the next Update starts afresh.
-  virtual void ResetOnlineState() {}
+  // What FitImpl() gets besides the data: the fit's clock and its callbacks.
+  class FitContext {
+   public:
+    virtual ~FitContext() = default;
+    // Seconds since Fit() started.
+    virtual double Seconds() const = 0;
+    // Calls every callback with `info` (elapsed_seconds set to Seconds()); true if one asks to stop.
+    virtual bool Notify(IterationInfo info) const = 0;
+  };
+
+ protected:
+  // True if the learner's options are valid; else false with a message naming the field, value and
+  // bound in *error.
+  virtual bool OptionsAreValid(std::string* error) const = 0;
+  // The fit proper, called by Fit() once the options and data are checked. `summary` arrives with
+  // termination kFailure and no message; FitImpl fills in the rest. On kFailure the model must be left
+  // as it was.
+  virtual void FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+                       LearnerSummary* summary) = 0;
 };
 
 }  // namespace nf

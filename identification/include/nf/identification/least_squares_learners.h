@@ -63,8 +63,11 @@ class LsConclusionsLearner : public Learner {
   explicit LsConclusionsLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "ls_conclusions"; }
   LearnerSpecs specs() const override;
-  LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
-                     const std::vector<LearnerCallback*>& callbacks = {}) override;
+
+ protected:
+  bool OptionsAreValid(std::string* error) const override { return options_.IsValid(error); }
+  void FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+               LearnerSummary* summary) override;
 
  private:
   Options options_;
@@ -84,8 +87,11 @@ class LsWidthsLearner : public Learner {
   explicit LsWidthsLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "ls_widths"; }
   LearnerSpecs specs() const override;
-  LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
-                     const std::vector<LearnerCallback*>& callbacks = {}) override;
+
+ protected:
+  bool OptionsAreValid(std::string* error) const override { return options_.IsValid(error); }
+  void FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+               LearnerSummary* summary) override;
 
  private:
   Options options_;

@@ -14,12 +14,11 @@
 #ifndef NF_IDENTIFICATION_NLOPT_LEARNER_H_
 #define NF_IDENTIFICATION_NLOPT_LEARNER_H_
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "nf/identification/learner.h"
 
@@ -31,15 +30,15 @@ class NloptLearner : public Learner {
     // NLopt algorithm name: LN_BOBYQA, LN_SBPLX, LN_NELDERMEAD, LN_COBYLA, GN_CRS2_LM, GN_ISRES,
     // LD_LBFGS, LD_MMA, LD_SLSQP (see ValidAlgorithms()).
     std::string algorithm = "LN_BOBYQA";
-    int max_evaluations = 200;      // >= 1
-    double max_seconds = 30.0;      // > 0
+    int max_evaluations = 200;         // >= 1
+    double max_seconds = 30.0;         // > 0
     double relative_tolerance = 1e-6;  // on the parameters (xtol_rel), >= 0
-    double regularization = 1e-3;   // relative weight of the inner least squares, > 0
-    double min_width_fraction = 0.1;  // width bounds, fraction of the uniform spacing, > 0
-    double max_width_fraction = 3.0;  // >= min_width_fraction
+    double regularization = 1e-3;      // relative weight of the inner least squares, > 0
+    double min_width_fraction = 0.1;   // width bounds, fraction of the uniform spacing, > 0
+    double max_width_fraction = 3.0;   // >= min_width_fraction
     bool tune_centers = true;
     bool tune_widths = true;
-    std::uint64_t seed = 1;         // NLopt's seed (stochastic GN_ algorithms)
+    std::uint64_t seed = 1;  // NLopt's seed (stochastic GN_ algorithms)
     bool IsValid(std::string* error) const;
   };
   static const std::vector<std::string>& ValidAlgorithms();
@@ -48,8 +47,6 @@ class NloptLearner : public Learner {
   explicit NloptLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "nlopt"; }
   LearnerSpecs specs() const override;
-  LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
-                     const std::vector<LearnerCallback*>& callbacks = {}) override;
 
   // The objective and its gradient (if `gradient` is non-null) at parameter vector `theta` for the
   // partition structure of `model` (for tests and benchmarks). Sets `model`'s partitions and conclusions
@@ -60,6 +57,11 @@ class NloptLearner : public Learner {
   // theta of the model's current partitions (clamped into the bounds).
   std::vector<double> Encode(const FuzzySystem& model) const;
   void Bounds(const FuzzySystem& model, std::vector<double>* lower, std::vector<double>* upper) const;
+
+ protected:
+  bool OptionsAreValid(std::string* error) const override { return options_.IsValid(error); }
+  void FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+               LearnerSummary* summary) override;
 
  private:
   void Decode(const std::vector<double>& theta, FuzzySystem* model) const;

@@ -2,7 +2,7 @@
 // with exponential forgetting factor lambda and initial covariance delta * I:
 //   k = P phi / (lambda + phi' P phi),  omega <- omega + k e,  P <- (P - k phi' P) / lambda,
 // where e = desired - predicted is the a-priori error. Fit = one pass over the data in order (e = y - Y);
-// Update(x, e) = one step with the given error (inside the feedback-error loop, e = omega_p).
+// OnlineLearner::Update(x, e) = one step with the given error (inside the feedback-error loop, e = omega_p).
 // The covariance P (num_rules^2 doubles) persists across Fit and Update until ResetOnlineState() or a
 // model of another size.
 #ifndef NF_IDENTIFICATION_RLS_LEARNER_H_
@@ -13,10 +13,11 @@
 #include <utility>
 
 #include "nf/identification/learner.h"
+#include "nf/identification/online_learner.h"
 
 namespace nf {
 
-class RlsLearner : public Learner {
+class RlsLearner final : public Learner, public OnlineLearner {
  public:
   struct Options {
     // Forgetting factor lambda, (0, 1]; 1 = no forgetting. Time constant ~ 1 / (1 - lambda) samples.
@@ -41,10 +42,14 @@ class RlsLearner : public Learner {
   explicit RlsLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "rls"; }
   LearnerSpecs specs() const override;
-  LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
-                     const std::vector<LearnerCallback*>& callbacks = {}) override;
+  OnlineLearner* online() override { return this; }
   bool Update(std::span<const double> x, double error, FuzzySystem* model) override;
   void ResetOnlineState() override { covariance_.resize(0, 0); }
+
+ protected:
+  bool OptionsAreValid(std::string* error) const override { return options_.IsValid(error); }
+  void FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
+               LearnerSummary* summary) override;
 
  private:
   bool Step(const Eigen::VectorXd& phi, double error, Eigen::Ref<Eigen::VectorXd> omega);

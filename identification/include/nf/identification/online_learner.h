@@ -1,0 +1,86 @@
+// The online half of the learner contract: adaptation one sample at a time, as inside the
+// feedback-error-learning loop of section 7 (eq. 37), beside the batch Learner::Fit of learner.h.
+//
+// An online learner tunes the model it is handed at each call; it may keep state between calls (the
+// RLS covariance, cached memberships of the last point), which ResetOnlineState() forgets. Between two
+// calls the model may be changed by anything else only if ResetOnlineState() is called in between.
+//
+//   std::unique_ptr<nf::OnlineLearner> gd = nf::CreateOnlineLearner("gd");
+//   gd->Update(x, y - model.Evaluate(x), &model);  // eq. (35) with error = desired - predicted
+#ifndef NF_IDENTIFICATION_ONLINE_LEARNER_H_
+#define NF_IDENTIFICATION_ONLINE_LEARNER_H_
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "nf/core/fuzzy_system.h"
+#include "nf/core/yaml_reader.h"
+
+namespace nf {
+
+// One control step of the feedback-error loop, eq. (37) with the anterior activation: the update at the
+// previous point `x` with the error measured now, then the prediction at the current point `x_next`.
+struct OnlineStep {
+  bool update = true;         // false: no update, the prediction only
+  std::span<const double> x;  // where the update applies (the previous point); unused without update
+  double error = 0.0;         // desired - predicted (inside the loop: omega_p)
+  // The update is applied only if every conclusion after it is finite and |omega_l| <= this.
+  double max_abs_conclusion = std::numeric_limits<double>::infinity();
+  std::span<const double> x_next;  // where the model is evaluated after the update
+};
+
+struct OnlineStepResult {
+  enum class Outcome {
+    kNotRequested,  // OnlineStep::update was false
+    kApplied,       // the update was applied
+    kNonFinite,     // refused: a parameter would have become non-finite; the model is unchanged
+    kOutOfBound,    // refused: a conclusion would have left +-max_abs_conclusion; the model is unchanged
+  };
+  Outcome outcome = Outcome::kNotRequested;
+  double prediction = 0.0;  // Y(x_next) with the model as the step left it
+  // kOutOfBound: the first conclusion that is NaN, else the one of largest magnitude, and its value
+  // as the update would have made it.
+  Eigen::Index worst_conclusion = 0;
+  double worst_value = 0.0;
+};
+
+class OnlineLearner {
+ public:
+  OnlineLearner() = default;
+  OnlineLearner(const OnlineLearner&) = delete;
+  OnlineLearner& operator=(const OnlineLearner&) = delete;
+  virtual ~OnlineLearner() = default;
+
+  // The registry name.
+  virtual std::string name() const = 0;
+
+  // One adaptation step at input x with the error signal `error` = desired - predicted (for supervised
+  // learning, y - Y(x); inside the feedback-error loop the proportional command omega_p, eq. 37).
+  // Returns false and leaves the model unchanged if the step would make a parameter non-finite.
+  virtual bool Update(std::span<const double> x, double error, FuzzySystem* model) = 0;
+
+  // The control step defined at OnlineStep. The default is the generic path, BoundedUpdate() then
+  // FuzzySystem::Evaluate(x_next); a learner may override it with a fused kernel that gives the same
+  // model and prediction up to rounding.
+  virtual OnlineStepResult UpdateThenPredict(const OnlineStep& step, FuzzySystem* model);
+
+  // Forgets any online state (e.g. the RLS covariance) so that the next step starts afresh.
+  virtual void ResetOnlineState() {}
+};
+
+// Update(x, error) kept only if every conclusion after it is finite and |omega_l| <= max_abs_conclusion
+// (else the conclusions are restored): the update half of the generic UpdateThenPredict. Sets
+// outcome and, for kOutOfBound, worst_conclusion and worst_value; leaves prediction alone.
+OnlineStepResult BoundedUpdate(OnlineLearner* learner, std::span<const double> x, double error,
+                               double max_abs_conclusion, FuzzySystem* model);
+
+// The registry's learner `name` (options read as by CreateLearner) as an online learner. Throws
+// InputError if it has no online step, naming the learners that have one.
+std::unique_ptr<OnlineLearner> CreateOnlineLearner(const std::string& name, YamlReader* options = nullptr);
+
+}  // namespace nf
+
+#endif  // NF_IDENTIFICATION_ONLINE_LEARNER_H_
