@@ -21,7 +21,6 @@ LearnerSpecs ClusterLearner::specs() const {
 
 void ClusterLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
                              LearnerSummary* summary) {
-  summary->initial_cost = HalfMeanSquaredError(*model, data);
   const int rules = model->num_rules();
   numerators_ = Eigen::VectorXd::Zero(rules);
   denominators_ = Eigen::VectorXd::Zero(rules);
@@ -44,12 +43,12 @@ void ClusterLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitC
   });
   summary->iterations = 1;
   summary->num_parameters_tuned = rules;
-  summary->final_cost = HalfMeanSquaredError(*model, data);
-  summary->cost_history = {summary->final_cost};
+  const double cost = HalfMeanSquaredError(*model, data);
+  summary->cost_history = {cost};
   summary->termination_type = TerminationType::kConvergence;
   summary->message = std::to_string(rules - kept) + " rules extracted, " + std::to_string(kept) +
                      " without data kept their previous conclusion";
-  context.Notify(IterationInfo{1, summary->final_cost, 0.0, model});
+  context.Notify(IterationInfo{1, cost, 0.0, model});
 }
 
 }  // namespace nf

@@ -7,7 +7,6 @@
 #include <numeric>
 #include <random>
 
-#include "learner_util.h"
 #include "nf/core/options.h"
 #include "nf/identification/metrics.h"
 
@@ -33,111 +32,53 @@ void GradientDescentLearner::FitImpl(const Dataset& data, FuzzySystem* model, co
                                      LearnerSummary* summary) {
   const int n = data.num_samples(), rules = model->num_rules();
   summary->num_parameters_tuned = rules;
-  const internal::BasisCache basis(*model, data.inputs);  // memberships do not change: cache them once
   const Eigen::VectorXd start = model->conclusions();
+  const bool batch = options_.mode == "batch", shuffled = options_.mode == "shuffled";
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(options_.seed);
-  const bool batch = options_.mode == "batch";
-  // Separable samples use the factored basis phi = m_1 (x) tail: with the conclusions as an n_1 x B
-  // matrix W (B = num_rules / n_1; row i = the rules of set i of input 0),
-  //   Y = sum_b tail[b] sum_i m_1[i] W(i, b)   and the update   W(i, :) += (alpha e m_1[i]) tail.
-  // W is kept with its rows padded to a multiple of 8 (zeros, with zeros in the padded tail), so the
-  // inner loops are whole vector lengths; the prediction accumulates 8 columns at a time in registers.
-  // No dense phi is formed. Samples that are not separable use the dense phi (scattered into the
-  // padded layout).
-  const int n1 = basis.first_size(), block = rules / n1, padded = (block + 7) / 8 * 8;
-  auto pad = [&](const Eigen::VectorXd& w) {
-    Eigen::VectorXd out = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n1) * padded);
-    for (int i = 0; i < n1; ++i) out.segment(i * padded, block) = w.segment(i * block, block);
-    return out;
-  };
-  auto unpad = [&](const Eigen::VectorXd& wp) {
-    Eigen::VectorXd out(rules);
-    for (int i = 0; i < n1; ++i) out.segment(i * block, block) = wp.segment(i * padded, block);
-    return out;
-  };
-  Eigen::VectorXd omega = pad(start), gradient(omega.size());
-  Eigen::VectorXd phi(rules), phi_padded = Eigen::VectorXd::Zero(omega.size());
-  Eigen::VectorXd tail = Eigen::VectorXd::Zero(padded);
-  const double* first = nullptr;
-  auto predict = [&](int k, const Eigen::VectorXd& w, bool* factored) {
-    *factored = basis.Factored(k, &first, tail.data());
-    if (!*factored) {
-      basis.Basis(k, phi.data());
-      for (int i = 0; i < n1; ++i) phi_padded.segment(i * padded, block) = phi.segment(i * block, block);
-      return phi_padded.dot(w);
-    }
-    using Vector8 = Eigen::Matrix<double, 8, 1>;
-    Vector8 total = Vector8::Zero();
-    for (int b0 = 0; b0 < padded; b0 += 8) {
-      Vector8 acc = Vector8::Zero();
-      for (int i = 0; i < n1; ++i) {
-        acc.noalias() +=
-            first[i] * Eigen::Map<const Vector8>(w.data() + static_cast<std::ptrdiff_t>(i) * padded + b0);
-      }
-      total.noalias() += acc.cwiseProduct(Eigen::Map<const Vector8>(tail.data() + b0));
-    }
-    return total.sum();
-  };
-  // target += scale * phi(k), with phi as left by predict().
-  auto add_basis = [&](bool factored, double scale, Eigen::VectorXd* target) {
-    if (!factored) {
-      target->noalias() += scale * phi_padded;
-      return;
-    }
-    using Vector8 = Eigen::Matrix<double, 8, 1>;
-    for (int i = 0; i < n1; ++i) {
-      const double c = scale * first[i];
-      double* row = target->data() + static_cast<std::ptrdiff_t>(i) * padded;
-      for (int b0 = 0; b0 < padded; b0 += 8) {
-        Eigen::Map<Vector8>(row + b0).noalias() += c * Eigen::Map<const Vector8>(tail.data() + b0);
-      }
-    }
-  };
-  auto epoch_cost = [&](const Eigen::VectorXd& w) {
-    double sse = 0.0;
-    bool factored = false;
-    for (int k = 0; k < n; ++k) {
-      const double e = predict(k, w, &factored) - data.outputs[k];
-      sse += e * e;
-    }
-    return 0.5 * sse / n;
-  };
-  summary->initial_cost = epoch_cost(omega);
+  RowMatrixXd epoch_inputs;  // shuffled mode: the samples in this epoch's order
+  Eigen::VectorXd epoch_outputs, phi(rules), gradient(rules);
   double previous = summary->initial_cost;
   summary->termination_type = TerminationType::kNoConvergence;
   summary->message = "epoch budget reached";
   for (int epoch = 1; epoch <= options_.max_epochs; ++epoch) {
-    if (options_.mode == "shuffled") std::shuffle(order.begin(), order.end(), rng);
     double sse = 0.0;  // per-sample mode: the a-priori errors of this epoch
-    if (batch) gradient.setZero();
-    for (int i = 0; i < n; ++i) {
-      const int k = order[i];
-      bool factored = false;
-      const double e = data.outputs[k] - predict(k, omega, &factored);  // y - Y
-      sse += e * e;
-      if (batch) {
-        add_basis(factored, e, &gradient);
-      } else {
-        add_basis(factored, options_.alpha * e, &omega);  // eq. (35): phi = d / sum d
+    if (batch) {
+      // One step with the mean gradient: omega_l <- omega_l + alpha mean_k (y - Y) phi_l(k).
+      gradient.setZero();
+      for (int k = 0; k < n; ++k) {
+        const double e = data.outputs[k] -
+                         model->NormalizedBasis(
+                             std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &phi);
+        gradient.noalias() += e * phi;
       }
+      model->EditConclusions(
+          [&](Eigen::Ref<Eigen::VectorXd> w) { w.noalias() += (options_.alpha / n) * gradient; });
+    } else if (shuffled) {
+      std::shuffle(order.begin(), order.end(), rng);
+      epoch_inputs.resize(n, data.inputs.cols());
+      epoch_outputs.resize(n);
+      for (int i = 0; i < n; ++i) {
+        epoch_inputs.row(i) = data.inputs.row(order[i]);
+        epoch_outputs[i] = data.outputs[order[i]];
+      }
+      sse = model->OnlineGradientEpoch(epoch_inputs, epoch_outputs, options_.alpha);  // eq. (35)
+    } else {
+      sse = model->OnlineGradientEpoch(data.inputs, data.outputs, options_.alpha);  // eq. (35)
     }
-    if (batch) omega.noalias() += (options_.alpha / n) * gradient;
-    if (!omega.allFinite()) {
+    if (!std::isfinite(sse) || !model->conclusions().allFinite()) {
       summary->termination_type = TerminationType::kFailure;
       summary->message =
           "conclusions became non-finite at epoch " + std::to_string(epoch) + " (alpha too large?)";
       summary->iterations = epoch;
-      summary->final_cost = summary->initial_cost;
       model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = start; });
       return;  // model unchanged
     }
     // Per-sample mode reports the mean a-priori error of the epoch (no extra pass); batch the exact cost.
-    const double cost = batch ? epoch_cost(omega) : 0.5 * sse / n;
+    const double cost = batch ? HalfMeanSquaredError(*model, data) : 0.5 * sse / n;
     summary->cost_history.push_back(cost);
     summary->iterations = epoch;
-    model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = unpad(omega); });
     if (context.Notify(IterationInfo{epoch, cost, 0.0, model})) {
       summary->termination_type = TerminationType::kUserSuccess;
       summary->message = "stopped by a callback";
@@ -150,8 +91,6 @@ void GradientDescentLearner::FitImpl(const Dataset& data, FuzzySystem* model, co
     }
     previous = cost;
   }
-  model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = unpad(omega); });
-  summary->final_cost = HalfMeanSquaredError(*model, data);
 }
 
 bool GradientDescentLearner::Update(std::span<const double> x, double error, FuzzySystem* model) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "learner_util.h"
+#include "nf/identification/metrics.h"
 
 namespace nf {
 
@@ -133,7 +134,11 @@ LearnerSummary Learner::Fit(const Dataset& data, FuzzySystem* model,
   } else if (const std::string shape_error = CheckSetShapes(specs(), *model); !shape_error.empty()) {
     summary.message = name() + shape_error;
   } else {
+    summary.initial_cost = HalfMeanSquaredError(*model, data);
     FitImpl(data, model, context, &summary);
+    summary.final_cost = summary.termination_type == TerminationType::kFailure
+                             ? summary.initial_cost
+                             : HalfMeanSquaredError(*model, data);
   }
   summary.wall_time_seconds = context.Seconds();
   return summary;

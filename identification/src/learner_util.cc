@@ -5,7 +5,9 @@
 #include <limits>
 
 namespace nf::internal {
+namespace {
 
+// Normalised memberships of one input at x (clamped), sum 1 unless every set is 0 (returns false).
 bool NormalizedMemberships(const Partition& partition, double x, double* mu) {
   x = std::clamp(x, partition.lo, partition.hi);
   const int n = partition.size();
@@ -30,8 +32,9 @@ bool NormalizedMemberships(const Partition& partition, double x, double* mu) {
   return true;
 }
 
-BasisCache::BasisCache(const FuzzySystem& model, const RowMatrixXd& x)
-    : model_(&model), x_(&x), num_rules_(model.num_rules()) {
+}  // namespace
+
+BasisCache::BasisCache(const FuzzySystem& model, const RowMatrixXd& x) {
   separable_ = model.t_norm() == TNorm::kProduct;
   if (!separable_) return;
   int total = 0;
@@ -68,28 +71,6 @@ int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::
     size *= sizes[j];
   }
   return size;
-}
-
-void BasisCache::Basis(int k, double* phi) const {
-  if (!separable_ || fallback_[k]) {
-    Eigen::VectorXd tmp(num_rules_);
-    model_->NormalizedBasis(std::span<const double>(x_->row(k).data(), x_->cols()), &tmp);
-    std::copy(tmp.data(), tmp.data() + num_rules_, phi);
-    return;
-  }
-  KroneckerProduct(&mu_(k, 0), sizes_, offsets_, 0, phi);
-}
-
-bool BasisCache::Factored(int k, const double** first, double* tail) const {
-  if (!separable_ || fallback_[k]) return false;
-  const double* m = &mu_(k, 0);
-  *first = m;
-  if (sizes_.size() == 1) {
-    tail[0] = 1.0;
-  } else {
-    KroneckerProduct(m, sizes_, offsets_, 1, tail);
-  }
-  return true;
 }
 
 }  // namespace nf::internal

@@ -1,4 +1,5 @@
-// Internal helpers shared by the learners (not installed).
+// Internal helpers shared by the learners (not installed): a stopwatch and the per-input normalised
+// memberships of the least-squares learners' separable normal equations.
 #ifndef NF_IDENTIFICATION_SRC_LEARNER_UTIL_H_
 #define NF_IDENTIFICATION_SRC_LEARNER_UTIL_H_
 
@@ -24,45 +25,30 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-// The normalised basis phi_l(x_k) of every sample, computed fast for the product t-norm by the
-// separability phi_l = prod_j mu_{j,i_j} / sum_i mu_{j,i} (per-input memberships cached, in the log
-// domain for Gaussian sets so that nothing underflows); other t-norms (and samples where an input
-// fires no set) use FuzzySystem::NormalizedBasis.
+// The normalised memberships mu_ji / sum_i mu_ji of every input at every sample, cached for the
+// product t-norm's separable basis phi_l = prod_j mu_{j,i_j} / sum_i mu_{j,i} (the Kronecker product of
+// the per-input vectors; in the log domain for Gaussian sets so that nothing underflows). Samples where
+// an input fires no set, and other t-norms, have none: use FuzzySystem::NormalizedBasis there.
 class BasisCache {
  public:
   BasisCache(const FuzzySystem& model, const RowMatrixXd& x);
-  int num_rules() const { return num_rules_; }
-  // phi of sample k; phi->size() must be num_rules().
-  void Basis(int k, double* phi) const;
-  // The factored basis of sample k: phi = first (x) tail (Kronecker product, tail fastest), where
-  // `first` (first_size() values, a pointer into the cache) holds the normalised memberships of input 0
-  // and `tail` (num_rules() / first_size() values, written) the Kronecker product of the others. Returns
-  // false (nothing written) if sample k is not separable: use Basis() then.
-  bool Factored(int k, const double** first, double* tail) const;
-  int first_size() const { return sizes_.empty() ? num_rules_ : sizes_[0]; }
   // The normalised memberships of every input at sample k, concatenated (input j's sets from
-  // offsets()[j], sizes()[j] of them); nullptr if sample k is not separable (use Basis() then).
+  // offsets()[j], sizes()[j] of them); nullptr if sample k is not separable.
   const double* Memberships(int k) const { return separable_ && !fallback_[k] ? &mu_(k, 0) : nullptr; }
   const std::vector<int>& sizes() const { return sizes_; }
   const std::vector<int>& offsets() const { return offsets_; }
 
  private:
-  const FuzzySystem* model_;
-  const RowMatrixXd* x_;
-  int num_rules_ = 0;
   bool separable_ = false;
   std::vector<int> sizes_, offsets_;
   RowMatrixXd mu_;              // per sample, normalised memberships of every input, concatenated
-  std::vector<char> fallback_;  // per sample: use model->NormalizedBasis
+  std::vector<char> fallback_;  // per sample: not separable
 };
 
 // out = m_from (x) ... (x) m_last (Kronecker product, last fastest) of the vectors m + offsets[j] of
 // sizes[j] values, j = from .. sizes.size() - 1 (from < sizes.size()). Returns the size of out.
 int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::vector<int>& offsets,
                      size_t from, double* out);
-
-// Normalised memberships of input j at x (clamped), sum 1 unless every set is 0 (returns false).
-bool NormalizedMemberships(const Partition& partition, double x, double* mu);
 
 }  // namespace nf::internal
 

@@ -154,12 +154,13 @@ void BuildNormalEquations(const FuzzySystem& model, const Dataset& data, const E
   }
   // Samples that are not separable: rank updates of blocks of phi (columns = samples).
   Eigen::MatrixXd block(rules, kBlock);
-  Eigen::VectorXd targets(kBlock);
+  Eigen::VectorXd targets(kBlock), phi(rules);
   for (size_t begin = 0; begin < fallback.size(); begin += kBlock) {
     const int m = static_cast<int>(std::min<size_t>(kBlock, fallback.size() - begin));
     for (int i = 0; i < m; ++i) {
       const int k = fallback[begin + i];
-      basis.Basis(k, block.col(i).data());
+      model.NormalizedBasis(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &phi);
+      block.col(i) = phi;
       const double w = weights.size() ? std::sqrt(weights[k]) : 1.0;
       block.col(i) *= w;
       targets[i] = w * data.outputs[k];
@@ -198,11 +199,10 @@ bool SolveConclusionsNormalEquations(const FuzzySystem& model, const Dataset& da
 }
 
 double MeanBasisEnergy(const FuzzySystem& model, const Dataset& data) {
-  const internal::BasisCache basis(model, data.inputs);
   Eigen::VectorXd phi(model.num_rules());
   double sum = 0.0;
   for (int k = 0; k < data.num_samples(); ++k) {
-    basis.Basis(k, phi.data());
+    model.NormalizedBasis(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &phi);
     sum += phi.squaredNorm();
   }
   return sum / (static_cast<double>(data.num_samples()) * model.num_rules());
@@ -227,7 +227,6 @@ LearnerSpecs LsConclusionsLearner::specs() const {
 
 void LsConclusionsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
                                    LearnerSummary* summary) {
-  summary->initial_cost = HalfMeanSquaredError(*model, data);
   summary->num_parameters_tuned = model->num_rules();
   const Eigen::VectorXd reference =
       options_.regularize_to == "zero" ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
@@ -273,7 +272,6 @@ void LsConclusionsLearner::FitImpl(const Dataset& data, FuzzySystem* model, cons
     }
   }
   model->EditConclusions([&](Eigen::Ref<Eigen::VectorXd> w) { w = trial.conclusions(); });
-  summary->final_cost = summary->cost_history.back();  // the cost of exactly this model, computed above
 }
 
 LearnerSpecs LsWidthsLearner::specs() const {
@@ -337,7 +335,6 @@ class TikhonovCost : public ceres::CostFunction {
 
 void LsWidthsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
                               LearnerSummary* summary) {
-  summary->initial_cost = HalfMeanSquaredError(*model, data);
   const int n = data.num_samples();
   std::vector<double> omega(model->conclusions().data(), model->conclusions().data() + model->num_rules());
   std::vector<double> widths = FuzzyResidualBlock::Widths(*model),
@@ -400,7 +397,6 @@ void LsWidthsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const Fit
   summary->message = "ceres: " + ceres_summary.message;
   if (!ceres_summary.IsSolutionUsable()) {
     summary->termination_type = TerminationType::kFailure;
-    summary->final_cost = summary->initial_cost;
     return;
   }
   FuzzySystem trial = *model;
@@ -408,7 +404,6 @@ void LsWidthsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const Fit
           omega.data(), widths.data(), options_.tune_centers ? centers.data() : nullptr, &trial)) {
     summary->termination_type = TerminationType::kFailure;
     summary->message += "; the solution is not a valid partition";
-    summary->final_cost = summary->initial_cost;
     return;
   }
   *model = std::move(trial);
@@ -416,7 +411,6 @@ void LsWidthsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const Fit
                               : ceres_summary.termination_type == ceres::CONVERGENCE
                                   ? TerminationType::kConvergence
                                   : TerminationType::kNoConvergence;
-  summary->final_cost = HalfMeanSquaredError(*model, data);
 }
 
 }  // namespace nf

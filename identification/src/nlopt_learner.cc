@@ -189,7 +189,6 @@ double NloptLearner::Objective(const std::vector<double>& theta, const Dataset& 
 
 void NloptLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
                            LearnerSummary* summary) {
-  summary->initial_cost = HalfMeanSquaredError(*model, data);
   const Eigen::VectorXd omega_ref = model->conclusions();
   const double lambda = options_.regularization * MeanBasisEnergy(*model, data);
   nlopt::algorithm algorithm = nlopt::LN_BOBYQA;
@@ -276,13 +275,11 @@ void NloptLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitCon
   if (state.best_theta.empty() || !std::isfinite(state.best)) {
     summary->termination_type = TerminationType::kFailure;
     summary->message += "; no finite evaluation";
-    summary->final_cost = summary->initial_cost;
     return;
   }
   FuzzySystem result = *model;
   Objective(state.best_theta, data, omega_ref, lambda, &result, nullptr);
   *model = std::move(result);
-  summary->final_cost = HalfMeanSquaredError(*model, data);
 }
 
 }  // namespace nf

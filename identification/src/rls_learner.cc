@@ -4,7 +4,6 @@
 
 #include <cmath>
 
-#include "learner_util.h"
 #include "nf/core/options.h"
 #include "nf/identification/metrics.h"
 
@@ -49,9 +48,7 @@ bool RlsLearner::Step(const Eigen::VectorXd& phi, double error, Eigen::Ref<Eigen
 
 void RlsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
                          LearnerSummary* summary) {
-  summary->initial_cost = HalfMeanSquaredError(*model, data);
   summary->num_parameters_tuned = model->num_rules();
-  const internal::BasisCache basis(*model, data.inputs);
   Eigen::VectorXd omega = model->conclusions();
   const Eigen::MatrixXd saved_covariance = covariance_;
   Eigen::VectorXd phi(model->num_rules());
@@ -60,14 +57,13 @@ void RlsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitConte
   for (int pass = 1; pass <= options_.passes; ++pass) {
     double sse = 0.0;
     for (int k = 0; k < data.num_samples(); ++k) {
-      basis.Basis(k, phi.data());
+      model->NormalizedBasis(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &phi);
       const double e = data.outputs[k] - phi.dot(omega);
       sse += e * e;
       if (!Step(phi, e, omega)) {
         covariance_ = saved_covariance;
         summary->termination_type = TerminationType::kFailure;
         summary->message = "non-finite update at sample " + std::to_string(k);
-        summary->final_cost = summary->initial_cost;
         return;
       }
     }
@@ -81,7 +77,6 @@ void RlsLearner::FitImpl(const Dataset& data, FuzzySystem* model, const FitConte
       break;
     }
   }
-  summary->final_cost = HalfMeanSquaredError(*model, data);
 }
 
 bool RlsLearner::Update(std::span<const double> x, double error, FuzzySystem* model) {

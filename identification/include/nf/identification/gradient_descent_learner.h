@@ -1,7 +1,8 @@
 // `gd`: the chapter's tuner, eq. (35): gradient descent on the conclusions of E = 0.5 (Y(x) - y)^2,
 //   omega_l <- omega_l - alpha (Y(x(k)) - y(k)) d_l(k) / sum_l d_l(k).
 // Per-sample mode (the chapter's): one update per sample, `max_epochs` passes over the data (K), in
-// data order or shuffled each epoch by a std::mt19937_64 seeded with `seed`. Batch mode: one update per
+// data order or shuffled each epoch by a std::mt19937_64 seeded with `seed`; each pass is core's
+// FuzzySystem::OnlineGradientEpoch. Batch mode: one update per
 // epoch with the mean gradient, omega_l <- omega_l - alpha mean_k (Y - y) phi_l(k).
 // Online (OnlineLearner::Update, used inside the feedback-error-learning loop, eq. 37): one eq. (35) step
 // with the given error e = desired - predicted:  omega_l <- omega_l + alpha e d_l / sum d.

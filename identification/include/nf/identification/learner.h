@@ -94,7 +94,9 @@ class Learner {
   // unchanged if the options are invalid, the data do not fit the model (data.input_names must equal
   // model->input_names(); inputs and outputs of matching sizes, at least one sample, all finite) or the
   // model has sets the learner cannot tune (LearnerSpecs::gaussian_sets_only);
-  // otherwise what FitImpl() reports, with `learner`, `iteration_unit` and `wall_time_seconds` set here.
+  // otherwise what FitImpl() reports. `learner`, `iteration_unit`, `wall_time_seconds`, `initial_cost` and
+  // `final_cost` (HalfMeanSquaredError of the model before and after; on kFailure the initial one) are
+  // set here.
   LearnerSummary Fit(const Dataset& data, FuzzySystem* model,
                      const std::vector<LearnerCallback*>& callbacks = {});
 
@@ -113,8 +115,8 @@ class Learner {
   // bound in *error.
   virtual bool OptionsAreValid(std::string* error) const = 0;
   // The fit proper, called by Fit() once the options and data are checked. `summary` arrives with
-  // termination kFailure and no message; FitImpl fills in the rest. On kFailure the model must be left
-  // as it was.
+  // termination kFailure, no message and initial_cost set; FitImpl fills in the rest but the costs
+  // before and after (Fit() computes final_cost). On kFailure the model must be left as it was.
   virtual void FitImpl(const Dataset& data, FuzzySystem* model, const FitContext& context,
                        LearnerSummary* summary) = 0;
 };
