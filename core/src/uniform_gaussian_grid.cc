@@ -15,7 +15,7 @@ typedef std::uint64_t Vec4u __attribute__((vector_size(4 * sizeof(double))));
 
 // y[t] = exp(x[t]) for t < 8 and |x[t]| <= 700 (the caller guarantees it), by core's vector exp in two
 // 4-lane operations (8 lanes spill without AVX-512).
-void Exp8(const double* x, double* y) {
+__attribute__((always_inline)) inline void Exp8(const double* x, double* y) {
   for (int base = 0; base < 8; base += 4) {
     Vec4 v;
     std::memcpy(&v, x + base, sizeof(v));
@@ -46,64 +46,91 @@ UniformGaussianGrid::UniformGaussianGrid(const Partition& partition) {
   for (int i = 0; i < partition.size(); ++i) q[i] = std::exp(-delta * delta * (i + 0.5));
 }
 
+namespace {
+
+// The memberships of inputs first .. first + kCount - 1 (kCount <= kInputsPerExp), multiplying their
+// sums into *product; false as UniformGridMemberships.
+template <int kCount>
+bool ChunkMemberships(std::span<const Partition> inputs, std::span<const UniformGaussianGrid* const> grids,
+                      int first, const double* x, const int* offsets, double* mu, double* product) {
+  // exp(-dz^2 / 2) and e = exp(delta dz) of every input of the chunk, together.
+  double arg[2 * kInputsPerExp] = {}, ex[2 * kInputsPerExp];
+  int k[kCount] = {};
+  double xc[kCount];
+  for (int c = 0; c < kCount; ++c) {
+    const int j = first + c;
+    const Partition& p = inputs[j];
+    xc[c] = std::clamp(x[j], p.lo, p.hi);
+    const UniformGaussianGrid* u = grids[j];
+    if (u == nullptr) continue;
+    const double z = (xc[c] - u->b0) * u->inv_c;
+    // The truncation of z / delta + 1/2 rounds to nearest for z >= 0; below, the clamp gives k = 0.
+    k[c] = std::clamp(static_cast<int>(z * u->inv_delta + 0.5), 0, p.size() - 1);
+    const double dz = z - k[c] * u->delta;
+    arg[2 * c] = -0.5 * dz * dz;
+    arg[2 * c + 1] = u->delta * dz;
+  }
+  // Far outside the grid (a universe much wider than its centres) the exponents leave Exp8's range.
+  bool in_range = true;
+  for (int t = 0; t < 2 * kCount; ++t) in_range = in_range && std::abs(arg[t]) <= 700.0;
+  if (in_range) {
+    Exp8(arg, ex);
+  } else {
+    for (int t = 0; t < 2 * kCount; ++t) ex[t] = std::exp(arg[t]);
+  }
+  for (int c = 0; c < kCount; ++c) {
+    const int j = first + c;
+    const Partition& p = inputs[j];
+    const int n = p.size();
+    double* m = mu + offsets[j];
+    double sum = 0.0;
+    const UniformGaussianGrid* u = grids[j];
+    if (u != nullptr) {
+      const int kj = k[c];
+      const double mk = ex[2 * c], e = ex[2 * c + 1], inv_e = 1.0 / e;
+      m[kj] = mk;
+      double up = mk, down = mk, s_up = 0.0, s_down = 0.0;
+      // One multiplication per set on each chain (the factors e q[s] do not depend on the chain).
+      for (int i = kj + 1, s = 0; i < n; ++i, ++s) s_up += m[i] = up = up * (e * u->q[s]);
+      for (int i = kj - 1, s = 0; i >= 0; --i, ++s) s_down += m[i] = down = down * (inv_e * u->q[s]);
+      if (u->unit_height) {
+        sum = mk + s_up + s_down;
+      } else {
+        for (int i = 0; i < n; ++i) sum += m[i] *= p.sets[i].height;
+      }
+    } else {
+      for (int i = 0; i < n; ++i) sum += m[i] = p.sets[i].Value(xc[c]);
+    }
+    if (!(sum > 1e-300) || !std::isfinite(sum)) return false;
+    *product *= sum;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool UniformGridMemberships(std::span<const Partition> inputs,
                             std::span<const UniformGaussianGrid* const> grids, const double* x,
                             const int* offsets, double* mu, double* sum_product) {
   double product = 1.0;
   const int num_inputs = static_cast<int>(inputs.size());
   for (int first = 0; first < num_inputs; first += kInputsPerExp) {
-    const int count = std::min(kInputsPerExp, num_inputs - first);
-    // exp(-dz^2 / 2) and e = exp(delta dz) of every input of the chunk, together.
-    double arg[2 * kInputsPerExp] = {}, ex[2 * kInputsPerExp];
-    int k[kInputsPerExp] = {};
-    double xc[kInputsPerExp];
-    for (int c = 0; c < count; ++c) {
-      const int j = first + c;
-      const Partition& p = inputs[j];
-      xc[c] = std::clamp(x[j], p.lo, p.hi);
-      const UniformGaussianGrid* u = grids[j];
-      if (u == nullptr) continue;
-      const double z = (xc[c] - u->b0) * u->inv_c;
-      // The truncation of z / delta + 1/2 rounds to nearest for z >= 0; below, the clamp gives k = 0.
-      k[c] = std::clamp(static_cast<int>(z * u->inv_delta + 0.5), 0, p.size() - 1);
-      const double dz = z - k[c] * u->delta;
-      arg[2 * c] = -0.5 * dz * dz;
-      arg[2 * c + 1] = u->delta * dz;
+    bool ok = false;
+    switch (std::min(kInputsPerExp, num_inputs - first)) {
+      case 1:
+        ok = ChunkMemberships<1>(inputs, grids, first, x, offsets, mu, &product);
+        break;
+      case 2:
+        ok = ChunkMemberships<2>(inputs, grids, first, x, offsets, mu, &product);
+        break;
+      case 3:
+        ok = ChunkMemberships<3>(inputs, grids, first, x, offsets, mu, &product);
+        break;
+      default:
+        ok = ChunkMemberships<4>(inputs, grids, first, x, offsets, mu, &product);
+        break;
     }
-    // Far outside the grid (a universe much wider than its centres) the exponents leave Exp8's range.
-    bool in_range = true;
-    for (int t = 0; t < 2 * count; ++t) in_range = in_range && std::abs(arg[t]) <= 700.0;
-    if (in_range) {
-      Exp8(arg, ex);
-    } else {
-      for (int t = 0; t < 2 * count; ++t) ex[t] = std::exp(arg[t]);
-    }
-    for (int c = 0; c < count; ++c) {
-      const int j = first + c;
-      const Partition& p = inputs[j];
-      const int n = p.size();
-      double* m = mu + offsets[j];
-      double sum = 0.0;
-      const UniformGaussianGrid* u = grids[j];
-      if (u != nullptr) {
-        const int kj = k[c];
-        const double mk = ex[2 * c], e = ex[2 * c + 1], inv_e = 1.0 / e;
-        m[kj] = mk;
-        double up = mk, down = mk, s_up = 0.0, s_down = 0.0;
-        // One multiplication per set on each chain (the factors e q[s] do not depend on the chain).
-        for (int i = kj + 1, s = 0; i < n; ++i, ++s) s_up += m[i] = up = up * (e * u->q[s]);
-        for (int i = kj - 1, s = 0; i >= 0; --i, ++s) s_down += m[i] = down = down * (inv_e * u->q[s]);
-        if (u->unit_height) {
-          sum = mk + s_up + s_down;
-        } else {
-          for (int i = 0; i < n; ++i) sum += m[i] *= p.sets[i].height;
-        }
-      } else {
-        for (int i = 0; i < n; ++i) sum += m[i] = p.sets[i].Value(xc[c]);
-      }
-      if (!(sum > 1e-300) || !std::isfinite(sum)) return false;
-      product *= sum;
-    }
+    if (!ok) return false;
   }
   *sum_product = product;
   return true;

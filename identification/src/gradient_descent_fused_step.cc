@@ -149,6 +149,7 @@ void OuterProduct(const double* b, int n1, const double* c, int n2, double* o) {
 }  // namespace
 
 OnlineStepResult GradientDescentLearner::UpdateThenPredict(const OnlineStep& step, FuzzySystem* model) {
+  OnlineStepResult result;  // the one object returned (constructed in place)
   OnlineState& s = *online_;
   if (s.model != model || s.num_rules != model->num_rules()) {
     s = OnlineState{};
@@ -173,20 +174,23 @@ OnlineStepResult GradientDescentLearner::UpdateThenPredict(const OnlineStep& ste
       s.outer_prev.assign(n12 + 8, 0.0);
     }
   }
-  if (!s.fusable) return OnlineLearner::UpdateThenPredict(step, model);
+  if (!s.fusable) {
+    result = OnlineLearner::UpdateThenPredict(step, model);
+    return result;
+  }
   if (!s.bound_valid) {
     s.max_abs_bound = ExactMaxAbs(*model);
     s.bound_valid = true;
   }
   const double limit = step.max_abs_conclusion;
-  OnlineStepResult result;
   double sum_product = 1.0;
   const bool cur_valid = UniformGridMemberships(
       model->inputs(), s.grid, step.x_next.data(), s.offset.data(), s.mu_cur.data(), &sum_product);
   s.scale_cur = 1.0 / sum_product;
   const bool cur_ok = cur_valid && sum_product > 1e-300 && std::isfinite(s.scale_cur);
   bool update = step.update;
-  if (update && !(s.prev_valid && std::equal(step.x.begin(), step.x.end(), s.x_prev.begin()))) {
+  if (update &&
+      !(s.prev_valid && step.x[0] == s.x_prev[0] && step.x[1] == s.x_prev[1] && step.x[2] == s.x_prev[2])) {
     // The update point's memberships are not at hand: the generic update.
     result = BoundedUpdate(this, step.x, step.error, limit, model);
     s.max_abs_bound = ExactMaxAbs(*model);
@@ -272,7 +276,7 @@ OnlineStepResult GradientDescentLearner::UpdateThenPredict(const OnlineStep& ste
   s.outer_prev.swap(s.outer_cur);
   std::swap(s.scale_prev, s.scale_cur);
   s.prev_valid = cur_ok;
-  std::copy(step.x_next.begin(), step.x_next.end(), s.x_prev.begin());
+  for (int j = 0; j < 3; ++j) s.x_prev[j] = step.x_next[j];
   return result;
 }
 
