@@ -6,9 +6,11 @@
 // the loop); online() returns that interface.
 // Outcomes are values: Fit() returns a LearnerSummary, never throws for non-convergence.
 //
-// Fit() is the same for every learner: it validates the options and the data, times the fit and
-// passes the callbacks on, and calls the learner's FitImpl() in between. A new learner implements
-// name(), specs(), OptionsAreValid() and FitImpl() (and online() if it has an online step).
+// Fit() is the same for every learner: it validates the options and the data, computes the cost before
+// and after, times the fit and passes the callbacks on, and calls the learner's FitImpl() in between.
+// A new learner is one header and one source file (its Options, name(), specs(), OptionsAreValid() and
+// FitImpl(); for an online learner also OnlineLearner's Update() and online() returning this) plus one
+// row of the registry's table (learner_registry.cc).
 #ifndef NF_IDENTIFICATION_LEARNER_H_
 #define NF_IDENTIFICATION_LEARNER_H_
 

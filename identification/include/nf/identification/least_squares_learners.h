@@ -10,12 +10,10 @@
 // were acquired") stays near its reference instead of taking wild values. In the chapter's chain
 // (cluster, then ls_conclusions) the reference is the eq. (13) weighted mean sum_k d_l y / sum_k d_l, a
 // convex combination of the outputs, so poorly covered rules stay inside the output's range (test
-// PoorlyCoveredRulesStayInTheOutputRangeAfterCluster). On the Fig. 13 data (60,000 samples) every rule
-// with sum_k d_l(k) < 10 stays within |omega| <= 2486 rpm (data: -2458 .. 2630); the conclusions beyond the
-// range (up to ~3760 rpm) are well-covered edge rules (sum_k d_l 19 .. 1844, median rule 30): with the
-// normalised basis the prediction is a convex combination of conclusions, so reaching the output's
-// extremes near the universe's edges needs edge conclusions beyond them. Raising regularization to
-// 1e-2 / 1e-1 lowers them to 3365 / 2973 rpm (test NRMSE 7.14 -> 6.88 / 6.47 %).
+// PoorlyCoveredRulesStayInTheOutputRangeAfterCluster). Conclusions beyond the output's range can still
+// come from well-covered edge rules: with the normalised basis the prediction is a convex combination of
+// conclusions, so reaching the output's extremes near the universe's edges needs edge conclusions
+// beyond them; a larger regularization pulls them towards the reference at some cost in fit.
 //
 // `ls_conclusions`: conclusions only. The problem is linear, so it is solved directly by the
 // regularised normal equations over the normalised basis phi (Cholesky); robust losses by iteratively
