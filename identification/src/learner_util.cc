@@ -2,31 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace nf::internal {
 namespace {
 
-// Normalised memberships of one input at x (clamped), sum 1 unless every set is 0 (returns false).
+// Normalised memberships of one input at x (clamped), by MembershipFunction::Value (eq. 1); false where
+// their sum is not above 1e-300 (the caller then takes FuzzySystem::NormalizedBasis, which rescales).
 bool NormalizedMemberships(const Partition& partition, double x, double* mu) {
   x = std::clamp(x, partition.lo, partition.hi);
   const int n = partition.size();
-  bool all_gaussian = true;
-  for (const auto& set : partition.sets) all_gaussian &= set.shape == MembershipShape::kGaussian;
   double sum = 0.0;
-  if (all_gaussian) {
-    double max_log = -std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n; ++i) {
-      const auto& s = partition.sets[i];
-      const double z = (x - s.center) / s.width;
-      mu[i] = std::log(s.height) - 0.5 * z * z;
-      max_log = std::max(max_log, mu[i]);
-    }
-    for (int i = 0; i < n; ++i) sum += (mu[i] = std::exp(mu[i] - max_log));
-  } else {
-    for (int i = 0; i < n; ++i) sum += (mu[i] = partition.sets[i].Value(x));
-  }
-  if (!(sum > 0.0) || !std::isfinite(sum)) return false;
+  for (int i = 0; i < n; ++i) sum += (mu[i] = partition.sets[i].Value(x));
+  if (!(sum > 1e-300) || !std::isfinite(sum)) return false;
   const double inv = 1.0 / sum;
   for (int i = 0; i < n; ++i) mu[i] *= inv;
   return true;

@@ -27,8 +27,8 @@ class Stopwatch {
 
 // The normalised memberships mu_ji / sum_i mu_ji of every input at every sample, cached for the
 // product t-norm's separable basis phi_l = prod_j mu_{j,i_j} / sum_i mu_{j,i} (the Kronecker product of
-// the per-input vectors; in the log domain for Gaussian sets so that nothing underflows). Samples where
-// an input fires no set, and other t-norms, have none: use FuzzySystem::NormalizedBasis there.
+// the per-input vectors, each from MembershipFunction::Value). Samples where an input's memberships
+// (nearly) all underflow, and other t-norms, have none: use FuzzySystem::NormalizedBasis there.
 class BasisCache {
  public:
   BasisCache(const FuzzySystem& model, const RowMatrixXd& x);
