@@ -2,82 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <sstream>
 
 namespace nf::internal {
+namespace {
 
-std::string CheckDataMatchesModel(const Dataset& data, const FuzzySystem& model) {
-  std::ostringstream os;
-  if (data.input_names != model.input_names()) {
-    os << "data inputs (";
-    for (size_t i = 0; i < data.input_names.size(); ++i) os << (i ? "," : "") << data.input_names[i];
-    os << ") differ from the model's (";
-    const auto names = model.input_names();
-    for (size_t i = 0; i < names.size(); ++i) os << (i ? "," : "") << names[i];
-    os << ")";
-    return os.str();
-  }
-  if (data.inputs.rows() != data.outputs.size() || data.inputs.cols() != model.num_inputs()) {
-    os << "data has " << data.inputs.rows() << "x" << data.inputs.cols() << " inputs and "
-       << data.outputs.size() << " outputs";
-    return os.str();
-  }
-  if (data.num_samples() < 1) return "data has no samples";
-  if (!data.inputs.allFinite() || !data.outputs.allFinite()) return "data holds a non-finite value";
-  return "";
-}
-
-bool BeginFit(const std::string& learner, bool options_valid, const std::string& options_error,
-              const Dataset& data, const FuzzySystem& model, LearnerSummary* summary) {
-  summary->learner = learner;
-  summary->termination_type = TerminationType::kFailure;
-  if (!options_valid) {
-    summary->message = "invalid options: " + options_error;
-    return false;
-  }
-  const std::string data_error = CheckDataMatchesModel(data, model);
-  if (!data_error.empty()) {
-    summary->message = data_error;
-    return false;
-  }
-  return true;
-}
-
-bool NotifyCallbacks(const std::vector<LearnerCallback*>& callbacks, const IterationInfo& info) {
-  bool stop = false;
-  for (LearnerCallback* callback : callbacks) {
-    if (callback != nullptr && callback->OnIteration(info)) stop = true;
-  }
-  return stop;
-}
-
+// Normalised memberships of one input at x (clamped), by MembershipFunction::Value (eq. 1); false where
+// their sum is not above 1e-300 (the caller then takes FuzzySystem::NormalizedBasis, which rescales).
 bool NormalizedMemberships(const Partition& partition, double x, double* mu) {
   x = std::clamp(x, partition.lo, partition.hi);
   const int n = partition.size();
-  bool all_gaussian = true;
-  for (const auto& set : partition.sets) all_gaussian &= set.shape == MembershipShape::kGaussian;
   double sum = 0.0;
-  if (all_gaussian) {
-    double max_log = -std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n; ++i) {
-      const auto& s = partition.sets[i];
-      const double z = (x - s.center) / s.width;
-      mu[i] = std::log(s.height) - 0.5 * z * z;
-      max_log = std::max(max_log, mu[i]);
-    }
-    for (int i = 0; i < n; ++i) sum += (mu[i] = std::exp(mu[i] - max_log));
-  } else {
-    for (int i = 0; i < n; ++i) sum += (mu[i] = partition.sets[i].Value(x));
-  }
-  if (!(sum > 0.0) || !std::isfinite(sum)) return false;
+  for (int i = 0; i < n; ++i) sum += (mu[i] = partition.sets[i].Value(x));
+  if (!(sum > 1e-300) || !std::isfinite(sum)) return false;
   const double inv = 1.0 / sum;
   for (int i = 0; i < n; ++i) mu[i] *= inv;
   return true;
 }
 
-BasisCache::BasisCache(const FuzzySystem& model, const RowMatrixXd& x)
-    : model_(&model), x_(&x), num_rules_(model.num_rules()) {
+}  // namespace
+
+BasisCache::BasisCache(const FuzzySystem& model, const RowMatrixXd& x) {
   separable_ = model.t_norm() == TNorm::kProduct;
   if (!separable_) return;
   int total = 0;
@@ -114,28 +58,6 @@ int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::
     size *= sizes[j];
   }
   return size;
-}
-
-void BasisCache::Basis(int k, double* phi) const {
-  if (!separable_ || fallback_[k]) {
-    Eigen::VectorXd tmp(num_rules_);
-    model_->NormalizedBasis(std::span<const double>(x_->row(k).data(), x_->cols()), &tmp);
-    std::copy(tmp.data(), tmp.data() + num_rules_, phi);
-    return;
-  }
-  KroneckerProduct(&mu_(k, 0), sizes_, offsets_, 0, phi);
-}
-
-bool BasisCache::Factored(int k, const double** first, double* tail) const {
-  if (!separable_ || fallback_[k]) return false;
-  const double* m = &mu_(k, 0);
-  *first = m;
-  if (sizes_.size() == 1) {
-    tail[0] = 1.0;
-  } else {
-    KroneckerProduct(m, sizes_, offsets_, 1, tail);
-  }
-  return true;
 }
 
 }  // namespace nf::internal
