@@ -563,7 +563,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
     other.options = rate_reader.Node("learner_options");
     rate_reader.Finish();
     YamlReader options(other.options, config->file(), "rate_comparison.learner_options");
-    std::unique_ptr<Learner> other_learner = CreateLearner(other.name, &options);
+    std::unique_ptr<OnlineLearner> other_learner = CreateOnlineLearner(other.name, &options);
     FeedbackErrorLearningController c(settings.options, source->model, std::move(other_learner));
     const RunOutcome r = Simulate(loop, &c, context->seed);
     const SquareWaveAnalysis ra = AnalyzeSquareWave(r.trace.t,
