@@ -3,7 +3,9 @@
 //   nfdrive fit --data TRAIN.csv [--test TEST.csv | --train-fraction 0.7 [--seed 1] [--no-shuffle]]
 //       --inputs y_ref,y,v --output omega --mfs 7,11,7 [--width 0.6] [--shape gaussian]
 //       [--universe y=0,0.2 ...] --learner cluster --learner gd [--set gd.alpha=0.8 ...] --out M.json
+//   nfdrive learners [--describe gd]
 //
+// --set LEARNER.OPTION=VALUE takes an option's name or its alias (gd.K=50 is gd.max_epochs=50).
 // Prints the data and model sizes, each learner's brief report, the train and test metrics and the
 // coverage; writes the model file (with coverage diagnostics) only when everything succeeded.
 #include <yaml-cpp/yaml.h>
@@ -83,7 +85,9 @@ std::map<std::string, YAML::Node> ParseSets(const std::vector<std::string>& sets
     NF_THROW_UNLESS(
         eq != std::string::npos && dot != std::string::npos && dot < eq && dot > 0 && dot + 1 < eq,
         "--set '" << set << "': expected LEARNER.OPTION=VALUE (e.g. gd.alpha=0.8)");
-    const std::string learner = set.substr(0, dot), key = set.substr(dot + 1, eq - dot - 1);
+    const std::string learner = set.substr(0, dot);
+    // An alias (gd.K) sets the option it stands for, so a later gd.max_epochs replaces it and vice versa.
+    const std::string key = CanonicalLearnerOptionName(learner, set.substr(dot + 1, eq - dot - 1));
     NF_THROW_UNLESS(
         std::find(learners.begin(), learners.end(), learner) != learners.end(),
         "--set '" << set << "': learner '" << learner << "' is not in the chain (--learner given: " << [&] {
@@ -180,7 +184,7 @@ void RunFit(const FitArgs& a) {
 
   std::vector<LearnerStep> steps;
   for (const auto& name : a.learners) {
-    LearnerStep step{name, YAML::Node(), "--set " + name + ".*"};
+    LearnerStep step{name, YAML::Node(), "--set", name};
     const auto it = options.find(name);
     if (it != options.end()) step.options = it->second;
     steps.push_back(step);
@@ -238,15 +242,30 @@ void AddFitCommand(CLI::App* app) {
   cmd->add_option("--learner",
                   a->learners,
                   "Learner, repeatable; they run in order, each from the previous model (nfdrive learners)");
-  cmd->add_option("--set", a->sets, "A learner option, LEARNER.OPTION=VALUE (YAML value), repeatable");
+  cmd->add_option("--set",
+                  a->sets,
+                  "A learner option, LEARNER.OPTION=VALUE (YAML value; OPTION or its alias, e.g. gd.K=50), repeatable");
   cmd->add_option("--out", a->out, "Model file to write (JSON)")->required();
   cmd->callback([a] { RunFit(*a); });
 }
 
 void AddLearnersCommand(CLI::App* app) {
-  auto* cmd =
-      app->add_subcommand("learners", "List the learners: one per line, its name, then a description.");
-  cmd->callback([] {
+  auto* cmd = app->add_subcommand(
+      "learners",
+      "List the learners: one per line, its name, then a description; --describe NAME lists NAME's options.");
+  auto describe = std::make_shared<std::string>();
+  cmd->add_option("--describe",
+                  *describe,
+                  "Print every option of learner NAME: alias (the chapter's symbol), unit, range, default, doc");
+  cmd->callback([describe] {
+    if (!describe->empty()) {
+      const LearnerEntry* entry = FindLearner(*describe);
+      NF_THROW_UNLESS(entry != nullptr,
+                      "--describe '" << *describe << "': unknown learner; valid learners: " << LearnerNamesList());
+      std::printf("%s: %s\n\n%s", entry->name.c_str(), entry->description.c_str(),
+                  FormatOptionTable(entry->describe_options()).c_str());
+      return;
+    }
     std::size_t width = 0;
     for (const auto& e : AvailableLearners()) width = std::max(width, e.name.size());
     for (const auto& e : AvailableLearners()) {

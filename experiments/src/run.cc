@@ -25,6 +25,7 @@
 #include "nf/experiments/build_info.h"
 #include "nf/experiments/figures.h"
 #include "nf/experiments/yaml_json.h"
+#include "nf/identification/learner_registry.h"
 
 namespace nf {
 namespace fs = std::filesystem;
@@ -355,11 +356,25 @@ void SetConfigValue(const std::string& dotted_key, const YAML::Node& value, YAML
                   where << ": empty key in '" << dotted_key << "'");
   for (const auto& p : parts) NF_THROW_UNLESS(!p.empty(), where << ": empty key in '" << dotted_key << "'");
   NF_THROW_UNLESS(parts[0] != "base", where << ": 'base' cannot be overridden (it is resolved first)");
-  YAML::Node at;
+  YAML::Node at, parent;
   at.reset(*config);
   std::string prefix;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    const std::string& p = parts[i];
+    std::string p = parts[i];
+    // Inside a learner step {name: gd, options: {...}} an alias names the option it stands for, so that
+    // options.K=20 replaces a max_epochs already given.
+    const YAML::Node& step = parent;
+    if (i + 1 == parts.size() && i > 0 && parts[i - 1] == "options" && step.IsMap() && step["name"] &&
+        step["name"].IsScalar() && at.IsMap()) {
+      const std::string learner = step["name"].Scalar();
+      p = CanonicalLearnerOptionName(learner, p);
+      std::vector<std::string> same;  // keys naming the same option (its alias or its name)
+      for (auto it = at.begin(); it != at.end(); ++it) {
+        const std::string k = it->first.Scalar();
+        if (k != p && CanonicalLearnerOptionName(learner, k) == p) same.push_back(k);
+      }
+      for (const auto& k : same) at.remove(k);
+    }
     const bool last = i + 1 == parts.size();
     if (at.IsSequence()) {
       NF_THROW_UNLESS(IsDigits(p) && std::stoul(p) < at.size(),
@@ -370,6 +385,7 @@ void SetConfigValue(const std::string& dotted_key, const YAML::Node& value, YAML
         return;
       }
       YAML::Node next = at[std::stoul(p)];
+      parent.reset(at);
       at.reset(next);
     } else {
       if (at.IsNull() || !at.IsDefined()) at = YAML::Node(YAML::NodeType::Map);
@@ -382,6 +398,7 @@ void SetConfigValue(const std::string& dotted_key, const YAML::Node& value, YAML
       }
       if (!at[p] || at[p].IsNull()) at[p] = YAML::Node(YAML::NodeType::Map);
       YAML::Node next = at[p];
+      parent.reset(at);
       at.reset(next);
     }
     prefix += (prefix.empty() ? "" : ".") + p;

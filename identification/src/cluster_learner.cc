@@ -8,11 +8,6 @@
 
 namespace nf {
 
-bool ClusterLearner::Options::IsValid(std::string* error) const {
-  NF_OPTION_GE(min_firing_sum, 0.0);
-  return true;
-}
-
 LearnerSpecs ClusterLearner::specs() const {
   LearnerSpecs s;
   s.tunes_conclusions = true;

@@ -13,15 +13,6 @@
 
 namespace nf {
 
-bool GradientDescentLearner::Options::IsValid(std::string* error) const {
-  NF_OPTION_GT(alpha, 0.0);
-  NF_OPTION_GE(max_epochs, 1);
-  NF_OPTION_CHECK(mode == "sequential" || mode == "shuffled" || mode == "batch",
-                  "mode = " + mode + ", expected one of sequential, shuffled, batch");
-  NF_OPTION_GE(tolerance, 0.0);
-  return true;
-}
-
 LearnerSpecs GradientDescentLearner::specs() const {
   LearnerSpecs s;
   s.online = true;
@@ -44,7 +35,7 @@ LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* mod
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(options_.seed);
-  const bool batch = options_.mode == "batch";
+  const bool batch = options_.mode == GdMode::kBatch;
   // Separable samples use the factored basis phi = m_1 (x) tail: with the conclusions as an n_1 x B
   // matrix W (B = num_rules / n_1; row i = the rules of set i of input 0),
   //   Y = sum_b tail[b] sum_i m_1[i] W(i, b)   and the update   W(i, :) += (alpha e m_1[i]) tail.
@@ -115,7 +106,7 @@ LearnerSummary GradientDescentLearner::Fit(const Dataset& data, FuzzySystem* mod
   summary.termination_type = TerminationType::kNoConvergence;
   summary.message = "epoch budget reached";
   for (int epoch = 1; epoch <= options_.max_epochs; ++epoch) {
-    if (options_.mode == "shuffled") std::shuffle(order.begin(), order.end(), rng);
+    if (options_.mode == GdMode::kShuffled) std::shuffle(order.begin(), order.end(), rng);
     double sse = 0.0;  // per-sample mode: the a-priori errors of this epoch
     if (batch) gradient.setZero();
     for (int i = 0; i < n; ++i) {

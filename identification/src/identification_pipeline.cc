@@ -28,14 +28,7 @@ PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test,
                                   const std::vector<LearnerStep>& steps, FuzzySystem* model,
                                   const std::vector<LearnerCallback*>& callbacks) {
   std::vector<std::unique_ptr<Learner>> learners;
-  for (const auto& step : steps) {
-    if (step.options && !step.options.IsNull()) {
-      YamlReader options(step.options, step.where.empty() ? "options" : step.where);
-      learners.push_back(CreateLearner(step.name, &options));
-    } else {
-      learners.push_back(CreateLearner(step.name));
-    }
-  }
+  for (const auto& step : steps) learners.push_back(CreateLearner(step));
   PipelineResult result;
   internal::Stopwatch watch;
   result.initial_train = EvaluateModel(*model, train);

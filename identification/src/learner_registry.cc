@@ -12,88 +12,37 @@
 namespace nf {
 namespace {
 
-void ReadLossOptions(YamlReader* r, RegularizedLossOptions* o) {
-  r->Read("regularization", &o->regularization);
-  r->Read("regularize_to", &o->regularize_to);
-  r->Read("loss", &o->loss);
-  r->Read("loss_scale", &o->loss_scale);
-}
-
-// Reads the options, checks for unknown keys and validity, and builds the learner.
-template <typename LearnerT, typename ReadFn>
-std::unique_ptr<Learner> Make(const std::string& name, YamlReader* r, ReadFn read) {
-  typename LearnerT::Options options;
-  if (r != nullptr) {
-    read(r, &options);
-    r->Finish();
-  }
-  std::string error;
-  NF_THROW_UNLESS(options.IsValid(&error), (r != nullptr ? r->Where("") + ": " : std::string()) << "learner '" << name
-                                                                                                << "': " << error);
-  return std::make_unique<LearnerT>(options);
+// One row: the learner's options (their names, reading, validation and description) come from
+// LearnerT::Options::Serialize.
+template <typename LearnerT>
+LearnerEntry Entry(const char* name, const char* description) {
+  using Options = typename LearnerT::Options;
+  LearnerEntry e;
+  e.name = name;
+  e.description = description;
+  e.factory = [context = std::string("learner ") + name](YamlReader* r) -> std::unique_ptr<Learner> {
+    if (r == nullptr) return std::make_unique<LearnerT>(Options{});
+    return std::make_unique<LearnerT>(ReadOptions<Options>(r, context));
+  };
+  e.describe_options = [] { return DescribeOptions<Options>(); };
+  e.canonical_option = [](const std::string& key) { return CanonicalOptionName<Options>(key); };
+  return e;
 }
 
 // Keep this list sorted alphabetically.
 const std::vector<LearnerEntry>& Table() {
   static const std::vector<LearnerEntry> table = {
-      {"cluster", "cluster-based initialisation of the conclusions, eqs. (8)-(13) (one pass, section 4.2)",
-       [](YamlReader* r) {
-         return Make<ClusterLearner>("cluster", r, [](YamlReader* y, ClusterLearner::Options* o) {
-           y->Read("min_firing_sum", &o->min_firing_sum);
-         });
-       }},
-      {"gd", "the chapter's gradient descent on the conclusions, eq. (35); online (K = 50, alpha = 0.8)",
-       [](YamlReader* r) {
-         return Make<GradientDescentLearner>("gd", r, [](YamlReader* y, GradientDescentLearner::Options* o) {
-           y->Read("alpha", &o->alpha);
-           y->Read("max_epochs", &o->max_epochs);
-           y->ReadChoice("mode", {"sequential", "shuffled", "batch"}, &o->mode);
-           y->Read("seed", &o->seed);
-           y->Read("tolerance", &o->tolerance);
-         });
-       }},
-      {"ls_conclusions", "regularised linear least squares on the conclusions (normal equations; robust by IRLS)",
-       [](YamlReader* r) {
-         return Make<LsConclusionsLearner>("ls_conclusions", r, [](YamlReader* y, LsConclusionsLearner::Options* o) {
-           ReadLossOptions(y, o);
-           y->Read("max_iterations", &o->max_iterations);
-         });
-       }},
-      {"ls_widths", "Ceres nonlinear least squares on conclusions and widths (optionally centres)",
-       [](YamlReader* r) {
-         return Make<LsWidthsLearner>("ls_widths", r, [](YamlReader* y, LsWidthsLearner::Options* o) {
-           ReadLossOptions(y, o);
-           y->Read("tune_centers", &o->tune_centers);
-           y->Read("max_iterations", &o->max_iterations);
-           y->Read("max_seconds", &o->max_seconds);
-           y->Read("min_width_fraction", &o->min_width_fraction);
-           y->Read("function_tolerance", &o->function_tolerance);
-         });
-       }},
-      {"nlopt", "NLopt partition tuning (centres, widths) with conclusions re-solved by least squares",
-       [](YamlReader* r) {
-         return Make<NloptLearner>("nlopt", r, [](YamlReader* y, NloptLearner::Options* o) {
-           y->ReadChoice("algorithm", NloptLearner::ValidAlgorithms(), &o->algorithm);
-           y->Read("max_evaluations", &o->max_evaluations);
-           y->Read("max_seconds", &o->max_seconds);
-           y->Read("relative_tolerance", &o->relative_tolerance);
-           y->Read("regularization", &o->regularization);
-           y->Read("min_width_fraction", &o->min_width_fraction);
-           y->Read("max_width_fraction", &o->max_width_fraction);
-           y->Read("tune_centers", &o->tune_centers);
-           y->Read("tune_widths", &o->tune_widths);
-           y->Read("seed", &o->seed);
-         });
-       }},
-      {"rls", "recursive least squares on the conclusions with forgetting; online",
-       [](YamlReader* r) {
-         return Make<RlsLearner>("rls", r, [](YamlReader* y, RlsLearner::Options* o) {
-           y->Read("forgetting_factor", &o->forgetting_factor);
-           y->Read("initial_covariance", &o->initial_covariance);
-           y->Read("passes", &o->passes);
-           y->Read("max_mean_covariance", &o->max_mean_covariance);
-         });
-       }},
+      Entry<ClusterLearner>(
+          "cluster", "cluster-based initialisation of the conclusions, eqs. (8)-(13) (one pass, section 4.2)"),
+      Entry<GradientDescentLearner>(
+          "gd", "the chapter's gradient descent on the conclusions, eq. (35); online (K = 50, alpha = 0.8)"),
+      Entry<LsConclusionsLearner>(
+          "ls_conclusions", "regularised linear least squares on the conclusions (normal equations; robust by IRLS)"),
+      Entry<LsWidthsLearner>("ls_widths",
+                             "Ceres nonlinear least squares on conclusions and widths (optionally centres)"),
+      Entry<NloptLearner>("nlopt",
+                          "NLopt partition tuning (centres, widths) with conclusions re-solved by least squares"),
+      Entry<RlsLearner>("rls", "recursive least squares on the conclusions with forgetting; online"),
   };
   return table;
 }
@@ -108,11 +57,45 @@ std::string LearnerNamesList() {
   return list;
 }
 
-std::unique_ptr<Learner> CreateLearner(const std::string& name, YamlReader* options) {
+const LearnerEntry* FindLearner(const std::string& name) {
   const auto& table = Table();
   const auto it = std::find_if(table.begin(), table.end(), [&](const LearnerEntry& e) { return e.name == name; });
-  NF_THROW_UNLESS(it != table.end(), "unknown learner '" << name << "'; valid learners: " << LearnerNamesList());
-  return it->factory(options);
+  return it == table.end() ? nullptr : &*it;
+}
+
+std::unique_ptr<Learner> CreateLearner(const std::string& name, YamlReader* options) {
+  const LearnerEntry* entry = FindLearner(name);
+  NF_THROW_UNLESS(entry != nullptr, "unknown learner '" << name << "'; valid learners: " << LearnerNamesList());
+  return entry->factory(options);
+}
+
+std::unique_ptr<Learner> CreateLearner(const LearnerStep& step) {
+  if (!step.options || step.options.IsNull()) return CreateLearner(step.name);
+  YamlReader options(step.options, step.file, step.path);
+  return CreateLearner(step.name, &options);
+}
+
+std::vector<LearnerStep> ReadLearnerSteps(YamlReader* config, const std::string& key) {
+  std::vector<LearnerStep> steps;
+  std::vector<YamlReader> items = config->ChildList(key);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    YamlReader& item = items[i];
+    LearnerStep step;
+    item.Require("name", &step.name);
+    if (FindLearner(step.name) == nullptr) item.Fail("name", "expected one of the learners: " + LearnerNamesList());
+    step.options = item.Node("options");
+    step.file = config->file();
+    step.path = config->KeyPath(key) + "[" + std::to_string(i) + "].options";
+    item.Finish();
+    CreateLearner(step);
+    steps.push_back(std::move(step));
+  }
+  return steps;
+}
+
+std::string CanonicalLearnerOptionName(const std::string& learner, const std::string& key) {
+  const LearnerEntry* entry = FindLearner(learner);
+  return entry == nullptr ? key : entry->canonical_option(key);
 }
 
 }  // namespace nf

@@ -11,36 +11,10 @@
 #include <vector>
 
 #include "learner_util.h"
-#include "nf/core/options.h"
 #include "nf/identification/fuzzy_residuals.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
-
-bool RegularizedLossOptions::IsValid(std::string* error) const {
-  NF_OPTION_GE(regularization, 0.0);
-  NF_OPTION_CHECK(regularize_to == "initial" || regularize_to == "zero",
-                  "regularize_to = " + regularize_to + ", expected initial or zero");
-  NF_OPTION_CHECK(loss == "none" || loss == "huber" || loss == "cauchy",
-                  "loss = " + loss + ", expected one of none, huber, cauchy");
-  NF_OPTION_GT(loss_scale, 0.0);
-  return true;
-}
-
-bool LsConclusionsLearner::Options::IsValid(std::string* error) const {
-  if (!RegularizedLossOptions::IsValid(error)) return false;
-  NF_OPTION_GE(max_iterations, 1);
-  return true;
-}
-
-bool LsWidthsLearner::Options::IsValid(std::string* error) const {
-  if (!RegularizedLossOptions::IsValid(error)) return false;
-  NF_OPTION_GE(max_iterations, 1);
-  NF_OPTION_GT(max_seconds, 0.0);
-  NF_OPTION_GT(min_width_fraction, 0.0);
-  NF_OPTION_GT(function_tolerance, 0.0);
-  return true;
-}
 
 namespace {
 // Index of the product m_a m_b (a <= b) in the packed upper triangle of m m'.
@@ -210,10 +184,13 @@ double MeanBasisEnergy(const FuzzySystem& model, const Dataset& data) {
 
 namespace {
 // IRLS weight rho'(r^2) for the robust losses (Ceres' HuberLoss / CauchyLoss conventions).
-double RobustWeight(const std::string& loss, double scale, double r) {
+double RobustWeight(RobustLoss loss, double scale, double r) {
   const double a = std::abs(r) / scale;
-  if (loss == "huber") return a <= 1.0 ? 1.0 : 1.0 / a;
-  if (loss == "cauchy") return 1.0 / (1.0 + a * a);
+  switch (loss) {
+    case RobustLoss::kHuber: return a <= 1.0 ? 1.0 : 1.0 / a;
+    case RobustLoss::kCauchy: return 1.0 / (1.0 + a * a);
+    case RobustLoss::kNone: return 1.0;
+  }
   return 1.0;
 }
 }  // namespace
@@ -235,8 +212,8 @@ LearnerSummary LsConclusionsLearner::Fit(const Dataset& data, FuzzySystem* model
   summary.initial_cost = HalfMeanSquaredError(*model, data);
   summary.num_parameters_tuned = model->num_rules();
   const Eigen::VectorXd reference =
-      options_.regularize_to == "zero" ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
-  const int iterations = options_.loss == "none" ? 1 : options_.max_iterations;
+      options_.regularize_to == RegularizationTarget::kZero ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
+  const int iterations = options_.loss == RobustLoss::kNone ? 1 : options_.max_iterations;
   Eigen::VectorXd weights, omega, rhs;
   Eigen::MatrixXd gram;
   double lambda = 0.0;  // regularization * MeanBasisEnergy = the mean diagonal of the unweighted gram
@@ -367,7 +344,7 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   ceres::Problem::Options problem_options;
   // Ceres applies a loss to the squared norm of a whole residual block: with a robust loss every sample
   // is its own block (all sharing one structure), otherwise blocks of 500 samples.
-  const bool robust = options_.loss != "none";
+  const bool robust = options_.loss != RobustLoss::kNone;
   const int chunk = robust ? 1 : 500;
   const auto structure = std::make_shared<const FuzzySystem>(*model);
   std::vector<double*> blocks = {omega.data(), widths.data()};
@@ -375,8 +352,8 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   ceres::LossFunction* loss = nullptr;
   // Residuals are scaled by 1/sqrt(N); the robust scale is scaled likewise.
   const double scaled = options_.loss_scale / std::sqrt(static_cast<double>(n));
-  if (options_.loss == "huber") loss = new ceres::HuberLoss(scaled);
-  if (options_.loss == "cauchy") loss = new ceres::CauchyLoss(scaled);
+  if (options_.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(scaled);
+  if (options_.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(scaled);
   if (loss != nullptr) problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   std::unique_ptr<ceres::LossFunction> owned_loss(loss);  // one loss shared by every block
   ceres::Problem problem(problem_options);
@@ -387,7 +364,7 @@ LearnerSummary LsWidthsLearner::Fit(const Dataset& data, FuzzySystem* model,
   }
   if (options_.regularization > 0.0) {
     const Eigen::VectorXd reference =
-        options_.regularize_to == "zero" ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
+        options_.regularize_to == RegularizationTarget::kZero ? Eigen::VectorXd::Zero(model->num_rules()) : model->conclusions();
     problem.AddResidualBlock(
         new TikhonovCost(reference, options_.regularization * MeanBasisEnergy(*model, data)),
         nullptr,

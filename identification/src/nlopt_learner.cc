@@ -10,53 +10,25 @@
 #include <utility>
 
 #include "learner_util.h"
-#include "nf/core/options.h"
+#include "nf/core/check.h"
 #include "nf/identification/least_squares_learners.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
-namespace {
-// The bijective name <-> algorithm table (pagmo2's nlopt wrapper keeps the same).
-const std::vector<std::pair<std::string, nlopt::algorithm>>& AlgorithmTable() {
-  static const std::vector<std::pair<std::string, nlopt::algorithm>> table = {
-      {"GN_CRS2_LM", nlopt::GN_CRS2_LM},
-      {"GN_ISRES", nlopt::GN_ISRES},
-      {"LD_LBFGS", nlopt::LD_LBFGS},
-      {"LD_MMA", nlopt::LD_MMA},
-      {"LD_SLSQP", nlopt::LD_SLSQP},
-      {"LN_BOBYQA", nlopt::LN_BOBYQA},
-      {"LN_COBYLA", nlopt::LN_COBYLA},
-      {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD},
-      {"LN_SBPLX", nlopt::LN_SBPLX},
-  };
-  return table;
-}
-}  // namespace
-
-const std::vector<std::string>& NloptLearner::ValidAlgorithms() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& [name, algorithm] : AlgorithmTable()) n.push_back(name);
-    return n;
-  }();
-  return names;
-}
-
-bool NloptLearner::Options::IsValid(std::string* error) const {
-  const auto& valid = ValidAlgorithms();
-  std::string list;
-  for (const auto& n : valid) list += (list.empty() ? "" : ", ") + n;
-  NF_OPTION_CHECK(std::find(valid.begin(), valid.end(), algorithm) != valid.end(),
-                  "algorithm = " + algorithm + ", expected one of " + list);
-  NF_OPTION_GE(max_evaluations, 1);
-  NF_OPTION_GT(max_seconds, 0.0);
-  NF_OPTION_GE(relative_tolerance, 0.0);
-  NF_OPTION_GT(regularization, 0.0);
-  NF_OPTION_GT(min_width_fraction, 0.0);
-  NF_OPTION_LE_OPTION(min_width_fraction, max_width_fraction);
-  NF_OPTION_CHECK(tune_centers || tune_widths,
-                  "tune_centers and tune_widths are both false: nothing to tune");
-  return true;
+nlopt_algorithm ToNloptAlgorithm(NloptAlgorithm algorithm) {
+  switch (algorithm) {
+    case NloptAlgorithm::kGnCrs2Lm: return NLOPT_GN_CRS2_LM;
+    case NloptAlgorithm::kGnIsres: return NLOPT_GN_ISRES;
+    case NloptAlgorithm::kLdLbfgs: return NLOPT_LD_LBFGS;
+    case NloptAlgorithm::kLdMma: return NLOPT_LD_MMA;
+    case NloptAlgorithm::kLdSlsqp: return NLOPT_LD_SLSQP;
+    case NloptAlgorithm::kLnBobyqa: return NLOPT_LN_BOBYQA;
+    case NloptAlgorithm::kLnCobyla: return NLOPT_LN_COBYLA;
+    case NloptAlgorithm::kLnNelderMead: return NLOPT_LN_NELDERMEAD;
+    case NloptAlgorithm::kLnSbplx: return NLOPT_LN_SBPLX;
+  }
+  NF_DEMAND(false);
+  return NLOPT_LN_BOBYQA;
 }
 
 LearnerSpecs NloptLearner::specs() const {
@@ -205,10 +177,7 @@ LearnerSummary NloptLearner::Fit(const Dataset& data, FuzzySystem* model,
   summary.initial_cost = HalfMeanSquaredError(*model, data);
   const Eigen::VectorXd omega_ref = model->conclusions();
   const double lambda = options_.regularization * MeanBasisEnergy(*model, data);
-  nlopt::algorithm algorithm = nlopt::LN_BOBYQA;
-  for (const auto& [n, a] : AlgorithmTable()) {
-    if (n == options_.algorithm) algorithm = a;
-  }
+  const auto algorithm = static_cast<nlopt::algorithm>(ToNloptAlgorithm(options_.algorithm));
   std::vector<double> theta = Encode(*model), lower, upper;
   Bounds(*model, &lower, &upper);
   summary.num_parameters_tuned = static_cast<int>(theta.size()) + model->num_rules();

@@ -10,15 +10,6 @@
 
 namespace nf {
 
-bool RlsLearner::Options::IsValid(std::string* error) const {
-  NF_OPTION_GT(forgetting_factor, 0.0);
-  NF_OPTION_LE(forgetting_factor, 1.0);
-  NF_OPTION_GT(initial_covariance, 0.0);
-  NF_OPTION_GE(passes, 1);
-  NF_OPTION_GE(max_mean_covariance, 0.0);
-  return true;
-}
-
 LearnerSpecs RlsLearner::specs() const {
   LearnerSpecs s;
   s.online = true;

@@ -1,9 +1,11 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
 #include "nf/identification/gradient_descent_learner.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "identification/test_problems.h"
+#include "nf/identification/learner_registry.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
@@ -37,15 +39,16 @@ TEST(GradientDescentLearner, ChapterDefaultsAreK50Alpha08) {
   const GradientDescentLearner::Options options;
   EXPECT_EQ(options.max_epochs, 50);
   EXPECT_DOUBLE_EQ(options.alpha, 0.8);
-  EXPECT_EQ(options.mode, "sequential");
+  EXPECT_EQ(options.mode, GdMode::kSequential);
 }
 
 TEST(GradientDescentLearner, EveryModeLowersTheCost) {
   const Dataset data = testing::TargetData(200);
-  for (const std::string mode : {"sequential", "shuffled", "batch"}) {
+  for (const GdMode m : {GdMode::kSequential, GdMode::kShuffled, GdMode::kBatch}) {
+    const std::string mode = ToString(m);
     FuzzySystem model = testing::StartSystem();
     GradientDescentLearner::Options options;
-    options.mode = mode;
+    options.mode = m;
     if (mode == "batch") options.alpha = 4.0;
     GradientDescentLearner gd(options);
     const LearnerSummary summary = gd.Fit(data, &model);
@@ -61,7 +64,7 @@ TEST(GradientDescentLearner, ShuffledSeedChangesTheOrder) {
   auto fit = [&](std::uint64_t seed) {
     FuzzySystem model = testing::StartSystem();
     GradientDescentLearner::Options options;
-    options.mode = "shuffled";
+    options.mode = GdMode::kShuffled;
     options.max_epochs = 3;
     options.seed = seed;
     GradientDescentLearner(options).Fit(data, &model);
@@ -75,7 +78,7 @@ TEST(GradientDescentLearner, DivergenceFailsAndLeavesTheModel) {
   const Dataset data = testing::TargetData(50);
   FuzzySystem model = testing::StartSystem();
   GradientDescentLearner::Options options;
-  options.mode = "batch";
+  options.mode = GdMode::kBatch;
   options.alpha = 1e305;
   options.max_epochs = 20;
   const FuzzySystem before = model;
@@ -96,11 +99,27 @@ TEST(GradientDescentLearner, UpdateIsOneEquation35Step) {
 }
 
 TEST(GradientDescentLearner, InvalidModeIsRejected) {
-  GradientDescentLearner::Options options;
-  options.mode = "random";
-  std::string error;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_NE(error.find("mode"), std::string::npos);
+  YamlReader options(YAML::Load("{mode: random}"), "gd.yaml");
+  try {
+    CreateLearner("gd", &options);
+    FAIL() << "mode random accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::MatchesRegex(
+                              "gd\\.yaml:1:8: key 'mode' = 'random': expected one of: sequential, shuffled, batch"))
+        << e.what();
+  }
+}
+
+TEST(GradientDescentLearner, ModeNamesRoundTrip) {
+  for (const auto& entry : EnumNames(GdMode{})) {
+    GdMode mode = GdMode::kBatch;
+    ASSERT_TRUE(FromString(entry.name, &mode)) << entry.name;
+    EXPECT_EQ(mode, entry.value);
+    EXPECT_EQ(ToString(mode), entry.name);
+  }
+  GdMode mode = GdMode::kShuffled;
+  EXPECT_FALSE(FromString("random", &mode));
+  EXPECT_EQ(mode, GdMode::kShuffled);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "identification/test_problems.h"
 #include "nf/identification/cluster_learner.h"
 #include "nf/identification/fuzzy_residuals.h"
+#include "nf/identification/learner_registry.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
@@ -85,20 +86,33 @@ TEST(LsConclusions, RobustLossResistsOutliers) {
   FuzzySystem plain = testing::StartSystem(), robust = testing::StartSystem();
   LsConclusionsLearner(LsConclusionsLearner::Options{}).Fit(data, &plain);
   LsConclusionsLearner::Options options;
-  options.loss = "cauchy";
+  options.loss = RobustLoss::kCauchy;
   options.loss_scale = 0.5;
   const LearnerSummary summary = LsConclusionsLearner(options).Fit(data, &robust);
   ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
   EXPECT_LT(EvaluateModel(robust, clean).rmse, 0.5 * EvaluateModel(plain, clean).rmse);
 }
 
-TEST(LsConclusions, InvalidLossFails) {
+TEST(LsConclusions, InvalidLossIsRejected) {
+  YamlReader options(YAML::Load("{loss: tukey}"), "ls.yaml");
+  try {
+    CreateLearner("ls_conclusions", &options);
+    FAIL() << "loss tukey accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ls.yaml:1:8: key 'loss' = 'tukey': expected one of: none, huber, cauchy"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(LsConclusions, InvalidOptionsFailTheFit) {
   LsConclusionsLearner::Options options;
-  options.loss = "tukey";
+  options.loss = RobustLoss::kHuber;
+  options.loss_scale = -1.0;
   FuzzySystem model = testing::StartSystem();
   const LearnerSummary summary = LsConclusionsLearner(options).Fit(testing::TargetData(10), &model);
   EXPECT_EQ(summary.termination_type, TerminationType::kFailure);
-  EXPECT_NE(summary.message.find("loss"), std::string::npos);
+  EXPECT_NE(summary.message.find("loss_scale = -1, expected > 0"), std::string::npos) << summary.message;
 }
 
 // The analytic Jacobians of the residual block against Ceres' numeric differentiation.
@@ -228,7 +242,7 @@ TEST(LsWidths, RobustLossResistsOutliers) {
   LsWidthsLearner::Options options;
   options.max_iterations = 50;
   ASSERT_TRUE(LsWidthsLearner(options).Fit(data, &plain).IsSolutionUsable());
-  options.loss = "huber";
+  options.loss = RobustLoss::kHuber;
   options.loss_scale = 0.5;
   const LearnerSummary summary = LsWidthsLearner(options).Fit(data, &robust);
   ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
@@ -239,7 +253,7 @@ TEST(LsConclusions, DefaultRegularizationIsDocumentedAndRelative) {
   // The header documents regularization = 1e-3 of the mean basis energy, towards the initial model.
   const LsConclusionsLearner::Options options;
   EXPECT_EQ(options.regularization, 1e-3);
-  EXPECT_EQ(options.regularize_to, "initial");
+  EXPECT_EQ(options.regularize_to, RegularizationTarget::kInitial);
   // Relative: scaling the outputs (and the start) by 1000 scales the solution by 1000.
   Dataset data = testing::TargetData(80);
   FuzzySystem a = testing::StartSystem(), b = testing::StartSystem();
@@ -321,7 +335,7 @@ TEST(LsConclusions, PoorlyCoveredRulesStayInTheOutputRangeAfterCluster) {
     data.outputs[k] = 10.0 + target.Evaluate(std::vector<double>{data.inputs(k, 0), data.inputs(k, 1)});
   }
   const double lo = data.outputs.minCoeff(), hi = data.outputs.maxCoeff();
-  auto fit = [&](double regularization, const std::string& to) {
+  auto fit = [&](double regularization, RegularizationTarget to) {
     FuzzySystem model = testing::StartSystem();
     ClusterLearner().Fit(data, &model);
     LsConclusionsLearner::Options o;
@@ -330,7 +344,7 @@ TEST(LsConclusions, PoorlyCoveredRulesStayInTheOutputRangeAfterCluster) {
     EXPECT_TRUE(LsConclusionsLearner(o).Fit(data, &model).IsSolutionUsable());
     return model;
   };
-  const FuzzySystem fitted = fit(LsConclusionsLearner::Options{}.regularization, "initial");
+  const FuzzySystem fitted = fit(LsConclusionsLearner::Options{}.regularization, RegularizationTarget::kInitial);
   const CoverageDiagnostics coverage = ComputeCoverage(fitted, data);
   ASSERT_GE(coverage.num_sparse_rules, 1);
   for (int l = 0; l < fitted.num_rules(); ++l) {
@@ -341,10 +355,10 @@ TEST(LsConclusions, PoorlyCoveredRulesStayInTheOutputRangeAfterCluster) {
   // The well-covered fit is unchanged: RMSE within 1% of the output range of the (almost) unregularised
   // one.
   const double rmse = EvaluateModel(fitted, data).rmse;
-  const double rmse_free = EvaluateModel(fit(1e-9, "initial"), data).rmse;
+  const double rmse_free = EvaluateModel(fit(1e-9, RegularizationTarget::kInitial), data).rmse;
   EXPECT_NEAR(rmse, rmse_free, 0.01 * (hi - lo));
   // Towards zero instead, the poorly covered rules leave the output range.
-  const FuzzySystem to_zero = fit(LsConclusionsLearner::Options{}.regularization, "zero");
+  const FuzzySystem to_zero = fit(LsConclusionsLearner::Options{}.regularization, RegularizationTarget::kZero);
   double below = 0;
   for (int l = 0; l < to_zero.num_rules(); ++l) {
     if (coverage.firing_sums[l] < CoverageDiagnostics::kSparseThreshold)

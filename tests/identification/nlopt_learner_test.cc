@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <nlopt.hpp>
+#include <set>
 
 #include "identification/test_problems.h"
 #include "nf/identification/callbacks.h"
+#include "nf/identification/learner_registry.h"
 #include "nf/identification/least_squares_learners.h"
 #include "nf/identification/metrics.h"
 
@@ -83,10 +85,10 @@ TEST(NloptLearner, EnvelopeGradientMatchesFiniteDifferences) {
 
 TEST(NloptLearner, EveryAlgorithmLowersTheCostWithinItsBudget) {
   const Dataset data = testing::TargetData(150);
-  for (const std::string& algorithm : NloptLearner::ValidAlgorithms()) {
+  for (const auto& [value, algorithm] : EnumNames(NloptAlgorithm{})) {
     FuzzySystem model = Perturbed();
     NloptLearner::Options options;
-    options.algorithm = algorithm;
+    options.algorithm = value;
     options.max_evaluations = 60;
     const LearnerSummary summary = NloptLearner(options).Fit(data, &model);
     ASSERT_TRUE(summary.IsSolutionUsable()) << algorithm << ": " << summary.message;
@@ -165,12 +167,30 @@ TEST(NloptLearner, TimeBudgetStopsWithTheBestPoint) {
   EXPECT_LE(summary.final_cost, summary.initial_cost);
 }
 
-TEST(NloptLearner, UnknownAlgorithmIsInvalid) {
-  NloptLearner::Options options;
-  options.algorithm = "LN_MAGIC";
-  std::string error;
-  EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_NE(error.find("LN_BOBYQA"), std::string::npos) << error;
+TEST(NloptLearner, UnknownAlgorithmIsRejected) {
+  YamlReader options(YAML::Load("{algorithm: LN_MAGIC}"), "nlopt.yaml");
+  try {
+    CreateLearner("nlopt", &options);
+    FAIL() << "LN_MAGIC accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("nlopt.yaml:1:13: key 'algorithm' = 'LN_MAGIC': expected one of: "), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("LN_BOBYQA"), std::string::npos) << what;
+  }
+}
+
+// The names are NLopt's own and the map to nlopt_algorithm is one to one.
+TEST(NloptLearner, AlgorithmNamesAreNloptsAndTheMapIsBijective) {
+  std::set<int> seen;
+  for (const auto& [value, name] : EnumNames(NloptAlgorithm{})) {
+    const nlopt_algorithm a = ToNloptAlgorithm(value);
+    EXPECT_STREQ(nlopt_algorithm_to_string(a), name);
+    EXPECT_TRUE(seen.insert(static_cast<int>(a)).second) << name;
+    NloptAlgorithm back = NloptAlgorithm::kLnSbplx;
+    ASSERT_TRUE(FromString(name, &back));
+    EXPECT_EQ(back, value);
+  }
 }
 
 }  // namespace

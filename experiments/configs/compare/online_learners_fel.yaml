@@ -1,10 +1,9 @@
-# The two online learners inside the feedback-error-learning loop (section 7, issue 5) on the Fig. 21
+# The two online learners inside the feedback-error-learning loop (section 7) on the Fig. 21
 # scenario: the chapter's gradient rule eq. (37) (`gd`, alpha = 0.02) against recursive least squares on the
 # conclusions (`rls`) with a 1 s forgetting time, an initial covariance equal to gd's alpha (so that its first
 # steps are gd's) and bounded-trace forgetting (so that its gain never exceeds that initial one; without the
 # bound the covariance winds up on the constant-input plateaus, see identification/.../rls_learner.h).
 # Run: nfdrive compare experiments/configs/compare/online_learners_fel.yaml --out DIR
-# rls updates a 539 x 539 covariance every 1 ms step: about 16x real time against gd's several hundred.
 title: "Online learners in the feedback-error loop (Fig. 21 scenario, alpha = 0.02)"
 seeds: {first: 1, count: 5}   # run seeds: sensor noise and the nested Fig. 13 / Fig. 15 runs (their model)
 scenarios:
@@ -12,11 +11,11 @@ scenarios:
     config: ../paper/fig21_learning_fast.yaml
 variants:
   - name: gd                  # eq. (37): omega_l += alpha omega_p d_l / sum d
-    set: {controller.learner: gd, controller.learner_options: {alpha: 0.02}}
+    set: {controller.learners: [{name: gd, options: {alpha: 0.02}}]}
   - name: rls                 # recursive least squares, e = omega_p as the a-priori error
     set:
-      controller.learner: rls
-      controller.learner_options: {forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}
+      controller.learners:
+        - {name: rls, options: {forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}}
 metrics:                      # summarised per variant (mean, sd, 95% interval over the seeds)
   - last_upper_error_over_p_only
   - last_lower_error_over_p_only

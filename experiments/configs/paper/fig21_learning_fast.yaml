@@ -27,9 +27,9 @@ controller:
   mode: learning            # omega_ref = sat(omega_p + omega_comp) and eq. (37) after every control step
   gain: 7.0e4               # P [rpm/m], the rig's proportional gain (as in figs. 10, 11, 13)
   saturation_rpm: 3000.0    # [rpm] command limit, the motor's +-3000 rpm
-  learner: gd               # the online learner: gd = eq. (37), omega_l += alpha omega_p d_l / sum d
-  learner_options:
-    alpha: 0.02            # learning rate alpha (dimensionless, > 0)
+  learners:                 # one learner step, the online learner: gd = eq. (37), omega_l += alpha omega_p d_l / sum d
+    - name: gd
+      options: {alpha: 0.02}   # learning rate alpha (dimensionless, > 0)
   activation: previous      # eq. (37) pairs omega_p(k) with the activation of the rules that produced the
                             # compensation being judged (the "anterior activation degree"): previous | current
   freeze_when_saturated: true  # no adaptation on steps whose command was clipped at +-saturation_rpm (anti-windup)

@@ -169,15 +169,7 @@ void RunIdentification(YamlReader* config, RunContext* context) {
   YamlReader model_reader = config->Child("model");
   const ModelStructure structure = ReadStructure(&model_reader, static_cast<int>(inputs.size()));
   model_reader.Finish();
-  std::vector<LearnerStep> steps;
-  for (YamlReader& item : config->ChildList("learners")) {
-    LearnerStep step;
-    item.Require("name", &step.name);
-    if (item.Has("options")) step.options = item.Node("options");
-    step.where = item.Where("options");
-    item.Finish();
-    steps.push_back(std::move(step));
-  }
+  const std::vector<LearnerStep> steps = ReadLearnerSteps(config, "learners");
   if (steps.empty()) config->Fail("learners", "expected a list of at least one learner ({name: cluster})");
   YamlReader data_reader = config->Child("data");
   const DataSettings data = ReadDataSettings(&data_reader, context);

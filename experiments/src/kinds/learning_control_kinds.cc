@@ -11,8 +11,8 @@
 //     freeze_when_saturated: true            # no adaptation while the command is clipped
 //     max_abs_conclusion_rpm: 30000          # divergence guard
 //     snapshot_period_steps: 1               # last-good-model snapshots
-//     learner: gd                            # any online learner of the registry
-//     learner_options: {alpha: 0.02}         # that learner's options (strict)
+//     learners: [{name: gd, options: {alpha: 0.02}}]   # one step: any online learner of the registry and
+//                                            # its options (strict); default [{name: gd}]
 //   model: {file: path.json} | {from: other_config.yaml, name: model.json}   # the initial inverse model
 //   p_only_reference: {run: true} | {upper_error_m: x, lower_error_m: y}      # the P-only figure
 //   analysis: {end_window_s: 0.05, step_threshold_m: 1e-6, offset_fraction: 0.1}
@@ -64,15 +64,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct LearnerChoice {
-  std::string name = "gd";
-  YAML::Node options;  // null: defaults
-};
-
 struct FelSettings {
   std::string mode = "learning";
   FeedbackErrorLearningController::Options options;
-  LearnerChoice learner;
+  LearnerStep learner{"gd", YAML::Node(), "options", ""};  // default: gd with its defaults
   std::string where;  // file:line of `controller`
 };
 
@@ -88,8 +83,16 @@ FelSettings ReadFelSettings(YamlReader* r) {
   r->Read("freeze_when_saturated", &s.options.freeze_when_saturated);
   r->Read("max_abs_conclusion_rpm", &s.options.max_abs_conclusion_rpm);
   r->Read("snapshot_period_steps", &s.options.snapshot_period_steps);
-  r->Read("learner", &s.learner.name);
-  if (r->Has("learner_options")) s.learner.options = r->Node("learner_options");
+  for (const char* old_key : {"learner", "learner_options"}) {
+    if (r->Has(old_key)) {
+      r->Fail(old_key, "expected the learner as a learner step instead: learners: [{name: gd, options: {alpha: 0.02}}]");
+    }
+  }
+  if (r->Has("learners")) {
+    const std::vector<LearnerStep> steps = ReadLearnerSteps(r, "learners");
+    if (steps.size() != 1) r->Fail("learners", "expected exactly one learner step (the controller adapts one learner)");
+    s.learner = steps[0];
+  }
   s.options.compensation = s.mode != "p_only";
   s.options.learning = s.mode == "learning";
   std::string error;
@@ -98,11 +101,6 @@ FelSettings ReadFelSettings(YamlReader* r) {
     r->Fail(eq == std::string::npos ? "mode" : error.substr(0, eq), error);
   }
   return s;
-}
-
-std::unique_ptr<Learner> MakeLearner(const LearnerChoice& choice, const std::string& file) {
-  YamlReader options(choice.options, file, "controller.learner_options");
-  return CreateLearner(choice.name, &options);
 }
 
 struct ModelSource {
@@ -407,7 +405,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
                            Partition::Uniform("v", -1.0, 1.0, 1)},
                           "omega");
   std::unique_ptr<Learner> learner;
-  if (settings.options.learning) learner = MakeLearner(settings.learner, config->file());
+  if (settings.options.learning) learner = CreateLearner(settings.learner);
   FeedbackErrorLearningController controller(
       settings.options, source ? source->model : placeholder, std::move(learner));
   const RunOutcome main = Simulate(loop, &controller, context->seed);

@@ -15,6 +15,7 @@
 #include <string>
 #include <utility>
 
+#include "nf/core/option_archive.h"
 #include "nf/identification/learner.h"
 
 namespace nf {
@@ -22,10 +23,14 @@ namespace nf {
 class ClusterLearner : public Learner {
  public:
   struct Options {
-    // A rule with sum_k d_l(k) below this keeps its previous conclusion. >= 0, dimensionless
-    // (1e-300: only rules that no sample fires at all, e.g. with triangular sets).
     double min_firing_sum = 1e-300;
-    bool IsValid(std::string* error) const;
+
+    template <class Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field("min_firing_sum", &min_firing_sum).Unit("1").AtLeast(0).Doc(
+          "a rule with sum_k d_l(k) below this keeps its conclusion; 1e-300: rules that no sample fires"));
+    }
+    bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
   };
   ClusterLearner() = default;
   explicit ClusterLearner(Options options) : options_(std::move(options)) {}

@@ -10,31 +10,46 @@
 #define NF_IDENTIFICATION_GRADIENT_DESCENT_LEARNER_H_
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 
 #include <Eigen/Core>
 
+#include "nf/core/option_archive.h"
 #include "nf/identification/learner.h"
 
 namespace nf {
 
+// How gd goes through the data.
+enum class GdMode { kSequential, kShuffled, kBatch };
+inline constexpr EnumName<GdMode> kGdModeNames[] = {
+    {GdMode::kSequential, "sequential"}, {GdMode::kShuffled, "shuffled"}, {GdMode::kBatch, "batch"}};
+inline std::span<const EnumName<GdMode>> EnumNames(GdMode) { return kGdModeNames; }
+
 class GradientDescentLearner : public Learner {
  public:
   struct Options {
-    // alpha, the learning rate of eq. (35). Section 6 uses 0.8. > 0, dimensionless. Per-sample
-    // updates are stable for alpha < 2 (each step moves Y(x) by alpha * sum phi^2 * e <= alpha * e).
     double alpha = 0.8;
-    // K, the number of epochs (passes over the data). Section 6 uses 50. >= 1.
     int max_epochs = 50;
-    // "sequential" (data order, the chapter's), "shuffled" (seeded permutation per epoch) or "batch".
-    std::string mode = "sequential";
-    // Seed of the shuffling. Any value.
+    GdMode mode = GdMode::kSequential;
     std::uint64_t seed = 1;
-    // Relative decrease of the epoch cost below which the fit stops with kConvergence; 0 = never.
-    // >= 0.
     double tolerance = 0.0;
-    bool IsValid(std::string* error) const;
+
+    // Per-sample updates are stable for alpha < 2: each step moves Y(x) by alpha sum_l phi_l^2 e <= alpha e.
+    template <class Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field("alpha", &alpha).Unit("1").Greater(0).Doc(
+          "learning rate alpha of eq. (35); section 6 uses 0.8"));
+      a->Visit(Field("max_epochs", &max_epochs).Alias("K").Unit("epochs").AtLeast(1).Doc(
+          "K, passes over the data; section 6 uses 50"));
+      a->Visit(Field("mode", &mode).Unit("-").Doc(
+          "sequential: data order (the chapter's); shuffled: a seeded permutation per epoch; batch: mean gradient"));
+      a->Visit(Field("seed", &seed).Unit("-").Doc("seed of the shuffled mode's permutations"));
+      a->Visit(Field("tolerance", &tolerance).Unit("1").AtLeast(0).Doc(
+          "stop (convergence) when an epoch lowers the cost by less than this, relative; 0: never"));
+    }
+    bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
   };
   GradientDescentLearner() = default;
   explicit GradientDescentLearner(Options options) : options_(std::move(options)) {}

@@ -7,7 +7,7 @@
 //   structure.set_counts = {7, 11, 7};
 //   nf::FuzzySystem model = nf::BuildInitialModel(train, structure);
 //   std::vector<nf::LearnerStep> steps = {{"cluster", {}}, {"gd", YAML::Load("{alpha: 0.8}")}};
-//   nf::PipelineResult result = nf::RunLearnerPipeline(train, &test, steps, "--learner", &model);
+//   nf::PipelineResult result = nf::RunLearnerPipeline(train, &test, steps, &model);
 #ifndef NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_
 #define NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_
 
@@ -24,6 +24,7 @@
 #include "nf/core/t_norm.h"
 #include "nf/identification/dataset.h"
 #include "nf/identification/learner.h"
+#include "nf/identification/learner_registry.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
@@ -41,13 +42,6 @@ struct ModelStructure {
 // Uniform partitions named after train.input_names, all conclusions 0, output train.output_name.
 // Throws InputError if the counts or universes do not match the inputs.
 FuzzySystem BuildInitialModel(const Dataset& train, const ModelStructure& structure);
-
-// One learner of the chain: its registry name and its options (a YAML map; null: defaults).
-struct LearnerStep {
-  std::string name;
-  YAML::Node options;
-  std::string where;  // where the options come from, for messages ("--set", "config.yaml: learners[1]")
-};
 
 struct PipelineStage {
   LearnerSummary summary;

@@ -9,55 +9,80 @@
 // data; one the data barely reach (the chapter's regions "where a small number or even no examples
 // were acquired") stays near its reference instead of taking wild values. In the chapter's chain
 // (cluster, then ls_conclusions) the reference is the eq. (13) weighted mean sum_k d_l y / sum_k d_l, a
-// convex combination of the outputs, so poorly covered rules stay inside the output's range (test
-// PoorlyCoveredRulesStayInTheOutputRangeAfterCluster). On the Fig. 13 data (60,000 samples) every rule
-// with sum_k d_l(k) < 10 stays within |omega| <= 2486 rpm (data: -2458 .. 2630); the conclusions beyond the
-// range (up to ~3760 rpm) are well-covered edge rules (sum_k d_l 19 .. 1844, median rule 30): with the
-// normalised basis the prediction is a convex combination of conclusions, so reaching the output's
-// extremes near the universe's edges needs edge conclusions beyond them. Raising regularization to
-// 1e-2 / 1e-1 lowers them to 3365 / 2973 rpm (test NRMSE 7.14 -> 6.88 / 6.47 %).
+// convex combination of the outputs, so poorly covered rules stay inside the output's range. Well-covered
+// rules at the universe's edges may go beyond it: with the normalised basis the prediction is a convex
+// combination of conclusions, so reaching the output's extremes near the edges needs edge conclusions
+// beyond them. A larger regularization pulls them in, at some cost in fit.
 //
 // `ls_conclusions`: conclusions only. The problem is linear, so it is solved directly by the
 // regularised normal equations over the normalised basis phi (Cholesky); robust losses by iteratively
 // reweighted least squares. Deterministic. For the product t-norm Phi' W Phi is assembled from the
-// separable basis (phi = m_0 (x) m_1 (x) ... , only the distinct products of each input's memberships:
-// 51,744 sums instead of 145,530 for 7 x 11 x 7 sets) by one GEMM per block of samples.
+// separable basis (phi = m_0 (x) m_1 (x) ... , only the distinct products of each input's memberships)
+// by one GEMM per block of samples.
 // `ls_widths`: conclusions and every set's width (and centres with tune_centers), by Ceres
 // (Levenberg-Marquardt, dense normal Cholesky) with the analytic Jacobians of FuzzySystem::
 // EvaluateWithGradient; widths bounded below by min_width_fraction x (uniform spacing of the input's
 // universe); centres bounded to the universe (a step that would unorder them is rejected). With a robust
 // loss every sample is its own Ceres residual block (Ceres applies the loss per block), which costs a
-// model copy per sample and evaluation: slower than the plain fit, which uses blocks of 500 samples.
+// model copy per sample and evaluation; the plain fit uses blocks of 500 samples.
 #ifndef NF_IDENTIFICATION_LEAST_SQUARES_LEARNERS_H_
 #define NF_IDENTIFICATION_LEAST_SQUARES_LEARNERS_H_
 
 #include <Eigen/Core>
+#include <span>
 #include <string>
 #include <utility>
 
+#include "nf/core/option_archive.h"
 #include "nf/identification/learner.h"
 
 namespace nf {
 
+// The robust loss rho of the cost.
+enum class RobustLoss { kNone, kHuber, kCauchy };
+inline constexpr EnumName<RobustLoss> kRobustLossNames[] = {
+    {RobustLoss::kNone, "none"}, {RobustLoss::kHuber, "huber"}, {RobustLoss::kCauchy, "cauchy"}};
+inline std::span<const EnumName<RobustLoss>> EnumNames(RobustLoss) { return kRobustLossNames; }
+
+// The reference omega^ref of the Tikhonov term.
+enum class RegularizationTarget { kInitial, kZero };
+inline constexpr EnumName<RegularizationTarget> kRegularizationTargetNames[] = {
+    {RegularizationTarget::kInitial, "initial"}, {RegularizationTarget::kZero, "zero"}};
+inline std::span<const EnumName<RegularizationTarget>> EnumNames(RegularizationTarget) {
+  return kRegularizationTargetNames;
+}
+
 struct RegularizedLossOptions {
-  // Relative Tikhonov weight (see above), dimensionless; >= 0 (0: none; rules without data then make
-  // the problem singular and the fit fails).
   double regularization = 1e-3;
-  // "initial" (the conclusions at the start of Fit) or "zero".
-  std::string regularize_to = "initial";
-  // "none", "huber" or "cauchy".
-  std::string loss = "none";
-  // Scale of the robust loss (residual size where it departs from squares), output units; > 0.
+  RegularizationTarget regularize_to = RegularizationTarget::kInitial;
+  RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 1.0;
-  bool IsValid(std::string* error) const;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("regularization", &regularization).Unit("1").AtLeast(0).Doc(
+        "relative Tikhonov weight (see above); 0: none, and rules without data make the fit fail"));
+    a->Visit(Field("regularize_to", &regularize_to).Unit("-").Doc(
+        "the Tikhonov reference: the conclusions at the start of Fit (initial) or zero"));
+    a->Visit(Field("loss", &loss).Unit("-").Doc("robust loss rho"));
+    a->Visit(Field("loss_scale", &loss_scale).Unit("output unit").Greater(0).Doc(
+        "residual size where the robust loss departs from squares"));
+  }
+  bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
 };
 
 class LsConclusionsLearner : public Learner {
  public:
   struct Options : RegularizedLossOptions {
-    // IRLS iterations for robust losses (1 is used for loss = none); >= 1.
     int max_iterations = 20;
-    bool IsValid(std::string* error) const;
+
+    template <class Archive>
+    void Serialize(Archive* a) {
+      RegularizedLossOptions::Serialize(a);
+      a->Visit(Field("max_iterations", &max_iterations).Unit("iterations").AtLeast(1).Doc(
+          "IRLS iterations of a robust loss (loss none solves once)"));
+    }
+    bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
   };
   LsConclusionsLearner() = default;
   explicit LsConclusionsLearner(Options options) : options_(std::move(options)) {}
@@ -73,12 +98,25 @@ class LsConclusionsLearner : public Learner {
 class LsWidthsLearner : public Learner {
  public:
   struct Options : RegularizedLossOptions {
-    bool tune_centers = false;          // also tune the centres
-    int max_iterations = 50;            // Ceres iterations, >= 1
-    double max_seconds = 60.0;          // Ceres time budget, > 0
-    double min_width_fraction = 0.05;   // width lower bound, fraction of the uniform spacing, > 0
-    double function_tolerance = 1e-10;  // Ceres, > 0
-    bool IsValid(std::string* error) const;
+    bool tune_centers = false;
+    int max_iterations = 50;
+    double max_seconds = 60.0;
+    double min_width_fraction = 0.05;
+    double function_tolerance = 1e-10;
+
+    template <class Archive>
+    void Serialize(Archive* a) {
+      RegularizedLossOptions::Serialize(a);
+      a->Visit(Field("tune_centers", &tune_centers).Unit("-").Doc("also tune the centres of the sets"));
+      a->Visit(Field("max_iterations", &max_iterations).Unit("iterations").AtLeast(1).Doc(
+          "Ceres iterations"));
+      a->Visit(Field("max_seconds", &max_seconds).Unit("s").Greater(0).Doc("Ceres time budget"));
+      a->Visit(Field("min_width_fraction", &min_width_fraction).Unit("1").Greater(0).Doc(
+          "width lower bound, fraction of the input's uniform set spacing"));
+      a->Visit(Field("function_tolerance", &function_tolerance).Unit("1").Greater(0).Doc(
+          "Ceres function tolerance (relative cost decrease)"));
+    }
+    bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
   };
   LsWidthsLearner() = default;
   explicit LsWidthsLearner(Options options) : options_(std::move(options)) {}

@@ -15,35 +15,70 @@
 #define NF_IDENTIFICATION_NLOPT_LEARNER_H_
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlopt.h>
 
+#include "nf/core/option_archive.h"
 #include "nf/identification/learner.h"
 
 namespace nf {
 
+// The NLopt algorithms nlopt may use; each name is NLopt's own (nlopt_algorithm_to_string).
+enum class NloptAlgorithm {
+  kGnCrs2Lm, kGnIsres, kLdLbfgs, kLdMma, kLdSlsqp, kLnBobyqa, kLnCobyla, kLnNelderMead, kLnSbplx
+};
+inline constexpr EnumName<NloptAlgorithm> kNloptAlgorithmNames[] = {
+    {NloptAlgorithm::kGnCrs2Lm, "GN_CRS2_LM"}, {NloptAlgorithm::kGnIsres, "GN_ISRES"},
+    {NloptAlgorithm::kLdLbfgs, "LD_LBFGS"},    {NloptAlgorithm::kLdMma, "LD_MMA"},
+    {NloptAlgorithm::kLdSlsqp, "LD_SLSQP"},    {NloptAlgorithm::kLnBobyqa, "LN_BOBYQA"},
+    {NloptAlgorithm::kLnCobyla, "LN_COBYLA"},  {NloptAlgorithm::kLnNelderMead, "LN_NELDERMEAD"},
+    {NloptAlgorithm::kLnSbplx, "LN_SBPLX"}};
+inline std::span<const EnumName<NloptAlgorithm>> EnumNames(NloptAlgorithm) { return kNloptAlgorithmNames; }
+// The NLopt value of an algorithm (one to one).
+nlopt_algorithm ToNloptAlgorithm(NloptAlgorithm algorithm);
+
 class NloptLearner : public Learner {
  public:
   struct Options {
-    // NLopt algorithm name: LN_BOBYQA, LN_SBPLX, LN_NELDERMEAD, LN_COBYLA, GN_CRS2_LM, GN_ISRES,
-    // LD_LBFGS, LD_MMA, LD_SLSQP (see ValidAlgorithms()).
-    std::string algorithm = "LN_BOBYQA";
-    int max_evaluations = 200;      // >= 1
-    double max_seconds = 30.0;      // > 0
-    double relative_tolerance = 1e-6;  // on the parameters (xtol_rel), >= 0
-    double regularization = 1e-3;   // relative weight of the inner least squares, > 0
-    double min_width_fraction = 0.1;  // width bounds, fraction of the uniform spacing, > 0
-    double max_width_fraction = 3.0;  // >= min_width_fraction
+    NloptAlgorithm algorithm = NloptAlgorithm::kLnBobyqa;
+    int max_evaluations = 200;
+    double max_seconds = 30.0;
+    double relative_tolerance = 1e-6;
+    double regularization = 1e-3;
+    double min_width_fraction = 0.1;
+    double max_width_fraction = 3.0;
     bool tune_centers = true;
     bool tune_widths = true;
-    std::uint64_t seed = 1;         // NLopt's seed (stochastic GN_ algorithms)
-    bool IsValid(std::string* error) const;
-  };
-  static const std::vector<std::string>& ValidAlgorithms();
+    std::uint64_t seed = 1;
 
+    template <class Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field("algorithm", &algorithm).Unit("-").Doc("the NLopt algorithm (LD_: with the gradient)"));
+      a->Visit(Field("max_evaluations", &max_evaluations).Unit("evaluations").AtLeast(1).Doc(
+          "objective evaluations budget"));
+      a->Visit(Field("max_seconds", &max_seconds).Unit("s").Greater(0).Doc("time budget"));
+      a->Visit(Field("relative_tolerance", &relative_tolerance).Unit("1").AtLeast(0).Doc(
+          "relative tolerance on the parameters (xtol_rel); 0: none"));
+      a->Visit(Field("regularization", &regularization).Unit("1").Greater(0).Doc(
+          "relative Tikhonov weight of the inner least squares"));
+      a->Visit(Field("min_width_fraction", &min_width_fraction).Unit("1").Greater(0).Doc(
+          "width lower bound, fraction of the input's uniform set spacing"));
+      a->Visit(Field("max_width_fraction", &max_width_fraction)
+                   .Unit("1")
+                   .AtLeastOption("min_width_fraction", min_width_fraction)
+                   .Doc("width upper bound, fraction of the input's uniform set spacing"));
+      a->Visit(Field("tune_centers", &tune_centers).Unit("-").Doc("tune the centres of the sets"));
+      a->Visit(Field("tune_widths", &tune_widths).Unit("-").Doc("tune the widths of the sets"));
+      a->Visit(Field("seed", &seed).Unit("-").Doc("NLopt's seed (stochastic GN_ algorithms)"));
+      a->Check(tune_centers || tune_widths, "tune_widths", "true when tune_centers is false (nothing to tune)");
+    }
+    bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
+  };
   NloptLearner() = default;
   explicit NloptLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "nlopt"; }

@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "nf/core/option_archive.h"
 #include "nf/identification/learner.h"
 
 namespace nf {
@@ -19,23 +20,29 @@ namespace nf {
 class RlsLearner : public Learner {
  public:
   struct Options {
-    // Forgetting factor lambda, (0, 1]; 1 = no forgetting. Time constant ~ 1 / (1 - lambda) samples.
     double forgetting_factor = 0.999;
-    // Initial covariance P = delta * I, > 0, in (output units)^2: large = trust the data quickly.
     double initial_covariance = 1000.0;
-    // Passes over the data in Fit, >= 1.
     int passes = 1;
-    // Bounded-trace forgetting [(output units)^2], >= 0; 0 = no bound (plain exponential forgetting).
-    // With lambda < 1 the directions the data do not excite grow as lambda^-k: after a long constant
-    // input (a plateau of a square wave inside the feedback-error loop, a steady stretch of the Fig. 13
-    // data) the gain along every other direction is huge and the next new input makes a dead-beat jump
-    // (covariance windup: with the bound off, the defaults drive the fig13 conclusions to ~1e14 rpm).
-    // With a bound, the division by lambda is skipped whenever it would take trace(P) / num_rules above
-    // this value, so the mean gain never exceeds that of P = max_mean_covariance * I. Default: on, equal
-    // to the default initial_covariance, i.e. forgetting may restore but never exceed the initial gain
-    // (lower it with initial_covariance; with lambda = 1 it has no effect).
+    // Bounded-trace forgetting. With lambda < 1 the directions the data do not excite grow as lambda^-k:
+    // after a long constant input (a plateau of a square wave inside the feedback-error loop, a steady
+    // stretch of identification data) the gain along every other direction is huge and the next new
+    // input makes a dead-beat jump (covariance windup). With a bound, the division by lambda is skipped
+    // whenever it would take trace(P) / num_rules above this value, so the mean gain never exceeds that
+    // of P = max_mean_covariance * I. The default equals the default initial_covariance: forgetting may
+    // restore but never exceed the initial gain. With lambda = 1 it has no effect.
     double max_mean_covariance = 1000.0;
-    bool IsValid(std::string* error) const;
+
+    template <class Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field("forgetting_factor", &forgetting_factor).Unit("1").Greater(0).AtMost(1).Doc(
+          "forgetting factor lambda; 1: no forgetting; time constant about 1 / (1 - lambda) samples"));
+      a->Visit(Field("initial_covariance", &initial_covariance).Unit("(output unit)^2").Greater(0).Doc(
+          "initial covariance P = delta I; large: trust the data quickly"));
+      a->Visit(Field("passes", &passes).Unit("passes").AtLeast(1).Doc("passes over the data in Fit"));
+      a->Visit(Field("max_mean_covariance", &max_mean_covariance).Unit("(output unit)^2").AtLeast(0).Doc(
+          "bound on trace(P) / num_rules under forgetting (anti-windup); 0: no bound"));
+    }
+    bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
   };
   RlsLearner() = default;
   explicit RlsLearner(Options options) : options_(std::move(options)) {}
