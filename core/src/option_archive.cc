@@ -23,7 +23,9 @@ std::string BoundText(const OptionBound& bound, bool lower) {
 
 std::string RangeText(const OptionBound& lower, const OptionBound& upper, bool integral) {
   if (!lower.present && !upper.present) return "any";
-  auto end = [](const OptionBound& b) { return b.other != nullptr ? std::string(b.other) : NumberText(b.value); };
+  auto end = [](const OptionBound& b) {
+    return b.other != nullptr ? std::string(b.other) : NumberText(b.value);
+  };
   std::string out = lower.present ? std::string(lower.open ? "(" : "[") + end(lower) : "(-inf";
   out += ", ";
   out += upper.present ? end(upper) + (upper.open ? ")" : "]") : "inf)";
@@ -41,8 +43,9 @@ std::string OptionYamlReader::KeyGiven(const char* name, const char* alias) {
   (void)reader_->Node(name);
   if (alias != nullptr) (void)reader_->Node(alias);
   if (has_name && has_alias) {
-    reader_->Fail(alias, std::string("'") + alias + "' is the chapter's name of '" + name +
-                             "', which is also given; expected one of them");
+    reader_->Fail(alias,
+                  std::string("'") + alias + "' is the chapter's name of '" + name +
+                      "', which is also given; expected one of them");
   }
   const std::string key = has_alias ? alias : (has_name ? name : "");
   if (!key.empty()) written_[name] = key;
@@ -51,7 +54,8 @@ std::string OptionYamlReader::KeyGiven(const char* name, const char* alias) {
 
 std::string OptionYamlReader::Join(const std::string& choices) {
   std::string out = choices;
-  for (std::size_t at = out.find(" | "); at != std::string::npos; at = out.find(" | ", at)) out.replace(at, 3, ", ");
+  for (std::size_t at = out.find(" | "); at != std::string::npos; at = out.find(" | ", at))
+    out.replace(at, 3, ", ");
   return out;
 }
 
@@ -60,8 +64,8 @@ void OptionYamlReader::Fail(const OptionError& error, const std::string& context
   const std::string suffix = context.empty() ? "" : " (" + context + ")";
   if (it != written_.end()) reader_->Fail(it->second, "expected " + error.expected + suffix);
   // The field kept its default (a rule over several fields): point at the map and name the field.
-  throw InputError(reader_->Where(error.field) + ": key '" + reader_->KeyPath(error.field) + "' = '" + error.value +
-                   "' (its default): expected " + error.expected + suffix);
+  throw InputError(reader_->Where(error.field) + ": key '" + reader_->KeyPath(error.field) + "' = '" +
+                   error.value + "' (its default): expected " + error.expected + suffix);
 }
 
 std::string FormatOptionTable(const OptionDescriber& described) {

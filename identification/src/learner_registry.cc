@@ -33,15 +33,17 @@ LearnerEntry Entry(const char* name, const char* description) {
 const std::vector<LearnerEntry>& Table() {
   static const std::vector<LearnerEntry> table = {
       Entry<ClusterLearner>(
-          "cluster", "cluster-based initialisation of the conclusions, eqs. (8)-(13) (one pass, section 4.2)"),
+          "cluster",
+          "cluster-based initialisation of the conclusions, eqs. (8)-(13) (one pass, section 4.2)"),
       Entry<GradientDescentLearner>(
           "gd", "the chapter's gradient descent on the conclusions, eq. (35); online (K = 50, alpha = 0.8)"),
       Entry<LsConclusionsLearner>(
-          "ls_conclusions", "regularised linear least squares on the conclusions (normal equations; robust by IRLS)"),
+          "ls_conclusions",
+          "regularised linear least squares on the conclusions (normal equations; robust by IRLS)"),
       Entry<LsWidthsLearner>("ls_widths",
                              "Ceres nonlinear least squares on conclusions and widths (optionally centres)"),
-      Entry<NloptLearner>("nlopt",
-                          "NLopt partition tuning (centres, widths) with conclusions re-solved by least squares"),
+      Entry<NloptLearner>(
+          "nlopt", "NLopt partition tuning (centres, widths) with conclusions re-solved by least squares"),
       Entry<RlsLearner>("rls", "recursive least squares on the conclusions with forgetting; online"),
   };
   return table;
@@ -59,13 +61,15 @@ std::string LearnerNamesList() {
 
 const LearnerEntry* FindLearner(const std::string& name) {
   const auto& table = Table();
-  const auto it = std::find_if(table.begin(), table.end(), [&](const LearnerEntry& e) { return e.name == name; });
+  const auto it =
+      std::find_if(table.begin(), table.end(), [&](const LearnerEntry& e) { return e.name == name; });
   return it == table.end() ? nullptr : &*it;
 }
 
 std::unique_ptr<Learner> CreateLearner(const std::string& name, YamlReader* options) {
   const LearnerEntry* entry = FindLearner(name);
-  NF_THROW_UNLESS(entry != nullptr, "unknown learner '" << name << "'; valid learners: " << LearnerNamesList());
+  NF_THROW_UNLESS(entry != nullptr,
+                  "unknown learner '" << name << "'; valid learners: " << LearnerNamesList());
   return entry->factory(options);
 }
 
@@ -82,7 +86,8 @@ std::vector<LearnerStep> ReadLearnerSteps(YamlReader* config, const std::string&
     YamlReader& item = items[i];
     LearnerStep step;
     item.Require("name", &step.name);
-    if (FindLearner(step.name) == nullptr) item.Fail("name", "expected one of the learners: " + LearnerNamesList());
+    if (FindLearner(step.name) == nullptr)
+      item.Fail("name", "expected one of the learners: " + LearnerNamesList());
     step.options = item.Node("options");
     step.file = config->file();
     step.path = config->KeyPath(key) + "[" + std::to_string(i) + "].options";

@@ -26,7 +26,6 @@ using testing::Slurp;
 using testing::TempDir;
 namespace fs = std::filesystem;
 
-
 // A static map y = sin(2a) + b^2 on [-1, 1] x [0, 1], `rows` random rows (columns t, a, b, y).
 std::string WriteStatic(const TempDir& dir, const std::string& name, int rows, unsigned seed) {
   std::mt19937_64 rng(seed);
@@ -117,6 +116,70 @@ TEST(CliFit, LearnersListsEveryRegisteredLearnerOnePerLine) {
     ++i;
   }
   EXPECT_EQ(i, table.size());
+}
+
+// `nfdrive learners --describe gd` prints every option of gd with its alias, unit, range and default.
+TEST(CliFit, DescribeListsEveryOptionWithUnitRangeDefaultAndAlias) {
+  TempDir dir;
+  const Outcome o = Nfdrive(dir, "learners --describe gd");
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("gd: " + FindLearner("gd")->description));
+  EXPECT_THAT(o.out,
+              ::testing::MatchesRegex("(.|\n)*option +alias +unit +range +default +description\n(.|\n)*"));
+  EXPECT_THAT(o.out,
+              ::testing::MatchesRegex("(.|\n)*\nalpha +- +1 +\\(0, inf\\) +0\\.8 +learning rate(.|\n)*"));
+  EXPECT_THAT(o.out, ::testing::MatchesRegex("(.|\n)*\nmax_epochs +K +epochs +\\[1, inf\\) +50 +(.|\n)*"));
+  EXPECT_THAT(
+      o.out,
+      ::testing::MatchesRegex("(.|\n)*\nmode +- +- +sequential \\| shuffled \\| batch +sequential +(.|\n)*"));
+  const OptionDescriber described = FindLearner("gd")->describe_options();
+  for (const auto& d : described.docs()) {
+    EXPECT_THAT(o.out, HasSubstr("\n" + d.name + " ")) << d.name;
+    EXPECT_THAT(o.out, HasSubstr(d.doc)) << d.name;
+  }
+  const Outcome bad = Nfdrive(dir, "learners --describe annealing");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--describe 'annealing': unknown learner; valid learners: cluster, gd"));
+}
+
+// The chapter's K sets gd's max_epochs in nfdrive fit and in nfdrive run, replacing a value already given.
+TEST(CliFit, TheChaptersKSetsMaxEpochsOnTheCommandLine) {
+  TempDir dir;
+  WriteStatic(dir, "train.csv", 200, 1);
+  WriteStatic(dir, "test.csv", 100, 2);
+  const Outcome fit =
+      Nfdrive(dir,
+              std::string(kFitStatic) +
+                  " --learner cluster --learner gd --set gd.max_epochs=9 --set gd.K=3 --out m.json");
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  EXPECT_THAT(fit.out, HasSubstr("gd: NO_CONVERGENCE, 3 epochs"));
+  const Outcome zero = Nfdrive(dir, std::string(kFitStatic) + " --learner gd --set gd.K=0 --out z.json");
+  EXPECT_EQ(zero.status, 2);
+  EXPECT_THAT(zero.err, HasSubstr("key 'gd.max_epochs' = '0': expected >= 1 (learner gd)"));
+  EXPECT_FALSE(fs::exists(dir / "z.json"));
+  dir.Write("ident.yaml",
+            "kind: identification\nseed: 1\ndata: {train: train.csv, test: test.csv}\n"
+            "inputs: [a, b]\noutput: y\nmodel: {sets: [5, 4]}\n"
+            "learners:\n  - {name: cluster}\n  - {name: gd, options: {alpha: 0.8, max_epochs: 5}}\n");
+  const Outcome run =
+      Nfdrive(dir, "run ident.yaml --out run --no-figures --quiet --set learners.1.options.K=2");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir / "run/metrics.json"));
+  EXPECT_EQ(m["stages"][1]["iterations"], 2);
+  const std::string resolved = Slurp(dir / "run/resolved_config.yaml");
+  EXPECT_THAT(resolved, HasSubstr("max_epochs: 2"));
+  EXPECT_THAT(resolved, ::testing::Not(HasSubstr("K:")));
+  // In a config, the alias and the name of one option together are an error naming both.
+  dir.Write("both.yaml",
+            "kind: identification\nseed: 1\ndata: {train: train.csv, test: test.csv}\n"
+            "inputs: [a, b]\noutput: y\nmodel: {sets: [5, 4]}\n"
+            "learners:\n  - {name: gd, options: {K: 4, max_epochs: 5}}\n");
+  const Outcome both = Nfdrive(dir, "run both.yaml --out both --no-figures --quiet");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_THAT(both.err,
+              HasSubstr("both.yaml:8:29: key 'learners[0].options.K' = '4': 'K' is the chapter's name "
+                        "of 'max_epochs', which is also given"));
+  EXPECT_FALSE(fs::exists(dir / "both"));
 }
 
 TEST(CliFit, SplitByFractionIsSeededAndUniversesCanBeGiven) {
@@ -285,7 +348,8 @@ TEST(IdentificationKind, BadConfigsExitWithStatusTwo) {
       {head + "model: {sets: [5]}\nlearners: [{name: cluster}]\n", "one set count per input"},
       {head + "model: {sets: [5, 4]}\nlearners: [{name: annealing}]\n", "cluster, gd"},
       {head + "model: {sets: [5, 4]}\nlearners: []\n", "at least one learner"},
-      {head + "model: {sets: [5, 4]}\nlearners: [{name: gd, options: {alpha: -1}}]\n", "alpha"},
+      {head + "model: {sets: [5, 4]}\nlearners: [{name: gd, options: {alpha: -1}}]\n",
+       "bad.yaml:7:40: key 'learners[0].options.alpha' = '-1': expected > 0 (learner gd)"},
       {head + "model: {sets: [5, 4], typo: 1}\nlearners: [{name: cluster}]\n", "typo"},
       {"kind: identification\nseed: 1\ndata: {train: missing.csv}\ninputs: [a, b]\noutput: y\n"
        "model: {sets: [5, 4]}\nlearners: [{name: cluster}]\n",

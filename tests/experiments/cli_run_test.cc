@@ -13,13 +13,12 @@ namespace nf {
 namespace {
 
 using ::testing::HasSubstr;
-using ::testing::Not;
 using testing::Nfdrive;
+using ::testing::Not;
 using testing::Outcome;
 using testing::Slurp;
 using testing::TempDir;
 namespace fs = std::filesystem;
-
 
 // Everything in `dir` except the configs the test wrote.
 std::vector<std::string> Written(const TempDir& dir) {
@@ -100,6 +99,35 @@ TEST(Cli, BadValueExitsTwoNamingFileLineKeyAndValue) {
   EXPECT_TRUE(Written(dir).empty());
 }
 
+// The feedback-error controller's learner is one learner step; the keys of the old schema say what to
+// write instead.
+TEST(Cli, TheControllersLearnerIsALearnerStep) {
+  TempDir dir;
+  const std::string config =
+      std::string(NFDRIVE_SOURCE_DIR) + "/experiments/configs/paper/fig21_learning_fast.yaml";
+  for (const std::string set : {"controller.learner=gd", "controller.learner_options={alpha: 0.1}"}) {
+    const Outcome o = Nfdrive(dir, "run '" + config + "' --out out --no-figures --set '" + set + "'");
+    EXPECT_EQ(o.status, 2) << set << o.err;
+    EXPECT_THAT(o.err, HasSubstr("fig21_learning_fast.yaml:"));
+    EXPECT_THAT(o.err, HasSubstr("key 'controller.learner")) << o.err;
+    EXPECT_THAT(o.err,
+                HasSubstr("expected the learner as a learner step instead: learners: [{name: gd, options: "
+                          "{alpha: 0.02}}]"));
+  }
+  const Outcome two = Nfdrive(
+      dir,
+      "run '" + config + "' --out out --no-figures --set 'controller.learners=[{name: gd}, {name: rls}]'");
+  EXPECT_EQ(two.status, 2);
+  EXPECT_THAT(two.err,
+              HasSubstr("key 'controller.learners' = '<a list>': expected exactly one learner step"));
+  const Outcome bad =
+      Nfdrive(dir, "run '" + config + "' --out out --no-figures --set controller.learners.0.options.K=0");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.err,
+              HasSubstr("key 'controller.learners[0].options.max_epochs' = '0': expected >= 1 (learner gd)"));
+  EXPECT_TRUE(Written(dir).empty());
+}
+
 TEST(Cli, MissingFilesExitTwo) {
   TempDir dir;
   for (const std::string args : {"run missing.yaml --out out",
@@ -143,7 +171,8 @@ TEST(Cli, AKilledRunLeavesNothingThatLooksComplete) {
   ASSERT_EQ(o.status, 0) << o.err;  // first a complete (short) run folder that the killed run would replace
   const std::string before = Slurp(dir / "out" / "metrics.json");
   const std::string command = "cd '" + dir.path().string() + "' && timeout -s KILL 0.3 '" +
-                              std::string(NFDRIVE_BINARY) + "' run long.yaml --out out --no-figures --seed 2 2> /dev/null";
+                              std::string(NFDRIVE_BINARY) +
+                              "' run long.yaml --out out --no-figures --seed 2 2> /dev/null";
   const int raw = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 137) << "the run was not killed (status " << raw << ")";
   // The earlier run is untouched; whatever the killed run left is a staging folder, named as such.

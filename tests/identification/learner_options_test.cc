@@ -86,9 +86,9 @@ class Restorer {
 template <typename Options>
 class OptionsRoundTrip : public ::testing::Test {};
 
-using AllOptions = ::testing::Types<ClusterLearner::Options, GradientDescentLearner::Options,
-                                    LsConclusionsLearner::Options, LsWidthsLearner::Options,
-                                    NloptLearner::Options, RlsLearner::Options>;
+using AllOptions =
+    ::testing::Types<ClusterLearner::Options, GradientDescentLearner::Options, LsConclusionsLearner::Options,
+                     LsWidthsLearner::Options, NloptLearner::Options, RlsLearner::Options>;
 TYPED_TEST_SUITE(OptionsRoundTrip, AllOptions);
 
 TYPED_TEST(OptionsRoundTrip, EveryFieldSurvivesWritingAndReading) {
@@ -139,8 +139,10 @@ std::string ErrorOf(const std::string& learner, const std::string& yaml) {
 
 TEST(LearnerOptions, UnknownKeyNamesFileLineKeyAndTheValidKeys) {
   const std::string e = ErrorOf("gd", "alpha: 0.5\nbeta: 2\n");
-  EXPECT_THAT(e, MatchesRegex("o\\.yaml:2:1: key 'learners\\[1\\]\\.options\\.beta': unknown key; valid keys here: "
-                              ".*K, alpha, max_epochs, mode, seed, tolerance.*"))
+  EXPECT_THAT(
+      e,
+      MatchesRegex("o\\.yaml:2:1: key 'learners\\[1\\]\\.options\\.beta': unknown key; valid keys here: "
+                   ".*K, alpha, max_epochs, mode, seed, tolerance.*"))
       << e;
 }
 
@@ -149,16 +151,18 @@ TEST(LearnerOptions, OutOfRangeValueNamesFileLineKeyValueAndBound) {
             "o.yaml:1:8: key 'learners[1].options.alpha' = '-1': expected > 0 (learner gd)");
   EXPECT_EQ(ErrorOf("rls", "{forgetting_factor: 1.5}"),
             "o.yaml:1:21: key 'learners[1].options.forgetting_factor' = '1.5': expected <= 1 (learner rls)");
-  EXPECT_EQ(ErrorOf("nlopt", "{min_width_fraction: 0.5, max_width_fraction: 0.2}"),
-            "o.yaml:1:47: key 'learners[1].options.max_width_fraction' = '0.2': expected >= min_width_fraction "
-            "= 0.5 (learner nlopt)");
+  EXPECT_EQ(
+      ErrorOf("nlopt", "{min_width_fraction: 0.5, max_width_fraction: 0.2}"),
+      "o.yaml:1:47: key 'learners[1].options.max_width_fraction' = '0.2': expected >= min_width_fraction "
+      "= 0.5 (learner nlopt)");
   // A rule over two fields, one of them left at its default: the error points at the map.
   EXPECT_THAT(ErrorOf("nlopt", "{tune_centers: false, tune_widths: false}"),
               HasSubstr("key 'learners[1].options.tune_widths' = 'false': expected true when tune_centers"));
   EXPECT_EQ(ErrorOf("nlopt", "{min_width_fraction: 5}"),
             "o.yaml:1:1: key 'learners[1].options.max_width_fraction' = '3' (its default): expected >= "
             "min_width_fraction = 5 (learner nlopt)");
-  EXPECT_EQ(ErrorOf("gd", "{alpha: fast}"), "o.yaml:1:9: key 'learners[1].options.alpha' = 'fast': expected a number");
+  EXPECT_EQ(ErrorOf("gd", "{alpha: fast}"),
+            "o.yaml:1:9: key 'learners[1].options.alpha' = 'fast': expected a number");
 }
 
 TEST(LearnerOptions, TheChaptersSymbolIsAnAlias) {
@@ -166,10 +170,12 @@ TEST(LearnerOptions, TheChaptersSymbolIsAnAlias) {
   const auto gd = ReadOptions<GradientDescentLearner::Options>(&by_alias);
   EXPECT_EQ(gd.max_epochs, 7);
   EXPECT_EQ(gd.alpha, 0.25);
-  EXPECT_EQ(ErrorOf("gd", "{K: 0}"), "o.yaml:1:5: key 'learners[1].options.K' = '0': expected >= 1 (learner gd)");
-  EXPECT_THAT(ErrorOf("gd", "{K: 5, max_epochs: 5}"),
-              HasSubstr("key 'learners[1].options.K' = '5': 'K' is the chapter's name of 'max_epochs', which is also "
-                        "given; expected one of them"));
+  EXPECT_EQ(ErrorOf("gd", "{K: 0}"),
+            "o.yaml:1:5: key 'learners[1].options.K' = '0': expected >= 1 (learner gd)");
+  EXPECT_THAT(
+      ErrorOf("gd", "{K: 5, max_epochs: 5}"),
+      HasSubstr("key 'learners[1].options.K' = '5': 'K' is the chapter's name of 'max_epochs', which is also "
+                "given; expected one of them"));
   EXPECT_EQ(CanonicalLearnerOptionName("gd", "K"), "max_epochs");
   EXPECT_EQ(CanonicalLearnerOptionName("gd", "alpha"), "alpha");
   EXPECT_EQ(CanonicalLearnerOptionName("rls", "K"), "K");
@@ -235,7 +241,8 @@ TEST(LearnerOptions, DescriptionGivesRangesDefaultsAndChoices) {
 }
 
 TEST(LearnerOptions, LearnerStepsAreReadStrictly) {
-  YamlReader config(YAML::Load("learners:\n  - {name: cluster}\n  - {name: gd, options: {K: 3}}\n"), "c.yaml");
+  YamlReader config(YAML::Load("learners:\n  - {name: cluster}\n  - {name: gd, options: {K: 3}}\n"),
+                    "c.yaml");
   const std::vector<LearnerStep> steps = ReadLearnerSteps(&config, "learners");
   ASSERT_EQ(steps.size(), 2u);
   EXPECT_EQ(steps[1].path, "learners[1].options");
@@ -253,8 +260,9 @@ TEST(LearnerOptions, LearnerStepsAreReadStrictly) {
     ReadLearnerSteps(&unknown, "learners");
     FAIL() << "annealing accepted";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("c.yaml:2:12: key 'learners[0].name' = 'annealing': expected one of the "
-                                    "learners: cluster, gd"))
+    EXPECT_THAT(e.what(),
+                HasSubstr("c.yaml:2:12: key 'learners[0].name' = 'annealing': expected one of the "
+                          "learners: cluster, gd"))
         << e.what();
   }
 }

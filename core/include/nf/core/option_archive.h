@@ -112,15 +112,39 @@ struct OptionField {
   const char* doc = "";         // one line
   OptionBound lower, upper;
 
-  OptionField& Alias(const char* a) { alias = a; return *this; }
-  OptionField& Unit(const char* u) { unit = u; return *this; }
-  OptionField& Doc(const char* d) { doc = d; return *this; }
-  OptionField& Greater(double b) { lower = {true, true, b, nullptr}; return *this; }
-  OptionField& AtLeast(double b) { lower = {true, false, b, nullptr}; return *this; }
-  OptionField& Less(double b) { upper = {true, true, b, nullptr}; return *this; }
-  OptionField& AtMost(double b) { upper = {true, false, b, nullptr}; return *this; }
+  OptionField& Alias(const char* a) {
+    alias = a;
+    return *this;
+  }
+  OptionField& Unit(const char* u) {
+    unit = u;
+    return *this;
+  }
+  OptionField& Doc(const char* d) {
+    doc = d;
+    return *this;
+  }
+  OptionField& Greater(double b) {
+    lower = {true, true, b, nullptr};
+    return *this;
+  }
+  OptionField& AtLeast(double b) {
+    lower = {true, false, b, nullptr};
+    return *this;
+  }
+  OptionField& Less(double b) {
+    upper = {true, true, b, nullptr};
+    return *this;
+  }
+  OptionField& AtMost(double b) {
+    upper = {true, false, b, nullptr};
+    return *this;
+  }
   // At least the value of the option called `other` (whose current value is `b`).
-  OptionField& AtLeastOption(const char* other, double b) { lower = {true, false, b, other}; return *this; }
+  OptionField& AtLeastOption(const char* other, double b) {
+    lower = {true, false, b, other};
+    return *this;
+  }
 };
 
 template <typename T>
@@ -142,11 +166,16 @@ namespace option_internal {
 std::string NumberText(double value);
 template <typename T>
 std::string ValueText(const T& value) {
-  if constexpr (std::is_same_v<T, bool>) return value ? "true" : "false";
-  else if constexpr (NamedEnum<T>) return ToString(value);
-  else if constexpr (std::is_same_v<T, std::string>) return value;
-  else if constexpr (std::is_integral_v<T>) return std::to_string(value);
-  else return NumberText(static_cast<double>(value));
+  if constexpr (std::is_same_v<T, bool>)
+    return value ? "true" : "false";
+  else if constexpr (NamedEnum<T>)
+    return ToString(value);
+  else if constexpr (std::is_same_v<T, std::string>)
+    return value;
+  else if constexpr (std::is_integral_v<T>)
+    return std::to_string(value);
+  else
+    return NumberText(static_cast<double>(value));
 }
 // "> 0", ">= min_width_fraction = 0.1" (lower) or "<= 1" (upper).
 std::string BoundText(const OptionBound& bound, bool lower);
@@ -154,11 +183,16 @@ std::string BoundText(const OptionBound& bound, bool lower);
 std::string RangeText(const OptionBound& lower, const OptionBound& upper, bool integral);
 template <typename T>
 const char* TypeText() {
-  if constexpr (std::is_same_v<T, bool>) return "bool";
-  else if constexpr (NamedEnum<T>) return "choice";
-  else if constexpr (std::is_same_v<T, std::string>) return "string";
-  else if constexpr (std::is_integral_v<T>) return "integer";
-  else return "number";
+  if constexpr (std::is_same_v<T, bool>)
+    return "bool";
+  else if constexpr (NamedEnum<T>)
+    return "choice";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "string";
+  else if constexpr (std::is_integral_v<T>)
+    return "integer";
+  else
+    return "number";
 }
 }  // namespace option_internal
 
@@ -175,8 +209,10 @@ class OptionValidator {
       const double v = static_cast<double>(*field.value);
       const OptionBound& lo = field.lower;
       const OptionBound& hi = field.upper;
-      if (lo.present && !(lo.open ? v > lo.value : v >= lo.value)) Record(field.name, text, option_internal::BoundText(lo, true));
-      if (hi.present && !(hi.open ? v < hi.value : v <= hi.value)) Record(field.name, text, option_internal::BoundText(hi, false));
+      if (lo.present && !(lo.open ? v > lo.value : v >= lo.value))
+        Record(field.name, text, option_internal::BoundText(lo, true));
+      if (hi.present && !(hi.open ? v < hi.value : v <= hi.value))
+        Record(field.name, text, option_internal::BoundText(hi, false));
     }
   }
   // A rule over several fields, reported against `field` (already visited).
@@ -274,10 +310,14 @@ class OptionDescriber {
     d.alias = field.alias != nullptr ? field.alias : "";
     d.type = option_internal::TypeText<T>();
     d.unit = field.unit;
-    if constexpr (NamedEnum<T>) d.range = EnumChoices<T>();
-    else if constexpr (std::is_same_v<T, bool>) d.range = "true | false";
-    else if constexpr (std::is_same_v<T, std::string>) d.range = "any";
-    else d.range = option_internal::RangeText(field.lower, field.upper, std::is_integral_v<T>);
+    if constexpr (NamedEnum<T>)
+      d.range = EnumChoices<T>();
+    else if constexpr (std::is_same_v<T, bool>)
+      d.range = "true | false";
+    else if constexpr (std::is_same_v<T, std::string>)
+      d.range = "any";
+    else
+      d.range = option_internal::RangeText(field.lower, field.upper, std::is_integral_v<T>);
     d.default_value = option_internal::ValueText(*field.value);
     d.doc = field.doc;
     docs_.push_back(std::move(d));
