@@ -13,56 +13,10 @@
 
 namespace nf {
 namespace {
-using control_internal::FailFromIsValid;
 
-#define NF_READ_FIELD(reader, config, field) (reader)->Read(#field, &(config).field)
+void ReadElectroHydraulic(YamlReader* r, ElectroHydraulicParams* p) { ReadOptionFields(r, p); }
 
-void ReadElectroHydraulic(YamlReader* r, ElectroHydraulicParams* p) {
-  NF_READ_FIELD(r, *p, motor_inertia);
-  NF_READ_FIELD(r, *p, motor_viscous_friction);
-  NF_READ_FIELD(r, *p, current_loop_time_constant);
-  NF_READ_FIELD(r, *p, torque_limit);
-  NF_READ_FIELD(r, *p, speed_limit_rpm);
-  NF_READ_FIELD(r, *p, speed_kp);
-  NF_READ_FIELD(r, *p, speed_ki);
-  NF_READ_FIELD(r, *p, anti_windup_time_constant);
-  NF_READ_FIELD(r, *p, pump_displacement);
-  NF_READ_FIELD(r, *p, pump_efficiency_hm);
-  NF_READ_FIELD(r, *p, leakage_coefficient);
-  NF_READ_FIELD(r, *p, relief_pressure);
-  NF_READ_FIELD(r, *p, relief_conductance);
-  NF_READ_FIELD(r, *p, line_volume);
-  NF_READ_FIELD(r, *p, bulk_modulus);
-  NF_READ_FIELD(r, *p, bore_diameter);
-  NF_READ_FIELD(r, *p, rod_diameter);
-  NF_READ_FIELD(r, *p, piston_mass);
-  NF_READ_FIELD(r, *p, load_mass);
-  NF_READ_FIELD(r, *p, gravity_load);
-  NF_READ_FIELD(r, *p, static_friction);
-  NF_READ_FIELD(r, *p, coulomb_friction);
-  NF_READ_FIELD(r, *p, stribeck_velocity);
-  NF_READ_FIELD(r, *p, viscous_friction);
-  NF_READ_FIELD(r, *p, stroke);
-  NF_READ_FIELD(r, *p, end_stop_stiffness);
-  NF_READ_FIELD(r, *p, end_stop_damping);
-  NF_READ_FIELD(r, *p, stick_velocity);
-  NF_READ_FIELD(r, *p, initial_position);
-  NF_READ_FIELD(r, *p, integration_step);
-}
-
-void ReadSimple(YamlReader* r, SimplePlantParams* p) {
-  NF_READ_FIELD(r, *p, motor_time_constant);
-  NF_READ_FIELD(r, *p, speed_limit_rpm);
-  NF_READ_FIELD(r, *p, dead_zone_lower_rpm);
-  NF_READ_FIELD(r, *p, dead_zone_upper_rpm);
-  NF_READ_FIELD(r, *p, backlash_width_rpm);
-  NF_READ_FIELD(r, *p, gain_positive);
-  NF_READ_FIELD(r, *p, gain_negative);
-  NF_READ_FIELD(r, *p, velocity_time_constant);
-  NF_READ_FIELD(r, *p, stroke);
-  NF_READ_FIELD(r, *p, initial_position);
-  NF_READ_FIELD(r, *p, integration_step);
-}
+void ReadSimple(YamlReader* r, SimplePlantParams* p) { ReadOptionFields(r, p); }
 
 bool IsMultiple(double period, double step) {
   const double n = std::round(period / step);
@@ -73,38 +27,26 @@ bool IsMultiple(double period, double step) {
 PlantConfig ReadPlantConfig(YamlReader* reader) {
   PlantConfig c;
   reader->ReadChoice("model", {"electro_hydraulic", "simple"}, &c.model);
-  std::string error;
   if (c.model == "simple") {
     ReadSimple(reader, &c.simple);
-    if (!c.simple.IsValid(&error)) FailFromIsValid(reader, error);
   } else {
     ReadElectroHydraulic(reader, &c.electro_hydraulic);
-    if (!c.electro_hydraulic.IsValid(&error)) FailFromIsValid(reader, error);
   }
   return c;
 }
 
 SensorConfig ReadSensorConfig(YamlReader* reader) {
   SensorConfig c;
-  NF_READ_FIELD(reader, c, position_resolution);
-  NF_READ_FIELD(reader, c, position_noise_std);
   reader->ReadChoice("velocity_mode", {"derivative", "measured"}, &c.velocity_mode);
-  NF_READ_FIELD(reader, c, velocity_filter_cutoff_hz);
-  NF_READ_FIELD(reader, c, velocity_noise_std);
-  NF_READ_FIELD(reader, c, omega_noise_std);
-  std::string error;
-  if (!c.IsValid(&error)) FailFromIsValid(reader, error);
+  ReadOptionFields(reader, &c);
   return c;
 }
 
 ControllerConfig ReadControllerConfig(YamlReader* reader) {
   ControllerConfig c;
   reader->ReadChoice("type", {"open_loop", "proportional"}, &c.type);
-  std::string error;
   if (c.type == "proportional") {
-    NF_READ_FIELD(reader, c.proportional, gain);
-    NF_READ_FIELD(reader, c.proportional, saturation_rpm);
-    if (!c.proportional.IsValid(&error)) FailFromIsValid(reader, error);
+    ReadOptionFields(reader, &c.proportional);
   } else {
     reader->Read("saturation_rpm", &c.open_loop_saturation_rpm);
     if (!(c.open_loop_saturation_rpm > 0.0)) reader->Fail("saturation_rpm", "expected > 0");
@@ -274,26 +216,9 @@ Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std:
   return RunClosedLoop(config, controller, options);
 }
 
-bool FrequencyResponseOptions::IsValid(std::string* error) const {
-  NF_OPTION_CHECK(frequencies.size() >= 2, "frequencies = [...], expected at least two frequencies [Hz]");
-  NF_OPTION_CHECK(frequencies[0] > 0.0 && std::is_sorted(frequencies.begin(), frequencies.end()) &&
-                      std::adjacent_find(frequencies.begin(), frequencies.end()) == frequencies.end(),
-                  "frequencies = [...], expected strictly ascending frequencies > 0 [Hz]");
-  NF_OPTION_GT(amplitude, 0.0);
-  NF_OPTION_GE(settle, 0.0);
-  NF_OPTION_GE(periods, 1);
-  return true;
-}
-
 FrequencyResponseOptions ReadFrequencyResponseOptions(YamlReader* reader) {
   FrequencyResponseOptions o;
-  NF_READ_FIELD(reader, o, frequencies);
-  NF_READ_FIELD(reader, o, offset);
-  NF_READ_FIELD(reader, o, amplitude);
-  NF_READ_FIELD(reader, o, settle);
-  NF_READ_FIELD(reader, o, periods);
-  std::string error;
-  if (!o.IsValid(&error)) FailFromIsValid(reader, error);
+  ReadOptionFields(reader, &o);
   return o;
 }
 

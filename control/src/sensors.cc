@@ -8,17 +8,6 @@
 
 namespace nf {
 
-bool SensorConfig::IsValid(std::string* error) const {
-  NF_OPTION_GE(position_resolution, 0.0);
-  NF_OPTION_GE(position_noise_std, 0.0);
-  NF_OPTION_CHECK(velocity_mode == "derivative" || velocity_mode == "measured",
-                  "velocity_mode = '" + velocity_mode + "', expected 'derivative' or 'measured'");
-  NF_OPTION_GT(velocity_filter_cutoff_hz, 0.0);
-  NF_OPTION_GE(velocity_noise_std, 0.0);
-  NF_OPTION_GE(omega_noise_std, 0.0);
-  return true;
-}
-
 Sensors::Sensors(const SensorConfig& config, double sample_period, std::uint64_t seed)
     : config_(config), period_(sample_period), seed_(seed) {
   std::string error;

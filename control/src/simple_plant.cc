@@ -10,22 +10,6 @@ void SimplePlant::FailNotAMultiple(double dt, double h) {
   NF_DEMAND_MSG(false, "SimplePlant::Advance(): dt = " << dt << " is not a multiple of h = " << h);
 }
 
-bool SimplePlantParams::IsValid(std::string* error) const {
-  NF_OPTION_GT(motor_time_constant, 0.0);
-  NF_OPTION_GT(speed_limit_rpm, 0.0);
-  NF_OPTION_LT(dead_zone_lower_rpm, 0.0);
-  NF_OPTION_GT(dead_zone_upper_rpm, 0.0);
-  NF_OPTION_GE(backlash_width_rpm, 0.0);
-  NF_OPTION_GT(gain_positive, 0.0);
-  NF_OPTION_GT(gain_negative, 0.0);
-  NF_OPTION_GT(velocity_time_constant, 0.0);
-  NF_OPTION_GT(stroke, 0.0);
-  NF_OPTION_GE(initial_position, 0.0);
-  NF_OPTION_LE_OPTION(initial_position, stroke);
-  NF_OPTION_GT(integration_step, 0.0);
-  return true;
-}
-
 SimplePlant::SimplePlant(const SimplePlantParams& params) : params_(params) {
   std::string error;
   NF_THROW_UNLESS(params_.IsValid(&error), "SimplePlant: invalid parameters: " << error);

@@ -61,10 +61,17 @@ std::string OptionYamlReader::Join(const std::string& choices) {
 
 void OptionYamlReader::Fail(const OptionError& error, const std::string& context) const {
   const auto it = written_.find(error.field);
+  if (it == written_.end()) FailOption(reader_, error, context);
+  OptionError as_written = error;
+  as_written.field = it->second;
+  FailOption(reader_, as_written, context);
+}
+
+void FailOption(const YamlReader* reader, const OptionError& error, const std::string& context) {
   const std::string suffix = context.empty() ? "" : " (" + context + ")";
-  if (it != written_.end()) reader_->Fail(it->second, "expected " + error.expected + suffix);
+  if (reader->Has(error.field)) reader->Fail(error.field, "expected " + error.expected + suffix);
   // The field kept its default (a rule over several fields): point at the map and name the field.
-  throw InputError(reader_->Where(error.field) + ": key '" + reader_->KeyPath(error.field) + "' = '" +
+  throw InputError(reader->Where(error.field) + ": key '" + reader->KeyPath(error.field) + "' = '" +
                    error.value + "' (its default): expected " + error.expected + suffix);
 }
 

@@ -492,6 +492,12 @@ TEST(ClosedLoopTest, ConfigErrorsHaveTheDocumentedShape) {
       error_of("reference: {type: square, offset: 0.15, amplitude: 0.06, frequency: 1}\n"),
       MatchesRegex("loop\\.yaml:1:[0-9]+: key 'reference\\.amplitude' = '0\\.06': expected the reference "
                    "to stay inside the stroke \\[m\\] \\[0, 0\\.2\\]; it reaches 0\\.21 at t = 0 s"));
+  // A bound that is another field: the error names both and their values.
+  EXPECT_EQ(error_of("plant:\n  rod_diameter: 0.03\n"),
+            "loop.yaml:2:17: key 'plant.rod_diameter' = '0.03': expected < bore_diameter = 0.02");
+  // A field left at its default that breaks a rule over two fields: the map's position and the default.
+  EXPECT_EQ(error_of("plant:\n  stroke: 0.05\n"),
+            "loop.yaml:2:3: key 'plant.initial_position' = '0.1' (its default): expected <= stroke = 0.05");
 }
 
 TEST(ClosedLoopTest, RunnerRejectsAPeriodThatIsNotAMultipleOfTheStep) {

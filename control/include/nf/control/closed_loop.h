@@ -27,6 +27,7 @@
 #define NF_CONTROL_CLOSED_LOOP_H_
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -41,6 +42,7 @@
 #include "nf/control/simple_plant.h"
 #include "nf/control/trace.h"
 #include "nf/core/yaml_reader.h"
+#include "nf/core/option_archive.h"
 
 namespace nf {
 
@@ -138,7 +140,19 @@ struct FrequencyResponseOptions {
   double settle = 3.0;
   int periods = 2;
 
-  bool IsValid(std::string* error) const;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("frequencies", &frequencies).Unit("Hz").Doc("reference frequencies, strictly ascending, > 0"));
+    a->Check(frequencies.size() >= 2, "frequencies", "at least two frequencies [Hz]");
+    a->Check(frequencies.size() < 2 || (frequencies[0] > 0.0 && std::is_sorted(frequencies.begin(), frequencies.end()) &&
+                                        std::adjacent_find(frequencies.begin(), frequencies.end()) == frequencies.end()),
+             "frequencies", "strictly ascending frequencies > 0 [Hz]");
+    a->Visit(Field("offset", &offset).Unit("m").Doc("sine centre"));
+    a->Visit(Field("amplitude", &amplitude).Unit("m").Greater(0).Doc("sine amplitude"));
+    a->Visit(Field("settle", &settle).Unit("s").AtLeast(0).Doc("transient left out before the fit"));
+    a->Visit(Field("periods", &periods).Unit("periods").AtLeast(1).Doc("fitted periods"));
+  }
+  bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
 };
 
 struct FrequencyResponse {

@@ -18,31 +18,23 @@
 // level, so the piston stops only at a smaller |ω| (about +790 / -577 rpm): the hysteresis. Above the
 // dead zone v ≈ (D·ω - C_L·p(v)) / A, with a different area per direction: the per-direction slopes.
 //
-// Provenance. Every value marked "(issue 3)" below is the prototype's starting set from the issue,
-// kept unchanged: J, B_m, τ_i, K_p, K_i, D, η_hm, C_L, bore, rod, V, β, M, load mass, gravity load, F_s,
-// F_c, v_s, b, end-stop stiffness and damping (and the position gain 7.0e4 rpm/m, which lives in
-// ProportionalControllerConfig). The chapter's own figures are the torque limit, the speed limit, the
-// 40 bar circuit pressure and the 0.20 m stroke. The issue leaves open, and this file adds:
-//   - anti_windup_time_constant (5 ms), relief_conductance (1e-10 m³/(s·Pa)), stick_velocity (1e-6 m/s),
-//     initial_position (mid-stroke) and integration_step (1e-4 s, RK4), each with its reason below;
-//   - the Stribeck curve's shape, F_c + (F_s - F_c) exp(-(v/v_s)²) (Gaussian; the issue gives v_s only);
+// What the chapter gives: the torque limit, the speed limit, the 40 bar circuit pressure and the 0.20 m
+// stroke. Modelling choices the chapter leaves open:
+//   - the Stribeck curve's shape, F_c + (F_s - F_c) exp(-(v/v_s)²) (Gaussian);
 //   - the load pressure is one state p = p_A - p_B over the two line volumes (V/2β per side in series),
 //     not two chamber pressures: the pump is a closed circuit and the rod-side area difference enters only
-//     through A(v) (bore extending, annulus retracting).
-//   - The gravity load (63 N) is a constant force opposing extension, with or without the inertial load.
-// Verification (measured on the outputs, experiments/configs/paper/fig08_dead_zone.yaml, seed 1): dead
-// zone -710 / +911 rpm at breakaway, edge hysteresis 69 / 54 rpm, holds from rest: no motion at -700 and
-// +900 rpm, 32 mm and 28 mm in 2 s at -750 and +950 rpm; -0.230 / +0.196 m/s at ∓3000 rpm; slope ratio
-// retracting/extending 1.07. Fig. 9 drift 19 mm per 2 s period, lower end stop after 5.8 periods
-// (fig09_open_loop_drift.yaml). Closed-loop bandwidth with the P gain 7.0e4 rpm/m: 0.91 Hz
-// (fig10_p_control_sine.yaml, bandwidth:). Deviation from the prototype: +0.196 m/s instead of
-// "about +0.20" (2 % low), within the claim's range; no value needed retuning.
+//     through A(v) (bore extending, annulus retracting);
+//   - the gravity load is a constant force opposing extension, with or without the inertial load.
+// The tests and the fig08 / fig09 / fig10 configs check the emergent dead zone, hysteresis, speeds, drift
+// and bandwidth against the chapter.
 //
 // Units are SI unless the field name says otherwise (rpm for the speed limit).
 #ifndef NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
 #define NF_CONTROL_ELECTRO_HYDRAULIC_PARAMS_H_
 
 #include <string>
+
+#include "nf/core/option_archive.h"
 
 namespace nf {
 
@@ -111,8 +103,7 @@ struct ElectroHydraulicParams {
   // Static (breakaway) friction F_s [N], >= coulomb_friction. Seal friction of a small cylinder; with
   // C_L, D and the areas it places the dead-zone edges (formula above): 369 N gives -706 / +907 rpm.
   double static_friction = 369.0;
-  // Coulomb (sliding) friction F_c [N], >= 0. The drop F_s - F_c = 56 N makes the edge hysteresis
-  // (about 55-70 rpm measured, fig08).
+  // Coulomb (sliding) friction F_c [N], >= 0. The drop F_s - F_c = 56 N makes the edge hysteresis.
   double coulomb_friction = 313.0;
   // Stribeck velocity v_s [m/s], > 0: friction F_c + (F_s - F_c) exp(-(v/v_s)²) + b·v. 5 mm/s: the
   // breakaway peak is gone within 1 % of the top speed, typical of lip seals.
@@ -145,7 +136,90 @@ struct ElectroHydraulicParams {
   double annulus_area() const;  // rod-side area [m²]
   double moving_mass() const { return piston_mass + load_mass; }
 
-  bool IsValid(std::string* error) const;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(
+        Field("motor_inertia", &motor_inertia).Unit("kg m^2").Greater(0).Doc("rotor plus pump inertia J"));
+    a->Visit(Field("motor_viscous_friction", &motor_viscous_friction)
+                 .Unit("N m s/rad")
+                 .AtLeast(0)
+                 .Doc("viscous friction of motor and pump bearings B_m"));
+    a->Visit(Field("current_loop_time_constant", &current_loop_time_constant)
+                 .Unit("s")
+                 .Greater(0)
+                 .Doc("time constant of the current (torque) loop tau_i"));
+    a->Visit(Field("torque_limit", &torque_limit).Unit("N m").Greater(0).Doc("torque limit of the drive"));
+    a->Visit(Field("speed_limit_rpm", &speed_limit_rpm)
+                 .Unit("rpm")
+                 .Greater(0)
+                 .Doc("the speed reference is clamped to +-speed_limit_rpm"));
+    a->Visit(Field("speed_kp", &speed_kp)
+                 .Unit("N m s/rad")
+                 .Greater(0)
+                 .Doc("proportional gain K_p of the speed PI"));
+    a->Visit(
+        Field("speed_ki", &speed_ki).Unit("N m/rad").AtLeast(0).Doc("integral gain K_i of the speed PI"));
+    a->Visit(Field("anti_windup_time_constant", &anti_windup_time_constant)
+                 .Unit("s")
+                 .Greater(0)
+                 .Doc("back-calculation anti-windup time constant T_t"));
+    a->Visit(
+        Field("pump_displacement", &pump_displacement).Unit("m^3/rev").Greater(0).Doc("pump displacement D"));
+    a->Visit(Field("pump_efficiency_hm", &pump_efficiency_hm)
+                 .Unit("1")
+                 .Greater(0)
+                 .AtMost(1)
+                 .Doc("hydro-mechanical efficiency eta_hm"));
+    a->Visit(Field("leakage_coefficient", &leakage_coefficient)
+                 .Unit("m^3/(s Pa)")
+                 .AtLeast(0)
+                 .Doc("leakage coefficient C_L: q_L = C_L p"));
+    a->Visit(Field("relief_pressure", &relief_pressure)
+                 .Unit("Pa")
+                 .Greater(0)
+                 .Doc("relief-valve cracking pressure"));
+    a->Visit(Field("relief_conductance", &relief_conductance)
+                 .Unit("m^3/(s Pa)")
+                 .Greater(0)
+                 .Doc("relief-valve conductance above the cracking pressure"));
+    a->Visit(
+        Field("line_volume", &line_volume).Unit("m^3").Greater(0).Doc("oil and hose volume on each side V"));
+    a->Visit(Field("bulk_modulus", &bulk_modulus).Unit("Pa").Greater(0).Doc("effective bulk modulus beta"));
+    a->Visit(Field("bore_diameter", &bore_diameter).Unit("m").Greater(0).Doc("bore (piston) diameter"));
+    a->Visit(Field("rod_diameter", &rod_diameter)
+                 .Unit("m")
+                 .AtLeast(0)
+                 .LessOption("bore_diameter", bore_diameter)
+                 .Doc("rod diameter"));
+    a->Visit(Field("piston_mass", &piston_mass).Unit("kg").Greater(0).Doc("moving mass of piston and rod"));
+    a->Visit(Field("load_mass", &load_mass).Unit("kg").AtLeast(0).Doc("inertial load on the piston"));
+    a->Visit(
+        Field("gravity_load", &gravity_load).Unit("N").Doc("constant external force opposing extension"));
+    a->Visit(Field("static_friction", &static_friction).Unit("N").Doc("static (breakaway) friction F_s"));
+    a->Visit(Field("coulomb_friction", &coulomb_friction)
+                 .Unit("N")
+                 .AtLeast(0)
+                 .AtMostOption("static_friction", static_friction)
+                 .Doc("Coulomb (sliding) friction F_c"));
+    a->Visit(
+        Field("stribeck_velocity", &stribeck_velocity).Unit("m/s").Greater(0).Doc("Stribeck velocity v_s"));
+    a->Visit(Field("viscous_friction", &viscous_friction).Unit("N s/m").AtLeast(0).Doc("viscous friction b"));
+    a->Visit(Field("stroke", &stroke).Unit("m").Greater(0).Doc("stroke: end stops at 0 and stroke"));
+    a->Visit(
+        Field("end_stop_stiffness", &end_stop_stiffness).Unit("N/m").Greater(0).Doc("end-stop stiffness"));
+    a->Visit(Field("end_stop_damping", &end_stop_damping).Unit("N s/m").AtLeast(0).Doc("end-stop damping"));
+    a->Visit(Field("stick_velocity", &stick_velocity)
+                 .Unit("m/s")
+                 .Greater(0)
+                 .Doc("speed below which a piston crossing zero speed sticks"));
+    a->Visit(Field("initial_position", &initial_position)
+                 .Unit("m")
+                 .AtLeast(0)
+                 .AtMostOption("stroke", stroke)
+                 .Doc("initial piston position"));
+    a->Visit(Field("integration_step", &integration_step).Unit("s").Greater(0).Doc("fixed RK4 step h"));
+  }
+  bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
 };
 
 }  // namespace nf

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "nf/control/controller.h"
+#include "nf/core/option_archive.h"
 
 namespace nf {
 
@@ -24,7 +25,13 @@ struct ProportionalControllerConfig {
   // Saturation of the speed reference [rpm], > 0 (the motor's ±3000 rpm).
   double saturation_rpm = 3000.0;
 
-  bool IsValid(std::string* error) const;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("gain", &gain).Unit("rpm/m").Greater(0).Doc("position gain K"));
+    a->Visit(
+        Field("saturation_rpm", &saturation_rpm).Unit("rpm").Greater(0).Doc("speed reference saturation"));
+  }
+  bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
 };
 
 class ProportionalController final : public Controller {

@@ -19,6 +19,7 @@
 
 #include "nf/control/normal_generator.h"
 #include "nf/control/plant.h"
+#include "nf/core/option_archive.h"
 
 namespace nf {
 
@@ -38,7 +39,28 @@ struct SensorConfig {
   // Standard deviation of the motor-speed noise [rpm], >= 0 (the drive's encoder/resolver output).
   double omega_noise_std = 1.0;
 
-  bool IsValid(std::string* error) const;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("position_resolution", &position_resolution)
+                 .Unit("m")
+                 .AtLeast(0)
+                 .Doc("position quantisation step; 0: none"));
+    a->Visit(Field("position_noise_std", &position_noise_std).Unit("m").AtLeast(0).Doc("position noise sd"));
+    a->Visit(Field("velocity_mode", &velocity_mode)
+                 .Unit("-")
+                 .Doc("derivative (filtered difference of the position) or measured"));
+    a->Check(velocity_mode == "derivative" || velocity_mode == "measured",
+             "velocity_mode",
+             "'derivative' or 'measured'");
+    a->Visit(Field("velocity_filter_cutoff_hz", &velocity_filter_cutoff_hz)
+                 .Unit("Hz")
+                 .Greater(0)
+                 .Doc("cutoff of the velocity filter"));
+    a->Visit(
+        Field("velocity_noise_std", &velocity_noise_std).Unit("m/s").AtLeast(0).Doc("velocity noise sd"));
+    a->Visit(Field("omega_noise_std", &omega_noise_std).Unit("rpm").AtLeast(0).Doc("motor-speed noise sd"));
+  }
+  bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
 };
 
 struct SensorReading {

@@ -30,6 +30,7 @@
 
 #include "nf/control/plant.h"
 #include "nf/core/check.h"
+#include "nf/core/option_archive.h"
 
 namespace nf {
 
@@ -55,7 +56,37 @@ struct SimplePlantParams {
   // Integration step [s], > 0 (the lags are discretised exactly, so the step only sets the time grid).
   double integration_step = 1e-3;
 
-  bool IsValid(std::string* error) const;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("motor_time_constant", &motor_time_constant).Unit("s").Greater(0).Doc("motor speed lag"));
+    a->Visit(Field("speed_limit_rpm", &speed_limit_rpm).Unit("rpm").Greater(0).Doc("speed reference clamp"));
+    a->Visit(
+        Field("dead_zone_lower_rpm", &dead_zone_lower_rpm).Unit("rpm").Less(0).Doc("lower dead-zone edge"));
+    a->Visit(Field("dead_zone_upper_rpm", &dead_zone_upper_rpm)
+                 .Unit("rpm")
+                 .Greater(0)
+                 .Doc("upper dead-zone edge"));
+    a->Visit(Field("backlash_width_rpm", &backlash_width_rpm)
+                 .Unit("rpm")
+                 .AtLeast(0)
+                 .Doc("width of the backlash (hysteresis) at the dead-zone edges"));
+    a->Visit(
+        Field("gain_positive", &gain_positive).Unit("(m/s)/rpm").Greater(0).Doc("slope above the dead zone"));
+    a->Visit(
+        Field("gain_negative", &gain_negative).Unit("(m/s)/rpm").Greater(0).Doc("slope below the dead zone"));
+    a->Visit(Field("velocity_time_constant", &velocity_time_constant)
+                 .Unit("s")
+                 .Greater(0)
+                 .Doc("piston speed lag"));
+    a->Visit(Field("stroke", &stroke).Unit("m").Greater(0).Doc("stroke: end stops at 0 and stroke"));
+    a->Visit(Field("initial_position", &initial_position)
+                 .Unit("m")
+                 .AtLeast(0)
+                 .AtMostOption("stroke", stroke)
+                 .Doc("initial piston position"));
+    a->Visit(Field("integration_step", &integration_step).Unit("s").Greater(0).Doc("fixed integration step"));
+  }
+  bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
 };
 
 class SimplePlant final : public Plant {

@@ -27,7 +27,8 @@
 //                     for docs and `nfdrive learners --describe NAME`.
 //   OptionYamlWriter  WriteOptions(options): the options as a YAML map (round trips through the reader).
 //
-// Field types: bool, int, std::uint64_t, double, std::string, and enums that declare their names (below).
+// Field types: bool, int, std::uint64_t, double, std::string, std::vector of these (no range: a Check()
+// states what a list must hold), and enums that declare their names (below).
 //
 // Enums: an enum used as an option declares its names once, in its own namespace, as
 //   inline std::span<const EnumName<GdMode>> EnumNames(GdMode) { return kGdModeNames; }
@@ -145,6 +146,15 @@ struct OptionField {
     lower = {true, false, b, other};
     return *this;
   }
+  // At most / below the value of the option called `other` (whose current value is `b`).
+  OptionField& AtMostOption(const char* other, double b) {
+    upper = {true, false, b, other};
+    return *this;
+  }
+  OptionField& LessOption(const char* other, double b) {
+    upper = {true, true, b, other};
+    return *this;
+  }
 };
 
 template <typename T>
@@ -162,11 +172,19 @@ struct OptionError {
 };
 
 namespace option_internal {
+template <typename T>
+struct IsVector : std::false_type {};
+template <typename T>
+struct IsVector<std::vector<T>> : std::true_type {};
 // Shortest text that reads back as the same number (std::to_chars).
 std::string NumberText(double value);
 template <typename T>
 std::string ValueText(const T& value) {
-  if constexpr (std::is_same_v<T, bool>)
+  if constexpr (IsVector<T>::value) {
+    std::string out = "[";
+    for (const auto& v : value) out += (out.size() > 1 ? ", " : "") + ValueText(v);
+    return out + "]";
+  } else if constexpr (std::is_same_v<T, bool>)
     return value ? "true" : "false";
   else if constexpr (NamedEnum<T>)
     return ToString(value);
@@ -183,7 +201,9 @@ std::string BoundText(const OptionBound& bound, bool lower);
 std::string RangeText(const OptionBound& lower, const OptionBound& upper, bool integral);
 template <typename T>
 const char* TypeText() {
-  if constexpr (std::is_same_v<T, bool>)
+  if constexpr (IsVector<T>::value)
+    return "list";
+  else if constexpr (std::is_same_v<T, bool>)
     return "bool";
   else if constexpr (NamedEnum<T>)
     return "choice";
@@ -280,6 +300,10 @@ class OptionYamlReader {
   std::map<std::string, std::string> written_;  // field name -> key as written
 };
 
+// The InputError of a violated rule at the field's key in `reader`, or at the map if the key is absent.
+[[noreturn]] void FailOption(const YamlReader* reader, const OptionError& error,
+                             const std::string& context = "");
+
 // Reads Options from `reader` (keeps the in-class defaults of absent keys), calls reader->Finish() and
 // validates. Throws InputError naming file, line, key, value and what was expected; `context` (e.g.
 // "learner gd") is appended to a validation message.
@@ -292,6 +316,24 @@ Options ReadOptions(YamlReader* reader, const std::string& context = "") {
   OptionError error;
   if (!ValidateOptions(options, &error)) archive.Fail(error, context);
   return options;
+}
+
+// Reads the fields of *options from `reader` and validates them, leaving unknown keys to the caller's
+// reader->Finish() (for a map that holds other keys too, e.g. a plant's `model`).
+template <typename Options>
+void ReadOptionFields(YamlReader* reader, Options* options, const std::string& context = "") {
+  OptionYamlReader archive(reader);
+  options->Serialize(&archive);
+  OptionError error;
+  if (!ValidateOptions(*options, &error)) archive.Fail(error, context);
+}
+
+// Validates options read by other means; throws the InputError of the first violated rule at its key
+// in `reader` (or at the map, for a field left at its default).
+template <typename Options>
+void ValidateOrFail(YamlReader* reader, const Options& options, const std::string& context = "") {
+  OptionError error;
+  if (!ValidateOptions(options, &error)) FailOption(reader, error, context);
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -314,7 +356,7 @@ class OptionDescriber {
       d.range = EnumChoices<T>();
     else if constexpr (std::is_same_v<T, bool>)
       d.range = "true | false";
-    else if constexpr (std::is_same_v<T, std::string>)
+    else if constexpr (std::is_same_v<T, std::string> || option_internal::IsVector<T>::value)
       d.range = "any";
     else
       d.range = option_internal::RangeText(field.lower, field.upper, std::is_integral_v<T>);
@@ -380,7 +422,13 @@ class OptionYamlWriter {
   template <typename T>
   void Visit(const OptionField<T>& field) {
     // Scalars are written as text so that numbers keep every digit.
-    node_[field.name] = option_internal::ValueText(*field.value);
+    if constexpr (option_internal::IsVector<T>::value) {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (const auto& v : *field.value) list.push_back(option_internal::ValueText(v));
+      node_[field.name] = list;
+    } else {
+      node_[field.name] = option_internal::ValueText(*field.value);
+    }
   }
   void Check(bool, const char*, const std::string&) {}
   const YAML::Node& node() const { return node_; }
