@@ -1,25 +1,10 @@
-// Internal helpers for reading control configs (not installed).
+// Internal helpers of control (not installed): a small deterministic generator for seeds.
 #ifndef NF_CONTROL_SRC_CONFIG_UTIL_H_
 #define NF_CONTROL_SRC_CONFIG_UTIL_H_
 
 #include <cstdint>
-#include <string>
-
-#include "nf/core/yaml_reader.h"
 
 namespace nf::control_internal {
-
-// Turns an IsValid() message "<field> = <value>, expected <rule>" into reader->Fail(field, "expected <rule>")
-// so that the error points at the field's line in the file. `prefix` is prepended to the field name
-// lookup (e.g. "" for flat structs).
-[[noreturn]] inline void FailFromIsValid(YamlReader* reader, const std::string& error) {
-  const size_t eq = error.find(" = ");
-  const size_t expected = error.find(", expected ");
-  if (eq != std::string::npos && expected != std::string::npos) {
-    reader->Fail(error.substr(0, eq), error.substr(expected + 2) + " (" + error.substr(0, expected) + ")");
-  }
-  reader->Fail("", error);
-}
 
 // SplitMix64: small, portable, deterministic (the same numbers on every platform and library).
 class SplitMix64 {

@@ -14,7 +14,6 @@
 
 namespace nf {
 namespace {
-using control_internal::FailFromIsValid;
 using control_internal::SplitMix64;
 
 const std::vector<std::string>& Types() {
@@ -66,31 +65,49 @@ inline double Phase(double frequency, double t, double phase) {
 }
 }  // namespace
 
-bool ReferenceConfig::IsValid(std::string* error) const {
-  NF_OPTION_CHECK(std::find(Types().begin(), Types().end(), type) != Types().end(),
-                  "type = '" + type +
-                      "', expected one of constant, csv, multi_sine, prbs, sine, square, steps, triangle");
-  if (IsPeriodic(type) || type == "prbs") NF_OPTION_GE(amplitude, 0.0);
-  if (IsPeriodic(type)) NF_OPTION_GT(frequency, 0.0);
-  if (type == "prbs") NF_OPTION_GT(bit_period, 0.0);
+// One rule: if `ok` fails, *error names `field`, its value and what was expected.
+#define NF_REFERENCE_RULE(ok, field, value, expected)                \
+  do {                                                               \
+    if (!(ok)) {                                                     \
+      if (error != nullptr) *error = OptionError{field, value, expected}; \
+      return false;                                                  \
+    }                                                                \
+  } while (false)
+
+bool ReferenceConfig::IsValid(OptionError* error) const {
+  using option_internal::NumberText;
+  using option_internal::ValueText;
+  NF_REFERENCE_RULE(std::find(Types().begin(), Types().end(), type) != Types().end(), "type", type,
+                    "one of constant, csv, multi_sine, prbs, sine, square, steps, triangle");
+  if (IsPeriodic(type) || type == "prbs") NF_REFERENCE_RULE(amplitude >= 0.0, "amplitude", NumberText(amplitude), ">= 0");
+  if (IsPeriodic(type)) NF_REFERENCE_RULE(frequency > 0.0, "frequency", NumberText(frequency), "> 0");
+  if (type == "prbs") NF_REFERENCE_RULE(bit_period > 0.0, "bit_period", NumberText(bit_period), "> 0");
   if (type == "multi_sine") {
-    NF_OPTION_GE(components, 1);
-    NF_OPTION_CHECK(
+    NF_REFERENCE_RULE(components >= 1, "components", ValueText(components), ">= 1");
+    NF_REFERENCE_RULE(
         amplitude_range.size() == 2 && amplitude_range[0] >= 0.0 && amplitude_range[0] <= amplitude_range[1],
-        "amplitude_range = [...], expected [lo, hi] with 0 <= lo <= hi");
-    NF_OPTION_CHECK(
+        "amplitude_range", ValueText(amplitude_range), "[lo, hi] with 0 <= lo <= hi");
+    NF_REFERENCE_RULE(
         frequency_range.size() == 2 && frequency_range[0] >= 0.0 && frequency_range[0] <= frequency_range[1],
-        "frequency_range = [...], expected [lo, hi] with 0 <= lo <= hi");
-    NF_OPTION_GE(max_total_amplitude, 0.0);
+        "frequency_range", ValueText(frequency_range), "[lo, hi] with 0 <= lo <= hi");
+    NF_REFERENCE_RULE(max_total_amplitude >= 0.0, "max_total_amplitude", NumberText(max_total_amplitude), ">= 0");
   }
   if (type == "steps") {
-    NF_OPTION_CHECK(!values.empty() && values.size() == times.size(),
-                    "values = [...], expected a non-empty list as long as times");
-    NF_OPTION_CHECK(std::is_sorted(times.begin(), times.end()),
-                    "times = [...], expected non-decreasing times");
+    NF_REFERENCE_RULE(!values.empty() && values.size() == times.size(), "values", ValueText(values),
+                      "a non-empty list as long as times");
+    NF_REFERENCE_RULE(std::is_sorted(times.begin(), times.end()), "times", ValueText(times),
+                      "non-decreasing times");
   }
-  if (type == "csv") NF_OPTION_CHECK(!file.empty(), "file = '', expected a CSV file name");
+  if (type == "csv") NF_REFERENCE_RULE(!file.empty(), "file", file, "a CSV file name");
   return true;
+}
+#undef NF_REFERENCE_RULE
+
+bool ReferenceConfig::IsValid(std::string* error) const {
+  OptionError e;
+  if (IsValid(&e)) return true;
+  if (error != nullptr) *error = e.Message();
+  return false;
 }
 
 ReferenceConfig ReadReferenceConfig(YamlReader* reader) {
@@ -140,8 +157,7 @@ ReferenceConfig ReadReferenceConfig(YamlReader* reader) {
                        c.column + "': " + e.what());
     }
   }
-  std::string error;
-  if (!c.IsValid(&error)) FailFromIsValid(reader, error);
+  ValidateOrFail(reader, c);
   return c;
 }
 

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "nf/core/yaml_reader.h"
+#include "nf/core/option_archive.h"
 
 namespace nf {
 
@@ -60,8 +61,10 @@ struct ReferenceConfig {
   // multi_sine, prbs: seed (absent: the run's seed).
   std::optional<std::uint64_t> seed;
 
-  // Checks the keys of `type`. The message names the field, its value and the expectation.
+  // Checks the keys of `type`. The message names the field, its value and the expectation; the
+  // OptionError form gives them apart (a config error points at the field's key).
   bool IsValid(std::string* error) const;
+  bool IsValid(OptionError* error) const;
 };
 
 // Reads a reference map (`reference:` or `profile:`) strictly: the keys of its `type` only. Throws

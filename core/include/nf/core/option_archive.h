@@ -330,10 +330,16 @@ void ReadOptionFields(YamlReader* reader, Options* options, const std::string& c
 
 // Validates options read by other means; throws the InputError of the first violated rule at its key
 // in `reader` (or at the map, for a field left at its default).
+// Options without Serialize may instead provide bool IsValid(OptionError*) const.
 template <typename Options>
 void ValidateOrFail(YamlReader* reader, const Options& options, const std::string& context = "") {
   OptionError error;
-  if (!ValidateOptions(options, &error)) FailOption(reader, error, context);
+  bool ok = false;
+  if constexpr (requires(const Options& o, OptionError* e) { o.IsValid(e); })
+    ok = options.IsValid(&error);
+  else
+    ok = ValidateOptions(options, &error);
+  if (!ok) FailOption(reader, error, context);
 }
 
 // ---------------------------------------------------------------------------------------------------------
