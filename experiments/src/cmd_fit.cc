@@ -5,6 +5,7 @@
 //       [--universe y=0,0.2 ...] --learner cluster --learner gd [--set gd.alpha=0.8 ...] --out M.json
 //   nfdrive learners [--describe gd]
 //
+// --learner takes a name or a learner step, the configs' schema: --learner '{name: gd, options: {K: 50}}'.
 // --set LEARNER.OPTION=VALUE takes an option's name or its alias (gd.K=50 is gd.max_epochs=50).
 // Prints the data and model sizes, each learner's brief report, the train and test metrics and the
 // coverage; writes the model file (with coverage diagnostics) only when everything succeeded.
@@ -119,15 +120,32 @@ void PrintMetrics(const char* label, const FitMetrics& m) {
               m.r2);
 }
 
+// --learner NAME or a learner step --learner '{name: gd, options: {K: 50}}'.
+LearnerStep ParseLearner(const std::string& text) {
+  if (!text.starts_with("{")) {
+    NF_THROW_UNLESS(FindLearner(text) != nullptr,
+                    "--learner '" << text << "': unknown learner; valid learners: " << LearnerNamesList());
+    return LearnerStep{text, YAML::Node(), "--set", text};
+  }
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    NF_THROW_UNLESS(false, "--learner '" << text << "': not a YAML map {name: ..., options: {...}} (" << e.msg << ")");
+  }
+  YamlReader item(node, "--learner '" + text + "'");
+  return ReadLearnerStep(&item);
+}
+
 void RunFit(const FitArgs& a) {
   NF_THROW_UNLESS(!a.learners.empty(), "--learner: give at least one (valid: " << LearnerNamesList() << ")");
-  for (const auto& name : a.learners) {
-    const auto& table = AvailableLearners();
-    NF_THROW_UNLESS(
-        std::any_of(table.begin(), table.end(), [&](const LearnerEntry& e) { return e.name == name; }),
-        "--learner '" << name << "': unknown learner; valid learners: " << LearnerNamesList());
+  std::vector<LearnerStep> steps;
+  std::vector<std::string> names;
+  for (const auto& text : a.learners) {
+    steps.push_back(ParseLearner(text));
+    names.push_back(steps.back().name);
   }
-  const auto options = ParseSets(a.sets, a.learners);
+  const auto options = ParseSets(a.sets, names);
   const std::vector<std::string> inputs = SplitList(a.inputs);
   for (const auto& in : inputs)
     NF_THROW_UNLESS(!in.empty(), "--inputs '" << a.inputs << "': empty input name");
@@ -182,12 +200,13 @@ void RunFit(const FitArgs& a) {
     }
   }
 
-  std::vector<LearnerStep> steps;
-  for (const auto& name : a.learners) {
-    LearnerStep step{name, YAML::Node(), "--set", name};
-    const auto it = options.find(name);
-    if (it != options.end()) step.options = it->second;
-    steps.push_back(step);
+  for (LearnerStep& step : steps) {
+    const auto it = options.find(step.name);
+    if (it == options.end()) continue;
+    NF_THROW_UNLESS(!step.options || step.options.IsNull(),
+                    "--set " << step.name << ".*: learner '" << step.name
+                             << "' has its options in its --learner step; give them there");
+    step.options = it->second;
   }
   FuzzySystem model = BuildInitialModel(train, structure);
   std::ostringstream counts;
@@ -210,7 +229,7 @@ void RunFit(const FitArgs& a) {
               result.coverage.num_empty_rules);
   nlohmann::json metadata = {{"created_by", "nfdrive fit"}, {"train", a.data}};
   if (!a.test.empty()) metadata["test"] = a.test;
-  metadata["learners"] = a.learners;
+  metadata["learners"] = names;
   SaveModel(model, a.out, PipelineModelExtra(result, metadata));
   std::printf("wrote %s\n", a.out.c_str());
 }
@@ -241,7 +260,8 @@ void AddFitCommand(CLI::App* app) {
                   "Universe of one input, NAME=LO,HI (repeatable); default: the training data's range");
   cmd->add_option("--learner",
                   a->learners,
-                  "Learner, repeatable; they run in order, each from the previous model (nfdrive learners)");
+                  "Learner NAME or step '{name: gd, options: {K: 50}}', repeatable; they run in order, each from the "
+                  "previous model (nfdrive learners)");
   cmd->add_option("--set",
                   a->sets,
                   "A learner option, LEARNER.OPTION=VALUE (YAML value; OPTION or its alias, e.g. gd.K=50), repeatable");

@@ -36,7 +36,7 @@ const std::vector<LearnerEntry>& Table() {
           "cluster",
           "cluster-based initialisation of the conclusions, eqs. (8)-(13) (one pass, section 4.2)"),
       Entry<GradientDescentLearner>(
-          "gd", "the chapter's gradient descent on the conclusions, eq. (35); online (K = 50, alpha = 0.8)"),
+          "gd", "the chapter's gradient descent on the conclusions, eq. (35); online"),
       Entry<LsConclusionsLearner>(
           "ls_conclusions",
           "regularised linear least squares on the conclusions (normal equations; robust by IRLS)"),
@@ -79,22 +79,21 @@ std::unique_ptr<Learner> CreateLearner(const LearnerStep& step) {
   return CreateLearner(step.name, &options);
 }
 
+LearnerStep ReadLearnerStep(YamlReader* item) {
+  LearnerStep step;
+  item->Require("name", &step.name);
+  if (FindLearner(step.name) == nullptr) item->Fail("name", "expected one of the learners: " + LearnerNamesList());
+  step.options = item->Node("options");
+  step.file = item->file();
+  step.path = item->KeyPath("options");
+  item->Finish();
+  CreateLearner(step);
+  return step;
+}
+
 std::vector<LearnerStep> ReadLearnerSteps(YamlReader* config, const std::string& key) {
   std::vector<LearnerStep> steps;
-  std::vector<YamlReader> items = config->ChildList(key);
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    YamlReader& item = items[i];
-    LearnerStep step;
-    item.Require("name", &step.name);
-    if (FindLearner(step.name) == nullptr)
-      item.Fail("name", "expected one of the learners: " + LearnerNamesList());
-    step.options = item.Node("options");
-    step.file = config->file();
-    step.path = config->KeyPath(key) + "[" + std::to_string(i) + "].options";
-    item.Finish();
-    CreateLearner(step);
-    steps.push_back(std::move(step));
-  }
+  for (YamlReader& item : config->ChildList(key)) steps.push_back(ReadLearnerStep(&item));
   return steps;
 }
 

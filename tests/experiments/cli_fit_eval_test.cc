@@ -153,6 +153,16 @@ TEST(CliFit, TheChaptersKSetsMaxEpochsOnTheCommandLine) {
                   " --learner cluster --learner gd --set gd.max_epochs=9 --set gd.K=3 --out m.json");
   ASSERT_EQ(fit.status, 0) << fit.err;
   EXPECT_THAT(fit.out, HasSubstr("gd: NO_CONVERGENCE, 3 epochs"));
+  // A learner step, as in configs.
+  const Outcome step = Nfdrive(
+      dir, std::string(kFitStatic) + " --learner cluster --learner '{name: gd, options: {K: 4}}' --out s.json");
+  ASSERT_EQ(step.status, 0) << step.err;
+  EXPECT_THAT(step.out, HasSubstr("gd: NO_CONVERGENCE, 4 epochs"));
+  const Outcome bad_step =
+      Nfdrive(dir, std::string(kFitStatic) + " --learner '{name: gd, option: {K: 4}}' --out b.json");
+  EXPECT_EQ(bad_step.status, 2);
+  EXPECT_THAT(bad_step.err, HasSubstr("key 'option': unknown key; valid keys here: name, options"));
+  EXPECT_FALSE(fs::exists(dir / "b.json"));
   const Outcome zero = Nfdrive(dir, std::string(kFitStatic) + " --learner gd --set gd.K=0 --out z.json");
   EXPECT_EQ(zero.status, 2);
   EXPECT_THAT(zero.err, HasSubstr("key 'gd.max_epochs' = '0': expected >= 1 (learner gd)"));

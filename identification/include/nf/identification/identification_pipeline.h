@@ -6,7 +6,8 @@
 //   nf::ModelStructure structure;               // 7, 11, 7 Gaussian sets at 60% width
 //   structure.set_counts = {7, 11, 7};
 //   nf::FuzzySystem model = nf::BuildInitialModel(train, structure);
-//   std::vector<nf::LearnerStep> steps = {{"cluster", {}}, {"gd", YAML::Load("{alpha: 0.8}")}};
+//   nf::YamlReader config(YAML::Load("learners: [{name: cluster}, {name: gd, options: {K: 50}}]"), "cfg");
+//   std::vector<nf::LearnerStep> steps = nf::ReadLearnerSteps(&config, "learners");
 //   nf::PipelineResult result = nf::RunLearnerPipeline(train, &test, steps, &model);
 #ifndef NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_
 #define NF_IDENTIFICATION_IDENTIFICATION_PIPELINE_H_

@@ -53,6 +53,10 @@ struct LearnerStep {
   std::string path;              // their key path there ("learners[1].options"; "gd" for --set gd.K=50)
 };
 
+// Reads one step {name: gd, options: {K: 50}} from the map `item` strictly: the name must be a learner
+// (the error lists them) and the options are read and validated here (the learner is built again where
+// it runs). Calls item->Finish().
+LearnerStep ReadLearnerStep(YamlReader* item);
 // Reads the list `key` of `config`, [{name: cluster}, {name: gd, options: {alpha: 0.8}}], strictly:
 // each name must be a learner (the error lists them) and its options are read and validated here (the
 // learners are built again where they run). An absent key gives an empty list.
