@@ -9,7 +9,6 @@
 #include "nf/control/electro_hydraulic_plant.h"
 #include "nf/control/open_loop_controller.h"
 #include "nf/core/check.h"
-#include "nf/core/options.h"
 
 namespace nf {
 namespace {

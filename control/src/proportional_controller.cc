@@ -1,7 +1,6 @@
 #include "nf/control/proportional_controller.h"
 
 #include "nf/core/check.h"
-#include "nf/core/options.h"
 
 namespace nf {
 

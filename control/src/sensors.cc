@@ -4,7 +4,6 @@
 #include <numbers>
 
 #include "nf/core/check.h"
-#include "nf/core/options.h"
 
 namespace nf {
 

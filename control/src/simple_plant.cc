@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "nf/core/check.h"
-#include "nf/core/options.h"
 
 namespace nf {
 void SimplePlant::FailNotAMultiple(double dt, double h) {

@@ -3,7 +3,6 @@
 #include <span>
 
 #include "learner_util.h"
-#include "nf/core/options.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {

@@ -8,7 +8,6 @@
 #include <random>
 
 #include "learner_util.h"
-#include "nf/core/options.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {

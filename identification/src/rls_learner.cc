@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "learner_util.h"
-#include "nf/core/options.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
