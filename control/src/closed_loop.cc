@@ -8,13 +8,9 @@
 #include "nf/control/analysis.h"
 #include "nf/control/sample_loop.h"
 #include "nf/core/check.h"
-#include "nf/core/options.h"
 
 namespace nf {
 namespace {
-using control_internal::FailFromIsValid;
-
-#define NF_READ_FIELD(reader, config, field) (reader)->Read(#field, &(config).field)
 
 bool IsMultiple(double period, double step) {
   const double n = std::round(period / step);
@@ -24,14 +20,8 @@ bool IsMultiple(double period, double step) {
 
 SensorConfig ReadSensorConfig(YamlReader* reader) {
   SensorConfig c;
-  NF_READ_FIELD(reader, c, position_resolution);
-  NF_READ_FIELD(reader, c, position_noise_std);
   reader->ReadChoice("velocity_mode", {"derivative", "measured"}, &c.velocity_mode);
-  NF_READ_FIELD(reader, c, velocity_filter_cutoff_hz);
-  NF_READ_FIELD(reader, c, velocity_noise_std);
-  NF_READ_FIELD(reader, c, omega_noise_std);
-  std::string error;
-  if (!c.IsValid(&error)) FailFromIsValid(reader, error);
+  ReadOptionFields(reader, &c);
   return c;
 }
 
@@ -139,26 +129,9 @@ Trace RunClosedLoop(const ClosedLoopConfig& config, Controller* controller, std:
   return RunClosedLoop(config, controller, options);
 }
 
-bool FrequencyResponseOptions::IsValid(std::string* error) const {
-  NF_OPTION_CHECK(frequencies.size() >= 2, "frequencies = [...], expected at least two frequencies [Hz]");
-  NF_OPTION_CHECK(frequencies[0] > 0.0 && std::is_sorted(frequencies.begin(), frequencies.end()) &&
-                      std::adjacent_find(frequencies.begin(), frequencies.end()) == frequencies.end(),
-                  "frequencies = [...], expected strictly ascending frequencies > 0 [Hz]");
-  NF_OPTION_GT(amplitude, 0.0);
-  NF_OPTION_GE(settle, 0.0);
-  NF_OPTION_GE(periods, 1);
-  return true;
-}
-
 FrequencyResponseOptions ReadFrequencyResponseOptions(YamlReader* reader) {
   FrequencyResponseOptions o;
-  NF_READ_FIELD(reader, o, frequencies);
-  NF_READ_FIELD(reader, o, offset);
-  NF_READ_FIELD(reader, o, amplitude);
-  NF_READ_FIELD(reader, o, settle);
-  NF_READ_FIELD(reader, o, periods);
-  std::string error;
-  if (!o.IsValid(&error)) FailFromIsValid(reader, error);
+  ReadOptionFields(reader, &o);
   return o;
 }
 

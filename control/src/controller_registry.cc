@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "config_util.h"
 #include "nf/control/closed_loop.h"
 #include "nf/control/open_loop_controller.h"
 #include "nf/control/proportional_controller.h"
@@ -10,16 +9,9 @@
 
 namespace nf {
 namespace {
-using control_internal::FailFromIsValid;
-
-#define NF_READ_FIELD(reader, config, field) (reader)->Read(#field, &(config).field)
-
 ControllerConfig ReadProportional(YamlReader* reader) {
   ProportionalControllerConfig c;
-  NF_READ_FIELD(reader, c, gain);
-  NF_READ_FIELD(reader, c, saturation_rpm);
-  std::string error;
-  if (!c.IsValid(&error)) FailFromIsValid(reader, error);
+  ReadOptionFields(reader, &c);
   return ControllerConfig("proportional",
                           [c](std::uint64_t) { return std::make_unique<ProportionalController>(c); });
 }

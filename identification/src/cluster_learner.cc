@@ -3,14 +3,10 @@
 #include <span>
 
 #include "nf/core/options.h"
+#include "learner_util.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
-
-bool ClusterLearner::Options::IsValid(std::string* error) const {
-  NF_OPTION_GE(min_firing_sum, 0.0);
-  return true;
-}
 
 LearnerSpecs ClusterLearner::specs() const {
   LearnerSpecs s;

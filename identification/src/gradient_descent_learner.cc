@@ -8,18 +8,10 @@
 #include <random>
 
 #include "nf/core/options.h"
+#include "learner_util.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
-
-bool GradientDescentLearner::Options::IsValid(std::string* error) const {
-  NF_OPTION_GT(alpha, 0.0);
-  NF_OPTION_GE(max_epochs, 1);
-  NF_OPTION_CHECK(mode == "sequential" || mode == "shuffled" || mode == "batch",
-                  "mode = " + mode + ", expected one of sequential, shuffled, batch");
-  NF_OPTION_GE(tolerance, 0.0);
-  return true;
-}
 
 LearnerSpecs GradientDescentLearner::specs() const {
   LearnerSpecs s;
@@ -33,7 +25,7 @@ void GradientDescentLearner::FitImpl(const Dataset& data, FuzzySystem* model, co
   const int n = data.num_samples(), rules = model->num_rules();
   summary->num_parameters_tuned = rules;
   const Eigen::VectorXd start = model->conclusions();
-  const bool batch = options_.mode == "batch", shuffled = options_.mode == "shuffled";
+  const bool batch = options_.mode == GdMode::kBatch, shuffled = options_.mode == GdMode::kShuffled;
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(options_.seed);

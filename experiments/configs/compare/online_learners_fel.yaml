@@ -12,11 +12,11 @@ scenarios:
     config: ../paper/fig21_learning_fast.yaml
 variants:
   - name: gd                  # eq. (37): omega_l += alpha omega_p d_l / sum d
-    set: {controller.learner: gd, controller.learner_options: {alpha: 0.02}}
+    set: {controller.learners: [{name: gd, options: {alpha: 0.02}}]}
   - name: rls                 # recursive least squares, e = omega_p as the a-priori error
     set:
-      controller.learner: rls
-      controller.learner_options: {forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}
+      controller.learners:
+        - {name: rls, options: {forgetting_factor: 0.999, initial_covariance: 0.02, max_mean_covariance: 0.02}}
 metrics:                      # summarised per variant (mean, sd, 95% interval over the seeds)
   - last_upper_error_over_p_only
   - last_lower_error_over_p_only

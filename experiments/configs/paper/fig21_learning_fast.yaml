@@ -27,9 +27,9 @@ controller:
   mode: learning            # omega_ref = sat(omega_p + omega_comp) and eq. (37) after every control step
   gain: 7.0e4               # P [rpm/m], the rig's proportional gain (as in figs. 10, 11, 13)
   saturation_rpm: 3000.0    # [rpm] command limit, the motor's +-3000 rpm
-  learner: gd               # the online learner: gd = eq. (37), omega_l += alpha omega_p d_l / sum d
-  learner_options:
-    alpha: 0.02            # learning rate alpha (dimensionless, > 0)
+  learners:                 # one learner step, the online learner: gd = eq. (37), omega_l += alpha omega_p d_l / sum d
+    - name: gd
+      options: {alpha: 0.02}   # learning rate alpha (dimensionless, > 0)
   activation: previous      # eq. (37) pairs omega_p(k) with the activation of the rules that produced the
                             # compensation being judged (the "anterior activation degree"): previous | current
   freeze_when_saturated: true  # no adaptation on steps whose command was clipped at +-saturation_rpm (anti-windup)
@@ -47,9 +47,10 @@ analysis:
   offset_fraction: 0.1      # the offset is gone when every later plateau end error is below 10% of P only, (0, 1)
   rise_fraction: 0.8        # the rise time is the time to cover this share of a step, (0, 1): P only stops about
                             # 900 rpm / P = 13 mm short of a 0.14 m step, so it may never reach 90%
-rate_comparison:            # the same learning run with the low rate of Fig. 20, to compare how fast each
-  learner_options:          # removes the offset (mean end error over the step plateaus)
-    alpha: 0.0005           # learning rate alpha of that run (dimensionless, > 0)
+rate_comparison:            # the same learning run with gd at the low rate of Fig. 20, to compare how fast
+  learners:                 # each removes the offset (mean end error over the step plateaus)
+    - name: gd
+      options: {alpha: 0.0005}  # learning rate alpha of that run (dimensionless, > 0)
 # Claims: `quote` is the chapter's words (chapter line `line`). Ranges from the words: "until about 16
 # seconds": the offset gone (every later plateau end error below 10% of P only's, the offset_fraction)
 # from 12 .. 20 s (16 s give or take a quarter); "gradually eliminates": from P only's offset of a side

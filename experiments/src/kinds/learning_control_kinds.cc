@@ -11,13 +11,13 @@
 //     freeze_when_saturated: true            # no adaptation while the command is clipped
 //     max_abs_conclusion_rpm: 30000          # divergence guard
 //     snapshot_period_steps: 1               # last-good-model snapshots
-//     learner: gd                            # any online learner of the registry
-//     learner_options: {alpha: 0.02}         # that learner's options (strict)
+//     learners: [{name: gd, options: {alpha: 0.02}}]   # one step: any online learner of the registry and
+//                                            # its options (strict); default [{name: gd}]
 //   model: {file: path.json} | {from: other_config.yaml, name: model.json}   # the initial inverse model
 //   p_only_reference: {run: true} | {upper_error_m: x, lower_error_m: y}      # the P-only figure
 //   analysis: {end_window_s: 0.05, step_threshold_m: 1e-6, offset_fraction: 0.1, rise_fraction: 0.8}
-//   rate_comparison: {learner_options: {alpha: 0.0005}}   # optional (learning only): the same run with
-//                                          #   these learner options, for the faster-learning comparison
+//   rate_comparison: {learners: [{name: gd, options: {alpha: 0.0005}}]}  # optional (learning only):
+//                                          #   the same run with this learner step, to compare learning speed
 //   generalisation:                          # optional: no square-wave analysis; instead, per reference,
 //     baseline_name: model_initial.json      #   P only / baseline model / the model (all without learning)
 //     references: [{name: sine, reference: {type: sine, ...}}, ...]
@@ -72,15 +72,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct LearnerChoice {
-  std::string name = "gd";
-  YAML::Node options;  // null: defaults
-};
-
 struct FelSettings {
   std::string mode = "learning";
   FeedbackErrorLearningController::Options options;
-  LearnerChoice learner;
+  LearnerStep learner{"gd", YAML::Node(), "options", ""};  // default: gd with its defaults
   std::string where;  // file:line of `controller`
 };
 
@@ -96,8 +91,16 @@ FelSettings ReadFelSettings(YamlReader* r) {
   r->Read("freeze_when_saturated", &s.options.freeze_when_saturated);
   r->Read("max_abs_conclusion_rpm", &s.options.max_abs_conclusion_rpm);
   r->Read("snapshot_period_steps", &s.options.snapshot_period_steps);
-  r->Read("learner", &s.learner.name);
-  if (r->Has("learner_options")) s.learner.options = r->Node("learner_options");
+  for (const char* old_key : {"learner", "learner_options"}) {
+    if (r->Has(old_key)) {
+      r->Fail(old_key, "expected the learner as a learner step instead: learners: [{name: gd, options: {alpha: 0.02}}]");
+    }
+  }
+  if (r->Has("learners")) {
+    const std::vector<LearnerStep> steps = ReadLearnerSteps(r, "learners");
+    if (steps.size() != 1) r->Fail("learners", "expected exactly one learner step (the controller adapts one learner)");
+    s.learner = steps[0];
+  }
   s.options.compensation = s.mode != "p_only";
   s.options.learning = s.mode == "learning";
   std::string error;
@@ -108,9 +111,11 @@ FelSettings ReadFelSettings(YamlReader* r) {
   return s;
 }
 
-std::unique_ptr<OnlineLearner> MakeLearner(const LearnerChoice& choice, const std::string& file) {
-  YamlReader options(choice.options, file, "controller.learner_options");
-  return CreateOnlineLearner(choice.name, &options);
+// The controller's online learner from its step (an InputError if the learner has no online step).
+std::unique_ptr<OnlineLearner> MakeOnlineLearner(const LearnerStep& step) {
+  if (!step.options || step.options.IsNull()) return CreateOnlineLearner(step.name);
+  YamlReader options(step.options, step.file, step.path);
+  return CreateOnlineLearner(step.name, &options);
 }
 
 struct ModelSource {
@@ -442,7 +447,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
                            Partition::Uniform("v", -1.0, 1.0, 1)},
                           "omega");
   std::unique_ptr<OnlineLearner> learner;
-  if (settings.options.learning) learner = MakeLearner(settings.learner, config->file());
+  if (settings.options.learning) learner = MakeOnlineLearner(settings.learner);
   FeedbackErrorLearningController controller(
       settings.options, source ? source->model : placeholder, std::move(learner));
   const RunOutcome main = Simulate(loop, &controller, context->seed);
@@ -555,15 +560,15 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
     YamlReader rate_reader = config->Child("rate_comparison");
     NF_THROW_UNLESS(settings.options.learning,
                     rate_reader.Where("") << ": key 'rate_comparison' needs controller.mode = learning");
-    LearnerChoice other = settings.learner;
-    if (!rate_reader.Has("learner_options")) {
-      rate_reader.Fail("learner_options",
-                       "expected the learner options of the compared run, e.g. {alpha: 0.0005}");
+    if (!rate_reader.Has("learners")) {
+      rate_reader.Fail("learners",
+                       "expected the learner step of the compared run, e.g. [{name: gd, options: {alpha: 0.0005}}]");
     }
-    other.options = rate_reader.Node("learner_options");
+    const std::vector<LearnerStep> steps = ReadLearnerSteps(&rate_reader, "learners");
+    if (steps.size() != 1) rate_reader.Fail("learners", "expected exactly one learner step");
     rate_reader.Finish();
-    YamlReader options(other.options, config->file(), "rate_comparison.learner_options");
-    std::unique_ptr<OnlineLearner> other_learner = CreateOnlineLearner(other.name, &options);
+    const LearnerStep& other = steps[0];
+    std::unique_ptr<OnlineLearner> other_learner = MakeOnlineLearner(other);
     FeedbackErrorLearningController c(settings.options, source->model, std::move(other_learner));
     const RunOutcome r = Simulate(loop, &c, context->seed);
     const SquareWaveAnalysis ra = AnalyzeSquareWave(r.trace.t,
@@ -575,7 +580,7 @@ void RunLearningControl(YamlReader* config, RunContext* context) {
                                                     analysis.square);
     const double mine = MeanAbsStepEndError(a), theirs = MeanAbsStepEndError(ra);
     context->metrics["rate_comparison"] = {
-        {"learner_options", YamlToJson(other.options)},
+        {"learner", {{"name", other.name}, {"options", other.options ? YamlToJson(other.options) : json(nullptr)}}},
         {"mean_abs_step_end_error_m", NumberOrNull(theirs)},
         {"median_rise_time_s",
          NumberOrNull(MedianRiseTime(ra, r.trace.t, r.trace.y, analysis.rise_fraction))}};
