@@ -10,3 +10,5 @@ add_custom_target(nfdrive_git_commit
                   COMMENT "" VERBATIM)
 add_dependencies(nfdrive_core nfdrive_git_commit)
 target_include_directories(nfdrive_core PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+# Internal headers (the model's state and its kernels) are included from src/ as "kernels/x.h".
+target_include_directories(nfdrive_core PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")

@@ -40,15 +40,11 @@
 #define NF_CORE_FUZZY_SYSTEM_H_
 
 #include <Eigen/Core>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <mutex>
-#include <new>
 #include <span>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "nf/core/partition.h"
@@ -57,70 +53,7 @@
 namespace nf {
 
 namespace internal {
-// Allocates on 64-byte boundaries (cache lines), so that 8-double vector loads and stores of the
-// membership and scratch arrays never split a cache line.
-template <typename T>
-struct CacheAlignedAllocator {
-  using value_type = T;
-  static constexpr std::align_val_t kAlignment{64};
-  CacheAlignedAllocator() = default;
-  template <typename U>
-  CacheAlignedAllocator(const CacheAlignedAllocator<U>&) {}  // NOLINT: allocator conversion
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
-  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlignment); }
-  template <typename U>
-  bool operator==(const CacheAlignedAllocator<U>&) const {
-    return true;
-  }
-};
-using AlignedDoubles = std::vector<double, CacheAlignedAllocator<double>>;
-// Which of two copies of the same values is behind the other (kNone: neither). Copies by value (a
-// moved-from one says kNone, as its owner's moved-from copies are empty); Bring may run in const methods
-// on several threads at once (one of them copies, under the mutex, which is not copied).
-class CopyState {
- public:
-  enum Behind : int { kNone, kFirst, kSecond };
-  CopyState() = default;
-  CopyState(const CopyState& other) noexcept : behind_(other.behind()) {}
-  CopyState(CopyState&& other) noexcept : behind_(other.behind()) { other.set_behind(kNone); }
-  CopyState& operator=(const CopyState& other) noexcept {
-    behind_.store(other.behind(), std::memory_order_release);
-    return *this;
-  }
-  CopyState& operator=(CopyState&& other) noexcept {
-    const Behind which = other.behind();
-    other.set_behind(kNone);
-    behind_.store(which, std::memory_order_release);
-    return *this;
-  }
-  Behind behind() const { return static_cast<Behind>(behind_.load(std::memory_order_acquire)); }
-  void set_behind(Behind which) { behind_.store(which, std::memory_order_release); }
-  // If `which` is behind: calls update() (which brings it up to date) and records that neither is.
-  template <typename Update>
-  void Bring(Behind which, Update&& update) const {
-    if (behind() != which) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (behind_.load(std::memory_order_relaxed) != which) return;
-    update();
-    behind_.store(kNone, std::memory_order_release);
-  }
-
- private:
-  mutable std::atomic<int> behind_{kNone};
-  mutable std::mutex mutex_;
-};
-struct KroneckerModel;  // fuzzy_system.cc
-// FuzzySystem's first base: copy-constructing it brings both copies of the source's conclusions up to
-// date before any member is copied, so that a copy never reads one while a const call on another thread
-// refreshes it. (A move changes its source, so no const call may run on that meanwhile.)
-class RefreshOnCopy {
- protected:
-  RefreshOnCopy() = default;
-  RefreshOnCopy(const RefreshOnCopy& other);
-  RefreshOnCopy(RefreshOnCopy&&) noexcept {}
-  RefreshOnCopy& operator=(const RefreshOnCopy&) = delete;  // FuzzySystem copies, then moves
-  RefreshOnCopy& operator=(RefreshOnCopy&&) noexcept { return *this; }
-};
+struct FuzzySystemState;  // fuzzy_system_state.h (the model's derived data)
 }  // namespace internal
 
 using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -144,14 +77,18 @@ struct ModelGradient {
   std::vector<Eigen::VectorXd> d_heights;
 };
 
-class FuzzySystem : private internal::RefreshOnCopy {
+class FuzzySystem {
  public:
-  FuzzySystem() = default;
-  FuzzySystem(const FuzzySystem& other) = default;
-  FuzzySystem(FuzzySystem&& other) noexcept = default;
+  FuzzySystem();
+  ~FuzzySystem();
+  // Brings both copies of the conclusions (see EditConclusions) up to date first, so that a copy may be
+  // taken while const calls run on other threads.
+  FuzzySystem(const FuzzySystem& other);
+  // A moved-from model is empty (no inputs) but usable.
+  FuzzySystem(FuzzySystem&& other) noexcept;
   // A copy, then a move: `this` is unchanged if the copy throws.
   FuzzySystem& operator=(const FuzzySystem& other);
-  FuzzySystem& operator=(FuzzySystem&& other) noexcept = default;
+  FuzzySystem& operator=(FuzzySystem&& other) noexcept;
   // All conclusions start at 0. Throws InputError if a partition is invalid, names repeat, there are
   // no inputs, there are more than 64 inputs, or the number of rules exceeds 2^26.
   FuzzySystem(std::vector<Partition> inputs, std::string output_name, TNorm t_norm = TNorm::kProduct);
@@ -175,10 +112,7 @@ class FuzzySystem : private internal::RefreshOnCopy {
   // change only it, and the next call of conclusions() copies it back (safe among const calls on several
   // threads). So a reference obtained earlier shows such changes once conclusions() has been called
   // again, and reading it after them races with const calls on other threads (which may copy back).
-  const Eigen::VectorXd& conclusions() const {
-    if (copies_.behind() == internal::CopyState::kFirst) RefreshConclusions();
-    return conclusions_;
-  }
+  const Eigen::VectorXd& conclusions() const;
   // Throws InputError if the size is wrong or a value is not finite.
   void set_conclusions(const Eigen::VectorXd& conclusions);
   // Changes the conclusions in place: calls edit(w), w an Eigen::Ref<Eigen::VectorXd> to them (fixed
@@ -246,15 +180,11 @@ class FuzzySystem : private internal::RefreshOnCopy {
   bool operator==(const FuzzySystem& other) const;
 
  private:
-  friend class internal::RefreshOnCopy;
   void RebuildCache();
   // conclusions_ from padded_conclusions_ where they are behind (thread-safe; conclusions()).
   void RefreshConclusions() const;
   // padded_conclusions_, brought up to date from conclusions_ where they are behind (thread-safe).
-  double* PaddedConclusions() const {
-    if (copies_.behind() == internal::CopyState::kSecond) RefreshPaddedConclusions();
-    return padded_conclusions_.data();
-  }
+  double* PaddedConclusions() const;
   void RefreshPaddedConclusions() const;
   // After a change of conclusions_: the padded rows (if any) are behind.
   void MarkPaddedBehind();
@@ -262,42 +192,11 @@ class FuzzySystem : private internal::RefreshOnCopy {
   std::vector<Partition> inputs_;
   std::string output_name_ = "y";
   TNorm t_norm_ = TNorm::kProduct;
-  // Read through conclusions(): behind padded_conclusions_ where copies_ says so.
+  // Read through conclusions(): behind the padded copy where the state says so.
   mutable Eigen::VectorXd conclusions_;
-  // kFirst: conclusions_ is behind padded_conclusions_; kSecond: padded_conclusions_ is behind.
-  internal::CopyState copies_;
-  // Cached strides and per-input uniform-grid recurrence constants (implementation detail).
-  std::vector<int> strides_;
-  struct UniformGaussianCache {
-    bool enabled = false;
-    double b0 = 0.0, inv_c = 1.0, delta = 0.0;  // z = (x - b0) / c, delta = spacing / c
-    std::vector<double> q;                      // q_i = exp(-0.5 delta^2 (2i - 1))
-    double inv_spacing = 1.0;                   // 1 / spacing (nearest centre k = round((x - b0) / spacing))
-    bool unit_height = true;                    // every height is exactly 1
-  };
-  std::vector<UniformGaussianCache> uniform_;
-  // Offset of input j's sets in a flat array of all memberships (size num_inputs() + 1); multiples of 8.
-  std::vector<int> set_offsets_;
-  // Per input: every set is Gaussian; then centres, 1 / widths and log heights at set_offsets_.
-  std::vector<unsigned char> gaussian_input_;
-  bool all_gaussian_ = false;
-  internal::AlignedDoubles gaussian_center_, gaussian_inv_width_, gaussian_log_height_;
-  // The same in base 2 for GaussianProductMemberships: sqrt(log2(e) / 2) / width and log2(height)
-  // (padding lanes: the smallest exponent, so they are 0).
-  internal::AlignedDoubles gaussian_inv_width2_, gaussian_log2_height_;
-  // Size of the scratch needed by the tensor contraction.
-  int contraction_size_ = 0;
-  // Three inputs (a, b, c) with n_c <= 8 sets of the last: the numerator is the contraction over the
-  // first input, then dotted with mu_b (x) mu_c (ProductNumerator), which one evaluation keeps in vector
-  // registers where n_a, n_b <= 8, 16. Immutable, shared by copies; null for other shapes.
-  std::shared_ptr<const internal::KroneckerModel> kronecker_;
-  // Where ProductNumerator's register kernels run (AVX-512, kronecker_->registers): the conclusions in
-  // n_a rows of kronecker_->blocks whole vectors (the rules of one set of a and of 1 to 8 sets of b each,
-  // 0 in the lanes that hold no rule), each vector on a cache line, so that no load crosses one.
-  // OnlineGradientStep's rank-1 update and OnlineGradientEpoch's register path change these rows alone, every
-  // other change conclusions_ alone (copies_ records which is behind; the other is copied when it is next
-  // needed). Read through PaddedConclusions(). Else empty.
-  mutable internal::AlignedDoubles padded_conclusions_;
+  // Everything derived from the partitions for evaluation, and the padded copy of the conclusions
+  // (fuzzy_system_state.h); never null but in a moved-from model.
+  std::unique_ptr<internal::FuzzySystemState> state_;
 
   // Memberships of input j at the clamped value x into mu[0, n_j). If `scalable` (product t-norm) they
   // may be multiplied by a common positive factor so that the largest is about its height; returns true

@@ -1,0 +1,290 @@
+// Memberships (eq. 1), firing strengths (eq. 27) and normalised firing strengths over the grid of
+// partitions, with the out-of-universe and underflow policy of fuzzy_system.h.
+
+#include "separable_basis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "evaluation_policy.h"
+#include "fuzzy_system_state.h"
+#include "kernels/lanes.h"
+#include "kernels/membership_lanes.h"
+#include "nf/core/check.h"
+#include "nf/core/fuzzy_system.h"
+
+namespace nf {
+
+using internal::KroneckerModel;
+using namespace internal;  // NOLINT(build/namespaces): the kernels and constants of the model
+
+namespace internal {
+
+void ExpandGrid(TNorm t_norm, const double* mu, const int* offsets, const int* sizes, int m, double* d) {
+  int s = sizes[0];
+  std::copy(mu, mu + s, d);
+  for (int j = 1; j < m; ++j) {
+    const int n = sizes[j];
+    const double* mu_j = mu + offsets[j];
+    for (int a = s - 1; a >= 0; --a) {
+      const double da = d[a];
+      for (int i = n - 1; i >= 0; --i) d[a * n + i] = ApplyTNorm(t_norm, da, mu_j[i]);
+    }
+    s *= n;
+  }
+}
+}  // namespace internal
+
+bool FuzzySystem::InputMemberships(int j, double x, bool scalable, double* mu, bool force_rescale) const {
+  const Partition& p = inputs_[j];
+  const int n = p.size();
+  const MembershipFunction* sets = p.sets.data();
+  if (state_->gaussian_input[j] && kUseVectorExp) {
+    const int np = Padded(n);
+    const int o = state_->set_offsets[j];
+    const double* b = state_->gaussian_center.data() + o;
+    const double* ic = state_->gaussian_inv_width.data() + o;
+    const double* lh = state_->gaussian_log_height.data() + o;
+    for (int t = 0; t < np; ++t) {
+      const double z = (x - b[t]) * ic[t];
+      mu[t] = lh[t] - 0.5 * z * z;
+    }
+    double largest = mu[0];
+    for (int t = 1; t < n; ++t) largest = std::max(largest, mu[t]);
+    const bool rescale = scalable && (largest < -kTinyHalfSquare || (force_rescale && largest < 0.0));
+    if (rescale) {
+      for (int t = 0; t < np; ++t) mu[t] -= largest;  // exact rescaling for the product t-norm
+    }
+    ExpNonPositive(mu, mu, np);
+    return rescale;
+  }
+  if (!scalable) {
+    for (int i = 0; i < n; ++i) {
+      mu[i] = sets[i].Value(x);
+    }
+    return false;  // plain values: min / bounded difference are not scale invariant
+  }
+  const UniformGaussianCache& u = state_->uniform[j];
+  int k = 0;
+  double s = 0.0;
+  if (u.enabled) {
+    k = std::clamp(
+        static_cast<int>(std::lround(std::clamp((x - u.b0) * u.inv_spacing, -1.0, n + 1.0))), 0, n - 1);
+    s = (x - u.b0) * u.inv_c - k * u.delta;
+  }
+  if (u.enabled && std::abs(s * u.delta) < kMaxRecurrenceExponent) {
+    // Relative to the nearest centre k: mu_{k+m} / mu_{k+m-1} = exp(s delta) q_m with s = z - k delta,
+    // and downwards with exp(-s delta). mu_k itself is scaled to 1 (exact for the product t-norm).
+    const double* q = u.q.data();
+    mu[k] = 1.0;
+    if (k < n - 1) {
+      const double r = std::exp(s * u.delta);
+      double v = 1.0;
+      for (int m = 1; m < n - k; ++m) {
+        v *= r * q[m];
+        mu[k + m] = v;
+      }
+    }
+    if (k > 0) {
+      const double r = std::exp(-s * u.delta);
+      double v = 1.0;
+      for (int m = 1; m <= k; ++m) {
+        v *= r * q[m];
+        mu[k - m] = v;
+      }
+    }
+    if (!u.unit_height) {
+      for (int i = 0; i < n; ++i) mu[i] *= sets[i].height;
+    }
+    return 0.5 * s * s > kTinyHalfSquare;
+  }
+  if (sets[0].shape == MembershipShape::kGaussian) {
+    // Non-uniform Gaussian sets (all one shape is not required: triangles handled below per set).
+    bool all_gaussian = true;
+    double smallest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      if (sets[i].shape != MembershipShape::kGaussian) {
+        all_gaussian = false;
+        break;
+      }
+      const double z = (x - sets[i].center) / sets[i].width;
+      mu[i] = 0.5 * z * z;
+      smallest = std::min(smallest, mu[i]);
+    }
+    if (all_gaussian) {
+      for (int i = 0; i < n; ++i) mu[i] = sets[i].height * std::exp(smallest - mu[i]);
+      return smallest > kTinyHalfSquare;
+    }
+  }
+  double largest = 0.0;
+  for (int i = 0; i < n; ++i) {
+    mu[i] = sets[i].Value(x);
+    largest = std::max(largest, mu[i]);
+  }
+  const bool rescale = largest > 0.0 && (largest < kTinyMembership || (force_rescale && largest < 1.0));
+  if (rescale) {
+    const double inv = 1.0 / largest;
+    for (int i = 0; i < n; ++i) mu[i] *= inv;
+  }
+  return largest < kTinyMembership || rescale;
+}
+
+int FuzzySystem::FallbackRule(const double* x_clamped) const {
+  int rule = 0;
+  for (int j = 0; j < num_inputs(); ++j) {
+    const Partition& p = inputs_[j];
+    const double x = x_clamped[j];
+    int best = 0;
+    double best_log = -std::numeric_limits<double>::infinity();
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < p.size(); ++i) {
+      const MembershipFunction& s = p.sets[i];
+      double log_mu;
+      double distance = 0.0;
+      if (s.shape == MembershipShape::kGaussian) {
+        const double z = (x - s.center) / s.width;
+        log_mu = std::log(s.height) - 0.5 * z * z;
+      } else {
+        const double v = s.Value(x);
+        log_mu = v > 0.0 ? std::log(v) : -std::numeric_limits<double>::infinity();
+        distance = x < s.center ? (s.center - x) / s.width : (x - s.center) / s.width_right;
+      }
+      if (log_mu > best_log || (log_mu == best_log && distance < best_distance)) {
+        best = i;
+        best_log = log_mu;
+        best_distance = distance;
+      }
+    }
+    rule += best * state_->strides[j];
+  }
+  return rule;
+}
+
+double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const {
+  // Every input's exponents in base 2 (MembershipExponent2) and one vectorised 2^t per kLanes sets, for
+  // kGroup blocks of kLanes sets at a time whatever input they belong to (Exp2N8). Inputs whose memberships
+  // underflow are redone rescaled (exact for the product t-norm). (A per-input recurrence from the nearest
+  // centre, one exp per input, measured slower than this on the chapter's model: its dependency chain is
+  // longer.)
+  constexpr int kGroup = 4;
+  const int m = num_inputs();
+  const int num_blocks = state_->set_offsets[m] / kLanes;
+  const double* b = state_->gaussian_center.data();
+  const double* s2 = state_->gaussian_inv_width2.data();
+  const double* lh2 = state_->gaussian_log2_height.data();
+  int j = 0;  // input of the block being gathered
+  for (int start = 0; start < num_blocks; start += kGroup) {
+    const int count = std::min(kGroup, num_blocks - start);
+    VecD e[kGroup];
+    for (int c = 0; c < kGroup; ++c) {
+      const int o = (start + std::min(c, count - 1)) * kLanes;  // a short group repeats its last block
+      while (state_->set_offsets[j + 1] <= o) ++j;
+      e[c] = MembershipExponent2(Broadcast(xc[j]), LoadV(b + o), LoadV(s2 + o), LoadV(lh2 + o));
+    }
+    internal::Exp2N8<VecD, VecU, kGroup>(e);
+    for (int c = 0; c < count; ++c) StoreV(mu + (start + c) * kLanes, e[c]);
+  }
+  double den = 1.0;
+  std::int64_t count = 0;
+  for (j = 0; j < m; ++j) {
+    const int o = state_->set_offsets[j];
+    double sum = InputSum(mu + o, inputs_[j].size());
+    if (sum < kTinyMembership) {
+      count += InputMemberships(j, xc[j], true, mu + o);
+      sum = 0.0;
+      for (int i = 0; i < inputs_[j].size(); ++i) sum += mu[o + i];
+    }
+    den *= sum;
+  }
+  if (den < kMinNormal) {
+    count = 0;
+    den = RescaleEveryInput(xc, mu, &count);
+  }
+  *rescaled += count;
+  return den;
+}
+
+double FuzzySystem::RescaleEveryInput(const double* xc, double* mu, std::int64_t* rescaled) const {
+  double den = 1.0;
+  for (int j = 0; j < num_inputs(); ++j) {
+    double* mu_j = mu + state_->set_offsets[j];
+    *rescaled += InputMemberships(j, xc[j], true, mu_j, /*force_rescale=*/true);
+    double sum = 0.0;
+    for (int i = 0; i < inputs_[j].size(); ++i) sum += mu_j[i];
+    den *= sum;
+  }
+  return den;
+}
+
+double FuzzySystem::FiringStrengths(std::span<const double> x, Eigen::VectorXd* d) const {
+  NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
+  const int m = num_inputs();
+  Scratch& s = ThreadScratch(state_->set_offsets.back(), state_->contraction_size);
+  std::vector<int> sizes(m);
+  for (int j = 0; j < m; ++j) {
+    const Partition& p = inputs_[j];
+    InputMemberships(j, std::clamp(x[j], p.lo, p.hi), false, s.mu.data() + state_->set_offsets[j]);
+    sizes[j] = p.size();
+  }
+  d->resize(conclusions_.size());
+  ExpandGrid(t_norm_, s.mu.data(), state_->set_offsets.data(), sizes.data(), m, d->data());
+  return d->sum();
+}
+
+double FuzzySystem::NormalizedBasis(std::span<const double> x, Eigen::VectorXd* phi,
+                                    EvaluationStats* stats) const {
+  conclusions();  // up to date
+  NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
+  const int m = num_inputs();
+  Scratch& s = ThreadScratch(state_->set_offsets.back(), state_->contraction_size);
+  if (static_cast<int>(s.index.size()) < m) s.index.resize(m);
+  if (static_cast<int>(s.aux.size()) < m) s.aux.resize(m);
+  int* sizes = s.index.data();
+  double* xc = s.aux.data();
+  const bool product = t_norm_ == TNorm::kProduct;
+  std::int64_t clamped = 0;
+  std::int64_t rescaled = 0;
+  double den = 1.0;
+  for (int j = 0; j < m; ++j) {
+    const Partition& p = inputs_[j];
+    xc[j] = std::clamp(x[j], p.lo, p.hi);
+    clamped += xc[j] != x[j];
+    double* mu_j = s.mu.data() + state_->set_offsets[j];
+    rescaled += InputMemberships(j, xc[j], product, mu_j);
+    sizes[j] = p.size();
+    if (product) {
+      double sum = 0.0;
+      for (int i = 0; i < p.size(); ++i) sum += mu_j[i];
+      den *= sum;
+    }
+  }
+  if (product && den < kMinNormal) {
+    rescaled = 0;
+    den = RescaleEveryInput(xc, s.mu.data(), &rescaled);
+  }
+  if (phi->size() != conclusions_.size()) phi->resize(conclusions_.size());
+  ExpandGrid(t_norm_, s.mu.data(), state_->set_offsets.data(), sizes, m, phi->data());
+  if (!product) den = phi->sum();
+  bool empty = false;
+  if (den > 0.0 && std::isfinite(den)) {
+    *phi *= 1.0 / den;
+  } else {
+    empty = true;
+    phi->setZero();
+    (*phi)[FallbackRule(xc)] = 1.0;
+  }
+  if (stats != nullptr) {
+    ++stats->evaluations;
+    stats->clamped_inputs += clamped;
+    stats->rescaled_inputs += rescaled;
+    stats->empty_firing += empty;
+  }
+  return phi->dot(conclusions_);
+}
+
+}  // namespace nf
