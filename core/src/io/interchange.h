@@ -1,8 +1,8 @@
 // Private to core: what the FLL and FIS readers and writers share. A reader parses its file into an
 // ImportedModel (terms as written, rules as term indices, line numbers kept for messages); BuildGridModel
 // then checks that the rules form a complete grid and makes the FuzzySystem.
-#ifndef NF_CORE_SRC_INTERCHANGE_H_
-#define NF_CORE_SRC_INTERCHANGE_H_
+#ifndef NF_CORE_SRC_IO_INTERCHANGE_H_
+#define NF_CORE_SRC_IO_INTERCHANGE_H_
 
 #include <string>
 #include <string_view>
@@ -66,4 +66,4 @@ FuzzySystem BuildGridModel(const ImportedModel& imported);
 
 }  // namespace nf::internal
 
-#endif  // NF_CORE_SRC_INTERCHANGE_H_
+#endif  // NF_CORE_SRC_IO_INTERCHANGE_H_
