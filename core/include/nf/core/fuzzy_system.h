@@ -49,6 +49,7 @@
 
 #include "nf/core/partition.h"
 #include "nf/core/t_norm.h"
+#include "nf/core/tunable_model.h"
 
 namespace nf {
 
@@ -77,7 +78,9 @@ struct ModelGradient {
   std::vector<Eigen::VectorXd> d_heights;
 };
 
-class FuzzySystem {
+// The zero-order grid model as a TunableModel (tunable_model.h): consequents are the conclusions omega
+// (regressor phi), premises the centres and widths of every set, input by input and set by set.
+class FuzzySystem final : public TunableModel {
  public:
   FuzzySystem();
   ~FuzzySystem();
@@ -93,8 +96,8 @@ class FuzzySystem {
   // no inputs, there are more than 64 inputs, or the number of rules exceeds 2^26.
   FuzzySystem(std::vector<Partition> inputs, std::string output_name, TNorm t_norm = TNorm::kProduct);
 
-  int num_inputs() const { return static_cast<int>(inputs_.size()); }
-  int num_rules() const { return static_cast<int>(conclusions_.size()); }
+  int num_inputs() const override { return static_cast<int>(inputs_.size()); }
+  int num_rules() const override { return static_cast<int>(conclusions_.size()); }
   const std::vector<Partition>& inputs() const { return inputs_; }
   const Partition& input(int j) const { return inputs_[j]; }
   const std::string& output_name() const { return output_name_; }
@@ -174,6 +177,19 @@ class FuzzySystem {
 
   // The reference implementation: loops over rules one by one with no separability tricks. For tests.
   double EvaluateNaive(std::span<const double> x) const;
+
+  // TunableModel. Output is Evaluate, Regressor is NormalizedBasis, BlockGradient of the consequents is
+  // NormalizedBasis and of the premises EvaluateWithGradient's d_centers or d_widths, input after input.
+  // SetParameterBlock of the consequents is set_conclusions, of the premises SetPartition of every input.
+  double Output(std::span<const double> x) const override { return Evaluate(x); }
+  double Regressor(std::span<const double> x, Eigen::VectorXd* r) const override {
+    return NormalizedBasis(x, r);
+  }
+  double BlockGradient(std::span<const double> x, ParameterBlock block,
+                       Eigen::VectorXd* gradient) const override;
+  int ParameterBlockSize(ParameterBlock block) const override;
+  Eigen::VectorXd GetParameterBlock(ParameterBlock block) const override;
+  void SetParameterBlock(ParameterBlock block, const Eigen::Ref<const Eigen::VectorXd>& values) override;
 
   // Exact equality of every parameter (bit for bit; width_right of Gaussian sets, which is unused, is
   // ignored), of names and of the t-norm.
