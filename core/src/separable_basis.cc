@@ -168,9 +168,8 @@ int FuzzySystem::FallbackRule(const double* x_clamped) const {
 double FuzzySystem::GaussianProductMemberships(const double* xc, double* mu, std::int64_t* rescaled) const {
   // Every input's exponents in base 2 (MembershipExponent2) and one vectorised 2^t per kLanes sets, for
   // kGroup blocks of kLanes sets at a time whatever input they belong to (Exp2N8). Inputs whose memberships
-  // underflow are redone rescaled (exact for the product t-norm). (A per-input recurrence from the nearest
-  // centre, one exp per input, measured slower than this on the chapter's model: its dependency chain is
-  // longer.)
+  // underflow are redone rescaled (exact for the product t-norm). This rather than the uniform-grid
+  // recurrence of InputMemberships (one exp per input), whose dependency chain is longer.
   constexpr int kGroup = 4;
   const int m = num_inputs();
   const int num_blocks = state_->set_offsets[m] / kLanes;

@@ -48,8 +48,8 @@ inline void KroneckerUpdateRegisters(const KroneckerModel& km, const double* mu,
 // OnlineGradientEpoch where km.evaluate is set, on the model's padded rows of conclusions alone (whole
 // vectors, so that every load of an evaluation finds the update's store of the same vector): per
 // sample KroneckerEvaluateRegisters and KroneckerUpdateRegisters, the same arithmetic as
-// OnlineGradientStep. The evaluation is called through km.evaluate, not inlined (which measured slower:
-// the one loop body then holds both kernels' registers). A sample that needs the general path goes
+// OnlineGradientStep. The evaluation is called through km.evaluate rather than inlined, so that the loop
+// body does not hold both kernels' registers at once. A sample that needs the general path goes
 // through `general_step(k)`.
 // Returns the sum of squared errors before the steps.
 template <int kBlocks, int kGroup, typename GeneralStep>

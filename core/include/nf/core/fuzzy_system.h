@@ -20,20 +20,11 @@
 //     their support): if every firing strength is 0, Y is the conclusion of the rule whose product of
 //     memberships is largest (compared in the log domain), counted in EvaluationStats::empty_firing.
 //
-// With the product t-norm evaluation is separable: memberships are computed once per input, the
-// numerator is a tensor contraction of the conclusion array with the per-input membership vectors, and
-// sum_l d_l = prod_j sum_i mu_ji. Gaussian memberships are 2^t with t = log2(height) - log2(e) z^2 / 2,
-// from a vectorised exp2 (8 sets per vector operation, nf/core/vector_exp.h). Three-input models with at
-// most 8 sets of the last input contract over the first input only and dot the result with the
-// Kronecker product of the other two inputs' memberships, factored: sum_k mu_c[k] sum_i mu_b[i] L_{i,k},
-// one multiply-add per column of the contraction (n_b n_c) after it; with at most 8, 16 and 8 sets, every
-// set Gaussian and AVX-512, one evaluation keeps all of it in vector registers. EvaluateBatch works on
-// blocks of 16 points with one point per vector lane: the memberships of 8 points per operation, then
-// the contraction of 8 points at once (each broadcast conclusion serving all of them; for the Kronecker
-// shapes each column's contraction goes straight into its sum over the sets of the second input, with
-// those sums, and up to 8 sets of the first input, in registers). Per lane it does
-// Evaluate's operations in Evaluate's order, so it gives the same results, bit for bit (on every target:
-// multiply-adds are fused in all kernels or in none).
+// With the product t-norm evaluation is separable: memberships are computed once per input (a
+// vectorised exp2 per 8 sets), the numerator is a tensor contraction of the conclusion array with the
+// per-input membership vectors, and sum_l d_l = prod_j sum_i mu_ji. EvaluateBatch evaluates one point
+// per vector lane with Evaluate's operations in Evaluate's order, so it gives the same results, bit for
+// bit, on every target. The kernels are in core/src/kernels/; core/README.md describes them.
 //
 // Thread safety: const member functions may be called concurrently.
 #ifndef NF_CORE_FUZZY_SYSTEM_H_
@@ -167,8 +158,8 @@ class FuzzySystem final : public TunableModel {
                             EvaluationStats* stats = nullptr);
 
   // OnlineGradientStep for every row of x in turn (targets[k] the target of row k): the same conclusions,
-  // bit for bit, as calling it row by row, faster where the register kernel applies (AVX-512, three
-  // inputs, every set Gaussian, product t-norm: the steps then run on the padded copy of EditConclusions).
+  // bit for bit, as calling it row by row. Where the register kernel applies (AVX-512, three inputs,
+  // every set Gaussian, product t-norm) the steps run on the padded copy of EditConclusions.
   // Returns the sum of squared errors (target - Y(x))^2 before each step. Requires targets.size() ==
   // x.rows() and x.cols() == num_inputs().
   double OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
@@ -197,9 +188,10 @@ class FuzzySystem final : public TunableModel {
 
  private:
   void RebuildCache();
-  // conclusions_ from padded_conclusions_ where they are behind (thread-safe; conclusions()).
+  // conclusions_ from the padded copy where they are behind (thread-safe; conclusions()).
   void RefreshConclusions() const;
-  // padded_conclusions_, brought up to date from conclusions_ where they are behind (thread-safe).
+  // The padded copy (fuzzy_system_state.h), brought up to date from conclusions_ where it is behind
+  // (thread-safe).
   double* PaddedConclusions() const;
   void RefreshPaddedConclusions() const;
   // After a change of conclusions_: the padded rows (if any) are behind.
