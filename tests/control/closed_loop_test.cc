@@ -14,7 +14,7 @@
 #include "nf/control/simple_plant.h"
 #include "nf/control/open_loop_controller.h"
 #include "nf/core/check.h"
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 
 namespace nf {
 namespace {

@@ -25,8 +25,8 @@
 // Numbers are written in the shortest form that reads back to the same double, so SaveModel then
 // LoadModel reproduces the model exactly (FuzzySystem::operator==). Widths must be > 0, heights in
 // (0, 1], every number finite.
-#ifndef NF_CORE_MODEL_IO_H_
-#define NF_CORE_MODEL_IO_H_
+#ifndef NF_CORE_IO_MODEL_IO_H_
+#define NF_CORE_IO_MODEL_IO_H_
 
 #include <string>
 
@@ -55,4 +55,4 @@ FuzzySystem LoadModel(const std::string& path, nlohmann::json* extra = nullptr);
 
 }  // namespace nf
 
-#endif  // NF_CORE_MODEL_IO_H_
+#endif  // NF_CORE_IO_MODEL_IO_H_

@@ -3,8 +3,8 @@
 // Format: the first non-empty line is the header (comma-separated names, surrounding spaces trimmed);
 // every following non-empty line holds one finite number per column. Lines starting with '#' are
 // comments. Errors name the file, the line (1-based), the column and the offending text.
-#ifndef NF_CORE_CSV_TABLE_H_
-#define NF_CORE_CSV_TABLE_H_
+#ifndef NF_CORE_IO_CSV_TABLE_H_
+#define NF_CORE_IO_CSV_TABLE_H_
 
 #include <string>
 #include <vector>
@@ -50,4 +50,4 @@ std::string FormatDouble(double value);
 
 }  // namespace nf
 
-#endif  // NF_CORE_CSV_TABLE_H_
+#endif  // NF_CORE_IO_CSV_TABLE_H_

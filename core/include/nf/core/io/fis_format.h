@@ -33,8 +33,8 @@
 // input MFs. Counts (NumInputs, NumMFs, NumRules) must match the file. Anything else is rejected with
 // InputError "file:line: found ..., expected ...". nfdrive clamps inputs to Range; fuzzylite does not
 // when it reads FIS files.
-#ifndef NF_CORE_FIS_FORMAT_H_
-#define NF_CORE_FIS_FORMAT_H_
+#ifndef NF_CORE_IO_FIS_FORMAT_H_
+#define NF_CORE_IO_FIS_FORMAT_H_
 
 #include <string>
 #include <string_view>
@@ -55,4 +55,4 @@ FuzzySystem ImportFis(const std::string& path);
 
 }  // namespace nf
 
-#endif  // NF_CORE_FIS_FORMAT_H_
+#endif  // NF_CORE_IO_FIS_FORMAT_H_

@@ -45,8 +45,8 @@
 // Evaluation in fuzzylite equals FuzzySystem::Evaluate (to rounding) for inputs whose every non-zero
 // firing strength exceeds fuzzylite's macheps (1e-6 by default: rules activated less are dropped) and
 // where some rule fires (fuzzylite returns nan otherwise; see fuzzy_system.h for nfdrive's policy).
-#ifndef NF_CORE_FLL_FORMAT_H_
-#define NF_CORE_FLL_FORMAT_H_
+#ifndef NF_CORE_IO_FLL_FORMAT_H_
+#define NF_CORE_IO_FLL_FORMAT_H_
 
 #include <string>
 #include <string_view>
@@ -67,4 +67,4 @@ FuzzySystem ImportFll(const std::string& path);
 
 }  // namespace nf
 
-#endif  // NF_CORE_FLL_FORMAT_H_
+#endif  // NF_CORE_IO_FLL_FORMAT_H_
