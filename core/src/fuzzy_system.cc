@@ -25,8 +25,21 @@
 
 namespace nf {
 
+using internal::ContractLeadingAxis;
+using internal::Dot;
+using internal::kLanes;
+using internal::kMaxInputs;
+using internal::kMaxRules;
+using internal::kMinExponent2;
+using internal::kMinNormal;
 using internal::KroneckerModel;
-using namespace internal;  // NOLINT(build/namespaces): the kernels and constants of the model
+using internal::Padded;
+using internal::Scratch;
+using internal::ThreadScratch;
+using internal::UniformGaussianCache;
+#if defined(__AVX512F__)
+using internal::NumeratorKernel;
+#endif
 
 namespace {
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }

@@ -21,8 +21,25 @@
 
 namespace nf {
 
+using internal::AnyLane;
+using internal::Broadcast;
+using internal::kLanes;
+using internal::kMaxInputs;
+using internal::kMaxLaneWork;
+using internal::kMinNormal;
 using internal::KroneckerModel;
-using namespace internal;  // NOLINT(build/namespaces): the kernels and constants of the model
+using internal::kTinyMembership;
+using internal::LoadV;
+using internal::MembershipExponent2;
+using internal::NumeratorLanes;
+using internal::PairwiseSum8;
+using internal::Scratch;
+using internal::Select;
+using internal::StoreV;
+using internal::ThreadScratch;
+using internal::VecD;
+using internal::VecI;
+using internal::VecU;
 
 void FuzzySystem::EvaluateBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::Ref<Eigen::VectorXd> y,
                                 EvaluationStats* stats) const {

@@ -21,8 +21,10 @@
 
 namespace nf {
 
+using internal::Dot;
+using internal::ExpandGrid;
+using internal::kMinNormal;
 using internal::KroneckerModel;
-using namespace internal;  // NOLINT(build/namespaces): the kernels and constants of the model
 
 double FuzzySystem::EvaluateWithGradient(std::span<const double> x, ModelGradient* gradient,
                                          EvaluationStats* stats) const {

@@ -21,8 +21,19 @@
 
 namespace nf {
 
+using internal::Broadcast;
+using internal::kLanes;
 using internal::KroneckerModel;
-using namespace internal;  // NOLINT(build/namespaces): the kernels and constants of the model
+using internal::LoadV;
+using internal::NormalizeMemberships;
+using internal::Scratch;
+using internal::StoreV;
+using internal::ThreadScratch;
+using internal::VecD;
+#if defined(__AVX512F__)
+using internal::EpochKernel;
+using internal::UpdateKernel;
+#endif
 
 double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target, double alpha,
                                        EvaluationStats* stats) {

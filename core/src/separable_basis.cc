@@ -20,8 +20,26 @@
 
 namespace nf {
 
+using internal::Broadcast;
+using internal::ExpandGrid;
+using internal::ExpNonPositive;
+using internal::InputSum;
+using internal::kLanes;
+using internal::kMaxRecurrenceExponent;
+using internal::kMinNormal;
 using internal::KroneckerModel;
-using namespace internal;  // NOLINT(build/namespaces): the kernels and constants of the model
+using internal::kTinyHalfSquare;
+using internal::kTinyMembership;
+using internal::kUseVectorExp;
+using internal::LoadV;
+using internal::MembershipExponent2;
+using internal::Padded;
+using internal::Scratch;
+using internal::StoreV;
+using internal::ThreadScratch;
+using internal::UniformGaussianCache;
+using internal::VecD;
+using internal::VecU;
 
 namespace internal {
 
