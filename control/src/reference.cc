@@ -9,7 +9,7 @@
 
 #include "config_util.h"
 #include "nf/core/check.h"
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 #include "nf/core/options.h"
 
 namespace nf {

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "nf/core/check.h"
-#include "nf/core/csv_table.h"
-#include "nf/core/model_io.h"
+#include "nf/core/io/csv_table.h"
+#include "nf/core/io/model_io.h"
 #include "nf/experiments/commands.h"
 #include "nf/identification/dataset_io.h"
 #include "nf/identification/metrics.h"

@@ -1,5 +1,5 @@
 // nfdrive export / nfdrive import: model files to and from fuzzylite FLL and MATLAB FIS
-// (core/include/nf/core/fll_format.h, fis_format.h).
+// (core/include/nf/core/io/fll_format.h, fis_format.h).
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
@@ -7,9 +7,9 @@
 #include <string>
 
 #include "nf/core/check.h"
-#include "nf/core/fis_format.h"
-#include "nf/core/fll_format.h"
-#include "nf/core/model_io.h"
+#include "nf/core/io/fis_format.h"
+#include "nf/core/io/fll_format.h"
+#include "nf/core/io/model_io.h"
 #include "nf/experiments/commands.h"
 
 namespace nf {

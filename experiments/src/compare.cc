@@ -11,7 +11,7 @@
 
 #include "nf/core/atomic_file.h"
 #include "nf/core/check.h"
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 #include "nf/core/yaml_reader.h"
 #include "nf/experiments/figures.h"
 #include "nf/experiments/parallel.h"

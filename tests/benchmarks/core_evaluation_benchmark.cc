@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "benchmarks/benchmark_util.h"
-#include "nf/core/fll_format.h"
+#include "nf/core/io/fll_format.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/vector_exp.h"
 

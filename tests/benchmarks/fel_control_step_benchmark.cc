@@ -28,7 +28,7 @@
 #include "benchmarks/benchmark_util.h"
 #include "nf/control/closed_loop.h"
 #include "nf/control/feedback_error_learning_controller.h"
-#include "nf/core/fll_format.h"
+#include "nf/core/io/fll_format.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/yaml_reader.h"
 #include "nf/identification/learner_registry.h"

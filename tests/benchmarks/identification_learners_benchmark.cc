@@ -26,7 +26,7 @@
 #include <string>
 
 #include "benchmarks/benchmark_util.h"
-#include "nf/core/fll_format.h"
+#include "nf/core/io/fll_format.h"
 #include "nf/identification/cluster_learner.h"
 #include "nf/identification/gradient_descent_learner.h"
 #include "nf/identification/least_squares_learners.h"

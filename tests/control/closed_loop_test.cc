@@ -12,7 +12,7 @@
 #include "nf/control/analysis.h"
 #include "nf/control/open_loop_controller.h"
 #include "nf/core/check.h"
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 
 namespace nf {
 namespace {

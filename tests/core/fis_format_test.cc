@@ -1,4 +1,4 @@
-#include "nf/core/fis_format.h"
+#include "nf/core/io/fis_format.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

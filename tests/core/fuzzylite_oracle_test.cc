@@ -16,8 +16,8 @@
 
 #include "core/random_models.h"
 #include "nf/core/atomic_file.h"
-#include "nf/core/fis_format.h"
-#include "nf/core/fll_format.h"
+#include "nf/core/io/fis_format.h"
+#include "nf/core/io/fll_format.h"
 
 #ifdef NFDRIVE_HAVE_FUZZYLITE
 #include <fl/Headers.h>

@@ -1,4 +1,4 @@
-#include "nf/core/model_io.h"
+#include "nf/core/io/model_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "experiments/test_util.h"
-#include "nf/core/csv_table.h"
-#include "nf/core/model_io.h"
+#include "nf/core/io/csv_table.h"
+#include "nf/core/io/model_io.h"
 #include "nf/identification/learner_registry.h"
 
 namespace nf {

@@ -9,9 +9,9 @@
 #include <set>
 
 #include "experiments/test_util.h"
-#include "nf/core/fis_format.h"
-#include "nf/core/fll_format.h"
-#include "nf/core/model_io.h"
+#include "nf/core/io/fis_format.h"
+#include "nf/core/io/fll_format.h"
+#include "nf/core/io/model_io.h"
 
 namespace nf {
 namespace {

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "nf/core/atomic_file.h"
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 #include "nf/experiments/experiment_kind.h"
 #include "nf/experiments/run.h"
 

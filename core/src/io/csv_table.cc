@@ -1,4 +1,4 @@
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "nf/core/fll_format.h"
+#include "nf/core/io/fll_format.h"
 
 #include <algorithm>
 #include <cmath>

@@ -30,7 +30,7 @@
 #include "nf/control/closed_loop.h"
 #include "nf/control/open_loop_controller.h"
 #include "nf/core/check.h"
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 #include "nf/experiments/kinds.h"
 
 namespace nf {

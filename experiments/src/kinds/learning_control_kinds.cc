@@ -53,7 +53,7 @@
 #include "nf/control/learning_control_metrics.h"
 #include "nf/control/reference.h"
 #include "nf/core/check.h"
-#include "nf/core/model_io.h"
+#include "nf/core/io/model_io.h"
 #include "nf/experiments/kinds.h"
 #include "nf/experiments/run.h"
 #include "nf/identification/learner_registry.h"

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 
 namespace nf {
 

@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-#include "nf/core/csv_table.h"
+#include "nf/core/io/csv_table.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/membership_function.h"
 #include "nf/identification/dataset.h"
