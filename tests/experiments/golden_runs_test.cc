@@ -77,6 +77,20 @@ std::map<std::string, std::map<std::string, std::vector<std::string>>> Shortened
   return out;
 }
 
+// The `_` configs of experiments/configs/<folder> that are whole experiments (they name a `kind` once
+// their base chain is merged): runs that other configs nest (`from: _x.yaml`) but `reproduce` does not run
+// on their own. The other `_` files are bases, merged into the configs that name them.
+std::vector<std::string> NestedOnlyConfigs(const std::string& folder) {
+  std::vector<std::string> stems;
+  for (const auto& entry : fs::directory_iterator(SourceDir() / "experiments" / "configs" / folder)) {
+    const fs::path& p = entry.path();
+    if (p.extension() != ".yaml" || p.stem().string()[0] != '_') continue;
+    if (ResolveConfig(p.string(), {})["kind"]) stems.push_back(p.stem().string());
+  }
+  std::sort(stems.begin(), stems.end());
+  return stems;
+}
+
 // Writes every shipped config, resolved (base chain merged) with its shortening applied, to
 // dir/<folder>/<stem>.yaml, so that the configs' relative references (`from:`, `config: ../paper/...`)
 // reach the shortened copies.
@@ -84,7 +98,9 @@ void WriteShortenedConfigs(const fs::path& dir) {
   const auto shortened = Shortened();
   for (const std::string folder : {"paper", "compare"}) {
     fs::create_directories(dir / folder);
-    for (const std::string& stem : ShippedConfigs(folder)) {
+    std::vector<std::string> stems = ShippedConfigs(folder);
+    for (const std::string& stem : NestedOnlyConfigs(folder)) stems.push_back(stem);
+    for (const std::string& stem : stems) {
       const fs::path source = SourceDir() / "experiments" / "configs" / folder / (stem + ".yaml");
       if (!shortened.count(folder) || !shortened.at(folder).count(stem)) {
         throw std::runtime_error("tests/golden/shortened.yaml has no entry " + folder + "." + stem);
@@ -162,7 +178,10 @@ TEST(GoldenRunsTest, EveryShippedConfigHasAShortenedForm) {
     ASSERT_TRUE(shortened.count(folder)) << "tests/golden/shortened.yaml has no '" << folder << "' map";
     std::vector<std::string> listed;
     for (const auto& [stem, sets] : shortened.at(folder)) listed.push_back(stem);
-    EXPECT_EQ(listed, ShippedConfigs(folder))
+    std::vector<std::string> expected = ShippedConfigs(folder);
+    for (const std::string& stem : NestedOnlyConfigs(folder)) expected.push_back(stem);
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(listed, expected)
         << "tests/golden/shortened.yaml must list exactly the configs of experiments/configs/" << folder;
   }
   // Every paper config has its golden file, and every golden file its config.

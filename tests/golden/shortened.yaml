@@ -2,7 +2,8 @@
 # (by file stem), the --set overrides applied to it. The test copies experiments/configs/ with these
 # overrides applied into a temporary folder and runs the copies, so that nested runs (`from:`) use the
 # shortened configs too. Every config in experiments/configs/paper/ and experiments/configs/compare/
-# (except the `_` bases) must have an entry. Changing an entry changes the golden metrics: regenerate them
+# (except the `_` bases; the `_` configs that are whole experiments, run only nested, too) must have an
+# entry. Changing an entry changes the golden metrics: regenerate them
 # (tests/golden/README.md).
 paper:
   fig08_dead_zone: [duration=24, hold.duration=1.0]
@@ -11,6 +12,7 @@ paper:
                          bandwidth.settle=1.0, bandwidth.periods=1]
   fig11_dead_zone_zoom: [duration=8, "trace_window=[4.0, 6.0]"]
   fig13_training_data: [train.duration=12, test.duration=6]
+  _fig13_noise_free: [train.duration=12, test.duration=6]
   fig14_cluster_init: []
   fig15_gd_tuning: [learners.1.options.max_epochs=3]
   fig17_p_only: [duration=8]
