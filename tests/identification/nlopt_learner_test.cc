@@ -153,13 +153,15 @@ TEST(NloptLearner, RoundoffLimitedKeepsTheBestPoint) {
       1e-9 * best);
 }
 
+// The budget is far below what convergence takes on any machine (thousands of evaluations on 20,000
+// samples), so that the time budget, not roundoff, ends the run however fast the host is.
 TEST(NloptLearner, TimeBudgetStopsWithTheBestPoint) {
-  const Dataset data = testing::TargetData(200);
+  const Dataset data = testing::TargetData(20000);
   FuzzySystem model = Perturbed();
   NloptLearner::Options options;
   options.max_evaluations = 1000000;
   options.relative_tolerance = 0.0;
-  options.max_seconds = 0.05;
+  options.max_seconds = 0.01;
   const LearnerSummary summary = NloptLearner(options).Fit(data, &model);
   EXPECT_EQ(summary.termination_type, TerminationType::kNoConvergence) << summary.message;
   EXPECT_EQ(summary.message, "time budget reached");
