@@ -6,41 +6,8 @@
 #include <utility>
 
 #include "nf/core/check.h"
-#include "nf/core/options.h"
 
 namespace nf {
-
-const char* FelActivationToString(FelActivation activation) {
-  switch (activation) {
-    case FelActivation::kPrevious:
-      return "previous";
-    case FelActivation::kCurrent:
-      return "current";
-  }
-  return "previous";
-}
-
-bool StringToFelActivation(const std::string& name, FelActivation* activation) {
-  if (name == "previous") {
-    *activation = FelActivation::kPrevious;
-  } else if (name == "current") {
-    *activation = FelActivation::kCurrent;
-  } else {
-    return false;
-  }
-  return true;
-}
-
-bool FeedbackErrorLearningController::Options::IsValid(std::string* error) const {
-  NF_OPTION_GT(p_gain, 0.0);
-  NF_OPTION_GT(omega_max_rpm, 0.0);
-  NF_OPTION_GT(max_abs_conclusion_rpm, 0.0);
-  NF_OPTION_GE(snapshot_period_steps, 1);
-  NF_OPTION_CHECK(!learning || compensation, "learning = true requires compensation = true");
-  NF_OPTION_CHECK(std::isfinite(p_gain) && std::isfinite(omega_max_rpm),
-                  "p_gain and omega_max_rpm must be finite");
-  return true;
-}
 
 FeedbackErrorLearningController::FeedbackErrorLearningController(const Options& options, FuzzySystem model,
                                                                  std::unique_ptr<OnlineLearner> learner)

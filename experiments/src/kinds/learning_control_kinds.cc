@@ -83,14 +83,6 @@ FelSettings ReadFelSettings(YamlReader* r) {
   FelSettings s;
   s.where = r->Where("");
   r->ReadChoice("mode", {"learning", "model", "p_only"}, &s.mode);
-  r->Read("gain", &s.options.p_gain);
-  r->Read("saturation_rpm", &s.options.omega_max_rpm);
-  std::string activation = FelActivationToString(s.options.activation);
-  r->ReadChoice("activation", {"current", "previous"}, &activation);
-  StringToFelActivation(activation, &s.options.activation);
-  r->Read("freeze_when_saturated", &s.options.freeze_when_saturated);
-  r->Read("max_abs_conclusion_rpm", &s.options.max_abs_conclusion_rpm);
-  r->Read("snapshot_period_steps", &s.options.snapshot_period_steps);
   for (const char* old_key : {"learner", "learner_options"}) {
     if (r->Has(old_key)) {
       r->Fail(old_key, "expected the learner as a learner step instead: learners: [{name: gd, options: {alpha: 0.02}}]");
@@ -103,11 +95,7 @@ FelSettings ReadFelSettings(YamlReader* r) {
   }
   s.options.compensation = s.mode != "p_only";
   s.options.learning = s.mode == "learning";
-  std::string error;
-  if (!s.options.IsValid(&error)) {
-    const std::size_t eq = error.find(" = ");
-    r->Fail(eq == std::string::npos ? "mode" : error.substr(0, eq), error);
-  }
+  ReadOptionFields(r, &s.options);  // gain, saturation_rpm, activation, ...: an error names the key
   return s;
 }
 

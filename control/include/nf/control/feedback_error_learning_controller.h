@@ -57,6 +57,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <span>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -64,6 +66,7 @@
 
 #include "nf/control/controller.h"
 #include "nf/core/fuzzy_system.h"
+#include "nf/core/option_archive.h"
 #include "nf/identification/online_learner.h"
 
 namespace nf {
@@ -73,9 +76,9 @@ enum class FelActivation {
   kPrevious,  // d_l(x_{k-1}) with omega_p(k): the chapter's "anterior activation degree" (default)
   kCurrent,   // d_l(x_k) with omega_p(k), after inferring omega_comp(k)
 };
-// "previous" / "current".
-const char* FelActivationToString(FelActivation activation);
-bool StringToFelActivation(const std::string& name, FelActivation* activation);
+inline constexpr EnumName<FelActivation> kFelActivationNames[] = {{FelActivation::kPrevious, "previous"},
+                                                                   {FelActivation::kCurrent, "current"}};
+inline std::span<const EnumName<FelActivation>> EnumNames(FelActivation) { return kFelActivationNames; }
 
 // What happened to learning during a run (since the last Reset()).
 struct FelLearningStatus {
@@ -112,7 +115,35 @@ class FeedbackErrorLearningController final : public Controller {
     // (the learner's fused step, if it has one); false: always Update, then FuzzySystem::Evaluate.
     bool fused_gradient_step = true;
 
-    bool IsValid(std::string* error) const;
+    // The fields a config sets, under their config names (`gain`, `saturation_rpm`); compensation and
+    // learning follow from the config's `mode`, fused_gradient_step is for tests and benchmarks.
+    template <class Archive>
+    void Serialize(Archive* a) {
+      a->Visit(Field("gain", &p_gain).Unit("rpm/m").Greater(0).Doc("proportional position gain P"));
+      a->Visit(Field("saturation_rpm", &omega_max_rpm)
+                   .Unit("rpm")
+                   .Greater(0)
+                   .Doc("command saturation: |omega_ref| <= saturation_rpm"));
+      a->Visit(Field("activation", &activation)
+                   .Unit("-")
+                   .Doc("the activation eq. (37) pairs with omega_p(k): previous (the chapter's anterior "
+                        "activation degree) or current"));
+      a->Visit(Field("freeze_when_saturated", &freeze_when_saturated)
+                   .Unit("-")
+                   .Doc("no adaptation on steps whose command was clipped (anti-windup)"));
+      a->Visit(Field("max_abs_conclusion_rpm", &max_abs_conclusion_rpm)
+                   .Unit("rpm")
+                   .Greater(0)
+                   .Doc("divergence guard: a conclusion beyond this (or NaN) stops learning"));
+      a->Visit(Field("snapshot_period_steps", &snapshot_period_steps)
+                   .Unit("steps")
+                   .AtLeast(1)
+                   .Doc("last-good-model snapshot every this many accepted updates"));
+      a->Check(std::isfinite(p_gain), "gain", "finite");
+      a->Check(std::isfinite(omega_max_rpm), "saturation_rpm", "finite");
+      a->Check(!learning || compensation, "mode", "compensation with learning (learning needs the model)");
+    }
+    bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
   };
 
   // `model` is the initial inverse model (input names a permutation of {y_ref, y, v}); `learner` is
