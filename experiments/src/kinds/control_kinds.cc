@@ -79,6 +79,19 @@ SweepCharacteristic MeasureSweep(const Trace& trace, const SweepOptions& o) {
       trace.omega, trace.omega_ref, trace.v, o.still_speed, o.sweep_min_rpm, o.slope_margin_rpm);
 }
 
+// The dead zone of the loop's own plant, measured on a slow ±3000 rpm triangle sweep of `duration` [s]
+// (not taken from its parameters).
+SweepCharacteristic MeasureDeadZone(const ClosedLoopConfig& loop, double duration, std::uint64_t seed) {
+  ReferenceConfig sweep_profile;
+  sweep_profile.type = "triangle";
+  sweep_profile.offset = 0.0;
+  sweep_profile.amplitude = 3000.0;
+  sweep_profile.frequency = 1.0 / 16.0;
+  const Trace sweep =
+      SimulateSweep(loop.plant, loop.sensors, sweep_profile, duration, loop.sampling_period, seed);
+  return MeasureSweep(sweep, SweepOptions{});
+}
+
 void PutSweepMetrics(const SweepCharacteristic& s, nlohmann::json* m) {
   auto& j = *m;
   j["dead_zone_lower_rpm"] = s.falling_lower_rpm;  // breakaway edges (where motion starts)
@@ -260,14 +273,7 @@ void RunOpenLoop(YamlReader* config, RunContext* context) {
   m["position_min_m"] = *lo;
   m["position_max_m"] = *hi;
   if (sweep_duration > 0.0) {
-    ReferenceConfig sweep_profile;
-    sweep_profile.type = "triangle";
-    sweep_profile.offset = 0.0;
-    sweep_profile.amplitude = 3000.0;
-    sweep_profile.frequency = 1.0 / 16.0;
-    const Trace sweep = SimulateSweep(
-        loop.plant, loop.sensors, sweep_profile, sweep_duration, loop.sampling_period, context->seed);
-    const SweepCharacteristic dz = MeasureSweep(sweep, SweepOptions{});
+    const SweepCharacteristic dz = MeasureDeadZone(loop, sweep_duration, context->seed);
     NF_THROW_UNLESS(dz.valid,
                     context->config_file << ": open_loop: could not measure the dead zone: " << dz.message);
     PutSweepMetrics(dz, &m);
@@ -357,15 +363,7 @@ void RunClosedLoopExperiment(YamlReader* config, RunContext* context) {
   const Trace trace = RunClosedLoop(loop, controller.get(), context->seed);
   WriteTrace(trace, window, context->Output("trace.csv"));
 
-  // The dead zone of this very plant, measured on a ±3000 rpm sweep (not taken from its parameters).
-  ReferenceConfig sweep_profile;
-  sweep_profile.type = "triangle";
-  sweep_profile.offset = 0.0;
-  sweep_profile.amplitude = 3000.0;
-  sweep_profile.frequency = 1.0 / 16.0;
-  const Trace sweep = SimulateSweep(
-      loop.plant, loop.sensors, sweep_profile, o.sweep_duration, loop.sampling_period, context->seed);
-  const SweepCharacteristic dz = MeasureSweep(sweep, SweepOptions{});
+  const SweepCharacteristic dz = MeasureDeadZone(loop, o.sweep_duration, context->seed);
   NF_THROW_UNLESS(dz.valid,
                   context->config_file << ": closed_loop: could not measure the dead zone: " << dz.message);
 
