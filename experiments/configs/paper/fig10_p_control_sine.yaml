@@ -84,14 +84,17 @@ claims:
     line: 356
     metric: dead_zone_load_pressure_over_circuit
     max: 0.1
+    why: "under load_pressure the pump keeps delivering inside the dead zone and the leakage lets a load pressure build up that friction and the gravity load hold; the chapter's mechanism (flow_cutoff: no delivered flow inside the edges) has none"
   - claim: "... and against the pressure while the piston moves (mean |load pressure| inside the dead zone / while moving)"
     quote: "there is no pressure difference on the piston to move it"
     line: 356
     metric: dead_zone_over_moving_load_pressure
     max: 0.1
+    why: "as above: a property of the load_pressure mechanism, absent under flow_cutoff"
   - claim: "above 1 Hz the actuator begins filtering the reference (closed-loop -3 dB bandwidth) [Hz]"
     quote: "frequencies among 0 and 1Hz because, for higher frequency values, the actuator begins filtering the reference signal"
     line: 366
     metric: bandwidth_hz
     min: 1.0
     max: 2.0
+    why: "the bandwidth follows from parameters the chapter does not give (pump displacement, bore, friction, the motor's current loop); the plant's are a plausible set, not fitted to the chapter"

@@ -65,6 +65,7 @@ claims:
     line: 400
     metric: noise_free_over_noisy_test_nrmse
     max: 0.9
+    why: "the chapter does not give its sensors' noise; the simulated position and speed noise is a small assumed level, and the test error is dominated by the dead zone and the sparsely covered regions, which noise-free data do not change"
 setup_checks:
   - claim: "the initial inverse model has 7 x 11 x 7 = 539 rules"
     quote: "The fuzzy model is composed of 7 membership functions attributed to the reference signal $y_{ref}$, 11 membership functions to the piston position signal $y$, and 7 membership functions attributed to the piston speed $v$."
