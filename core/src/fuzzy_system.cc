@@ -376,12 +376,7 @@ double FuzzySystem::EvaluateGeneral(const double* x_in, double* mu, double* work
     }
   }
   if (empty) y = conclusions_[FallbackRule(xc)];
-  if (stats != nullptr) {
-    ++stats->evaluations;
-    stats->clamped_inputs += clamped;
-    stats->rescaled_inputs += rescaled;
-    stats->empty_firing += empty;
-  }
+  if (stats != nullptr) stats->Count(clamped, rescaled, empty);
   return y;
 }
 

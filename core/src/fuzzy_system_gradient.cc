@@ -173,12 +173,7 @@ double FuzzySystem::EvaluateWithGradient(std::span<const double> x, ModelGradien
     }
     phi *= inv_den;
   }
-  if (stats != nullptr) {
-    ++stats->evaluations;
-    stats->clamped_inputs += clamped;
-    stats->rescaled_inputs += rescaled;
-    stats->empty_firing += empty;
-  }
+  if (stats != nullptr) stats->Count(clamped, rescaled, empty);
   return y;
 }
 

@@ -295,12 +295,7 @@ double FuzzySystem::NormalizedBasis(std::span<const double> x, Eigen::VectorXd* 
     phi->setZero();
     (*phi)[FallbackRule(xc)] = 1.0;
   }
-  if (stats != nullptr) {
-    ++stats->evaluations;
-    stats->clamped_inputs += clamped;
-    stats->rescaled_inputs += rescaled;
-    stats->empty_firing += empty;
-  }
+  if (stats != nullptr) stats->Count(clamped, rescaled, empty);
   return phi->dot(conclusions_);
 }
 

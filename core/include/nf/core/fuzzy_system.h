@@ -57,6 +57,13 @@ struct EvaluationStats {
   std::int64_t rescaled_inputs = 0;  // inputs whose memberships all underflowed (rescaled exactly)
   std::int64_t empty_firing = 0;     // points where every firing strength was 0 (fallback rule used)
   void Merge(const EvaluationStats& other);
+  // Counts one evaluation with its clamped and rescaled inputs and whether its firing was empty.
+  void Count(std::int64_t clamped, std::int64_t rescaled, bool empty) {
+    ++evaluations;
+    clamped_inputs += clamped;
+    rescaled_inputs += rescaled;
+    empty_firing += empty;
+  }
 };
 
 // dY/d(parameter) at one input point.
