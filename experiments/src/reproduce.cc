@@ -188,8 +188,8 @@ std::vector<DeadZoneMechanism> ParseMechanisms(const std::string& text) {
   std::vector<DeadZoneMechanism> out;
   std::stringstream list(text);
   for (std::string item; std::getline(list, item, ',');) {
-    DeadZoneMechanism m;
-    NF_THROW_UNLESS(StringToDeadZoneMechanism(item, &m),
+    DeadZoneMechanism m = DeadZoneMechanism::kLoadPressure;
+    NF_THROW_UNLESS(FromString(item, &m),
                     "--mechanisms '" << text << "': '" << item
                                      << "' is not a dead-zone mechanism; expected a comma-separated list "
                                         "of flow_cutoff, load_pressure");
@@ -215,7 +215,7 @@ ReproduceResult Reproduce(const ReproduceOptions& options) {
   }
   std::vector<std::string> mechanisms;
   for (DeadZoneMechanism m : options.mechanisms) {
-    const std::string name = DeadZoneMechanismToString(m);
+    const std::string name = ToString(m);
     NF_THROW_UNLESS(std::find(mechanisms.begin(), mechanisms.end(), name) == mechanisms.end(),
                     "reproduce: mechanism " << name << " is given twice");
     mechanisms.push_back(name);

@@ -184,11 +184,11 @@ TEST(ElectroHydraulicPlantFlowCutoffTest, MechanismNamesRoundTrip) {
   for (DeadZoneMechanism m : {DeadZoneMechanism::kLoadPressure, DeadZoneMechanism::kFlowCutoff}) {
     DeadZoneMechanism back = m == DeadZoneMechanism::kLoadPressure ? DeadZoneMechanism::kFlowCutoff
                                                                    : DeadZoneMechanism::kLoadPressure;
-    ASSERT_TRUE(StringToDeadZoneMechanism(DeadZoneMechanismToString(m), &back));
+    ASSERT_TRUE(FromString(ToString(m), &back));
     EXPECT_EQ(back, m);
   }
   DeadZoneMechanism m = DeadZoneMechanism::kFlowCutoff;
-  EXPECT_FALSE(StringToDeadZoneMechanism("friction", &m));
+  EXPECT_FALSE(FromString("friction", &m));
   EXPECT_EQ(m, DeadZoneMechanism::kFlowCutoff);
 }
 

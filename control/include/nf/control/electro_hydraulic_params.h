@@ -75,9 +75,7 @@ inline constexpr EnumName<DeadZoneMechanism> kDeadZoneMechanismNames[] = {
 inline std::span<const EnumName<DeadZoneMechanism>> EnumNames(DeadZoneMechanism) {
   return kDeadZoneMechanismNames;
 }
-// "load_pressure" / "flow_cutoff".
-const char* DeadZoneMechanismToString(DeadZoneMechanism mechanism);
-bool StringToDeadZoneMechanism(const std::string& name, DeadZoneMechanism* mechanism);
+// ToString / FromString (nf/core/option_archive.h) give and read "load_pressure" / "flow_cutoff".
 
 struct ElectroHydraulicParams {
   // ---- Dead-zone mechanism (Fig. 8) ----------------------------------------------------------------

@@ -60,7 +60,7 @@ struct ReproduceOptions {
 struct ReproduceRun {
   std::string config, stem, figure, title;
   std::uint64_t seed = 0;
-  std::string mechanism;  // DeadZoneMechanismToString, or "as written"
+  std::string mechanism;  // ToString(DeadZoneMechanism), or "as written"
   bool primary = false;   // first seed, first mechanism: DIR/<stem>/ with the figures
   std::filesystem::path out_dir;
   double seconds = 0.0;
