@@ -40,8 +40,8 @@ std::string Describe(const TunableModel& model) { return KindOf(model).describe(
 
 void AddExportCommand(CLI::App* app) {
   auto* cmd = app->add_subcommand("export",
-                                  "Write a model (JSON) as a fuzzylite FLL or MATLAB FIS file "
-                                  "(Takagi-Sugeno, constant or linear outputs, wtaver; any model kind).");
+                                  "Write a model (JSON) as a fuzzylite FLL or MATLAB FIS file (Takagi-Sugeno, "
+                                  "constant or linear outputs, wtaver), or as C source (any model kind).");
   struct Args {
     std::string model, format, out, c_type = "double";
     CExportOptions c;

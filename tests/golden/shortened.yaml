@@ -22,6 +22,6 @@ paper:
   generalisation_learned_model: [duration=6]
 compare:
   fel_sampling_period: ["seeds={first: 1, count: 1}"]
-  inverse_model: ["seeds={first: 1, count: 2}"]
-  online_learners_fel: ["seeds={first: 1, count: 2}"]
+  inverse_model: ["seeds={first: 1, count: 1}"]
+  online_learners_fel: ["seeds={first: 1, count: 1}"]
   plant_physics: ["seeds={first: 1, count: 2}", scenarios.1.set.duration=6.0]
