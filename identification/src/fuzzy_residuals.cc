@@ -1,19 +1,175 @@
 #include "nf/identification/fuzzy_residuals.h"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <span>
 
 #include "nf/core/check.h"
+#include "nf/identification/least_squares_learners.h"
 
 namespace nf {
 
 namespace {
+// The relative shift delta of the Cholesky factor of CompressedResiduals: far below both the rounding
+// of a Gauss-Newton matrix of condition 1e12 and Levenberg-Marquardt's own damping (at least 1e-6
+// diag(H)); raised tenfold, up to 1e4 x, where rounding leaves H + delta diag(H) not positive definite.
+constexpr double kRelativeShift = 1e-13;
+
 std::vector<double> Block(const TunableModel& model, ParameterBlock block) {
   const Eigen::VectorXd values = model.GetParameterBlock(block);
   return std::vector<double>(values.data(), values.data() + values.size());
 }
 }  // namespace
 
+bool WriteParameterBlocks(double const* const* parameters, const std::vector<ParameterBlock>& blocks,
+                          TunableModel* model) {
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const Eigen::Map<const Eigen::VectorXd> values(parameters[b], model->ParameterBlockSize(blocks[b]));
+    if (!values.allFinite()) return false;
+    if (blocks[b] == ParameterBlock::kConsequents ? model->Consequents() == values
+                                                   : model->GetParameterBlock(blocks[b]) == values) {
+      continue;
+    }
+    try {
+      model->SetParameterBlock(blocks[b], values);
+    } catch (const std::exception&) {
+      return false;  // e.g. centres out of order: Ceres rejects the step
+    }
+  }
+  return true;
+}
+
+TunableModelResiduals::TunableModelResiduals(TunableModel* model, const Dataset* data, int begin, int end,
+                                             std::vector<ParameterBlock> blocks)
+    : model_(model), data_(data), begin_(begin), end_(end), blocks_(std::move(blocks)) {
+  set_num_residuals(end - begin);
+  for (ParameterBlock b : blocks_) mutable_parameter_block_sizes()->push_back(model_->ParameterBlockSize(b));
+}
+
+bool TunableModelResiduals::Evaluate(double const* const* parameters, double* residuals,
+                                     double** jacobians) const {
+  if (!WriteParameterBlocks(parameters, blocks_, model_)) return false;
+  const double scale = 1.0 / std::sqrt(static_cast<double>(data_->num_samples()));
+  bool need = false;
+  for (std::size_t b = 0; jacobians != nullptr && b < blocks_.size(); ++b) need |= jacobians[b] != nullptr;
+  std::vector<Eigen::VectorXd> gradients(blocks_.size());
+  std::vector<Eigen::VectorXd*> pointers;
+  for (Eigen::VectorXd& g : gradients) pointers.push_back(&g);
+  for (int k = begin_; k < end_; ++k) {
+    const std::span<const double> x(data_->inputs.row(k).data(), data_->inputs.cols());
+    const int row = k - begin_;
+    if (!need) {
+      residuals[row] = scale * (model_->Output(x) - data_->outputs[k]);
+      continue;
+    }
+    residuals[row] = scale * (model_->BlockGradients(x, blocks_, pointers) - data_->outputs[k]);
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      if (jacobians[b] == nullptr) continue;
+      const Eigen::Index size = gradients[b].size();
+      Eigen::Map<Eigen::VectorXd>(jacobians[b] + row * size, size) = scale * gradients[b];  // row-major row
+    }
+  }
+  return true;
+}
+
+CompressedResiduals::CompressedResiduals(TunableModel* model, const Dataset* data,
+                                         std::vector<ParameterBlock> blocks)
+    : model_(model), data_(data), blocks_(std::move(blocks)) {
+  NF_DEMAND(!blocks_.empty() && blocks_[0] == ParameterBlock::kConsequents);
+  for (ParameterBlock b : blocks_) {
+    mutable_parameter_block_sizes()->push_back(model_->ParameterBlockSize(b));
+    num_parameters_ += model_->ParameterBlockSize(b);
+  }
+  set_num_residuals(num_parameters_ + 1);
+}
+
+bool CompressedResiduals::Evaluate(double const* const* parameters, double* residuals,
+                                   double** jacobians) const {
+  if (!WriteParameterBlocks(parameters, blocks_, model_)) return false;
+  const int n = data_->num_samples(), p = num_parameters_;
+  const double inv_n = 1.0 / n;
+  bool need = false;
+  for (std::size_t b = 0; jacobians != nullptr && b < blocks_.size(); ++b) need |= jacobians[b] != nullptr;
+  std::fill(residuals, residuals + p, 0.0);
+  if (!need) {
+    Eigen::VectorXd y(n);
+    model_->OutputBatch(data_->inputs, y);
+    residuals[p] = std::sqrt((y - data_->outputs).squaredNorm() * inv_n);
+    return std::isfinite(residuals[p]);
+  }
+  const int rules = model_->ParameterBlockSize(ParameterBlock::kConsequents), premises = p - rules;
+  // H (lower triangle), g and c of the class comment.
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(p, p);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
+  double c = 0.0;
+  {
+    Eigen::MatrixXd gram;
+    Eigen::VectorXd rhs;
+    ConclusionsNormalEquations(*model_, *data_, Eigen::VectorXd(), &gram, &rhs);
+    h.topLeftCorner(rules, rules).triangularView<Eigen::Lower>() = gram.triangularView<Eigen::Lower>();
+  }
+  constexpr int kBlock = 256;  // samples per GEMM block
+  Eigen::MatrixXd basis(rules, kBlock), premise(premises, kBlock);
+  Eigen::VectorXd errors(kBlock);
+  Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(premises, rules), premise_gram = Eigen::MatrixXd::Zero(premises, premises);
+  std::vector<Eigen::VectorXd> gradients(blocks_.size());
+  std::vector<Eigen::VectorXd*> pointers;
+  for (Eigen::VectorXd& v : gradients) pointers.push_back(&v);
+  int m = 0;
+  auto flush = [&] {
+    if (m == 0) return;
+    const auto e = errors.head(m);
+    g.head(rules).noalias() += basis.leftCols(m) * e;
+    c += e.squaredNorm();
+    if (premises > 0) {
+      const auto d = premise.leftCols(m);
+      cross.noalias() += d * basis.leftCols(m).transpose();
+      premise_gram.selfadjointView<Eigen::Lower>().rankUpdate(d);
+      g.tail(premises).noalias() += d * e;
+    }
+    m = 0;
+  };
+  for (int k = 0; k < n; ++k) {
+    const std::span<const double> x(data_->inputs.row(k).data(), data_->inputs.cols());
+    errors[m] = model_->BlockGradients(x, blocks_, pointers) - data_->outputs[k];
+    basis.col(m) = gradients[0];
+    for (std::size_t b = 1, row = 0; b < blocks_.size(); row += gradients[b].size(), ++b) {
+      premise.col(m).segment(row, gradients[b].size()) = gradients[b];
+    }
+    if (++m == kBlock) flush();
+  }
+  flush();
+  c *= inv_n;
+  g *= inv_n;
+  if (!std::isfinite(c) || !g.allFinite()) return false;
+  h.bottomLeftCorner(premises, rules) = inv_n * cross;
+  premise_gram *= inv_n;
+  h.bottomRightCorner(premises, premises).triangularView<Eigen::Lower>() =
+      premise_gram.triangularView<Eigen::Lower>();
+  // J~ without its last row (zero) = L', and L^-1 g, from H + delta diag(H) (delta below).
+  const Eigen::VectorXd diagonal = h.diagonal();
+  for (double delta = kRelativeShift; delta <= 1e4 * kRelativeShift; delta *= 10.0) {
+    for (int i = 0; i < p; ++i) h(i, i) = diagonal[i] > 0.0 ? (1.0 + delta) * diagonal[i] : 1.0;
+    const Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(h);
+    if (llt.info() != Eigen::Success) continue;
+    const Eigen::VectorXd projected = llt.matrixL().solve(g);
+    if (!projected.allFinite()) continue;
+    Eigen::Map<Eigen::VectorXd>(residuals, p) = projected;
+    residuals[p] = std::sqrt(std::max(0.0, c - projected.squaredNorm()));
+    const Eigen::MatrixXd root = llt.matrixU();
+    for (std::size_t b = 0, column = 0; b < blocks_.size(); column += parameter_block_sizes()[b], ++b) {
+      if (jacobians[b] == nullptr) continue;
+      const int size = parameter_block_sizes()[b];
+      Eigen::Map<RowMatrixXd> jacobian(jacobians[b], p + 1, size);
+      jacobian.topRows(p) = root.middleCols(column, size);
+      jacobian.row(p).setZero();
+    }
+    return true;
+  }
+  return false;
+}
 FuzzyResidualBlock::FuzzyResidualBlock(const TunableModel& structure, const Dataset* data, int begin, int end,
                                        bool widths, bool centers)
     : FuzzyResidualBlock(std::shared_ptr<const TunableModel>(structure.Clone()), data, begin, end, widths,

@@ -221,6 +221,11 @@ double MeanBasisEnergy(const TunableModel& model, const Dataset& data) {
   return sum / (static_cast<double>(data.num_samples()) * size);
 }
 
+void ConclusionsNormalEquations(const TunableModel& model, const Dataset& data, const Eigen::VectorXd& weights,
+                                Eigen::MatrixXd* gram, Eigen::VectorXd* rhs) {
+  BuildNormalEquations(model, data, weights, gram, rhs);
+}
+
 namespace {
 // IRLS weight rho'(r^2) for the robust losses (Ceres' HuberLoss / CauchyLoss conventions).
 double RobustWeight(RobustLoss loss, double scale, double r) {
@@ -346,13 +351,20 @@ MemoryEstimate LsWidthsLearner::EstimateMemory(const Dataset& data, const Tunabl
                             (options_.tune_centers ? model.ParameterBlockSize(ParameterBlock::kCenters) : 0);
   const bool robust = options_.loss != RobustLoss::kNone;
   MemoryEstimate estimate;
-  // One shared model structure; the Ceres problem: its Jacobian, normal matrix and factor.
-  estimate.bytes = internal::CeresDenseNormalBytes(n, parameters, robust ? 1.0 : 500.0) +
-                   3.0 * internal::ModelBytes(model) + internal::Doubles(2.0 * n) +
-                   (robust ? 256.0 * n : 256.0 * n / 500.0);
-  estimate.what = "the dense Jacobian (" + std::to_string(data.num_samples()) + " x " +
-                  std::to_string(static_cast<long long>(parameters)) +
-                  ") and normal equations of the Ceres problem";
+  if (robust) {
+    // One residual block per sample: Ceres' dense Jacobian (N x P), normal matrix and factor.
+    estimate.bytes = internal::CeresDenseNormalBytes(n, parameters, 1.0) + 2.0 * internal::ModelBytes(model) +
+                     internal::Doubles(2.0 * n) + 256.0 * n;
+    estimate.what = "the dense Jacobian (" + std::to_string(data.num_samples()) + " x " +
+                    std::to_string(static_cast<long long>(parameters)) + ") and normal equations of the Ceres problem";
+  } else {
+    // CompressedResiduals: the Gauss-Newton matrix and its factor, Ceres' (2P + 1) x P Jacobian (with the
+    // Tikhonov block), its normal matrix and factor, the normal equations of the conclusions.
+    estimate.bytes = internal::Doubles(6.0 * parameters * parameters) + NormalEquationsBytes(model, n) +
+                     2.0 * internal::ModelBytes(model) + internal::Doubles(2.0 * n);
+    estimate.what = "the Gauss-Newton matrix (" + std::to_string(static_cast<long long>(parameters)) + " x " +
+                    std::to_string(static_cast<long long>(parameters)) + ") of the Ceres problem";
+  }
   estimate.advice = "use fewer sets per input or fewer samples, or ls_conclusions or gd (conclusions only)";
   return estimate;
 }
@@ -366,12 +378,15 @@ void LsWidthsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, const Fi
   std::vector<double> widths = FuzzyResidualBlock::Widths(model), centers = FuzzyResidualBlock::Centers(model);
   ceres::Problem::Options problem_options;
   // Ceres applies a loss to the squared norm of a whole residual block: with a robust loss every sample
-  // is its own block (all sharing one structure), otherwise blocks of 500 samples.
+  // is its own block (all sharing one working model), otherwise one CompressedResiduals for all samples.
   const bool robust = options_.loss != RobustLoss::kNone;
-  const int chunk = robust ? 1 : 500;
-  const std::shared_ptr<const TunableModel> structure = model.Clone();
+  const std::unique_ptr<TunableModel> work = model.Clone();
+  std::vector<ParameterBlock> parameter_blocks = {ParameterBlock::kConsequents, ParameterBlock::kWidths};
   std::vector<double*> blocks = {omega.data(), widths.data()};
-  if (options_.tune_centers) blocks.push_back(centers.data());
+  if (options_.tune_centers) {
+    parameter_blocks.push_back(ParameterBlock::kCenters);
+    blocks.push_back(centers.data());
+  }
   ceres::LossFunction* loss = nullptr;
   // Residuals are scaled by 1/sqrt(N); the robust scale is scaled likewise.
   const double scaled = options_.loss_scale / std::sqrt(static_cast<double>(n));
@@ -380,10 +395,12 @@ void LsWidthsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, const Fi
   if (loss != nullptr) problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   std::unique_ptr<ceres::LossFunction> owned_loss(loss);  // one loss shared by every block
   ceres::Problem problem(problem_options);
-  for (int begin = 0; begin < n; begin += chunk) {
-    auto* cost = new FuzzyResidualBlock(
-        structure, &data, begin, std::min(n, begin + chunk), true, options_.tune_centers);
-    problem.AddResidualBlock(cost, loss, blocks);
+  if (robust) {
+    for (int k = 0; k < n; ++k) {
+      problem.AddResidualBlock(new TunableModelResiduals(work.get(), &data, k, k + 1, parameter_blocks), loss, blocks);
+    }
+  } else {
+    problem.AddResidualBlock(new CompressedResiduals(work.get(), &data, parameter_blocks), nullptr, blocks);
   }
   if (options_.regularization > 0.0) {
     const Eigen::VectorXd reference =
@@ -407,7 +424,7 @@ void LsWidthsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, const Fi
   solver_options.max_num_iterations = options_.max_iterations;
   solver_options.max_solver_time_in_seconds = options_.max_seconds;
   solver_options.function_tolerance = options_.function_tolerance;
-  solver_options.num_threads = 1;
+  solver_options.num_threads = 1;  // the residuals share one working model
   solver_options.logging_type = ceres::SILENT;
   bool stopped = false;
   internal::CeresIterationBridge bridge(&context, 1.0, &summary->cost_history, &stopped);

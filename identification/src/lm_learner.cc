@@ -16,44 +16,6 @@
 
 namespace nf {
 
-TunableModelResiduals::TunableModelResiduals(TunableModel* model, const Dataset* data, int begin, int end,
-                                             std::vector<ParameterBlock> blocks)
-    : model_(model), data_(data), begin_(begin), end_(end), blocks_(std::move(blocks)) {
-  set_num_residuals(end - begin);
-  for (ParameterBlock b : blocks_) mutable_parameter_block_sizes()->push_back(model_->ParameterBlockSize(b));
-}
-
-bool TunableModelResiduals::Evaluate(double const* const* parameters, double* residuals,
-                                     double** jacobians) const {
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    const Eigen::Map<const Eigen::VectorXd> values(parameters[b], model_->ParameterBlockSize(blocks_[b]));
-    if (!values.allFinite()) return false;
-    if (model_->GetParameterBlock(blocks_[b]) == values) continue;
-    try {
-      model_->SetParameterBlock(blocks_[b], values);
-    } catch (const std::exception&) {
-      return false;  // e.g. centres out of order: Ceres rejects the step
-    }
-  }
-  const double scale = 1.0 / std::sqrt(static_cast<double>(data_->num_samples()));
-  Eigen::VectorXd gradient;
-  for (int k = begin_; k < end_; ++k) {
-    const std::span<const double> x(data_->inputs.row(k).data(), data_->inputs.cols());
-    const int row = k - begin_;
-    bool output_done = false;
-    for (std::size_t b = 0; jacobians != nullptr && b < blocks_.size(); ++b) {
-      if (jacobians[b] == nullptr) continue;
-      const double y = model_->BlockGradient(x, blocks_[b], &gradient);
-      if (!output_done) residuals[row] = scale * (y - data_->outputs[k]);
-      output_done = true;
-      const Eigen::Index size = gradient.size();
-      Eigen::Map<Eigen::VectorXd>(jacobians[b] + row * size, size) = scale * gradient;  // row-major row
-    }
-    if (!output_done) residuals[row] = scale * (model_->Output(x) - data_->outputs[k]);
-  }
-  return true;
-}
-
 LearnerSpecs LmLearner::specs() const {
   LearnerSpecs s;
   s.tunes_conclusions = true;
@@ -70,13 +32,14 @@ MemoryEstimate LmLearner::EstimateMemory(const Dataset& data, const TunableModel
   if (options_.tune_widths) parameters += model.ParameterBlockSize(ParameterBlock::kWidths);
   const double rules = model.ParameterBlockSize(ParameterBlock::kConsequents);
   MemoryEstimate estimate;
-  // Ceres' dense Jacobian and normal equations, the working and view models, the prior's matrix.
-  estimate.bytes = internal::CeresDenseNormalBytes(data.num_samples(), parameters, 500.0) +
-                   4.0 * internal::ModelBytes(model) +
+  // The Gauss-Newton matrix and its factor; Ceres' (2P + 1) x P Jacobian (CompressedResiduals and the
+  // prior), its normal matrix and factor; the normal equations of the consequents; the working and view
+  // models.
+  estimate.bytes = internal::Doubles(6.0 * parameters * parameters) +
+                   NormalEquationsBytes(model, data.num_samples()) + 4.0 * internal::ModelBytes(model) +
                    (options_.regularization > 0.0 ? internal::Doubles(rules * rules) : 0.0);
-  estimate.what = "the dense Jacobian (" + std::to_string(data.num_samples()) + " x " +
-                  std::to_string(static_cast<long long>(parameters)) +
-                  ") and normal equations of the Ceres problem";
+  estimate.what = "the Gauss-Newton matrix (" + std::to_string(static_cast<long long>(parameters)) +
+                  " x " + std::to_string(static_cast<long long>(parameters)) + ") of the Ceres problem";
   estimate.advice = "use fewer sets per input or fewer samples, or ls_conclusions or gd (conclusions only)";
   return estimate;
 }
@@ -96,14 +59,7 @@ void LmLearner::FitImpl(const Dataset& data, TunableModel* model, const FitConte
   // Evaluated by the residuals / shown to the callbacks.
   const std::unique_ptr<TunableModel> work = model->Clone(), view = model->Clone();
   ceres::Problem problem;
-  constexpr int kChunk = 500;  // samples per residual block
-  const int n = data.num_samples();
-  for (int begin = 0; begin < n; begin += kChunk) {
-    problem.AddResidualBlock(
-        new TunableModelResiduals(work.get(), &data, begin, std::min(n, begin + kChunk), blocks),
-        nullptr,
-        pointers);
-  }
+  problem.AddResidualBlock(new CompressedResiduals(work.get(), &data, blocks), nullptr, pointers);
   if (options_.regularization > 0.0) {  // 0.5 lambda |theta - theta_0|^2 on the consequents
     const int size = static_cast<int>(values[0].size());
     const double root = std::sqrt(options_.regularization * MeanBasisEnergy(*model, data));

@@ -11,9 +11,11 @@
 // (chain `cluster`, `ls_conclusions`, `lm`) avoids the poorer minima that a start far from the best
 // conclusions leads to.
 //
-// The Jacobian is analytic: row k is dY(x_k)/d(block) from TunableModel::BlockGradient, block by block
-// (TunableModelResiduals below). Nothing in the residuals depends on how the rules are laid out, so any
-// TunableModel can be fitted (the model is copied by TunableModel::Clone); the bounds on the premises come
+// The Jacobian is analytic: row k is dY(x_k)/d(every block) from TunableModel::BlockGradients, handed to
+// Ceres in square-root information form (CompressedResiduals, nf/identification/fuzzy_residuals.h: P + 1
+// rows for P parameters, the same steps as the N sample rows). Nothing in the residuals depends on how
+// the rules are laid out, so any TunableModel can be fitted (the model is copied by
+// TunableModel::Clone); the bounds on the premises come
 // from each value's TunableModel::PremiseScale, its input's universe and set spacing:
 //  - widths >= min_width_fraction x the uniform set spacing of their input;
 //  - centres inside their input's universe widened by center_margin_fraction x (hi - lo) at each end (a
@@ -34,30 +36,10 @@
 #include "nf/core/option_archive.h"
 #include "nf/core/tunable_model.h"
 #include "nf/identification/dataset.h"
+#include "nf/identification/fuzzy_residuals.h"
 #include "nf/identification/learner.h"
 
 namespace nf {
-
-// The residuals r_k = (Y(x_k) - y_k) / sqrt(N) of a TunableModel on samples [begin, end) of `data`
-// (N = data.num_samples(), so that Ceres' 0.5 sum r^2 is the learners' cost 0.5 * MSE), as a Ceres cost
-// function whose parameter blocks are `blocks` in order (e.g. consequents, centres, widths).
-// Evaluate() writes the parameters into `model` (only if they differ from what it holds, so that the
-// blocks of one evaluation share the work), then evaluates it; it returns false (Ceres rejects the
-// step) if the model refuses them (not finite, an invalid partition). The Jacobian of block b is
-// dY/d(block b) / sqrt(N) from BlockGradient. `model` and `data` must outlive the cost function and
-// the model is changed by Evaluate: one solver thread only.
-class TunableModelResiduals : public ceres::CostFunction {
- public:
-  TunableModelResiduals(TunableModel* model, const Dataset* data, int begin, int end,
-                        std::vector<ParameterBlock> blocks);
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
-
- private:
-  TunableModel* model_;
-  const Dataset* data_;
-  int begin_, end_;
-  std::vector<ParameterBlock> blocks_;
-};
 
 class LmLearner : public Learner {
  public:
