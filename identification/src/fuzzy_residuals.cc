@@ -99,6 +99,32 @@ bool CompressedResiduals::Evaluate(double const* const* parameters, double* resi
     residuals[p] = std::sqrt((y - data_->outputs).squaredNorm() * inv_n);
     return std::isfinite(residuals[p]);
   }
+  // Ceres' projected line search (bounds) asks for the gradient at the candidate point and, once the
+  // step is accepted, for the Jacobian at the same point again: the second is the first one's copy.
+  Eigen::VectorXd point(p);
+  for (std::size_t b = 0, column = 0; b < blocks_.size(); column += parameter_block_sizes()[b], ++b) {
+    point.segment(column, parameter_block_sizes()[b]) =
+        Eigen::Map<const Eigen::VectorXd>(parameters[b], parameter_block_sizes()[b]);
+  }
+  if (!(cached_point_.size() == p && cached_point_ == point)) {
+    cached_point_.resize(0);
+    if (!EvaluateSquareRoot(&cached_residuals_, &cached_root_)) return false;
+    cached_point_ = point;
+  }
+  Eigen::Map<Eigen::VectorXd>(residuals, p + 1) = cached_residuals_;
+  for (std::size_t b = 0, column = 0; b < blocks_.size(); column += parameter_block_sizes()[b], ++b) {
+    if (jacobians[b] == nullptr) continue;
+    const int size = parameter_block_sizes()[b];
+    Eigen::Map<RowMatrixXd> jacobian(jacobians[b], p + 1, size);
+    jacobian.topRows(p) = cached_root_.middleCols(column, size);
+    jacobian.row(p).setZero();
+  }
+  return true;
+}
+
+bool CompressedResiduals::EvaluateSquareRoot(Eigen::VectorXd* residuals, Eigen::MatrixXd* root) const {
+  const int n = data_->num_samples(), p = num_parameters_;
+  const double inv_n = 1.0 / n;
   const int rules = model_->ParameterBlockSize(ParameterBlock::kConsequents), premises = p - rules;
   // H (lower triangle), g and c of the class comment.
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(p, p);
@@ -156,20 +182,15 @@ bool CompressedResiduals::Evaluate(double const* const* parameters, double* resi
     if (llt.info() != Eigen::Success) continue;
     const Eigen::VectorXd projected = llt.matrixL().solve(g);
     if (!projected.allFinite()) continue;
-    Eigen::Map<Eigen::VectorXd>(residuals, p) = projected;
-    residuals[p] = std::sqrt(std::max(0.0, c - projected.squaredNorm()));
-    const Eigen::MatrixXd root = llt.matrixU();
-    for (std::size_t b = 0, column = 0; b < blocks_.size(); column += parameter_block_sizes()[b], ++b) {
-      if (jacobians[b] == nullptr) continue;
-      const int size = parameter_block_sizes()[b];
-      Eigen::Map<RowMatrixXd> jacobian(jacobians[b], p + 1, size);
-      jacobian.topRows(p) = root.middleCols(column, size);
-      jacobian.row(p).setZero();
-    }
+    residuals->resize(p + 1);
+    residuals->head(p) = projected;
+    (*residuals)[p] = std::sqrt(std::max(0.0, c - projected.squaredNorm()));
+    *root = llt.matrixU();
     return true;
   }
   return false;
 }
+
 FuzzyResidualBlock::FuzzyResidualBlock(const TunableModel& structure, const Dataset* data, int begin, int end,
                                        bool widths, bool centers)
     : FuzzyResidualBlock(std::shared_ptr<const TunableModel>(structure.Clone()), data, begin, end, widths,

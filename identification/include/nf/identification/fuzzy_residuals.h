@@ -66,7 +66,8 @@ bool WriteParameterBlocks(double const* const* parameters, const std::vector<Par
 //  - premises x (consequents, premises) and g: one BlockGradients per sample, multiplied out by GEMMs
 //    over blocks of samples.
 // A cost-only evaluation (jacobians null) is one OutputBatch: r~ = [0; sqrt(c)]. Evaluate() writes the
-// parameters into `model` as TunableModelResiduals does (same ownership and threading).
+// parameters into `model` as TunableModelResiduals does (same ownership and threading). A Jacobian
+// evaluation at the parameters of the previous one returns that one's result.
 class CompressedResiduals : public ceres::CostFunction {
  public:
   CompressedResiduals(TunableModel* model, const Dataset* data, std::vector<ParameterBlock> blocks);
@@ -75,8 +76,15 @@ class CompressedResiduals : public ceres::CostFunction {
  private:
   TunableModel* model_;
   const Dataset* data_;
+  // r~ and J~ without its last row at the current parameters of `model_`; false if not finite or the
+  // factor fails.
+  bool EvaluateSquareRoot(Eigen::VectorXd* residuals, Eigen::MatrixXd* root) const;
+
   std::vector<ParameterBlock> blocks_;
   int num_parameters_ = 0;
+  // The last Jacobian evaluation: its parameters (all blocks in order; empty: none), r~ and J~.
+  mutable Eigen::VectorXd cached_point_, cached_residuals_;
+  mutable Eigen::MatrixXd cached_root_;
 };
 
 class FuzzyResidualBlock : public ceres::CostFunction {
