@@ -7,9 +7,14 @@
 //    memberships once and measures the cost before and after.
 //  - one `ls_conclusions` fit (regularised normal equations): target <= 0.12 s. Peer: the dense basis
 //    matrix Phi (N x 539) by NormalizedBasis, Phi' Phi and Phi' y by Eigen, LLT solve.
-//  - one `ls_widths` Ceres iteration (conclusions + widths), one `lm` iteration (conclusions, centres
-//    and widths, Jacobian from TunableModel::BlockGradient) and one `nlopt` objective evaluation
-//    (partition -> least-squares conclusions -> cost), for the record (peer: the ls_conclusions fit).
+//  - one `ls_widths` Ceres iteration (conclusions + widths) and one `lm` iteration (conclusions, centres
+//    and widths), Jacobians from TunableModel::BlockGradients in square-root form (CompressedResiduals):
+//    target <= 3x the ls_conclusions fit. Two figures each: a whole Fit with max_iterations = 1 (setup,
+//    the Jacobians at the start and at the accepted step, one linear solve) and the marginal iteration
+//    (Fit with 6 iterations - Fit with 1) / 5, the figure the target is about. Peer: the ls_conclusions
+//    fit.
+//  - one `nlopt` objective evaluation (partition -> least-squares conclusions -> cost), for the record
+//    (peer: the ls_conclusions fit).
 // The summary lines after the table print the figures and the ratios.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
 #include <benchmark/benchmark.h>
@@ -180,25 +185,33 @@ void BM_LsConclusionsNaive(benchmark::State& state) {
   });
 }
 
-void BM_LsWidthsOneIteration(benchmark::State& state) {
+void LsWidthsFit(benchmark::State& state, int iterations) {
   nf::LsWidthsLearner::Options o;
-  o.max_iterations = 1;
+  o.max_iterations = iterations;
   nf::LsWidthsLearner ls(o);
-  Timed(state, "ls_widths_1", [&] {
+  Timed(state, "ls_widths_" + std::to_string(iterations), [&] {
     nf::FuzzySystem m = Model();
-    benchmark::DoNotOptimize(ls.Fit(Data(), &m).final_cost);
+    const nf::LearnerSummary s = ls.Fit(Data(), &m);
+    if (s.iterations != iterations) state.SkipWithError("ls_widths stopped before its iteration budget");
+    benchmark::DoNotOptimize(s.final_cost);
   });
 }
+void BM_LsWidthsOneIteration(benchmark::State& state) { LsWidthsFit(state, 1); }
+void BM_LsWidthsSixIterations(benchmark::State& state) { LsWidthsFit(state, 6); }
 
-void BM_LmOneIteration(benchmark::State& state) {
+void LmFit(benchmark::State& state, int iterations) {
   nf::LmLearner::Options o;
-  o.max_iterations = 1;
+  o.max_iterations = iterations;
   nf::LmLearner lm(o);
-  Timed(state, "lm_1", [&] {
+  Timed(state, "lm_" + std::to_string(iterations), [&] {
     nf::FuzzySystem m = Model();
-    benchmark::DoNotOptimize(lm.Fit(Data(), &m).final_cost);
+    const nf::LearnerSummary s = lm.Fit(Data(), &m);
+    if (s.iterations != iterations) state.SkipWithError("lm stopped before its iteration budget");
+    benchmark::DoNotOptimize(s.final_cost);
   });
 }
+void BM_LmOneIteration(benchmark::State& state) { LmFit(state, 1); }
+void BM_LmSixIterations(benchmark::State& state) { LmFit(state, 6); }
 
 void BM_NloptOneEvaluation(benchmark::State& state) {
   nf::NloptLearner nl;
@@ -216,8 +229,10 @@ BENCHMARK(BM_GdEpochNaive)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_FuzzyliteEvaluateDataset)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_LsConclusionsFit)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_LsConclusionsNaive)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_LsWidthsOneIteration)->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_LmOneIteration)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_LsWidthsOneIteration)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_LsWidthsSixIterations)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_LmOneIteration)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_LmSixIterations)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_NloptOneEvaluation)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
@@ -258,16 +273,23 @@ int main(int argc, char** argv) {
                   1e3 * s.at("ls_naive"),
                   s.at("ls_naive") / t);
     }
-    if (has("ls_widths_1")) {
-      std::printf("ls_widths, one Ceres iteration: %.1f ms (%.1fx an ls_conclusions fit)\n",
-                  1e3 * s.at("ls_widths_1"),
-                  s.at("ls_widths_1") / t);
-    }
-    if (has("lm_1")) {
-      std::printf("lm, one Ceres iteration: %.1f ms (%.1fx an ls_conclusions fit)\n",
-                  1e3 * s.at("lm_1"),
-                  s.at("lm_1") / t);
-    }
+    const auto iteration = [&](const char* name, const std::string& key) {
+      if (!has((key + "_1").c_str())) return;
+      const double fit = s.at(key + "_1");
+      std::printf("%s, Fit with one Ceres iteration: %.1f ms (%.1fx an ls_conclusions fit)\n",
+                  name,
+                  1e3 * fit,
+                  fit / t);
+      if (!has((key + "_6").c_str())) return;
+      const double marginal = (s.at(key + "_6") - fit) / 5.0;
+      std::printf("%s, one Ceres iteration (marginal): %.1f ms (%.1fx an ls_conclusions fit), target <= 3x: %s\n",
+                  name,
+                  1e3 * marginal,
+                  marginal / t,
+                  nf::bench::Verdict(marginal <= 3.0 * t));
+    };
+    iteration("ls_widths", "ls_widths");
+    iteration("lm", "lm");
     if (has("nlopt_eval")) {
       std::printf("nlopt, one evaluation: %.1f ms (%.2fx an ls_conclusions fit)\n",
                   1e3 * s.at("nlopt_eval"),

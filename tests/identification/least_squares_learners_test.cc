@@ -249,6 +249,37 @@ TEST(LsWidths, RobustLossResistsOutliers) {
   EXPECT_LT(EvaluateModel(robust, clean).rmse, 0.5 * EvaluateModel(plain, clean).rmse);
 }
 
+// The two residual forms of ls_widths reach the same fit: the square-root form of the plain loss, and
+// one block per sample (the robust path) with a Huber loss whose scale no residual reaches (exactly
+// the squared loss there).
+TEST(LsWidths, SquareRootFormMatchesTheSampleRows) {
+  const Dataset data = testing::TargetData(300, 5, 0.05);
+  for (const bool centers : {false, true}) {
+    FuzzySystem start = testing::TargetSystem();
+    for (int j = 0; j < 2; ++j) {
+      Partition p = start.input(j);
+      for (auto& s : p.sets) s.width *= 1.4;
+      start.SetPartition(j, p);
+    }
+    LsWidthsLearner::Options options;
+    options.tune_centers = centers;
+    options.max_iterations = 20;
+    FuzzySystem compressed = start, rows = start;
+    const LearnerSummary a = LsWidthsLearner(options).Fit(data, &compressed);
+    options.loss = RobustLoss::kHuber;
+    options.loss_scale = 1e6;
+    const LearnerSummary b = LsWidthsLearner(options).Fit(data, &rows);
+    ASSERT_TRUE(a.IsSolutionUsable()) << a.message;
+    ASSERT_TRUE(b.IsSolutionUsable()) << b.message;
+    EXPECT_LT(a.final_cost, 0.5 * a.initial_cost);
+    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-6 * b.final_cost) << "centres " << centers;
+    ASSERT_EQ(a.cost_history.size(), b.cost_history.size());
+    for (std::size_t i = 0; i < a.cost_history.size(); ++i) {
+      EXPECT_NEAR(a.cost_history[i], b.cost_history[i], 1e-6 * b.cost_history[i]) << i;
+    }
+  }
+}
+
 TEST(LsConclusions, DefaultRegularizationIsDocumentedAndRelative) {
   // The header documents regularization = 1e-3 of the mean basis energy, towards the initial model.
   const LsConclusionsLearner::Options options;

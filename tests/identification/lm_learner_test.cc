@@ -95,6 +95,125 @@ TEST(TunableModelResiduals, RejectsUnorderedCentresAndLeavesTheModelUnchanged) {
   EXPECT_TRUE(work == model);
 }
 
+// Every block's Jacobian (row-major, `rows` x size) of `cost` at `values`, and its residuals.
+void EvaluateAll(const ceres::CostFunction& cost, const std::vector<std::vector<double>>& values, int rows,
+                 Eigen::VectorXd* r, RowMatrixXd* jacobian) {
+  std::vector<const double*> parameters;
+  for (const auto& v : values) parameters.push_back(v.data());
+  std::vector<RowMatrixXd> blocks;
+  std::vector<double*> pointers;
+  for (const auto& v : values) blocks.emplace_back(rows, static_cast<int>(v.size()));
+  for (auto& b : blocks) pointers.push_back(b.data());
+  r->resize(rows);
+  ASSERT_TRUE(cost.Evaluate(parameters.data(), r->data(), pointers.data()));
+  int columns = 0;
+  for (const auto& b : blocks) columns += static_cast<int>(b.cols());
+  jacobian->resize(rows, columns);
+  for (std::size_t b = 0, column = 0; b < blocks.size(); column += blocks[b].cols(), ++b) {
+    jacobian->middleCols(column, blocks[b].cols()) = blocks[b];
+  }
+}
+
+// The square-root form against the sample rows (TunableModelResiduals, checked above against central
+// differences): the same cost, cost gradient J'r and Gauss-Newton matrix J'J, with more samples than
+// parameters and with fewer (J'J singular), for conclusions with centres and widths and with widths.
+TEST(CompressedResiduals, SameCostGradientAndGaussNewtonMatrixAsTheSampleRows) {
+  for (const int samples : {40, 10}) {
+    for (const bool centers : {true, false}) {
+      const Dataset data = testing::TargetData(samples, 11, 0.2);
+      std::vector<ParameterBlock> blocks = {ParameterBlock::kConsequents, ParameterBlock::kWidths};
+      if (centers) blocks.push_back(ParameterBlock::kCenters);
+      const FuzzySystem model = IrregularSystem();
+      std::vector<std::vector<double>> values;
+      for (ParameterBlock b : blocks) values.push_back(Values(model, b));
+      FuzzySystem rows_model = model, compressed_model = model;
+      const TunableModelResiduals rows(&rows_model, &data, 0, samples, blocks);
+      const CompressedResiduals compressed(&compressed_model, &data, blocks);
+      const int p = compressed.num_residuals() - 1;
+      Eigen::VectorXd r, rc;
+      RowMatrixXd j, jc;
+      EvaluateAll(rows, values, samples, &r, &j);
+      EvaluateAll(compressed, values, p + 1, &rc, &jc);
+      ASSERT_EQ(jc.cols(), p);
+      const std::string where = std::to_string(samples) + " samples, centres " + std::to_string(centers);
+      EXPECT_NEAR(rc.squaredNorm(), r.squaredNorm(), 1e-12 * r.squaredNorm()) << where;
+      const Eigen::VectorXd g = j.transpose() * r, gc = jc.transpose() * rc;
+      EXPECT_LT((gc - g).norm(), 1e-9 * g.norm()) << where;
+      const Eigen::MatrixXd h = j.transpose() * j, hc = jc.transpose() * jc;
+      EXPECT_LT((hc - h).cwiseAbs().maxCoeff(), 1e-10 * h.cwiseAbs().maxCoeff()) << where;
+      EXPECT_TRUE(jc.row(p).isZero()) << where;
+      // A cost-only evaluation gives the same cost.
+      std::vector<const double*> parameters;
+      for (const auto& v : values) parameters.push_back(v.data());
+      Eigen::VectorXd cost_only(p + 1);
+      ASSERT_TRUE(compressed.Evaluate(parameters.data(), cost_only.data(), nullptr));
+      EXPECT_NEAR(cost_only.squaredNorm(), r.squaredNorm(), 1e-12 * r.squaredNorm()) << where;
+    }
+  }
+}
+
+// The cost gradient J~'r~ against central differences of the cost; after a Jacobian evaluation at
+// another point, the first point's result again.
+TEST(CompressedResiduals, GradientMatchesCentralDifferencesOfTheCost) {
+  const Dataset data = testing::TargetData(40, 11, 0.2);
+  const std::vector<ParameterBlock> blocks = {
+      ParameterBlock::kConsequents, ParameterBlock::kCenters, ParameterBlock::kWidths};
+  const FuzzySystem model = IrregularSystem();
+  std::vector<std::vector<double>> values;
+  for (ParameterBlock b : blocks) values.push_back(Values(model, b));
+  FuzzySystem work = model;
+  const CompressedResiduals compressed(&work, &data, blocks);
+  const int rows = compressed.num_residuals();
+  Eigen::VectorXd r;
+  RowMatrixXd j;
+  EvaluateAll(compressed, values, rows, &r, &j);
+  const Eigen::VectorXd gradient = j.transpose() * r;  // of 0.5 |r|^2
+  auto cost = [&](const std::vector<std::vector<double>>& at) {
+    std::vector<const double*> parameters;
+    for (const auto& v : at) parameters.push_back(v.data());
+    Eigen::VectorXd residuals(rows);
+    EXPECT_TRUE(compressed.Evaluate(parameters.data(), residuals.data(), nullptr));
+    return 0.5 * residuals.squaredNorm();
+  };
+  const double h = 1e-6;
+  for (std::size_t b = 0, column = 0; b < blocks.size(); column += values[b].size(), ++b) {
+    for (std::size_t i = 0; i < values[b].size(); ++i) {
+      std::vector<std::vector<double>> plus = values, minus = values;
+      plus[b][i] += h;
+      minus[b][i] -= h;
+      const double numeric = (cost(plus) - cost(minus)) / (2 * h);
+      EXPECT_NEAR(gradient[column + i], numeric, 1e-6 * (1.0 + std::abs(numeric)))
+          << ToString(blocks[b]) << " " << i;
+    }
+  }
+  EXPECT_GT(gradient.cwiseAbs().maxCoeff(), 1e-3);
+  std::vector<std::vector<double>> moved = values;
+  moved[2][0] *= 1.1;
+  Eigen::VectorXd r_moved, r_again;
+  RowMatrixXd j_moved, j_again;
+  EvaluateAll(compressed, moved, rows, &r_moved, &j_moved);
+  EXPECT_GT((j_moved - j).cwiseAbs().maxCoeff(), 1e-6);
+  EvaluateAll(compressed, values, rows, &r_again, &j_again);
+  EXPECT_EQ(r_again, r);
+  EXPECT_EQ(j_again, j);
+}
+
+TEST(CompressedResiduals, RejectsUnorderedCentres) {
+  const Dataset data = testing::TargetData(10);
+  const FuzzySystem model = testing::TargetSystem();
+  FuzzySystem work = model;
+  const CompressedResiduals compressed(&work, &data, {ParameterBlock::kConsequents, ParameterBlock::kCenters});
+  std::vector<double> omega = Values(model, ParameterBlock::kConsequents),
+                      centers = Values(model, ParameterBlock::kCenters);
+  std::swap(centers[0], centers[1]);
+  const double* p[] = {omega.data(), centers.data()};
+  std::vector<double> r(compressed.num_residuals());
+  std::vector<double> j0(r.size() * omega.size()), j1(r.size() * centers.size());
+  double* j[] = {j0.data(), j1.data()};
+  EXPECT_FALSE(compressed.Evaluate(p, r.data(), nullptr));
+  EXPECT_FALSE(compressed.Evaluate(p, r.data(), j));
+}
+
 // Worked example: one input with two Gaussian sets at 0 and 1 of width c, samples at x = 0 and x = 1
 // with targets y0, y1 and the premises fixed. With e = exp(-1 / (2 c^2)) the model interpolates
 //   Y(0) = (w1 + e w2) / (1 + e),   Y(1) = (e w1 + w2) / (1 + e),
