@@ -23,9 +23,12 @@
 // `ls_widths`: conclusions and every set's width (and centres with tune_centers), by Ceres
 // (Levenberg-Marquardt, dense normal Cholesky) with the analytic Jacobians of TunableModel::
 // BlockGradients; widths bounded below by min_width_fraction x PremiseScale::spacing; centres bounded to
-// their input's universe (a step that makes the model invalid, e.g. unordered centres, is rejected). With a robust
-// loss every sample is its own Ceres residual block (Ceres applies the loss per block), which costs a
-// model copy per sample and evaluation; the plain fit uses blocks of 500 samples.
+// their input's universe (a step that makes the model invalid, e.g. unordered centres, is rejected). The
+// plain fit hands Ceres the residuals of all samples in square-root information form
+// (CompressedResiduals, nf/identification/fuzzy_residuals.h: P + 1 rows for P parameters, the
+// conclusions' block of the Gauss-Newton matrix from ConclusionsNormalEquations); with a robust loss
+// every sample is its own Ceres residual block (TunableModelResiduals; Ceres applies the loss per
+// block), all sharing one working model.
 #ifndef NF_IDENTIFICATION_LEAST_SQUARES_LEARNERS_H_
 #define NF_IDENTIFICATION_LEAST_SQUARES_LEARNERS_H_
 
