@@ -375,7 +375,10 @@ void LsWidthsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, const Fi
   const int n = data.num_samples();
   const Eigen::VectorXd& consequents = model.Consequents();
   std::vector<double> omega(consequents.data(), consequents.data() + consequents.size());
-  std::vector<double> widths = FuzzyResidualBlock::Widths(model), centers = FuzzyResidualBlock::Centers(model);
+  const Eigen::VectorXd start_widths = model.GetParameterBlock(ParameterBlock::kWidths),
+                        start_centers = model.GetParameterBlock(ParameterBlock::kCenters);
+  std::vector<double> widths(start_widths.data(), start_widths.data() + start_widths.size()),
+      centers(start_centers.data(), start_centers.data() + start_centers.size());
   ceres::Problem::Options problem_options;
   // Ceres applies a loss to the squared norm of a whole residual block: with a robust loss every sample
   // is its own block (all sharing one working model), otherwise one CompressedResiduals for all samples.
@@ -440,8 +443,7 @@ void LsWidthsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, const Fi
     return;
   }
   const std::unique_ptr<TunableModel> trial = model.Clone();
-  if (!FuzzyResidualBlock::Apply(
-          omega.data(), widths.data(), options_.tune_centers ? centers.data() : nullptr, trial.get())) {
+  if (!WriteParameterBlocks(blocks.data(), parameter_blocks, trial.get())) {
     summary->termination_type = TerminationType::kFailure;
     summary->message += "; the solution is not a valid partition";
     return;

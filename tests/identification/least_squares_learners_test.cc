@@ -115,22 +115,30 @@ TEST(LsConclusions, InvalidOptionsFailTheFit) {
   EXPECT_NE(summary.message.find("loss_scale = -1, expected > 0"), std::string::npos) << summary.message;
 }
 
-// The analytic Jacobians of the residual block against Ceres' numeric differentiation.
+// The analytic Jacobians of ls_widths' per-sample residual blocks against Ceres' numeric differentiation.
 struct NumericResiduals {
-  const FuzzyResidualBlock* block;
+  const TunableModelResiduals* block;
   bool operator()(double const* const* parameters, double* residuals) const {
     return block->Evaluate(parameters, residuals, nullptr);
   }
 };
 
-TEST(FuzzyResidualBlock, AnalyticJacobiansMatchCeresNumericDiff) {
+std::vector<double> Values(const TunableModel& model, ParameterBlock block) {
+  const Eigen::VectorXd v = model.GetParameterBlock(block);
+  return {v.data(), v.data() + v.size()};
+}
+
+TEST(TunableModelResiduals, AnalyticJacobiansMatchCeresNumericDiff) {
   const Dataset data = testing::TargetData(30);
   FuzzySystem model = testing::TargetSystem();
   model.EditConclusions([&](auto& w) { w.array() += 0.3; });
   for (const bool centers : {false, true}) {
-    FuzzyResidualBlock block(model, &data, 5, 25, true, centers);
-    std::vector<double> omega(model.conclusions().data(), model.conclusions().data() + model.num_rules());
-    std::vector<double> widths = FuzzyResidualBlock::Widths(model), c = FuzzyResidualBlock::Centers(model);
+    std::vector<ParameterBlock> blocks = {ParameterBlock::kConsequents, ParameterBlock::kWidths};
+    if (centers) blocks.push_back(ParameterBlock::kCenters);
+    FuzzySystem work = model;
+    const TunableModelResiduals block(&work, &data, 5, 25, blocks);
+    std::vector<double> omega = Values(model, ParameterBlock::kConsequents);
+    std::vector<double> widths = Values(model, ParameterBlock::kWidths), c = Values(model, ParameterBlock::kCenters);
     for (double& w : widths) w *= 1.1;
     for (size_t i = 0; i < c.size(); ++i) c[i] += 0.01 * static_cast<double>(i % 3);
     std::vector<const double*> params = {omega.data(), widths.data()};
@@ -165,12 +173,14 @@ TEST(FuzzyResidualBlock, AnalyticJacobiansMatchCeresNumericDiff) {
   }
 }
 
-TEST(FuzzyResidualBlock, RejectsUnorderedCentresAndNonPositiveWidths) {
+TEST(TunableModelResiduals, RejectsUnorderedCentresAndNonPositiveWidths) {
   const Dataset data = testing::TargetData(10);
   const FuzzySystem model = testing::TargetSystem();
-  FuzzyResidualBlock block(model, &data, 0, 10, true, true);
-  std::vector<double> omega(model.num_rules(), 0.0), w = FuzzyResidualBlock::Widths(model),
-                                                     c = FuzzyResidualBlock::Centers(model);
+  FuzzySystem work = model;
+  const TunableModelResiduals block(
+      &work, &data, 0, 10, {ParameterBlock::kConsequents, ParameterBlock::kWidths, ParameterBlock::kCenters});
+  std::vector<double> omega(model.num_rules(), 0.0), w = Values(model, ParameterBlock::kWidths),
+                                                     c = Values(model, ParameterBlock::kCenters);
   std::vector<double> r(10);
   const double* params[] = {omega.data(), w.data(), c.data()};
   EXPECT_TRUE(block.Evaluate(params, r.data(), nullptr));

@@ -102,25 +102,59 @@ TEST(TunableModelLearners, GenericEq35EpochAndBatchOutputMatchTheModelsKernels) 
               1e-10 * HalfMeanSquaredError(model, data));
 }
 
-TEST(TunableModelLearners, ResidualBlockOnTheInterfaceMatchesTheModel) {
+// Residuals and Jacobian (all blocks side by side) of `cost` at `parameters`.
+void EvaluateAll(const ceres::CostFunction& cost, const double* const* parameters, Eigen::VectorXd* r,
+                 RowMatrixXd* jacobian) {
+  const int n = cost.num_residuals();
+  std::vector<RowMatrixXd> blocks;
+  std::vector<double*> pointers;
+  for (int size : cost.parameter_block_sizes()) blocks.emplace_back(n, size);
+  for (auto& b : blocks) pointers.push_back(b.data());
+  r->resize(n);
+  ASSERT_TRUE(cost.Evaluate(parameters, r->data(), pointers.data()));
+  int columns = 0;
+  for (const auto& b : blocks) columns += static_cast<int>(b.cols());
+  jacobian->resize(n, columns);
+  for (std::size_t b = 0, column = 0; b < blocks.size(); column += blocks[b].cols(), ++b) {
+    jacobian->middleCols(column, blocks[b].cols()) = blocks[b];
+  }
+}
+
+// Both residual forms of ls_widths and lm on the interface alone (the generic BlockGradients, and the
+// normal equations without RegressorFactors) against the same on the model's kernels: the sample rows
+// entry by entry; the square-root form by what Ceres takes from it (cost, J'r, J'J), as its factor's
+// smallest pivots follow rounding.
+TEST(TunableModelLearners, ResidualBlocksOnTheInterfaceMatchTheModel) {
   const Dataset data = testing::TargetData(40);
   FuzzySystem model = testing::StartSystem();
   model.SetParameterBlock(ParameterBlock::kConsequents, Eigen::VectorXd::LinSpaced(model.num_rules(), -1, 1));
-  const InterfaceOnlyModel generic(model);
-  FuzzyResidualBlock a(model, &data, 0, 40, true, true), b(generic, &data, 0, 40, true, true);
-  std::vector<double> omega(model.Consequents().data(), model.Consequents().data() + model.num_rules());
-  std::vector<double> widths = FuzzyResidualBlock::Widths(model), centers = FuzzyResidualBlock::Centers(model);
-  const double* parameters[] = {omega.data(), widths.data(), centers.data()};
-  const int r = model.num_rules(), s = static_cast<int>(widths.size());
-  std::vector<double> ra(40), rb(40), ja0(40 * r), jb0(40 * r), ja1(40 * s), jb1(40 * s), ja2(40 * s), jb2(40 * s);
-  double* jac_a[] = {ja0.data(), ja1.data(), ja2.data()};
-  double* jac_b[] = {jb0.data(), jb1.data(), jb2.data()};
-  ASSERT_TRUE(a.Evaluate(parameters, ra.data(), jac_a));
-  ASSERT_TRUE(b.Evaluate(parameters, rb.data(), jac_b));
-  for (int k = 0; k < 40; ++k) EXPECT_NEAR(ra[k], rb[k], 1e-14);
-  for (size_t i = 0; i < ja0.size(); ++i) EXPECT_NEAR(ja0[i], jb0[i], 1e-14);
-  for (size_t i = 0; i < ja1.size(); ++i) EXPECT_NEAR(ja1[i], jb1[i], 1e-12 * (1.0 + std::abs(ja1[i])));
-  for (size_t i = 0; i < ja2.size(); ++i) EXPECT_NEAR(ja2[i], jb2[i], 1e-12 * (1.0 + std::abs(ja2[i])));
+  const std::vector<ParameterBlock> blocks = {
+      ParameterBlock::kConsequents, ParameterBlock::kWidths, ParameterBlock::kCenters};
+  FuzzySystem work_a = model;
+  InterfaceOnlyModel work_b(model);
+  std::vector<std::vector<double>> values;
+  for (ParameterBlock block : blocks) {
+    const Eigen::VectorXd v = model.GetParameterBlock(block);
+    values.emplace_back(v.data(), v.data() + v.size());
+  }
+  const double* parameters[] = {values[0].data(), values[1].data(), values[2].data()};
+  Eigen::VectorXd ra, rb;
+  RowMatrixXd ja, jb;
+  EvaluateAll(TunableModelResiduals(&work_a, &data, 0, 40, blocks), parameters, &ra, &ja);
+  EvaluateAll(TunableModelResiduals(&work_b, &data, 0, 40, blocks), parameters, &rb, &jb);
+  EXPECT_LT((ra - rb).cwiseAbs().maxCoeff(), 1e-14);
+  for (Eigen::Index i = 0; i < ja.rows(); ++i) {
+    for (Eigen::Index c = 0; c < ja.cols(); ++c) {
+      EXPECT_NEAR(ja(i, c), jb(i, c), 1e-12 * (1.0 + std::abs(ja(i, c)))) << i << " " << c;
+    }
+  }
+  EvaluateAll(CompressedResiduals(&work_a, &data, blocks), parameters, &ra, &ja);
+  EvaluateAll(CompressedResiduals(&work_b, &data, blocks), parameters, &rb, &jb);
+  EXPECT_NEAR(ra.squaredNorm(), rb.squaredNorm(), 1e-12 * ra.squaredNorm());
+  const Eigen::VectorXd ga = ja.transpose() * ra, gb = jb.transpose() * rb;
+  EXPECT_LT((ga - gb).cwiseAbs().maxCoeff(), 1e-10 * ga.cwiseAbs().maxCoeff());
+  const Eigen::MatrixXd ha = ja.transpose() * ja, hb = jb.transpose() * jb;
+  EXPECT_LT((ha - hb).cwiseAbs().maxCoeff(), 1e-10 * ha.cwiseAbs().maxCoeff());
 }
 
 TEST(TunableModelLearners, GridInitialisersRefuseAModelThatIsNotAGrid) {
