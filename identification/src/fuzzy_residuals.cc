@@ -24,7 +24,7 @@ bool WriteParameterBlocks(double const* const* parameters, const std::vector<Par
     const Eigen::Map<const Eigen::VectorXd> values(parameters[b], model->ParameterBlockSize(blocks[b]));
     if (!values.allFinite()) return false;
     if (blocks[b] == ParameterBlock::kConsequents ? model->Consequents() == values
-                                                   : model->GetParameterBlock(blocks[b]) == values) {
+                                                  : model->GetParameterBlock(blocks[b]) == values) {
       continue;
     }
     try {
@@ -134,7 +134,8 @@ bool CompressedResiduals::EvaluateSquareRoot(Eigen::VectorXd* residuals, Eigen::
   constexpr int kBlock = 256;  // samples per GEMM block
   Eigen::MatrixXd basis(rules, kBlock), premise(premises, kBlock);
   Eigen::VectorXd errors(kBlock);
-  Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(premises, rules), premise_gram = Eigen::MatrixXd::Zero(premises, premises);
+  Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(premises, rules),
+                  premise_gram = Eigen::MatrixXd::Zero(premises, premises);
   std::vector<Eigen::VectorXd> gradients(blocks_.size());
   std::vector<Eigen::VectorXd*> pointers;
   for (Eigen::VectorXd& v : gradients) pointers.push_back(&v);

@@ -221,8 +221,8 @@ double MeanBasisEnergy(const TunableModel& model, const Dataset& data) {
   return sum / (static_cast<double>(data.num_samples()) * size);
 }
 
-void ConclusionsNormalEquations(const TunableModel& model, const Dataset& data, const Eigen::VectorXd& weights,
-                                Eigen::MatrixXd* gram, Eigen::VectorXd* rhs) {
+void ConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
+                                const Eigen::VectorXd& weights, Eigen::MatrixXd* gram, Eigen::VectorXd* rhs) {
   BuildNormalEquations(model, data, weights, gram, rhs);
 }
 
@@ -356,7 +356,8 @@ MemoryEstimate LsWidthsLearner::EstimateMemory(const Dataset& data, const Tunabl
     estimate.bytes = internal::CeresDenseNormalBytes(n, parameters, 1.0) + 2.0 * internal::ModelBytes(model) +
                      internal::Doubles(2.0 * n) + 256.0 * n;
     estimate.what = "the dense Jacobian (" + std::to_string(data.num_samples()) + " x " +
-                    std::to_string(static_cast<long long>(parameters)) + ") and normal equations of the Ceres problem";
+                    std::to_string(static_cast<long long>(parameters)) +
+                    ") and normal equations of the Ceres problem";
   } else {
     // CompressedResiduals: the Gauss-Newton matrix and its factor, Ceres' (2P + 1) x P Jacobian (with the
     // Tikhonov block), its normal matrix and factor, the normal equations of the conclusions.
@@ -400,7 +401,8 @@ void LsWidthsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, const Fi
   ceres::Problem problem(problem_options);
   if (robust) {
     for (int k = 0; k < n; ++k) {
-      problem.AddResidualBlock(new TunableModelResiduals(work.get(), &data, k, k + 1, parameter_blocks), loss, blocks);
+      problem.AddResidualBlock(
+          new TunableModelResiduals(work.get(), &data, k, k + 1, parameter_blocks), loss, blocks);
     }
   } else {
     problem.AddResidualBlock(new CompressedResiduals(work.get(), &data, parameter_blocks), nullptr, blocks);

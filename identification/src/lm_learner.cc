@@ -38,8 +38,8 @@ MemoryEstimate LmLearner::EstimateMemory(const Dataset& data, const TunableModel
   estimate.bytes = internal::Doubles(6.0 * parameters * parameters) +
                    NormalEquationsBytes(model, data.num_samples()) + 4.0 * internal::ModelBytes(model) +
                    (options_.regularization > 0.0 ? internal::Doubles(rules * rules) : 0.0);
-  estimate.what = "the Gauss-Newton matrix (" + std::to_string(static_cast<long long>(parameters)) +
-                  " x " + std::to_string(static_cast<long long>(parameters)) + ") of the Ceres problem";
+  estimate.what = "the Gauss-Newton matrix (" + std::to_string(static_cast<long long>(parameters)) + " x " +
+                  std::to_string(static_cast<long long>(parameters)) + ") of the Ceres problem";
   estimate.advice = "use fewer sets per input or fewer samples, or ls_conclusions or gd (conclusions only)";
   return estimate;
 }

@@ -282,11 +282,12 @@ int main(int argc, char** argv) {
                   fit / t);
       if (!has((key + "_6").c_str())) return;
       const double marginal = (s.at(key + "_6") - fit) / 5.0;
-      std::printf("%s, one Ceres iteration (marginal): %.1f ms (%.1fx an ls_conclusions fit), target <= 3x: %s\n",
-                  name,
-                  1e3 * marginal,
-                  marginal / t,
-                  nf::bench::Verdict(marginal <= 3.0 * t));
+      std::printf(
+          "%s, one Ceres iteration (marginal): %.1f ms (%.1fx an ls_conclusions fit), target <= 3x: %s\n",
+          name,
+          1e3 * marginal,
+          marginal / t,
+          nf::bench::Verdict(marginal <= 3.0 * t));
     };
     iteration("ls_widths", "ls_widths");
     iteration("lm", "lm");

@@ -138,7 +138,8 @@ TEST(TunableModelResiduals, AnalyticJacobiansMatchCeresNumericDiff) {
     FuzzySystem work = model;
     const TunableModelResiduals block(&work, &data, 5, 25, blocks);
     std::vector<double> omega = Values(model, ParameterBlock::kConsequents);
-    std::vector<double> widths = Values(model, ParameterBlock::kWidths), c = Values(model, ParameterBlock::kCenters);
+    std::vector<double> widths = Values(model, ParameterBlock::kWidths),
+                        c = Values(model, ParameterBlock::kCenters);
     for (double& w : widths) w *= 1.1;
     for (size_t i = 0; i < c.size(); ++i) c[i] += 0.01 * static_cast<double>(i % 3);
     std::vector<const double*> params = {omega.data(), widths.data()};

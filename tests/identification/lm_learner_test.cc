@@ -202,7 +202,8 @@ TEST(CompressedResiduals, RejectsUnorderedCentres) {
   const Dataset data = testing::TargetData(10);
   const FuzzySystem model = testing::TargetSystem();
   FuzzySystem work = model;
-  const CompressedResiduals compressed(&work, &data, {ParameterBlock::kConsequents, ParameterBlock::kCenters});
+  const CompressedResiduals compressed(
+      &work, &data, {ParameterBlock::kConsequents, ParameterBlock::kCenters});
   std::vector<double> omega = Values(model, ParameterBlock::kConsequents),
                       centers = Values(model, ParameterBlock::kCenters);
   std::swap(centers[0], centers[1]);

@@ -147,8 +147,8 @@ double MeanBasisEnergy(const TunableModel& model, const Dataset& data);
 
 // The unregularised normal equations that SolveConclusionsNormalEquations solves: gram = Phi' W Phi / N
 // (lower triangle; the upper one is unspecified) and rhs = Phi' W y / N, `weights` empty: W = I.
-void ConclusionsNormalEquations(const TunableModel& model, const Dataset& data, const Eigen::VectorXd& weights,
-                                Eigen::MatrixXd* gram, Eigen::VectorXd* rhs);
+void ConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
+                                const Eigen::VectorXd& weights, Eigen::MatrixXd* gram, Eigen::VectorXd* rhs);
 
 // Solves the regularised (weighted) normal equations (lambda absolute)
 //   (Phi' W Phi / N + lambda I) omega = Phi' W y / N + lambda omega_ref
