@@ -131,11 +131,12 @@ bool CompressedResiduals::EvaluateSquareRoot(Eigen::VectorXd* residuals, Eigen::
     ConclusionsNormalEquations(*model_, *data_, Eigen::VectorXd(), &gram, &rhs);
     h.topLeftCorner(rules, rules).triangularView<Eigen::Lower>() = gram.triangularView<Eigen::Lower>();
   }
+  // Per block of samples, A = the Jacobian rows side by side (p x samples: the basis over the premise
+  // gradients): g += A e and H's premise columns += A D', D = A's premise rows (one GEMM).
   constexpr int kBlock = 256;  // samples per GEMM block
-  Eigen::MatrixXd basis(rules, kBlock), premise(premises, kBlock);
+  Eigen::MatrixXd rows(p, kBlock);
   Eigen::VectorXd errors(kBlock);
-  Eigen::MatrixXd cross = Eigen::MatrixXd::Zero(premises, rules),
-                  premise_gram = Eigen::MatrixXd::Zero(premises, premises);
+  Eigen::MatrixXd premise_columns = Eigen::MatrixXd::Zero(p, premises);
   std::vector<Eigen::VectorXd> gradients(blocks_.size());
   std::vector<Eigen::VectorXd*> pointers;
   for (Eigen::VectorXd& v : gradients) pointers.push_back(&v);
@@ -143,22 +144,17 @@ bool CompressedResiduals::EvaluateSquareRoot(Eigen::VectorXd* residuals, Eigen::
   auto flush = [&] {
     if (m == 0) return;
     const auto e = errors.head(m);
-    g.head(rules).noalias() += basis.leftCols(m) * e;
+    const auto a = rows.leftCols(m);
+    g.noalias() += a * e;
     c += e.squaredNorm();
-    if (premises > 0) {
-      const auto d = premise.leftCols(m);
-      cross.noalias() += d * basis.leftCols(m).transpose();
-      premise_gram.selfadjointView<Eigen::Lower>().rankUpdate(d);
-      g.tail(premises).noalias() += d * e;
-    }
+    if (premises > 0) premise_columns.noalias() += a * a.bottomRows(premises).transpose();
     m = 0;
   };
   for (int k = 0; k < n; ++k) {
     const std::span<const double> x(data_->inputs.row(k).data(), data_->inputs.cols());
     errors[m] = model_->BlockGradients(x, blocks_, pointers) - data_->outputs[k];
-    basis.col(m) = gradients[0];
-    for (std::size_t b = 1, row = 0; b < blocks_.size(); row += gradients[b].size(), ++b) {
-      premise.col(m).segment(row, gradients[b].size()) = gradients[b];
+    for (std::size_t b = 0, row = 0; b < blocks_.size(); row += gradients[b].size(), ++b) {
+      rows.col(m).segment(row, gradients[b].size()) = gradients[b];
     }
     if (++m == kBlock) flush();
   }
@@ -166,10 +162,7 @@ bool CompressedResiduals::EvaluateSquareRoot(Eigen::VectorXd* residuals, Eigen::
   c *= inv_n;
   g *= inv_n;
   if (!std::isfinite(c) || !g.allFinite()) return false;
-  h.bottomLeftCorner(premises, rules) = inv_n * cross;
-  premise_gram *= inv_n;
-  h.bottomRightCorner(premises, premises).triangularView<Eigen::Lower>() =
-      premise_gram.triangularView<Eigen::Lower>();
+  h.bottomRows(premises) = inv_n * premise_columns.transpose();  // its lower triangle is H's
   // J~ without its last row (zero) = L', and L^-1 g, from H + delta diag(H) (delta below).
   const Eigen::VectorXd diagonal = h.diagonal();
   for (double delta = kRelativeShift; delta <= 1e4 * kRelativeShift; delta *= 10.0) {
