@@ -115,22 +115,31 @@ TEST(LsConclusions, InvalidOptionsFailTheFit) {
   EXPECT_NE(summary.message.find("loss_scale = -1, expected > 0"), std::string::npos) << summary.message;
 }
 
-// The analytic Jacobians of the residual block against Ceres' numeric differentiation.
+// The analytic Jacobians of ls_widths' per-sample residual blocks against Ceres' numeric differentiation.
 struct NumericResiduals {
-  const FuzzyResidualBlock* block;
+  const TunableModelResiduals* block;
   bool operator()(double const* const* parameters, double* residuals) const {
     return block->Evaluate(parameters, residuals, nullptr);
   }
 };
 
-TEST(FuzzyResidualBlock, AnalyticJacobiansMatchCeresNumericDiff) {
+std::vector<double> Values(const TunableModel& model, ParameterBlock block) {
+  const Eigen::VectorXd v = model.GetParameterBlock(block);
+  return {v.data(), v.data() + v.size()};
+}
+
+TEST(TunableModelResiduals, AnalyticJacobiansMatchCeresNumericDiff) {
   const Dataset data = testing::TargetData(30);
   FuzzySystem model = testing::TargetSystem();
   model.EditConclusions([&](auto& w) { w.array() += 0.3; });
   for (const bool centers : {false, true}) {
-    FuzzyResidualBlock block(model, &data, 5, 25, true, centers);
-    std::vector<double> omega(model.conclusions().data(), model.conclusions().data() + model.num_rules());
-    std::vector<double> widths = FuzzyResidualBlock::Widths(model), c = FuzzyResidualBlock::Centers(model);
+    std::vector<ParameterBlock> blocks = {ParameterBlock::kConsequents, ParameterBlock::kWidths};
+    if (centers) blocks.push_back(ParameterBlock::kCenters);
+    FuzzySystem work = model;
+    const TunableModelResiduals block(&work, &data, 5, 25, blocks);
+    std::vector<double> omega = Values(model, ParameterBlock::kConsequents);
+    std::vector<double> widths = Values(model, ParameterBlock::kWidths),
+                        c = Values(model, ParameterBlock::kCenters);
     for (double& w : widths) w *= 1.1;
     for (size_t i = 0; i < c.size(); ++i) c[i] += 0.01 * static_cast<double>(i % 3);
     std::vector<const double*> params = {omega.data(), widths.data()};
@@ -165,12 +174,14 @@ TEST(FuzzyResidualBlock, AnalyticJacobiansMatchCeresNumericDiff) {
   }
 }
 
-TEST(FuzzyResidualBlock, RejectsUnorderedCentresAndNonPositiveWidths) {
+TEST(TunableModelResiduals, RejectsUnorderedCentresAndNonPositiveWidths) {
   const Dataset data = testing::TargetData(10);
   const FuzzySystem model = testing::TargetSystem();
-  FuzzyResidualBlock block(model, &data, 0, 10, true, true);
-  std::vector<double> omega(model.num_rules(), 0.0), w = FuzzyResidualBlock::Widths(model),
-                                                     c = FuzzyResidualBlock::Centers(model);
+  FuzzySystem work = model;
+  const TunableModelResiduals block(
+      &work, &data, 0, 10, {ParameterBlock::kConsequents, ParameterBlock::kWidths, ParameterBlock::kCenters});
+  std::vector<double> omega(model.num_rules(), 0.0), w = Values(model, ParameterBlock::kWidths),
+                                                     c = Values(model, ParameterBlock::kCenters);
   std::vector<double> r(10);
   const double* params[] = {omega.data(), w.data(), c.data()};
   EXPECT_TRUE(block.Evaluate(params, r.data(), nullptr));
@@ -247,6 +258,37 @@ TEST(LsWidths, RobustLossResistsOutliers) {
   const LearnerSummary summary = LsWidthsLearner(options).Fit(data, &robust);
   ASSERT_TRUE(summary.IsSolutionUsable()) << summary.message;
   EXPECT_LT(EvaluateModel(robust, clean).rmse, 0.5 * EvaluateModel(plain, clean).rmse);
+}
+
+// The two residual forms of ls_widths reach the same fit: the square-root form of the plain loss, and
+// one block per sample (the robust path) with a Huber loss whose scale no residual reaches (exactly
+// the squared loss there).
+TEST(LsWidths, SquareRootFormMatchesTheSampleRows) {
+  const Dataset data = testing::TargetData(300, 5, 0.05);
+  for (const bool centers : {false, true}) {
+    FuzzySystem start = testing::TargetSystem();
+    for (int j = 0; j < 2; ++j) {
+      Partition p = start.input(j);
+      for (auto& s : p.sets) s.width *= 1.4;
+      start.SetPartition(j, p);
+    }
+    LsWidthsLearner::Options options;
+    options.tune_centers = centers;
+    options.max_iterations = 20;
+    FuzzySystem compressed = start, rows = start;
+    const LearnerSummary a = LsWidthsLearner(options).Fit(data, &compressed);
+    options.loss = RobustLoss::kHuber;
+    options.loss_scale = 1e6;
+    const LearnerSummary b = LsWidthsLearner(options).Fit(data, &rows);
+    ASSERT_TRUE(a.IsSolutionUsable()) << a.message;
+    ASSERT_TRUE(b.IsSolutionUsable()) << b.message;
+    EXPECT_LT(a.final_cost, 0.5 * a.initial_cost);
+    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-6 * b.final_cost) << "centres " << centers;
+    ASSERT_EQ(a.cost_history.size(), b.cost_history.size());
+    for (std::size_t i = 0; i < a.cost_history.size(); ++i) {
+      EXPECT_NEAR(a.cost_history[i], b.cost_history[i], 1e-6 * b.cost_history[i]) << i;
+    }
+  }
 }
 
 TEST(LsConclusions, DefaultRegularizationIsDocumentedAndRelative) {
