@@ -1,10 +1,12 @@
 // The generic members of TunableModel, written with its point-wise members alone.
 #include "nf/core/tunable_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nf/core/check.h"
 #include "nf/core/online_gradient.h"
+#include "nf/core/parallel.h"
 
 namespace nf {
 
@@ -80,6 +82,18 @@ OnlineStepResult TunableModel::ConsequentControlStep(double alpha, const OnlineS
   }
   result.prediction = Output(step.x_next);  // eq. (37)
   return result;
+}
+
+void ParallelOutputBatch(const TunableModel& model, const Eigen::Ref<const RowMatrixXd>& x,
+                         Eigen::Ref<Eigen::VectorXd> y, int threads) {
+  NF_DEMAND(y.size() == x.rows());
+  const Eigen::Index rows = x.rows();
+  const int blocks = static_cast<int>((rows + kOutputBatchBlockRows - 1) / kOutputBatchBlockRows);
+  ParallelFor(blocks, threads, [&](int b) {
+    const Eigen::Index first = static_cast<Eigen::Index>(b) * kOutputBatchBlockRows;
+    const Eigen::Index count = std::min<Eigen::Index>(kOutputBatchBlockRows, rows - first);
+    model.OutputBatch(x.middleRows(first, count), y.segment(first, count));
+  });
 }
 
 }  // namespace nf

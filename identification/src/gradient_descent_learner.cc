@@ -7,8 +7,10 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <vector>
 
 #include "nf/core/options.h"
+#include "nf/core/parallel.h"
 #include "learner_util.h"
 #include "nf/identification/metrics.h"
 
@@ -24,10 +26,12 @@ LearnerSpecs GradientDescentLearner::specs() const {
 MemoryEstimate GradientDescentLearner::EstimateMemory(const Dataset& data, const TunableModel& model) const {
   const double n = data.num_samples(), rules = model.ParameterBlockSize(ParameterBlock::kConsequents);
   MemoryEstimate estimate;
-  // The start, phi and the gradient; the shuffled mode's copy of the data.
+  // The start, phi and the gradient; the shuffled mode's copy of the data; the batch mode's regressor
+  // and partial sum per worker (at most one worker per core).
   estimate.bytes =
       internal::Doubles(4.0 * rules + 3.0 * n) + 4.0 * n + 2.0 * internal::ModelBytes(model) +
-      (options_.mode == GdMode::kShuffled ? internal::Doubles(n * (data.inputs.cols() + 1)) : 0.0);
+      (options_.mode == GdMode::kShuffled ? internal::Doubles(n * (data.inputs.cols() + 1)) : 0.0) +
+      (options_.mode == GdMode::kBatch ? internal::Doubles(2.0 * rules * ResolveJobs(0)) : 0.0);
   estimate.what =
       "the conclusions, regressor and gradient of " + std::to_string(model.num_rules()) + " rules";
   estimate.advice = "use fewer sets per input or fewer inputs";
@@ -45,21 +49,37 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(options_.seed);
   RowMatrixXd epoch_inputs;  // shuffled mode: the samples in this epoch's order
-  Eigen::VectorXd epoch_outputs, phi(rules), gradient(rules);
+  Eigen::VectorXd epoch_outputs, gradient(rules);
+  // Batch mode: the samples in chunks of kBatchGradientChunk; per worker a regressor and a partial sum.
+  const int chunks = batch ? (n + kBatchGradientChunk - 1) / kBatchGradientChunk : 0;
+  const int workers = WorkerCount(chunks, context.threads());
+  std::vector<Eigen::VectorXd> partial(batch ? workers : 0, Eigen::VectorXd(rules)),
+      worker_phi(batch ? workers : 0, Eigen::VectorXd(rules));
   double previous = summary->initial_cost;
   summary->termination_type = TerminationType::kNoConvergence;
   summary->message = "epoch budget reached";
   for (int epoch = 1; epoch <= options_.max_epochs; ++epoch) {
     double sse = 0.0;  // per-sample mode: the a-priori errors of this epoch
     if (batch) {
-      // One step with the mean gradient: omega_l <- omega_l + alpha mean_k (y - Y) phi_l(k).
+      // One step with the mean gradient: omega_l <- omega_l + alpha mean_k (y - Y) phi_l(k), the sum
+      // formed chunk by chunk (each from 0, in sample order) and the chunks' sums added in chunk order,
+      // so that it is the same for every thread count.
       gradient.setZero();
-      for (int k = 0; k < n; ++k) {
-        const double e =
-            data.outputs[k] -
-            model.Regressor(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &phi);
-        gradient.noalias() += e * phi;
-      }
+      ParallelForInOrder(
+          chunks, workers,
+          [&](int c, int worker) {
+            Eigen::VectorXd& sum = partial[worker];
+            Eigen::VectorXd& r = worker_phi[worker];
+            sum.setZero();
+            const int end = std::min(n, (c + 1) * kBatchGradientChunk);
+            for (int k = c * kBatchGradientChunk; k < end; ++k) {
+              const double e =
+                  data.outputs[k] -
+                  model.Regressor(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &r);
+              sum.noalias() += e * r;
+            }
+          },
+          [&](int, int worker) { gradient += partial[worker]; });
       gradient = model.Consequents() + (options_.alpha / n) * gradient;
       if (gradient.allFinite()) {
         model.SetParameterBlock(ParameterBlock::kConsequents, gradient);
@@ -87,7 +107,7 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
       return;  // model unchanged
     }
     // Per-sample mode reports the mean a-priori error of the epoch (no extra pass); batch the exact cost.
-    const double cost = batch ? HalfMeanSquaredError(model, data) : 0.5 * sse / n;
+    const double cost = batch ? HalfMeanSquaredError(model, data, context.threads()) : 0.5 * sse / n;
     summary->cost_history.push_back(cost);
     summary->iterations = epoch;
     if (context.Notify(IterationInfo{epoch, cost, 0.0, &model})) {

@@ -98,8 +98,10 @@ std::string CheckSetShapes(const LearnerSpecs& specs, const TunableModel& model)
 
 class Context final : public Learner::FitContext {
  public:
-  explicit Context(const std::vector<LearnerCallback*>* callbacks) : callbacks_(callbacks) {}
+  Context(const std::vector<LearnerCallback*>* callbacks, int threads)
+      : callbacks_(callbacks), threads_(threads) {}
   double Seconds() const override { return watch_.Seconds(); }
+  int threads() const override { return threads_; }
   bool Notify(IterationInfo info) const override {
     info.elapsed_seconds = watch_.Seconds();
     bool stop = false;
@@ -112,6 +114,7 @@ class Context final : public Learner::FitContext {
  private:
   internal::Stopwatch watch_;
   const std::vector<LearnerCallback*>* callbacks_;
+  int threads_ = 1;
 };
 
 }  // namespace
@@ -134,8 +137,8 @@ MemoryEstimate Learner::EstimateMemory(const Dataset& data, const TunableModel& 
 }
 
 LearnerSummary Learner::Fit(const Dataset& data, TunableModel* model,
-                            const std::vector<LearnerCallback*>& callbacks) {
-  const Context context(&callbacks);
+                            const std::vector<LearnerCallback*>& callbacks, int threads) {
+  const Context context(&callbacks, threads);
   LearnerSummary summary;
   summary.learner = name();
   summary.iteration_unit = specs().iteration_unit;
@@ -150,11 +153,11 @@ LearnerSummary Learner::Fit(const Dataset& data, TunableModel* model,
   } else {
     const MemoryEstimate memory = EstimateMemory(data, *model);
     RequireMemory(memory.bytes, "learner '" + name() + "': " + memory.what, memory.advice);
-    summary.initial_cost = HalfMeanSquaredError(*model, data);
+    summary.initial_cost = HalfMeanSquaredError(*model, data, threads);
     FitImpl(data, model, context, &summary);
     summary.final_cost = summary.termination_type == TerminationType::kFailure
                              ? summary.initial_cost
-                             : HalfMeanSquaredError(*model, data);
+                             : HalfMeanSquaredError(*model, data, threads);
   }
   summary.wall_time_seconds = context.Seconds();
   return summary;
@@ -162,7 +165,7 @@ LearnerSummary Learner::Fit(const Dataset& data, TunableModel* model,
 
 LearnerSummary Learner::Create(const Dataset& data, int order, std::unique_ptr<TunableModel>* model,
                                const std::vector<LearnerCallback*>& callbacks) {
-  const Context context(&callbacks);
+  const Context context(&callbacks, 1);
   LearnerSummary summary;
   summary.learner = name();
   summary.iteration_unit = specs().iteration_unit;

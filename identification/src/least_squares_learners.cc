@@ -12,6 +12,7 @@
 
 #include "learner_util.h"
 #include "nf/core/memory_budget.h"
+#include "nf/core/parallel.h"
 #include "nf/identification/fuzzy_residuals.h"
 #include "nf/identification/metrics.h"
 
@@ -41,72 +42,132 @@ void PackedOuter(const double* m, int s, double* packed) {
 // prod_j s_j (s_j + 1) / 2 entries in all (51,744 for 7 x 11 x 7 sets, against 145,530 in the lower
 // triangle of the 539 x 539 gram), then scattered into the gram. Phi' W y = sum_k (w_k y_k m_0)
 // (x) tail_k is one more GEMM. Samples that are not separable are added by a plain rank update.
+//
+// On `threads` threads: the samples in fixed chunks of kNormalEquationsChunk (ParallelForInOrder),
+// each chunk's factors and partial sums on one worker, the partial sums added to S in chunk order, so
+// that the sums are the same, bit for bit, for every thread count. Fewer workers run where the memory
+// budget does not hold one more set of partial sums.
 void BuildNormalEquations(const TunableModel& model, const Dataset& data, const Eigen::VectorXd& weights,
-                          Eigen::MatrixXd* gram, Eigen::VectorXd* rhs) {
+                          Eigen::MatrixXd* gram, Eigen::VectorXd* rhs, int threads) {
   const int rules = model.ParameterBlockSize(ParameterBlock::kConsequents), n = data.num_samples();
-  RequireMemory(NormalEquationsBytes(model, n),
+  const int chunks = (n + kNormalEquationsChunk - 1) / kNormalEquationsChunk;
+  int workers = WorkerCount(chunks, threads);
+  const double budget = std::min(AvailableMemoryBytes(), MemoryLimitBytes());
+  while (workers > 1 && NormalEquationsBytes(model, n, workers) > budget) --workers;
+  RequireMemory(NormalEquationsBytes(model, n, workers),
                 "the normal equations of " + std::to_string(rules) + " consequents",
                 kNormalEquationsAdvice);
-  FactoredRegressors basis;
   constexpr int kBlock = 256;  // samples per GEMM block
   gram->setZero(rules, rules);
   rhs->setZero(rules);
+  // Per chunk: its samples that are not separable (in sample order), concatenated in chunk order below.
+  std::vector<std::vector<int>> chunk_fallback(chunks);
   std::vector<int> fallback;  // samples that are not separable
-  if (model.RegressorFactors(data.inputs, &basis)) {
-    const std::vector<int>& sizes = basis.sizes;
-    const std::vector<int>& offsets = basis.offsets;
-    const int inputs = static_cast<int>(sizes.size());
-    std::vector<int> packed_sizes(inputs), packed_offsets(inputs);
-    int packed_total = 0;
+  // Each worker's chunk: factors, partial sums S and Phi' W y, GEMM blocks.
+  struct Partial {
+    FactoredRegressors basis;
+    bool factored = false;
+    Eigen::MatrixXd sums, rhs_sums, lhs_block, rhs_block, tail_block, first_block;
+    std::vector<double> packed;
+  };
+  std::vector<Partial> partials(workers);
+  Eigen::MatrixXd sums, rhs_sums;  // S and the rhs sums (l = a0 * tail + t) of every chunk
+  bool any_factored = false;
+  std::vector<int> sizes, offsets, packed_sizes, packed_offsets, left_sizes;
+  int inputs = 0, packed_total = 0, left = 1, right = 1, first = 1, tail = 1;
+  auto shape = [&](const FactoredRegressors& basis) {  // the sizes of S, from the first factored chunk
+    sizes = basis.sizes;
+    offsets = basis.offsets;
+    inputs = static_cast<int>(sizes.size());
+    packed_sizes.assign(inputs, 0);
+    packed_offsets.assign(inputs, 0);
+    packed_total = 0;
     for (int j = 0; j < inputs; ++j) {
       packed_sizes[j] = sizes[j] * (sizes[j] + 1) / 2;
       packed_offsets[j] = packed_total;
       packed_total += packed_sizes[j];
     }
-    const int right = packed_sizes[inputs - 1];
-    const std::vector<int> left_sizes(packed_sizes.begin(), packed_sizes.end() - 1);
-    int left = 1;
+    right = packed_sizes[inputs - 1];
+    left_sizes.assign(packed_sizes.begin(), packed_sizes.end() - 1);
+    left = 1;
     for (int j = 0; j + 1 < inputs; ++j) left *= packed_sizes[j];
-    const int first = sizes[0], tail = rules / first;
-    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(left, right);      // S
-    Eigen::MatrixXd rhs_sums = Eigen::MatrixXd::Zero(tail, first);  // (l = a0 * tail + t)
-    Eigen::MatrixXd lhs_block(left, kBlock), rhs_block(right, kBlock);
-    Eigen::MatrixXd tail_block(tail, kBlock), first_block(first, kBlock);
-    std::vector<double> packed(packed_total);
+    first = sizes[0];
+    tail = rules / first;
+  };
+  {
+    // The shape of the factors, from the model (RegressorFactors of no rows).
+    FactoredRegressors probe;
+    if (model.RegressorFactors(data.inputs.topRows(0), &probe)) {
+      any_factored = true;
+      shape(probe);
+      sums.setZero(left, right);
+      rhs_sums.setZero(tail, first);
+    }
+  }
+  auto work = [&](int c, int worker) {
+    Partial& p = partials[worker];
+    const int begin = c * kNormalEquationsChunk, count = std::min(kNormalEquationsChunk, n - begin);
+    std::vector<int>& chunk_fallback_samples = chunk_fallback[c];
+    p.factored = any_factored && model.RegressorFactors(data.inputs.middleRows(begin, count), &p.basis);
+    if (!p.factored) {
+      for (int k = begin; k < begin + count; ++k) chunk_fallback_samples.push_back(k);
+      return;
+    }
+    if (p.sums.size() == 0) {
+      p.lhs_block.resize(left, kBlock);
+      p.rhs_block.resize(right, kBlock);
+      p.tail_block.resize(tail, kBlock);
+      p.first_block.resize(first, kBlock);
+      p.packed.resize(packed_total);
+    }
+    p.sums.setZero(left, right);
+    p.rhs_sums.setZero(tail, first);
     int m = 0;
     auto flush = [&] {
       if (m == 0) return;
-      sums.noalias() += lhs_block.leftCols(m) * rhs_block.leftCols(m).transpose();
-      rhs_sums.noalias() += tail_block.leftCols(m) * first_block.leftCols(m).transpose();
+      p.sums.noalias() += p.lhs_block.leftCols(m) * p.rhs_block.leftCols(m).transpose();
+      p.rhs_sums.noalias() += p.tail_block.leftCols(m) * p.first_block.leftCols(m).transpose();
       m = 0;
     };
-    for (int k = 0; k < n; ++k) {
-      const double* mu = basis.factored[k] ? &basis.factors(k, 0) : nullptr;
+    for (int i = 0; i < count; ++i) {
+      const int k = begin + i;
+      const double* mu = p.basis.factored[i] ? &p.basis.factors(i, 0) : nullptr;
       if (mu == nullptr) {
-        fallback.push_back(k);
+        chunk_fallback_samples.push_back(k);
         continue;
       }
       const double w = weights.size() ? weights[k] : 1.0;
-      for (int j = 0; j < inputs; ++j) PackedOuter(mu + offsets[j], sizes[j], &packed[packed_offsets[j]]);
+      for (int j = 0; j < inputs; ++j) PackedOuter(mu + offsets[j], sizes[j], &p.packed[packed_offsets[j]]);
       if (inputs == 1) {
-        lhs_block(0, m) = w;
+        p.lhs_block(0, m) = w;
       } else {
-        internal::KroneckerProduct(packed.data(), left_sizes, packed_offsets, 0, lhs_block.col(m).data());
-        lhs_block.col(m) *= w;
+        internal::KroneckerProduct(p.packed.data(), left_sizes, packed_offsets, 0, p.lhs_block.col(m).data());
+        p.lhs_block.col(m) *= w;
       }
-      std::copy(&packed[packed_offsets[inputs - 1]],
-                &packed[packed_offsets[inputs - 1]] + right,
-                rhs_block.col(m).data());
+      std::copy(&p.packed[packed_offsets[inputs - 1]],
+                &p.packed[packed_offsets[inputs - 1]] + right,
+                p.rhs_block.col(m).data());
       if (inputs == 1) {
-        tail_block(0, m) = 1.0;
+        p.tail_block(0, m) = 1.0;
       } else {
-        internal::KroneckerProduct(mu, sizes, offsets, 1, tail_block.col(m).data());
+        internal::KroneckerProduct(mu, sizes, offsets, 1, p.tail_block.col(m).data());
       }
       const double wy = w * data.outputs[k];
-      for (int a = 0; a < first; ++a) first_block(a, m) = wy * mu[a];
+      for (int a = 0; a < first; ++a) p.first_block(a, m) = wy * mu[a];
       if (++m == kBlock) flush();
     }
     flush();
+  };
+  auto commit = [&](int, int worker) {
+    const Partial& p = partials[worker];
+    if (!p.factored) return;
+    sums += p.sums;
+    rhs_sums += p.rhs_sums;
+  };
+  ParallelForInOrder(chunks, workers, work, commit);
+  partials.clear();
+  for (const std::vector<int>& samples : chunk_fallback) fallback.insert(fallback.end(), samples.begin(), samples.end());
+  if (any_factored) {
     // Scatter S into the lower triangle: rule l has set index digits[l][j] in input j.
     std::vector<int> digits(static_cast<size_t>(rules) * inputs);
     for (int l = 0; l < rules; ++l) {
@@ -129,9 +190,6 @@ void BuildNormalEquations(const TunableModel& model, const Dataset& data, const 
       }
     }
     *rhs = Eigen::Map<const Eigen::VectorXd>(rhs_sums.data(), rules);
-  } else {
-    fallback.resize(n);
-    for (int k = 0; k < n; ++k) fallback[k] = k;
   }
   // Samples that are not separable: rank updates of blocks of phi (columns = samples). The blocks hold
   // at most 8192 values (at least 16 samples), so that Eigen's packing buffers of the rank update stay
@@ -176,9 +234,11 @@ bool SolveRegularized(Eigen::MatrixXd* gram, Eigen::VectorXd rhs, double lambda,
 }
 }  // namespace
 
-double NormalEquationsBytes(const TunableModel& model, int samples) {
+double NormalEquationsBytes(const TunableModel& model, int samples, int workers) {
   const double rules = model.ParameterBlockSize(ParameterBlock::kConsequents), n = samples;
   constexpr double kBlock = 256;
+  const double chunk = std::min<double>(n, kNormalEquationsChunk);
+  workers = std::max(1, workers);
   double doubles = 2.0 * rules * rules + 4.0 * rules;  // gram, its LLT or LDLT factor, rhs
   double ints = rules;                                 // the fallback sample list (at most one per sample)
   const auto* grid = dynamic_cast<const FuzzySystem*>(&model);
@@ -192,10 +252,11 @@ double NormalEquationsBytes(const TunableModel& model, int samples) {
       if (j + 1 == inputs) right = s * (s + 1) / 2;
     }
     const double first = grid->input(0).size();
-    doubles += n * total + 2.0 * total;  // the factors of every sample, the packed scratch
-    doubles += left * right + rules;     // S and the rhs sums
-    doubles += kBlock * (left + right + rules / first + first);  // the GEMM blocks
-    ints += rules * inputs + n;                                  // the set digits of every rule, `factored`
+    doubles += left * right + rules;  // S and the rhs sums
+    // Per worker: the factors of its chunk, the packed scratch, its partial sums and GEMM blocks.
+    doubles += workers * (chunk * total + 2.0 * total + left * right + rules +
+                          kBlock * (left + right + rules / first + first));
+    ints += rules * inputs + workers * chunk;  // the set digits of every rule, `factored`
   }
   doubles += kBlock * (rules + 1) + rules;  // the blocks of the samples that are not separable
   return internal::Doubles(doubles) + 4.0 * ints;
@@ -203,10 +264,11 @@ double NormalEquationsBytes(const TunableModel& model, int samples) {
 
 bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
                                      const Eigen::VectorXd& weights, double lambda,
-                                     const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega) {
+                                     const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega,
+                                     int threads) {
   Eigen::MatrixXd gram;
   Eigen::VectorXd rhs;
-  BuildNormalEquations(model, data, weights, &gram, &rhs);
+  BuildNormalEquations(model, data, weights, &gram, &rhs, threads);
   return SolveRegularized(&gram, std::move(rhs), lambda, omega_ref, omega);
 }
 
@@ -268,7 +330,7 @@ void LsConclusionsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, con
       iterations == 1 ? TerminationType::kConvergence : TerminationType::kNoConvergence;
   summary->message = iterations == 1 ? "normal equations solved" : "IRLS iteration budget reached";
   for (int it = 1; it <= iterations; ++it) {
-    BuildNormalEquations(*trial, data, weights, &gram, &rhs);
+    BuildNormalEquations(*trial, data, weights, &gram, &rhs, context.threads());
     if (it == 1) lambda = options_.regularization * gram.diagonal().mean();
     if (!SolveRegularized(&gram, std::move(rhs), lambda, reference, &omega)) {
       summary->termination_type = TerminationType::kFailure;
@@ -277,7 +339,7 @@ void LsConclusionsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, con
     }
     const Eigen::VectorXd previous = trial->Consequents();
     trial->SetParameterBlock(ParameterBlock::kConsequents, omega);
-    trial->OutputBatch(data.inputs, predictions);
+    ParallelOutputBatch(*trial, data.inputs, predictions, context.threads());
     const Eigen::VectorXd residuals = predictions - data.outputs;
     const double cost = 0.5 * residuals.squaredNorm() / data.num_samples();
     summary->cost_history.push_back(cost);

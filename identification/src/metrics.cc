@@ -32,18 +32,19 @@ FitMetrics ComputeMetrics(const Eigen::VectorXd& measured, const Eigen::VectorXd
   return m;
 }
 
-FitMetrics EvaluateModel(const TunableModel& model, const Dataset& data, Eigen::VectorXd* predictions) {
+FitMetrics EvaluateModel(const TunableModel& model, const Dataset& data, Eigen::VectorXd* predictions,
+                         int threads) {
   Eigen::VectorXd y(data.num_samples());
-  model.OutputBatch(data.inputs, y);
+  ParallelOutputBatch(model, data.inputs, y, threads);
   FitMetrics m = ComputeMetrics(data.outputs, y);
   if (predictions != nullptr) *predictions = std::move(y);
   return m;
 }
 
-double HalfMeanSquaredError(const TunableModel& model, const Dataset& data) {
+double HalfMeanSquaredError(const TunableModel& model, const Dataset& data, int threads) {
   if (data.num_samples() == 0) return 0.0;
   Eigen::VectorXd y(data.num_samples());
-  model.OutputBatch(data.inputs, y);
+  ParallelOutputBatch(model, data.inputs, y, threads);
   return 0.5 * (y - data.outputs).squaredNorm() / data.num_samples();
 }
 

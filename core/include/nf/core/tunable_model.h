@@ -139,6 +139,16 @@ class TunableModel {
   TunableModel& operator=(TunableModel&&) = default;
 };
 
+// Rows per block of ParallelOutputBatch (a multiple of the grid's 16-point SIMD blocks).
+inline constexpr int kOutputBatchBlockRows = 512;
+
+// model.OutputBatch(x, y) on `threads` threads (<= 0: every core; nf/core/parallel.h): the rows in
+// fixed blocks of kOutputBatchBlockRows (also on one thread), each block one OutputBatch call, so y is
+// the same, bit for bit, for every thread count. Models whose rows are evaluated each on its own
+// (FuzzySystem, RuleBaseModel) give the values of one OutputBatch call.
+void ParallelOutputBatch(const TunableModel& model, const Eigen::Ref<const RowMatrixXd>& x,
+                         Eigen::Ref<Eigen::VectorXd> y, int threads);
+
 }  // namespace nf
 
 #endif  // NF_CORE_TUNABLE_MODEL_H_

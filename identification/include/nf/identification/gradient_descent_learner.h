@@ -4,6 +4,11 @@
 // data order or shuffled each epoch by a std::mt19937_64 seeded with `seed`; each pass is core's
 // FuzzySystem::OnlineGradientEpoch. Batch mode: one update per
 // epoch with the mean gradient, omega_l <- omega_l - alpha mean_k (Y - y) phi_l(k).
+// Threads (Fit's `threads`): the batch mode's gradient and cost run on them, over fixed chunks of
+// kBatchGradientChunk samples whose sums are added in chunk order (the same conclusions, bit for bit,
+// for every thread count). The per-sample modes are sequential by nature (each step starts from the
+// conclusions the previous one left, and the epoch's cost is the a-priori errors of those steps); only
+// the costs Fit() measures before and after run on the threads.
 // Online (OnlineLearner::Update, used inside the feedback-error-learning loop, eq. 37): one eq. (35) step
 // with the given error e = desired - predicted:  omega_l <- omega_l + alpha e d_l / sum d.
 // Stops early (kConvergence) when an epoch lowers the cost by less than `tolerance` (relative).
@@ -28,6 +33,9 @@
 #include "nf/identification/online_learner.h"
 
 namespace nf {
+
+// Samples per chunk of the batch mode's gradient.
+inline constexpr int kBatchGradientChunk = 1024;
 
 // How gd goes through the data.
 enum class GdMode { kSequential, kShuffled, kBatch };

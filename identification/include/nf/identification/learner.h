@@ -132,9 +132,10 @@ class Learner {
   // otherwise what FitImpl() reports. Throws InputError, before allocating, if EstimateMemory() exceeds the
   // memory budget (RequireMemory). `learner`, `iteration_unit`, `wall_time_seconds`, `initial_cost` and
   // `final_cost` (HalfMeanSquaredError of the model before and after; on kFailure the initial one) are
-  // set here.
+  // set here. `threads` (<= 0: every core) is how many threads the fit may use where its result does
+  // not depend on it (FitContext::threads); the costs before and after are evaluated on them too.
   LearnerSummary Fit(const Dataset& data, TunableModel* model,
-                     const std::vector<LearnerCallback*>& callbacks = {});
+                     const std::vector<LearnerCallback*>& callbacks = {}, int threads = 1);
   // For learners with specs().creates_model: builds a new model from `data` into *model, its
   // consequents of `order` (0: constants, 1: linear in the inputs; a learner whose model has one form
   // ignores it). Checks the options and the data as Fit() does (sizes, at least one sample, all finite;
@@ -149,12 +150,16 @@ class Learner {
   // RequireMemory) if it exceeds the memory budget, before FitImpl() runs.
   virtual MemoryEstimate EstimateMemory(const Dataset& data, const TunableModel& model) const;
 
-  // What FitImpl() gets besides the data: the fit's clock and its callbacks.
+  // What FitImpl() gets besides the data: the fit's clock, its callbacks and its thread count.
   class FitContext {
    public:
     virtual ~FitContext() = default;
     // Seconds since Fit() started.
     virtual double Seconds() const = 0;
+    // The threads the fit may use (Fit's `threads`; <= 0: every core, nf/core/parallel.h), for work
+    // split into fixed blocks whose result is the same, bit for bit, on any number of them (batch
+    // evaluation, sums over samples formed block by block in block order).
+    virtual int threads() const { return 1; }
     // Calls every callback with `info` (elapsed_seconds set to Seconds()); true if one asks to stop.
     virtual bool Notify(IterationInfo info) const = 0;
   };

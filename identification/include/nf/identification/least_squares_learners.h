@@ -147,14 +147,22 @@ double MeanBasisEnergy(const TunableModel& model, const Dataset& data);
 // for the consequents of `model` (unchanged), Phi the regressors of data.inputs (the normalised basis for
 // the zero-order grid; assembled from TunableModel::RegressorFactors where the model has them). `weights`
 // empty means W = I. Returns false if the system is singular (lambda = 0 and rules without data).
+// The separable assembly runs on `threads` threads (<= 0: every core; nf/core/parallel.h) over fixed
+// chunks of kNormalEquationsChunk samples whose sums are added in chunk order: omega is the same, bit
+// for bit, for every thread count. The solve itself runs on one thread.
 bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
                                      const Eigen::VectorXd& weights, double lambda,
-                                     const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega);
+                                     const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega,
+                                     int threads = 1);
 
-// What SolveConclusionsNormalEquations allocates for `model` and `samples` samples [bytes], from their
-// sizes: the Gram matrix and its factor (2 R^2 doubles for R consequents), the regressor factors and,
-// for a separable model, the distinct products of each input's factors and their GEMM blocks.
-double NormalEquationsBytes(const TunableModel& model, int samples);
+// Samples per chunk of the normal equations' assembly (SolveConclusionsNormalEquations).
+inline constexpr int kNormalEquationsChunk = 1024;
+
+// What SolveConclusionsNormalEquations allocates for `model` and `samples` samples on `workers` threads
+// [bytes], from their sizes: the Gram matrix and its factor (2 R^2 doubles for R consequents) and, for a
+// separable model, the distinct products of each input's factors, and per worker the regressor factors
+// of one chunk, its partial sums and their GEMM blocks.
+double NormalEquationsBytes(const TunableModel& model, int samples, int workers = 1);
 
 }  // namespace nf
 

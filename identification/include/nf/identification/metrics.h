@@ -21,10 +21,12 @@ struct FitMetrics {
 
 // Requires measured.size() == predicted.size() >= 1.
 FitMetrics ComputeMetrics(const Eigen::VectorXd& measured, const Eigen::VectorXd& predicted);
-// Evaluates `model` on `data` and compares with data.outputs.
-FitMetrics EvaluateModel(const TunableModel& model, const Dataset& data, Eigen::VectorXd* predictions = nullptr);
-// 0.5 * mean (Y(x_k) - y_k)^2: the cost every learner reports.
-double HalfMeanSquaredError(const TunableModel& model, const Dataset& data);
+// Evaluates `model` on `data` (ParallelOutputBatch on `threads` threads, <= 0: every core; the same
+// values for every thread count) and compares with data.outputs.
+FitMetrics EvaluateModel(const TunableModel& model, const Dataset& data, Eigen::VectorXd* predictions = nullptr,
+                         int threads = 1);
+// 0.5 * mean (Y(x_k) - y_k)^2: the cost every learner reports (the model evaluated as EvaluateModel).
+double HalfMeanSquaredError(const TunableModel& model, const Dataset& data, int threads = 1);
 
 // The RMS error measured - predicted over the samples where `inside` is true and over the others, and
 // their ratio (section 6: errors by operating region, e.g. inside the dead zone or where the rules had
