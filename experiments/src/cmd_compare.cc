@@ -22,9 +22,15 @@ void AddCompareCommand(CLI::App* app) {
   auto* out_option = cmd->add_option("--out", *out, "Output folder (default results/compare/<config stem>)");
   auto* jobs = cmd->add_option(
       "--jobs", options->jobs, "Runs in parallel on local threads per process, >= 1 (default: every core)");
+  auto* threads = cmd->add_option("--threads",
+                                  options->threads,
+                                  "Threads of each run's learners, >= 1 (default 1: the runs themselves use the cores "
+                                  "through --jobs); the results are the same for every count");
   cmd->add_flag("--no-plots", *no_plots, "Do not render the per-metric plots");
   cmd->add_flag("--quiet", options->quiet, "No progress output");
-  cmd->callback([options, config, out, no_plots, jobs, out_option] {
+  cmd->callback([options, config, out, no_plots, jobs, out_option, threads] {
+    NF_THROW_UNLESS(!threads->count() || options->threads >= 1,
+                    "--threads " << options->threads << ": expected an integer >= 1");
     NF_THROW_UNLESS(!jobs->count() || options->jobs >= 1,
                     "--jobs " << options->jobs << ": expected an integer >= 1 (omit --jobs for every core)");
     NF_THROW_UNLESS(!out_option->count() || !out->empty(), "--out '': expected a folder to write");

@@ -4,6 +4,7 @@
 //       [--validation VALIDATION.csv] --inputs y_ref,y,v --output omega --mfs 7,11,7 [--width 0.6]
 //       [--shape gaussian|triangular|gbell|trapezoid] [--order 0|1] [--universe y=0,0.2 ...]
 //       --learner cluster --learner gd [--set gd.alpha=0.8 ...] --out M.json [--max-memory 4G]
+//       [--threads N]
 //   nfdrive learners [--describe gd]
 //
 // --learner takes a name or a learner step, the configs' schema: --learner '{name: gd, options: {K: 50}}'.
@@ -95,6 +96,7 @@ struct FitArgs {
   bool no_shuffle = false;
   std::vector<std::string> universes, learners, sets;
   std::string max_memory;
+  int threads = 1;
   bool quiet = false;
 };
 
@@ -267,7 +269,8 @@ void RunFit(const FitArgs& a) {
   std::vector<LearnerCallback*> callbacks;
   if (validation) callbacks.push_back(&curve.emplace(&*validation));
   PipelineResult result =
-      RunLearnerPipeline(train, test ? &*test : nullptr, steps, structure.order, &model, callbacks);
+      RunLearnerPipeline(train, test ? &*test : nullptr, steps, structure.order, &model, callbacks, nullptr,
+                         a.threads);
   for (const auto& stage : result.stages) std::printf("%s\n", stage.summary.BriefReport().c_str());
   NF_THROW_UNLESS(result.ok, "the learner chain failed: " << result.message << "; no model written");
   if (curve) {
@@ -363,7 +366,13 @@ void AddFitCommand(CLI::App* app) {
       a->max_memory,
       "Stop a learner whose fit would allocate more than this (e.g. 4G, 512M); default: the memory "
       "available");
+  cmd->add_option("--threads",
+                  a->threads,
+                  "Threads of the learners' batch evaluation and least-squares sums, >= 1, or 0 for every core "
+                  "(default 1); the model written is the same for every count");
   cmd->callback([a, train_fraction] {
+    NF_THROW_UNLESS(a->threads >= 0,
+                    "--threads " << a->threads << ": expected an integer >= 0 (0: every core)");
     a->train_fraction_given = train_fraction->count() > 0;
     RunFit(*a);
   });

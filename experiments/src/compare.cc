@@ -445,6 +445,7 @@ CompareResult RunComparison(const std::string& config_path, const CompareOptions
     run.render_figures = false;
     run.extra_kinds = options.extra_kinds;
     run.nested_store = nested_store;
+    run.threads = options.threads;
     try {
       const RunResult r = RunExperiment(cell.config, run);
       if (plan.run_files == RunFiles::kSmall) RemoveDataFiles(run.out_dir);

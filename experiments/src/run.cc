@@ -473,6 +473,7 @@ RunResult RunExperiment(const std::string& config_path, const RunOptions& option
   context.plant_sets = plant_sets;
   context.copy_nested_files = options.copy_nested_files;
   context.nested_store = options.nested_store;
+  context.threads = options.threads;
   ApplyPlantOverrides(&resolved, &context);
   const fs::path destination = options.out_dir.empty() ? DefaultOutDir(config_path) : options.out_dir;
   RefuseOutputOverInput("--out", destination.string(), {{"config", config_path}}, /*output_is_folder=*/true);
@@ -601,6 +602,7 @@ fs::path RunNestedExperiment(const std::string& config_path, const std::string& 
   context.plant_model = parent->plant_model;
   context.copy_nested_files = parent->copy_nested_files;
   context.nested_store = parent->nested_store;
+  context.threads = parent->threads;
   ApplyPlantOverrides(&resolved, &context);
   parent->plant_model = context.plant_model;
   const fs::path out = parent->out_dir / subdir;

@@ -52,7 +52,8 @@ namespace {
 // replaces it by Learner::Create (consequents of `order`); without an owner such a step is refused.
 PipelineResult RunChain(const Dataset& train, const Dataset* test, const std::vector<LearnerStep>& steps,
                         int order, TunableModel* model, std::unique_ptr<TunableModel>* owner,
-                        const std::vector<LearnerCallback*>& callbacks, const Dataset* checking) {
+                        const std::vector<LearnerCallback*>& callbacks, const Dataset* checking,
+                        int threads) {
   std::vector<std::unique_ptr<Learner>> learners;
   for (const auto& step : steps) learners.push_back(CreateLearner(step));
   if (checking != nullptr) {
@@ -62,7 +63,7 @@ PipelineResult RunChain(const Dataset& train, const Dataset* test, const std::ve
   }
   PipelineResult result;
   internal::Stopwatch watch;
-  if (model != nullptr) result.initial_train = EvaluateModel(*model, train);
+  if (model != nullptr) result.initial_train = EvaluateModel(*model, train, nullptr, threads);
   for (auto& learner : learners) {
     PipelineStage stage;
     if (learner->specs().creates_model && owner != nullptr) {
@@ -73,13 +74,13 @@ PipelineResult RunChain(const Dataset& train, const Dataset* test, const std::ve
       stage.summary.message =
           "no model to tune: the first learner must create one (" + learner->name() + " tunes a given model)";
     } else {
-      stage.summary = learner->Fit(train, model, callbacks);
+      stage.summary = learner->Fit(train, model, callbacks, threads);
     }
     stage.summary.learner = learner->name();
     const bool usable = stage.summary.IsSolutionUsable() && model != nullptr;
     if (model != nullptr) {
-      stage.train = EvaluateModel(*model, train);
-      if (test != nullptr) stage.test = EvaluateModel(*model, *test);
+      stage.train = EvaluateModel(*model, train, nullptr, threads);
+      if (test != nullptr) stage.test = EvaluateModel(*model, *test, nullptr, threads);
     }
     result.stages.push_back(std::move(stage));
     if (!usable) {
@@ -90,8 +91,8 @@ PipelineResult RunChain(const Dataset& train, const Dataset* test, const std::ve
   }
   result.seconds = watch.Seconds();
   if (model == nullptr) return result;
-  result.train = EvaluateModel(*model, train);
-  if (test != nullptr) result.test = EvaluateModel(*model, *test);
+  result.train = EvaluateModel(*model, train, nullptr, threads);
+  if (test != nullptr) result.test = EvaluateModel(*model, *test, nullptr, threads);
   result.coverage = ComputeCoverage(*model, train);
   return result;
 }
@@ -99,15 +100,17 @@ PipelineResult RunChain(const Dataset& train, const Dataset* test, const std::ve
 
 PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test,
                                   const std::vector<LearnerStep>& steps, TunableModel* model,
-                                  const std::vector<LearnerCallback*>& callbacks, const Dataset* checking) {
-  return RunChain(train, test, steps, 0, model, nullptr, callbacks, checking);
+                                  const std::vector<LearnerCallback*>& callbacks, const Dataset* checking,
+                                  int threads) {
+  return RunChain(train, test, steps, 0, model, nullptr, callbacks, checking, threads);
 }
 
 PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test,
                                   const std::vector<LearnerStep>& steps, int order,
                                   std::unique_ptr<TunableModel>* model,
-                                  const std::vector<LearnerCallback*>& callbacks, const Dataset* checking) {
-  return RunChain(train, test, steps, order, model->get(), model, callbacks, checking);
+                                  const std::vector<LearnerCallback*>& callbacks, const Dataset* checking,
+                                  int threads) {
+  return RunChain(train, test, steps, order, model->get(), model, callbacks, checking, threads);
 }
 
 bool FirstStepCreatesModel(const std::vector<LearnerStep>& steps) {

@@ -327,7 +327,8 @@ void RunIdentification(YamlReader* config, RunContext* context) {
   std::unique_ptr<TunableModel> model = BuildInitialAnyModel(train, structure);
   TestErrorPerIteration per_iteration(&test);
   const PipelineResult result = RunLearnerPipeline(
-      train, &test, steps, structure.order, &model, {&per_iteration}, checking ? &*checking : nullptr);
+      train, &test, steps, structure.order, &model, {&per_iteration}, checking ? &*checking : nullptr,
+      context->threads);
   NF_THROW_UNLESS(result.ok, config->Where("learners") << ": the learner chain failed: " << result.message);
 
   // Files.
@@ -342,7 +343,7 @@ void RunIdentification(YamlReader* config, RunContext* context) {
   SaveAnyModel(*model, context->Output("model.json"), PipelineModelExtra(result, metadata));
 
   Eigen::VectorXd predicted(test.num_samples());
-  model->OutputBatch(test.inputs, predicted);
+  ParallelOutputBatch(*model, test.inputs, predicted, context->threads);
   const bool has_t = test_table.HasColumn("t") && (!data.test.empty() || !data.shuffle);
   Eigen::MatrixXd values(test.num_samples(), 3);
   for (int i = 0; i < test.num_samples(); ++i) {
@@ -483,7 +484,8 @@ void RunIdentification(YamlReader* config, RunContext* context) {
       nf_checking = MakeDataset(CsvTable::Read(noise_free->validation.string()), inputs, output);
     }
     const PipelineResult r = RunLearnerPipeline(
-        nf_train, &nf_test, steps, structure.order, &nf_model, {}, nf_checking ? &*nf_checking : nullptr);
+        nf_train, &nf_test, steps, structure.order, &nf_model, {}, nf_checking ? &*nf_checking : nullptr,
+        context->threads);
     NF_THROW_UNLESS(
         r.ok, config->Where("noise_free_data") << ": the learner chain failed on that data: " << r.message);
     m["noise_free"] = {{"data_from", noise_free->description},

@@ -68,6 +68,7 @@ namespace nf {
 struct CompareOptions {
   std::filesystem::path out_dir;  // empty -> results/compare/<config stem>
   int jobs = 0;                   // local threads per process; <= 0: every core
+  int threads = 1;                // threads of each run's learners (RunOptions::threads); <= 0: every core
   bool quiet = false;
   bool render_plots = true;
   std::vector<ExperimentKind> extra_kinds;  // passed to every run (tests)

@@ -53,6 +53,9 @@ struct RunContext {
   bool copy_nested_files = true;
   // Where nested runs are shared by content (RunOptions::nested_store); empty: not shared.
   std::filesystem::path nested_store;
+  // Threads a kind may give its learners (RunOptions::threads, Learner::Fit); <= 0: every core. Results
+  // are the same for every count.
+  int threads = 1;
 
   // out_dir / name, recorded in `files`.
   std::string Output(const std::string& name);

@@ -51,6 +51,9 @@ struct RunOptions {
   bool render_figures = true;
   // Extra kinds, searched before the built-in table (for tests and embedding programs).
   std::vector<ExperimentKind> extra_kinds;
+  // Threads of the learners' batch evaluation and least-squares sums (RunContext::threads); <= 0: every
+  // core. Results are the same for every count.
+  int threads = 1;
 };
 
 // What a finished run produced.

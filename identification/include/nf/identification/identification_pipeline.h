@@ -77,11 +77,12 @@ struct PipelineResult {
 // not usable (the model is then what the previous learners left; result.ok = false).
 // `callbacks` are passed to every learner. `checking` (may be null; must outlive the call) are checking
 // data for the learners that take them (anfis: MATLAB anfis' checking FIS, the model of the least checking
-// error is kept); the other learners do not see them.
+// error is kept); the other learners do not see them. `threads` (<= 0: every core) is passed to every
+// Learner::Fit and evaluates the metrics (EvaluateModel); the result is the same for every count.
 PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test,
                                   const std::vector<LearnerStep>& steps, TunableModel* model,
                                   const std::vector<LearnerCallback*>& callbacks = {},
-                                  const Dataset* checking = nullptr);
+                                  const Dataset* checking = nullptr, int threads = 1);
 
 // The same chain on the model *model holds, which a learner that creates its model
 // (LearnerSpecs::creates_model: subclust, fcm, arx) replaces: such a step calls Learner::Create on
@@ -93,7 +94,7 @@ PipelineResult RunLearnerPipeline(const Dataset& train, const Dataset* test,
                                   const std::vector<LearnerStep>& steps, int order,
                                   std::unique_ptr<TunableModel>* model,
                                   const std::vector<LearnerCallback*>& callbacks = {},
-                                  const Dataset* checking = nullptr);
+                                  const Dataset* checking = nullptr, int threads = 1);
 // True if the first step's learner creates its model (then the chain needs no initial structure).
 bool FirstStepCreatesModel(const std::vector<LearnerStep>& steps);
 // True if some step's learner takes checking data (RunLearnerPipeline's `checking`; today: anfis).
