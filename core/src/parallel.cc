@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -17,11 +18,72 @@ int ResolveJobs(int jobs) {
 int WorkerCount(int n, int threads) { return std::max(1, std::min(ResolveJobs(threads), n)); }
 
 namespace {
+// Threads kept from call to call, so that a call costs waking them rather than starting threads. One
+// call uses them at a time; a call made while they are busy (from inside another call's items, or from
+// another thread) starts threads of its own. It holds no setting: every call says how many threads it
+// runs on. Never destroyed: its threads wait until the process ends.
+class WorkerPool {
+ public:
+  // Runs body(worker) for every worker in [0, workers), worker 0 on the calling thread, and returns
+  // once all have returned; false (nothing run) if the pool is busy.
+  bool TryRun(int workers, const std::function<void(int)>& body) {
+    std::unique_lock<std::mutex> busy(busy_, std::try_to_lock);
+    if (!busy.owns_lock()) return false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      while (static_cast<int>(threads_.size()) < workers - 1) {
+        const int index = static_cast<int>(threads_.size()) + 1;
+        threads_.emplace_back([this, index] { Loop(index); });
+      }
+      body_ = &body;
+      participants_ = workers;
+      pending_ = workers - 1;
+      ++generation_;
+    }
+    wake_.notify_all();
+    body(0);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [&] { return pending_ == 0; });
+    body_ = nullptr;
+    return true;
+  }
+
+ private:
+  void Loop(int index) {
+    std::uint64_t seen = 0;
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [&] { return generation_ != seen; });
+      seen = generation_;
+      if (index >= participants_) continue;
+      const std::function<void(int)>* body = body_;
+      lock.unlock();
+      (*body)(index);
+      lock.lock();
+      if (--pending_ == 0) done_.notify_one();
+    }
+  }
+
+  std::mutex busy_;   // held by the call that uses the pool
+  std::mutex mutex_;  // guards what follows
+  std::condition_variable wake_, done_;
+  std::vector<std::thread> threads_;  // worker i + 1 is threads_[i]
+  const std::function<void(int)>* body_ = nullptr;
+  int participants_ = 0, pending_ = 0;
+  std::uint64_t generation_ = 0;
+};
+
+WorkerPool& Pool() {
+  static WorkerPool* pool = new WorkerPool;
+  return *pool;
+}
+
 // Runs body(worker) on `workers` threads: the calling thread is worker 0.
 void RunWorkers(int workers, const std::function<void(int)>& body) {
-  std::vector<std::jthread> pool;
-  pool.reserve(workers - 1);
-  for (int t = 1; t < workers; ++t) pool.emplace_back([&body, t] { body(t); });
+  if (Pool().TryRun(workers, body)) return;
+  std::vector<std::jthread> own;
+  own.reserve(workers - 1);
+  for (int t = 1; t < workers; ++t) own.emplace_back([&body, t] { body(t); });
   body(0);
 }  // the jthreads join here
 }  // namespace

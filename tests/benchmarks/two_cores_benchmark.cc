@@ -6,15 +6,23 @@
 //    samples (the assembly runs on the threads, the 539 x 539 Cholesky solve on one).
 // Both give the same bits on any number of threads; the setup checks it. Times are wall-clock (real
 // time: the work is spread over threads), so load from other processes on the machine lowers the
-// ratio; the summary prints the measured ratios and whether each target is met.
+// ratio; the summary prints the measured ratios and whether each target is met. Beside them it prints
+// CPU times, which load on the machine hardly changes: of all the process's threads per unit (on two
+// threads it exceeds one thread's by what the threads cost: waking them, waiting for the chunks' turn)
+// and of the calling thread (which also runs what is not parallel, such as the Cholesky solve). On an
+// idle two-core machine the two-thread wall time is at least the larger of the calling thread's CPU
+// time and half the total, so (one thread's CPU time) / that larger one bounds the ratio there.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <map>
 #include <random>
 #include <string>
 #include <thread>
+
+#include <time.h>
 
 #include "benchmarks/benchmark_util.h"
 #include "nf/core/fuzzy_system.h"
@@ -65,15 +73,31 @@ nf::Dataset ChapterData(const nf::FuzzySystem& model, int n) {
   return data;
 }
 
-// Wall nanoseconds per unit of work, keyed by label.
+// Wall nanoseconds per unit of work, and CPU nanoseconds of all threads per unit, keyed by label.
 std::map<std::string, double>& Times() {
   static std::map<std::string, double> times;
   return times;
 }
+std::map<std::string, double>& CpuTimes() {
+  static std::map<std::string, double> times;
+  return times;
+}
+std::map<std::string, double>& MainCpuTimes() {  // of the calling thread
+  static std::map<std::string, double> times;
+  return times;
+}
 
-void Record(benchmark::State& state, const std::string& key, double units_per_iteration) {
+// CPU seconds used by every thread of this process.
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void Record(benchmark::State& state, const std::string& key, double units_per_iteration, double cpu_seconds) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * units_per_iteration));
   state.counters["units_per_iteration"] = units_per_iteration;
+  state.counters["process_cpu_ns_per_unit"] = 1e9 * cpu_seconds / (state.iterations() * units_per_iteration);
   state.SetLabel(key);
 }
 
@@ -88,12 +112,14 @@ void BM_Batch(benchmark::State& state) {
     state.SkipWithError("two threads give other values than one");
     return;
   }
+  const double cpu = ProcessCpuSeconds();
   for (auto _ : state) {
     nf::ParallelOutputBatch(model, x, y, threads);
     benchmark::DoNotOptimize(y.data());
     benchmark::ClobberMemory();
   }
-  Record(state, "batch " + std::to_string(points) + " t" + std::to_string(threads), points);
+  Record(state, "batch " + std::to_string(points) + " t" + std::to_string(threads), points,
+         ProcessCpuSeconds() - cpu);
 }
 
 void BM_LsAssembly(benchmark::State& state) {
@@ -108,11 +134,12 @@ void BM_LsAssembly(benchmark::State& state) {
     state.SkipWithError("two threads give other conclusions than one");
     return;
   }
+  const double cpu = ProcessCpuSeconds();
   for (auto _ : state) {
     nf::SolveConclusionsNormalEquations(model, data, Eigen::VectorXd(), 1e-6, reference, &omega, threads);
     benchmark::DoNotOptimize(omega.data());
   }
-  Record(state, "ls t" + std::to_string(threads), 1);
+  Record(state, "ls t" + std::to_string(threads), 1, ProcessCpuSeconds() - cpu);
 }
 
 BENCHMARK(BM_Batch)->Args({kSmallBatch, 1})->Args({kSmallBatch, 2})->Unit(benchmark::kMicrosecond)->UseRealTime();
@@ -127,6 +154,10 @@ class SummaryReporter : public benchmark::ConsoleReporter {
       if (units == run.counters.end() || run.iterations == 0) continue;
       Times()[run.report_label] =
           run.GetAdjustedRealTime() * nf::bench::NanosPer(run.time_unit) / units->second.value;
+      const auto cpu = run.counters.find("process_cpu_ns_per_unit");
+      if (cpu != run.counters.end()) CpuTimes()[run.report_label] = cpu->second.value;
+      MainCpuTimes()[run.report_label] =
+          run.GetAdjustedCPUTime() * nf::bench::NanosPer(run.time_unit) / units->second.value;
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -141,7 +172,17 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   const auto& t = Times();
-  auto has = [&](const std::string& key) { return t.count(key) != 0; };
+  const auto& c = CpuTimes();
+  auto has = [&](const std::string& key) { return t.count(key) != 0 && c.count(key) != 0; };
+  const auto& main_cpu = MainCpuTimes();
+  // The CPU times per unit, and the ratio they bound on two idle cores.
+  auto cpu_line = [&](const std::string& one, const std::string& two, double scale, const char* unit) {
+    const double floor = std::max(main_cpu.at(two), 0.5 * c.at(two));
+    std::printf("    CPU time: 1 thread %.1f %s; 2 threads %.1f %s in all, %.1f %s on the calling thread; bound "
+                "on two idle cores %.1f / %.1f = %.2fx\n",
+                c.at(one) * scale, unit, c.at(two) * scale, unit, main_cpu.at(two) * scale, unit,
+                c.at(one) * scale, floor * scale, c.at(one) / floor);
+  };
   std::printf("\nchapter model, 7 x 11 x 7 = 539 Gaussian rules, wall time, %u cores on this machine:\n",
               std::thread::hardware_concurrency());
   for (int points : {kSmallBatch, kLargeBatch}) {
@@ -156,6 +197,7 @@ int main(int argc, char** argv) {
         t.at(two),
         t.at(one) / t.at(two),
         nf::bench::Verdict(t.at(one) / t.at(two) >= 1.8));
+    cpu_line(one, two, 1.0, "ns");
   }
   if (has("ls t1") && has("ls t2")) {
     std::printf(
@@ -166,6 +208,7 @@ int main(int argc, char** argv) {
         t.at("ls t2") * 1e-6,
         t.at("ls t1") / t.at("ls t2"),
         nf::bench::Verdict(t.at("ls t1") / t.at("ls t2") >= 1.8));
+    cpu_line("ls t1", "ls t2", 1e-6, "ms");
   }
   return 0;
 }
