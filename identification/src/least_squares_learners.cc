@@ -58,7 +58,6 @@ void BuildNormalEquations(const TunableModel& model, const Dataset& data, const 
                 "the normal equations of " + std::to_string(rules) + " consequents",
                 kNormalEquationsAdvice);
   constexpr int kBlock = 256;  // samples per GEMM block
-  gram->setZero(rules, rules);
   rhs->setZero(rules);
   // Per chunk: its samples that are not separable (in sample order), concatenated in chunk order below.
   std::vector<std::vector<int>> chunk_fallback(chunks);
@@ -177,8 +176,12 @@ void BuildNormalEquations(const TunableModel& model, const Dataset& data, const 
         rest /= sizes[j];
       }
     }
-    for (int c = 0; c < rules; ++c) {
+    // Column after column on the threads (each writes its own column, 0 above the diagonal).
+    gram->resize(rules, rules);
+    ParallelFor(rules, workers, [&](int c) {
       const int* dc = &digits[static_cast<size_t>(c) * inputs];
+      double* column = gram->col(c).data();
+      std::fill(column, column + c, 0.0);
       for (int r = c; r < rules; ++r) {
         const int* dr = &digits[static_cast<size_t>(r) * inputs];
         int row = 0;
@@ -186,10 +189,12 @@ void BuildNormalEquations(const TunableModel& model, const Dataset& data, const 
           row = row * packed_sizes[j] + Packed(std::min(dr[j], dc[j]), std::max(dr[j], dc[j]));
         }
         const int last = inputs - 1;
-        (*gram)(r, c) = sums(row, Packed(std::min(dr[last], dc[last]), std::max(dr[last], dc[last])));
+        column[r] = sums(row, Packed(std::min(dr[last], dc[last]), std::max(dr[last], dc[last])));
       }
-    }
+    });
     *rhs = Eigen::Map<const Eigen::VectorXd>(rhs_sums.data(), rules);
+  } else {
+    gram->setZero(rules, rules);
   }
   // Samples that are not separable: rank updates of blocks of phi (columns = samples). The blocks hold
   // at most 8192 values (at least 16 samples), so that Eigen's packing buffers of the rank update stay
