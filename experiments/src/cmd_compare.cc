@@ -22,10 +22,11 @@ void AddCompareCommand(CLI::App* app) {
   auto* out_option = cmd->add_option("--out", *out, "Output folder (default results/compare/<config stem>)");
   auto* jobs = cmd->add_option(
       "--jobs", options->jobs, "Runs in parallel on local threads per process, >= 1 (default: every core)");
-  auto* threads = cmd->add_option("--threads",
-                                  options->threads,
-                                  "Threads of each run's learners, >= 1 (default 1: the runs themselves use the cores "
-                                  "through --jobs); the results are the same for every count");
+  auto* threads =
+      cmd->add_option("--threads",
+                      options->threads,
+                      "Threads of each run's learners, >= 1 (default 1: the runs themselves use the cores "
+                      "through --jobs); the results are the same for every count");
   cmd->add_flag("--no-plots", *no_plots, "Do not render the per-metric plots");
   cmd->add_flag("--quiet", options->quiet, "No progress output");
   cmd->callback([options, config, out, no_plots, jobs, out_option, threads] {

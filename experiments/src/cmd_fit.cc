@@ -268,9 +268,8 @@ void RunFit(const FitArgs& a) {
   std::optional<LearningCurve> curve;
   std::vector<LearnerCallback*> callbacks;
   if (validation) callbacks.push_back(&curve.emplace(&*validation));
-  PipelineResult result =
-      RunLearnerPipeline(train, test ? &*test : nullptr, steps, structure.order, &model, callbacks, nullptr,
-                         a.threads);
+  PipelineResult result = RunLearnerPipeline(
+      train, test ? &*test : nullptr, steps, structure.order, &model, callbacks, nullptr, a.threads);
   for (const auto& stage : result.stages) std::printf("%s\n", stage.summary.BriefReport().c_str());
   NF_THROW_UNLESS(result.ok, "the learner chain failed: " << result.message << "; no model written");
   if (curve) {
@@ -366,10 +365,11 @@ void AddFitCommand(CLI::App* app) {
       a->max_memory,
       "Stop a learner whose fit would allocate more than this (e.g. 4G, 512M); default: the memory "
       "available");
-  cmd->add_option("--threads",
-                  a->threads,
-                  "Threads of the learners' batch evaluation and least-squares sums, >= 1, or 0 for every core "
-                  "(default 1); the model written is the same for every count");
+  cmd->add_option(
+      "--threads",
+      a->threads,
+      "Threads of the learners' batch evaluation and least-squares sums, >= 1, or 0 for every core "
+      "(default 1); the model written is the same for every count");
   cmd->callback([a, train_fraction] {
     NF_THROW_UNLESS(a->threads >= 0,
                     "--threads " << a->threads << ": expected an integer >= 0 (0: every core)");

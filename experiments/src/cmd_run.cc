@@ -38,12 +38,14 @@ void AddRunCommand(CLI::App* app) {
       args->max_memory,
       "Stop a learner whose fit would allocate more than this (e.g. 4G, 512M); default: the memory "
       "available");
-  cmd->add_option("--threads",
-                  args->threads,
-                  "Threads of the learners' batch evaluation and least-squares sums, >= 1, or 0 for every core "
-                  "(default 1); the results are the same for every count");
+  cmd->add_option(
+      "--threads",
+      args->threads,
+      "Threads of the learners' batch evaluation and least-squares sums, >= 1, or 0 for every core "
+      "(default 1); the results are the same for every count");
   cmd->callback([args, seed, out] {
-    NF_THROW_UNLESS(args->threads >= 0, "--threads " << args->threads << ": expected an integer >= 0 (0: every core)");
+    NF_THROW_UNLESS(args->threads >= 0,
+                    "--threads " << args->threads << ": expected an integer >= 0 (0: every core)");
     NF_THROW_UNLESS(seed->count() == 0 || args->seed >= 0,
                     "--seed " << args->seed << ": expected an integer >= 0");
     NF_THROW_UNLESS(out->count() == 0 || !args->out.empty(), "--out '': expected a run folder to write");

@@ -9,9 +9,9 @@
 #include <random>
 #include <vector>
 
+#include "learner_util.h"
 #include "nf/core/options.h"
 #include "nf/core/parallel.h"
-#include "learner_util.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
@@ -66,7 +66,8 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
       // so that it is the same for every thread count.
       gradient.setZero();
       ParallelForInOrder(
-          chunks, workers,
+          chunks,
+          workers,
           [&](int c, int worker) {
             Eigen::VectorXd& sum = partial[worker];
             Eigen::VectorXd& r = worker_phi[worker];

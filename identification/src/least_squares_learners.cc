@@ -165,7 +165,8 @@ void BuildNormalEquations(const TunableModel& model, const Dataset& data, const 
   };
   ParallelForInOrder(chunks, workers, work, commit);
   partials.clear();
-  for (const std::vector<int>& samples : chunk_fallback) fallback.insert(fallback.end(), samples.begin(), samples.end());
+  for (const std::vector<int>& samples : chunk_fallback)
+    fallback.insert(fallback.end(), samples.begin(), samples.end());
   if (any_factored) {
     // Scatter S into the lower triangle: rule l has set index digits[l][j] in input j.
     std::vector<int> digits(static_cast<size_t>(rules) * inputs);
@@ -269,8 +270,7 @@ double NormalEquationsBytes(const TunableModel& model, int samples, int workers)
 
 bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
                                      const Eigen::VectorXd& weights, double lambda,
-                                     const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega,
-                                     int threads) {
+                                     const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega, int threads) {
   Eigen::MatrixXd gram;
   Eigen::VectorXd rhs;
   BuildNormalEquations(model, data, weights, &gram, &rhs, threads);

@@ -13,6 +13,7 @@
 // idle two-core machine the two-thread wall time is at least the larger of the calling thread's CPU
 // time and half the total, so (one thread's CPU time) / that larger one bounds the ratio there.
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -21,8 +22,6 @@
 #include <random>
 #include <string>
 #include <thread>
-
-#include <time.h>
 
 #include "benchmarks/benchmark_util.h"
 #include "nf/core/fuzzy_system.h"
@@ -118,7 +117,9 @@ void BM_Batch(benchmark::State& state) {
     benchmark::DoNotOptimize(y.data());
     benchmark::ClobberMemory();
   }
-  Record(state, "batch " + std::to_string(points) + " t" + std::to_string(threads), points,
+  Record(state,
+         "batch " + std::to_string(points) + " t" + std::to_string(threads),
+         points,
          ProcessCpuSeconds() - cpu);
 }
 
@@ -142,8 +143,16 @@ void BM_LsAssembly(benchmark::State& state) {
   Record(state, "ls t" + std::to_string(threads), 1, ProcessCpuSeconds() - cpu);
 }
 
-BENCHMARK(BM_Batch)->Args({kSmallBatch, 1})->Args({kSmallBatch, 2})->Unit(benchmark::kMicrosecond)->UseRealTime();
-BENCHMARK(BM_Batch)->Args({kLargeBatch, 1})->Args({kLargeBatch, 2})->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_Batch)
+    ->Args({kSmallBatch, 1})
+    ->Args({kSmallBatch, 2})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK(BM_Batch)
+    ->Args({kLargeBatch, 1})
+    ->Args({kLargeBatch, 2})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 BENCHMARK(BM_LsAssembly)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 class SummaryReporter : public benchmark::ConsoleReporter {
@@ -178,15 +187,24 @@ int main(int argc, char** argv) {
   // The CPU times per unit, and the ratio they bound on two idle cores.
   auto cpu_line = [&](const std::string& one, const std::string& two, double scale, const char* unit) {
     const double floor = std::max(main_cpu.at(two), 0.5 * c.at(two));
-    std::printf("    CPU time: 1 thread %.1f %s; 2 threads %.1f %s in all, %.1f %s on the calling thread; bound "
-                "on two idle cores %.1f / %.1f = %.2fx\n",
-                c.at(one) * scale, unit, c.at(two) * scale, unit, main_cpu.at(two) * scale, unit,
-                c.at(one) * scale, floor * scale, c.at(one) / floor);
+    std::printf(
+        "    CPU time: 1 thread %.1f %s; 2 threads %.1f %s in all, %.1f %s on the calling thread; bound "
+        "on two idle cores %.1f / %.1f = %.2fx\n",
+        c.at(one) * scale,
+        unit,
+        c.at(two) * scale,
+        unit,
+        main_cpu.at(two) * scale,
+        unit,
+        c.at(one) * scale,
+        floor * scale,
+        c.at(one) / floor);
   };
   std::printf("\nchapter model, 7 x 11 x 7 = 539 Gaussian rules, wall time, %u cores on this machine:\n",
               std::thread::hardware_concurrency());
   for (int points : {kSmallBatch, kLargeBatch}) {
-    const std::string one = "batch " + std::to_string(points) + " t1", two = "batch " + std::to_string(points) + " t2";
+    const std::string one = "batch " + std::to_string(points) + " t1",
+                      two = "batch " + std::to_string(points) + " t2";
     if (!has(one) || !has(two)) continue;
     std::printf(
         "  batch of %d: 1 thread %.1f ns per point (target <= 25: %s), 2 threads %.1f ns, ratio %.2fx "

@@ -36,7 +36,8 @@ double OrderedSum(int items, int threads, std::vector<int>* order) {
   std::vector<double> slot(workers, 0.0);
   double total = 0.0;
   ParallelForInOrder(
-      items, threads,
+      items,
+      threads,
       [&](int i, int worker) {
         EXPECT_GE(worker, 0);
         EXPECT_LT(worker, workers);
@@ -100,7 +101,8 @@ TEST(ParallelOutputBatch, GridModelsGiveTheSameBitsOnAnyNumberOfThreads) {
   std::mt19937_64 rng(11);
   // The chapter's shape (7 x 11 x 7 Gaussian sets, product: the lane kernels), then other t-norms and
   // shapes (the point-by-point path).
-  const FuzzySystem chapter({Partition::Uniform("y_ref", 0.0, 0.2, 7), Partition::Uniform("y", 0.0, 0.2, 11),
+  const FuzzySystem chapter({Partition::Uniform("y_ref", 0.0, 0.2, 7),
+                             Partition::Uniform("y", 0.0, 0.2, 11),
                              Partition::Uniform("v", -0.5, 0.5, 7)},
                             "omega");
   FuzzySystem weighted = chapter;
@@ -115,8 +117,8 @@ TEST(ParallelOutputBatch, GridModelsGiveTheSameBitsOnAnyNumberOfThreads) {
       o.shape = shape;
       o.uniform = false;
       const FuzzySystem model = test::RandomModel(o, &rng);
-      SCOPED_TRACE(::testing::Message() << "t-norm " << static_cast<int>(t_norm) << ", shape "
-                                        << static_cast<int>(shape));
+      SCOPED_TRACE(::testing::Message()
+                   << "t-norm " << static_cast<int>(t_norm) << ", shape " << static_cast<int>(shape));
       ExpectSameBitsOnAnyThreads(model, 3 * kOutputBatchBlockRows + 5, true);
     }
   }

@@ -102,6 +102,28 @@ TEST(CliFit, PrintsReportsAndMetricsAndEvalReproducesTheTestError) {
   }
 }
 
+// --threads runs the learners' batch evaluation and least-squares sums on threads; the model is the
+// same, bit for bit, for every count (ls_conclusions then gd in batch mode, on more samples than one
+// chunk of their sums).
+TEST(CliFit, ThreadsGiveTheSameModel) {
+  TempDir dir;
+  WriteStatic(dir, "train.csv", 3000, 1);
+  WriteStatic(dir, "test.csv", 200, 2);
+  std::vector<FuzzySystem> models;
+  for (const char* threads : {"1", "2", "0"}) {
+    const std::string out = std::string("m") + threads + ".json";
+    const Outcome fit = Nfdrive(dir, std::string(kFitStatic) +
+                                         " --learner ls_conclusions --learner '{name: gd, options: {mode: batch, "
+                                         "K: 3}}' --threads " + threads + " --out " + out);
+    ASSERT_EQ(fit.status, 0) << fit.err;
+    models.push_back(LoadModel((dir / out).string()));
+  }
+  for (const FuzzySystem& model : models) {
+    ASSERT_EQ(model.num_rules(), models[0].num_rules());
+    for (int l = 0; l < model.num_rules(); ++l) EXPECT_EQ(model.conclusions()[l], models[0].conclusions()[l]);
+  }
+}
+
 // --validation keeps the model best on the validation table and writes the learning curve beside the
 // model: one row per iteration of each learner that shows its model, with both errors; the model
 // written is the best of them there.

@@ -22,9 +22,11 @@ bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 // A three-input grid (5 x 4 x 3 sets) and samples of a smooth function, more than four chunks of them.
 FuzzySystem ThreeInputModel(TNorm t_norm) {
-  return FuzzySystem({Partition::Uniform("a", -1.0, 1.0, 5), Partition::Uniform("b", 0.0, 2.0, 4),
+  return FuzzySystem({Partition::Uniform("a", -1.0, 1.0, 5),
+                      Partition::Uniform("b", 0.0, 2.0, 4),
                       Partition::Uniform("c", 0.0, 1.0, 3)},
-                     "y", t_norm);
+                     "y",
+                     t_norm);
 }
 
 Dataset ThreeInputData(int n) {
@@ -60,9 +62,9 @@ TEST(ParallelLearners, NormalEquationsGiveTheSameBitsOnAnyNumberOfThreads) {
       for (int threads : {2, 3}) {
         Eigen::VectorXd many;
         ASSERT_TRUE(SolveConclusionsNormalEquations(model, data, w, 1e-6, reference, &many, threads));
-        EXPECT_TRUE(SameBits(one, many)) << "t-norm " << static_cast<int>(t_norm) << ", weighted "
-                                         << (w.size() > 0) << ", threads " << threads
-                                         << ", max difference " << (one - many).cwiseAbs().maxCoeff();
+        EXPECT_TRUE(SameBits(one, many))
+            << "t-norm " << static_cast<int>(t_norm) << ", weighted " << (w.size() > 0) << ", threads "
+            << threads << ", max difference " << (one - many).cwiseAbs().maxCoeff();
       }
     }
   }
@@ -76,8 +78,8 @@ TEST(ParallelLearners, NormalEquationsOfOneChunkAreThoseOfTheWholeData) {
   const FuzzySystem start = testing::StartSystem(), target = testing::TargetSystem();
   for (const Dataset* data : {&small, &large}) {
     Eigen::VectorXd omega;
-    ASSERT_TRUE(SolveConclusionsNormalEquations(start, *data, Eigen::VectorXd(), 0.0,
-                                                Eigen::VectorXd::Zero(start.num_rules()), &omega, 2));
+    ASSERT_TRUE(SolveConclusionsNormalEquations(
+        start, *data, Eigen::VectorXd(), 0.0, Eigen::VectorXd::Zero(start.num_rules()), &omega, 2));
     EXPECT_LT((omega - target.conclusions()).cwiseAbs().maxCoeff(), 1e-8);
   }
 }
@@ -107,7 +109,8 @@ TEST(ParallelLearners, LsConclusionsAndGdBatchGiveTheSameBitsOnAnyNumberOfThread
           << learner->name() << ", threads " << threads;
       EXPECT_EQ(s.iterations, s1.iterations);
       ASSERT_EQ(s.cost_history.size(), s1.cost_history.size());
-      for (std::size_t i = 0; i < s.cost_history.size(); ++i) EXPECT_EQ(s.cost_history[i], s1.cost_history[i]);
+      for (std::size_t i = 0; i < s.cost_history.size(); ++i)
+        EXPECT_EQ(s.cost_history[i], s1.cost_history[i]);
       EXPECT_EQ(s.initial_cost, s1.initial_cost);
       EXPECT_EQ(s.final_cost, s1.final_cost);
     }

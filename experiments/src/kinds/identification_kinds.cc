@@ -326,9 +326,14 @@ void RunIdentification(YamlReader* config, RunContext* context) {
 
   std::unique_ptr<TunableModel> model = BuildInitialAnyModel(train, structure);
   TestErrorPerIteration per_iteration(&test);
-  const PipelineResult result = RunLearnerPipeline(
-      train, &test, steps, structure.order, &model, {&per_iteration}, checking ? &*checking : nullptr,
-      context->threads);
+  const PipelineResult result = RunLearnerPipeline(train,
+                                                   &test,
+                                                   steps,
+                                                   structure.order,
+                                                   &model,
+                                                   {&per_iteration},
+                                                   checking ? &*checking : nullptr,
+                                                   context->threads);
   NF_THROW_UNLESS(result.ok, config->Where("learners") << ": the learner chain failed: " << result.message);
 
   // Files.
@@ -483,9 +488,14 @@ void RunIdentification(YamlReader* config, RunContext* context) {
     if (!noise_free->validation.empty()) {
       nf_checking = MakeDataset(CsvTable::Read(noise_free->validation.string()), inputs, output);
     }
-    const PipelineResult r = RunLearnerPipeline(
-        nf_train, &nf_test, steps, structure.order, &nf_model, {}, nf_checking ? &*nf_checking : nullptr,
-        context->threads);
+    const PipelineResult r = RunLearnerPipeline(nf_train,
+                                                &nf_test,
+                                                steps,
+                                                structure.order,
+                                                &nf_model,
+                                                {},
+                                                nf_checking ? &*nf_checking : nullptr,
+                                                context->threads);
     NF_THROW_UNLESS(
         r.ok, config->Where("noise_free_data") << ": the learner chain failed on that data: " << r.message);
     m["noise_free"] = {{"data_from", noise_free->description},

@@ -23,8 +23,8 @@ struct FitMetrics {
 FitMetrics ComputeMetrics(const Eigen::VectorXd& measured, const Eigen::VectorXd& predicted);
 // Evaluates `model` on `data` (ParallelOutputBatch on `threads` threads, <= 0: every core; the same
 // values for every thread count) and compares with data.outputs.
-FitMetrics EvaluateModel(const TunableModel& model, const Dataset& data, Eigen::VectorXd* predictions = nullptr,
-                         int threads = 1);
+FitMetrics EvaluateModel(const TunableModel& model, const Dataset& data,
+                         Eigen::VectorXd* predictions = nullptr, int threads = 1);
 // 0.5 * mean (Y(x_k) - y_k)^2: the cost every learner reports (the model evaluated as EvaluateModel).
 double HalfMeanSquaredError(const TunableModel& model, const Dataset& data, int threads = 1);
 
