@@ -27,8 +27,8 @@ class WorkerPool {
   // Runs body(worker) for every worker in [0, workers), worker 0 on the calling thread, and returns
   // once all have returned; false (nothing run) if the pool is busy.
   bool TryRun(int workers, const std::function<void(int)>& body) {
-    std::unique_lock<std::mutex> busy(busy_, std::try_to_lock);
-    if (!busy.owns_lock()) return false;
+    bool idle = false;
+    if (!busy_.compare_exchange_strong(idle, true)) return false;  // also from inside its own call
     {
       std::lock_guard<std::mutex> lock(mutex_);
       while (static_cast<int>(threads_.size()) < workers - 1) {
@@ -45,6 +45,7 @@ class WorkerPool {
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [&] { return pending_ == 0; });
     body_ = nullptr;
+    busy_ = false;
     return true;
   }
 
@@ -64,8 +65,8 @@ class WorkerPool {
     }
   }
 
-  std::mutex busy_;   // held by the call that uses the pool
-  std::mutex mutex_;  // guards what follows
+  std::atomic<bool> busy_{false};  // a call uses the pool
+  std::mutex mutex_;               // guards what follows
   std::condition_variable wake_, done_;
   std::vector<std::thread> threads_;  // worker i + 1 is threads_[i]
   const std::function<void(int)>* body_ = nullptr;

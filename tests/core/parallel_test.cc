@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstring>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "core/random_models.h"
@@ -27,6 +29,20 @@ TEST(Parallel, EveryIndexRunsOnceForAnyNumberOfThreads) {
   EXPECT_EQ(WorkerCount(0, 4), 1);
   EXPECT_EQ(WorkerCount(3, 8), 3);
   EXPECT_EQ(WorkerCount(100, 2), 2);
+}
+
+TEST(Parallel, CallsInsideItemsAndFromSeveralThreadsRunEveryItemOnce) {
+  // Items that loop on threads themselves (the kept threads are busy: the inner calls start their own),
+  // once from one thread and once from two at the same time.
+  auto nested = [] {
+    std::vector<std::atomic<int>> hits(6 * 7);
+    ParallelFor(6, 2, [&](int i) { ParallelFor(7, 2, [&](int j) { ++hits[i * 7 + j]; }); });
+    for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
+  };
+  nested();
+  std::thread other(nested);
+  nested();
+  other.join();
 }
 
 // A sum of values of very different magnitudes, whose rounding depends on the order of the additions:
