@@ -5,6 +5,10 @@
 // the batch gradient) are computed over fixed blocks of items, whose bounds depend on the item count
 // alone, and blocks' partial sums are added in block order (ParallelForInOrder): 1 and N threads then
 // give the same bits.
+//
+// The threads are kept from call to call (started on first use, never stopped), so that a call costs
+// waking them rather than starting threads; a call made while they are busy (from inside an item, or
+// from another thread) starts threads of its own, so calls may nest.
 #ifndef NF_CORE_PARALLEL_H_
 #define NF_CORE_PARALLEL_H_
 
