@@ -248,6 +248,39 @@ void RuleBaseModel::Rebuild() {
     d->rule_log2_height.assign(lanes, 0.0);
     for (int l = num_rules_; l < d->padded_rules; ++l) d->rule_log2_height[l] = internal::kMinExponent2;
   }
+  if (d->gaussian_product) {
+    d->rule_log2_offset.assign(d->padded_rules, internal::kMinExponent2);
+    for (int l = 0; l < num_rules_; ++l) d->rule_log2_offset[l] = 0.0;
+  }
+  bool all_integer_bells = d->product;
+  for (int k = 0; k < d->num_sets; ++k) all_integer_bells &= d->bell_integer_slope[k] > 0;
+  d->bell_product = all_integer_bells && d->num_sets > 0;
+  if (d->bell_product) {
+    const int lanes_sets = internal::Padded(d->num_sets);
+    d->lane_center.assign(lanes_sets, 0.0);
+    d->lane_inv_width.assign(lanes_sets, 0.0);
+    d->lane_height.assign(lanes_sets, 0.0);
+    d->lane_slope.assign(lanes_sets, 1.0);
+    d->lane_input.assign(lanes_sets, 0);
+    for (int k = 0; k < d->num_sets; ++k) {
+      d->lane_center[k] = d->sets[k].center;
+      d->lane_inv_width[k] = d->inv_width[k];
+      d->lane_height[k] = d->sets[k].height;
+      d->lane_slope[k] = d->bell_integer_slope[k];
+      d->lane_input[k] = d->set_input[k];
+      d->max_bell_slope = std::max(d->max_bell_slope, d->bell_integer_slope[k]);
+    }
+    if (d->num_sets <= 2 * internal::kLanes) d->rule_lane.assign(lanes, 0);
+  }
+  if (d->bell_product) {
+    d->uniform_bell_slope = true;
+    for (int k = 0; k < d->num_sets; ++k)
+      d->uniform_bell_slope &= d->bell_integer_slope[k] == d->max_bell_slope;
+  }
+  for (int j = 0; j < std::min(m, internal::kLanes); ++j) {
+    d->lo_lanes[j] = inputs_[j].lo;
+    d->hi_lanes[j] = inputs_[j].hi;
+  }
   d->rule_flat.resize(rule_sets_.size());
   for (int l = 0; l < num_rules_; ++l) {
     for (int j = 0; j < m; ++j) {
@@ -259,9 +292,12 @@ void RuleBaseModel::Rebuild() {
         d->rule_center[at] = d->sets[flat].center;
         d->rule_scale2[at] = internal::GaussianExponent2Scale(d->sets[flat].width);
         d->rule_log2_height[at] = internal::GaussianExponent2Offset(d->sets[flat].height);
+        d->rule_log2_offset[l] += d->rule_log2_height[at];
       }
+      if (!d->rule_lane.empty()) d->rule_lane[static_cast<size_t>(j) * d->padded_rules + l] = flat;
     }
   }
+  d->output_kernel = SelectOutputKernel(*d);
   derived_ = std::move(d);
 }
 

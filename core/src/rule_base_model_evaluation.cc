@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "kernels/gaussian_membership.h"
@@ -400,9 +401,239 @@ double WeightedAverageV(const Derived& d, const double* padded_theta, const doub
   return internal::HorizontalSum(acc) / sum;
 }
 
+#if defined(__AVX512F__)
+// GCC 12 reports the _mm512_undefined_pd() inside _mm512_scalef_pd (Exp2N8) and
+// the undefined sources of other masked intrinsics as uninitialized. as uninitialized.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// The clamped point x (M <= kLanes inputs) broadcast input by input (xv[j] = xc_j in every lane) and,
+// on AVX-512, returned in one vector (lanes from M on 0), otherwise stored in xc: one vector clamp (NaN
+// stays NaN, as with std::clamp) and a permute per input on AVX-512.
+template <int M>
+__attribute__((always_inline)) inline internal::VecD ClampBroadcast(const Derived& d, const double* x,
+                                                                    internal::VecD* xv, double* xc) {
+#if defined(__AVX512F__)
+  constexpr __mmask8 kMask = static_cast<__mmask8>((1u << M) - 1);
+  const __m512d v = _mm512_maskz_mov_pd(
+      kMask,
+      _mm512_min_pd(_mm512_loadu_pd(d.hi_lanes),
+                    _mm512_max_pd(_mm512_loadu_pd(d.lo_lanes), _mm512_maskz_loadu_pd(kMask, x))));
+  for (int j = 0; j < M; ++j) xv[j] = (internal::VecD)_mm512_permutexvar_pd(_mm512_set1_epi64(j), v);
+  (void)xc;
+  return (internal::VecD)v;
+#else
+  for (int j = 0; j < M; ++j) {
+    xc[j] = std::clamp(x[j], d.lo[j], d.hi[j]);
+    xv[j] = internal::Broadcast(xc[j]);
+  }
+  return internal::VecD{};
+#endif
+}
+
+// y_l = a_l0 + sum_j a_lj xc_j (first order) or b_l for the 8 rules of the block at b (padded_theta
+// coefficient by coefficient).
+template <int M, bool kFirstOrder>
+__attribute__((always_inline)) inline internal::VecD BlockConsequents(const double* padded_theta, int P,
+                                                                      int b, const internal::VecD* xv) {
+  internal::VecD y = internal::LoadV(padded_theta + b);
+  if (kFirstOrder) {
+    for (int j = 0; j < M; ++j)
+      y += internal::LoadV(padded_theta + static_cast<size_t>(j + 1) * P + b) * xv[j];
+  }
+  return y;
+}
+
+// Every set Gaussian, product t-norm, M <= kLanes inputs: eq. (5) in one pass over the rules, 8 per
+// vector operation, with the strengths 2^(t_l), t_l = offset_l - sum_j (s (xc_j - b))^2 (the product
+// of eq. (1)'s memberships as one power of two per rule), without the rescaling by the largest one.
+// Returns false (and leaves *y alone) where their sum is below kUnderflowSum or not a number.
+template <int M, bool kFirstOrder>
+bool GaussianProductOutputV(const Derived& d, const double* padded_theta, const double* x, double* y) {
+  using internal::VecD;
+  using internal::VecU;
+  const int P = d.padded_rules;
+  VecD xv[M];
+  double xc[internal::kLanes];
+  ClampBroadcast<M>(d, x, xv, xc);
+  const VecD floor = internal::Broadcast(internal::kMinExponent2);
+  const double* center = d.rule_center.data();
+  const double* scale = d.rule_scale2.data();
+  VecD num{}, den{};
+  for (int b = 0; b < P; b += internal::kLanes) {
+    VecD t = internal::LoadV(&d.rule_log2_offset[b]);
+    for (int j = 0; j < M; ++j) {
+      const size_t at = static_cast<size_t>(j) * P + b;
+      const VecD z = (xv[j] - internal::LoadV(center + at)) * internal::LoadV(scale + at);
+      t -= z * z;
+    }
+    // max(t, kMinExponent2), Exp2N8's range (2^-2100 = 0); NaN stays NaN.
+#if defined(__AVX512F__)
+    t = (VecD)_mm512_max_pd((__m512d)floor, (__m512d)t);
+#else
+    t = internal::Select(t < floor, floor, t);
+#endif
+    internal::Exp2N8<VecD, VecU, 1>(&t);
+    num += t * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
+    den += t;
+  }
+  const double sum = internal::HorizontalSum(den);
+  if (!(sum >= kUnderflowSum)) return false;
+  *y = internal::HorizontalSum(num) / sum;
+  return true;
+}
+
+// The memberships of the 8 flat sets from k (bell_product) at the points x: h / (1 + (z^2)^s),
+// z = (x - b) / c, the power by the same successive products as BellPower (so the same values, bit for
+// bit).
+__attribute__((always_inline)) inline internal::VecD BellLanes(const Derived& d, internal::VecD x, int k) {
+  using internal::VecD;
+  const VecD z = (x - internal::LoadV(&d.lane_center[k])) * internal::LoadV(&d.lane_inv_width[k]);
+  const VecD q = z * z;
+  VecD t = q;
+  if (d.uniform_bell_slope) {
+    for (int i = 1; i < d.max_bell_slope; ++i) t *= q;
+  } else {
+    const VecD slope = internal::LoadV(&d.lane_slope[k]);
+    for (int i = 1; i < d.max_bell_slope; ++i) t = internal::Select(internal::Broadcast(i) < slope, t * q, t);
+  }
+  return internal::LoadV(&d.lane_height[k]) / (1.0 + t);
+}
+
+// Every set a bell with an integer slope, product t-norm, M <= kLanes inputs: eq. (5) with the
+// memberships of 8 sets per vector operation and, for at most 16 sets on AVX-512, each rule's product
+// of memberships gathered from the two membership vectors by permutes, 8 rules per operation, in the
+// same pass as the weighted sum. Returns false where the sum of the strengths is below kUnderflowSum or
+// not a number.
+// BellProductOutputV's general form: the memberships into an array, the products rule by rule.
+template <int M, bool kFirstOrder>
+__attribute__((noinline)) bool BellProductOutputArrays(const Derived& d, const double* padded_theta,
+                                                       const double* xc, const internal::VecD* xv,
+                                                       double* y) {
+  using internal::VecD;
+  const int P = d.padded_rules;
+  const int R = d.num_rules;
+  if (d.num_sets > kStackRules || P > kStackRules) return false;
+  alignas(64) double xs[kStackRules], mu[kStackRules], w[kStackRules];
+  const int sets = internal::Padded(d.num_sets);
+  for (int k = 0; k < sets; ++k) xs[k] = xc[d.lane_input[k]];
+  for (int k = 0; k < sets; k += internal::kLanes)
+    internal::StoreV(mu + k, BellLanes(d, internal::LoadV(xs + k), k));
+  const int* flat = d.rule_flat.data();
+  for (int l = 0; l < R; ++l, flat += M) {
+    double v = mu[flat[0]];
+    for (int j = 1; j < M; ++j) v *= mu[flat[j]];
+    w[l] = v;
+  }
+  for (int l = R; l < P; ++l) w[l] = 0.0;
+  VecD num{}, den{};
+  for (int b = 0; b < P; b += internal::kLanes) {
+    const VecD wb = internal::LoadV(w + b);
+    num += wb * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
+    den += wb;
+  }
+  const double sum = internal::HorizontalSum(den);
+  if (!(sum >= kUnderflowSum)) return false;
+  *y = internal::HorizontalSum(num) / sum;
+  return true;
+}
+
+// Every set a bell with an integer slope, product t-norm, M <= kLanes inputs: eq. (5) with the
+// memberships of 8 sets per vector operation and, for at most 16 sets on AVX-512, each rule's product
+// of memberships gathered from the two membership vectors by permutes, 8 rules per operation, in the
+// same pass as the weighted sum. Returns false where the sum of the strengths is below kUnderflowSum or
+// not a number.
+template <int M, bool kFirstOrder>
+bool BellProductOutputV(const Derived& d, const double* padded_theta, const double* x, double* y) {
+  using internal::VecD;
+  VecD xv[M];
+  double xc[internal::kLanes];
+  const VecD point = ClampBroadcast<M>(d, x, xv, xc);
+#if defined(__AVX512F__)
+  if (!d.rule_lane.empty()) {
+    const int P = d.padded_rules;
+    const int R = d.num_rules;
+    // The input of every set's lane, from the clamped point by a permute.
+    auto lane_x = [&](int k) {
+      const __m512i input =
+          _mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&d.lane_input[k])));
+      return (VecD)_mm512_permutexvar_pd(input, (__m512d)point);
+    };
+    const __m512d mu_lo = (__m512d)BellLanes(d, lane_x(0), 0);
+    const __m512d mu_hi = d.num_sets > internal::kLanes
+                              ? (__m512d)BellLanes(d, lane_x(internal::kLanes), internal::kLanes)
+                              : _mm512_setzero_pd();
+    const long long* lanes = d.rule_lane.data();
+    VecD num{}, den{};
+    for (int b = 0; b < P; b += internal::kLanes) {
+      VecD w = (VecD)_mm512_permutex2var_pd(mu_lo, _mm512_loadu_si512(lanes + b), mu_hi);
+      for (int j = 1; j < M; ++j) {
+        w *= (VecD)_mm512_permutex2var_pd(
+            mu_lo, _mm512_loadu_si512(lanes + static_cast<size_t>(j) * P + b), mu_hi);
+      }
+      if (b + internal::kLanes > R) w = internal::FirstLanes(w, R - b);
+      num += w * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
+      den += w;
+    }
+    const double sum = internal::HorizontalSum(den);
+    if (!(sum >= kUnderflowSum)) return false;
+    *y = internal::HorizontalSum(num) / sum;
+    return true;
+  }
+  internal::StoreV(xc, point);
+#else
+  (void)point;
+#endif
+  return BellProductOutputArrays<M, kFirstOrder>(d, padded_theta, xc, xv, y);
+}
+
+// The kernels by number of inputs (1 .. kLanes) and order.
+template <template <int, bool> class Kernel, int... kM>
+OutputKernel KernelFor(int m, bool first_order, std::integer_sequence<int, kM...>) {
+  OutputKernel result = nullptr;
+  ((m == kM + 1 ? (result = first_order ? &Kernel<kM + 1, true>::Run : &Kernel<kM + 1, false>::Run) : result),
+   ...);
+  return result;
+}
+template <int M, bool kFirstOrder>
+struct GaussianKernel {
+  static bool Run(const Derived& d, const double* t, const double* x, double* y) {
+    return GaussianProductOutputV<M, kFirstOrder>(d, t, x, y);
+  }
+};
+template <int M, bool kFirstOrder>
+struct BellKernel {
+  static bool Run(const Derived& d, const double* t, const double* x, double* y) {
+    return BellProductOutputV<M, kFirstOrder>(d, t, x, y);
+  }
+};
+
+#if defined(__AVX512F__)
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace
 
+OutputKernel SelectOutputKernel(const Derived& d) {
+  if (d.num_inputs < 1 || d.num_inputs > internal::kLanes) return nullptr;
+  const bool first_order = d.consequents_per_rule > 1;
+  const auto inputs = std::make_integer_sequence<int, internal::kLanes>();
+  if (d.gaussian_product) return KernelFor<GaussianKernel>(d.num_inputs, first_order, inputs);
+  if (d.bell_product) return KernelFor<BellKernel>(d.num_inputs, first_order, inputs);
+  return nullptr;
+}
+
 double RuleBaseModel::Output(std::span<const double> x) const {
+  const Derived& d = *derived_;
+  NF_DEMAND(static_cast<int>(x.size()) == d.num_inputs);
+  double y;
+  if (d.output_kernel != nullptr && d.output_kernel(d, padded_consequents_.data(), x.data(), &y)) return y;
+  return OutputGeneral(x);
+}
+
+// Output where no vector kernel applies or its strengths underflow.
+double RuleBaseModel::OutputGeneral(std::span<const double> x) const {
   const Derived& d = *derived_;
   double xc[kMaxInputs];
   Clamp(d, x, xc);

@@ -10,6 +10,12 @@
 
 namespace nf {
 
+// Output's vector kernel for a model: eq. (5) at the point x (num_inputs values, not yet clamped) from
+// the padded consequents into *y; false where it does not apply to the point (then Output takes its
+// general path).
+using OutputKernel = bool (*)(const RuleBaseModel::Derived& d, const double* padded_theta, const double* x,
+                              double* y);
+
 struct RuleBaseModel::Derived {
   int num_inputs = 0;
   int num_rules = 0;
@@ -38,7 +44,30 @@ struct RuleBaseModel::Derived {
   // centre 0, scale 0, log2 height 0, but kMinExponent2 for input 0 so that the padding rules'
   // strengths are 0).
   std::vector<double> rule_center, rule_scale2, rule_log2_height;
+  // gaussian_product: per padded rule, sum_j log2 of its sets' heights (kMinExponent2 in the padding),
+  // the offset of Output's one-pass exponent t_l = offset_l - sum_j (s (x_j - b))^2.
+  std::vector<double> rule_log2_offset;
+  // Every set a bell with an integer slope (bell_integer_slope > 0) and the product t-norm: Output
+  // computes the memberships of 8 sets per vector operation from these, per flat set padded to whole
+  // lanes (padding: centre 0, 1 / width 0, height 0, slope 1, input 0, so membership 0).
+  bool bell_product = false;
+  int max_bell_slope = 0;
+  bool uniform_bell_slope = false;  // every bell's slope is max_bell_slope
+  std::vector<double> lane_center, lane_inv_width, lane_height, lane_slope;
+  std::vector<int> lane_input;
+  // bell_product with at most 16 sets: the flat set of input j in rule l at j * padded_rules + l (0 in
+  // the padding), the lane index of the rule's membership among the (at most) two membership vectors.
+  std::vector<long long> rule_lane;
+  // Per input, padded to 8 lanes (lo 0, hi 0 beyond the last input): the universes for a vector clamp.
+  double lo_lanes[8] = {}, hi_lanes[8] = {};
+  // Output's kernel for this model (SelectOutputKernel), or null.
+  OutputKernel output_kernel = nullptr;
 };
+
+// The vector kernel of Output for the model d describes (every field above but output_kernel set), or
+// null where none applies: at most 8 inputs, product t-norm, and every set Gaussian or every set a bell
+// with an integer slope 1 .. 8.
+OutputKernel SelectOutputKernel(const RuleBaseModel::Derived& d);
 
 }  // namespace nf
 

@@ -184,6 +184,7 @@ class RuleBaseModel final : public TunableModel {
  private:
   void Rebuild();
   void RebuildPaddedConsequents();
+  double OutputGeneral(std::span<const double> x) const;
 
   std::vector<RuleBaseInput> inputs_;
   std::vector<int> rule_sets_;  // rule-major: rule l's set of input j at l * m + j
