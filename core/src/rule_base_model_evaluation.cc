@@ -432,6 +432,27 @@ __attribute__((always_inline)) inline internal::VecD ClampBroadcast(const Derive
 #endif
 }
 
+// eq. (5) from the lane sums of sum_l w_l y_l (num) and sum_l w_l (den): false where the latter is below
+// kUnderflowSum or not a number. Both horizontal sums in one shuffle tree on AVX-512.
+__attribute__((always_inline)) inline bool Quotient(internal::VecD num, internal::VecD den, double* y) {
+#if defined(__AVX512F__)
+  const __m256d n4 =
+      _mm256_add_pd(_mm512_castpd512_pd256((__m512d)num), _mm512_extractf64x4_pd((__m512d)num, 1));
+  const __m256d d4 =
+      _mm256_add_pd(_mm512_castpd512_pd256((__m512d)den), _mm512_extractf64x4_pd((__m512d)den, 1));
+  const __m256d pairs = _mm256_hadd_pd(n4, d4);  // n0+n1, d0+d1, n2+n3, d2+d3
+  const __m128d both = _mm_add_pd(_mm256_castpd256_pd128(pairs), _mm256_extractf128_pd(pairs, 1));
+  const double sum = _mm_cvtsd_f64(_mm_unpackhi_pd(both, both));
+  if (!(sum >= kUnderflowSum)) return false;
+  *y = _mm_cvtsd_f64(both) / sum;
+#else
+  const double sum = internal::HorizontalSum(den);
+  if (!(sum >= kUnderflowSum)) return false;
+  *y = internal::HorizontalSum(num) / sum;
+#endif
+  return true;
+}
+
 // y_l = a_l0 + sum_j a_lj xc_j (first order) or b_l for the 8 rules of the block at b (padded_theta
 // coefficient by coefficient).
 template <int M, bool kFirstOrder>
@@ -478,10 +499,7 @@ bool GaussianProductOutputV(const Derived& d, const double* padded_theta, const 
     num += t * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
     den += t;
   }
-  const double sum = internal::HorizontalSum(den);
-  if (!(sum >= kUnderflowSum)) return false;
-  *y = internal::HorizontalSum(num) / sum;
-  return true;
+  return Quotient(num, den, y);
 }
 
 // The memberships of the 8 flat sets from k (bell_product) at the points x: h / (1 + (z^2)^s),
@@ -533,10 +551,7 @@ __attribute__((noinline)) bool BellProductOutputArrays(const Derived& d, const d
     num += wb * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
     den += wb;
   }
-  const double sum = internal::HorizontalSum(den);
-  if (!(sum >= kUnderflowSum)) return false;
-  *y = internal::HorizontalSum(num) / sum;
-  return true;
+  return Quotient(num, den, y);
 }
 
 // Every set a bell with an integer slope, product t-norm, M <= kLanes inputs: eq. (5) with the
@@ -576,10 +591,7 @@ bool BellProductOutputV(const Derived& d, const double* padded_theta, const doub
       num += w * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
       den += w;
     }
-    const double sum = internal::HorizontalSum(den);
-    if (!(sum >= kUnderflowSum)) return false;
-    *y = internal::HorizontalSum(num) / sum;
-    return true;
+    return Quotient(num, den, y);
   }
   internal::StoreV(xc, point);
 #else

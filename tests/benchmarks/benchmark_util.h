@@ -1,9 +1,17 @@
-// Small pieces every benchmark program's summary uses.
+// Small pieces every benchmark program's summary uses, and the fuzzylite peer they run beside nfdrive.
 #ifndef NF_TESTS_BENCHMARKS_BENCHMARK_UTIL_H_
 #define NF_TESTS_BENCHMARKS_BENCHMARK_UTIL_H_
 
 #include <benchmark/benchmark.h>
+#include <fl/Headers.h>
 #include <time.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace nf::bench {
 
@@ -30,6 +38,50 @@ inline double ThreadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// CPU nanoseconds per unit of work (point, epoch, gradient, ...) of each benchmark by its label, filled
+// in by SummaryReporter for the summary a program prints after the table.
+inline std::map<std::string, double>& Times() {
+  static std::map<std::string, double> times;
+  return times;
+}
+
+// Labels a benchmark with `key` and the units of work one iteration does (CPU time per iteration is
+// known only after the run; SummaryReporter divides by them).
+inline void Record(benchmark::State& state, const std::string& key, double units_per_iteration) {
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * units_per_iteration));
+  state.counters["units_per_iteration"] = units_per_iteration;
+  state.SetLabel(key);
+}
+
+// The console table, and Times() for every benchmark that called Record.
+class SummaryReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      const auto units = run.counters.find("units_per_iteration");
+      if (units == run.counters.end() || run.iterations == 0) continue;
+      Times()[run.report_label] = run.GetAdjustedCPUTime() * NanosPer(run.time_unit) / units->second.value;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+// The peer: fuzzylite's engine imported from FLL text (its default settings); a message on stderr if it
+// is not ready.
+inline std::unique_ptr<fl::Engine> FuzzyliteEngine(const std::string& fll) {
+  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(fll));
+  std::string status;
+  if (!engine->isReady(&status)) std::fprintf(stderr, "fuzzylite engine not ready: %s\n", status.c_str());
+  return engine;
+}
+
+// One evaluation by the peer: its m inputs set to x[0 .. m), process(), the first output's value.
+inline double FuzzyliteEvaluate(fl::Engine* engine, const double* x, int m) {
+  for (int j = 0; j < m; ++j) engine->getInputVariable(j)->setValue(x[j]);
+  engine->process();
+  return engine->getOutputVariable(0)->getValue();
 }
 
 }  // namespace nf::bench

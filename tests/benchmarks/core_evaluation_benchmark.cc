@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "benchmarks/benchmark_util.h"
-#include "nf/core/io/fll_format.h"
 #include "nf/core/fuzzy_system.h"
+#include "nf/core/io/fll_format.h"
 #include "nf/core/vector_exp.h"
 
 #if defined(__AVX512F__)
@@ -69,30 +69,15 @@ nf::RowMatrixXd RandomPoints(const nf::FuzzySystem& model, int n, std::uint64_t 
 double Target(const double* x) { return 1e4 * (x[0] - x[1]) + 500.0 * x[2]; }
 
 std::unique_ptr<fl::Engine> FuzzyliteEngine(const nf::FuzzySystem& model) {
-  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(nf::ModelToFll(model)));
-  std::string status;
-  if (!engine->isReady(&status)) std::fprintf(stderr, "fuzzylite engine not ready: %s\n", status.c_str());
-  return engine;
+  return nf::bench::FuzzyliteEngine(nf::ModelToFll(model));
 }
 
 double FuzzyliteEvaluate(fl::Engine* engine, const double* x) {
-  for (int j = 0; j < 3; ++j) engine->getInputVariable(j)->setValue(x[j]);
-  engine->process();
-  return engine->getOutputVariable(0)->getValue();
+  return nf::bench::FuzzyliteEvaluate(engine, x, 3);
 }
 
-// Nanoseconds per unit of work (point, epoch, ...) of each benchmark, for the summary.
-std::map<std::string, double>& Times() {
-  static std::map<std::string, double> times;
-  return times;
-}
-
-void Record(benchmark::State& state, const std::string& key, double units_per_iteration) {
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * units_per_iteration));
-  // Filled in by the reporter below (CPU time per iteration is known only after the run).
-  state.counters["units_per_iteration"] = units_per_iteration;
-  state.SetLabel(key);
-}
+using nf::bench::Record;
+using nf::bench::Times;
 
 void BM_NfdriveSinglePoint(benchmark::State& state) {
   const nf::FuzzySystem model = ChapterModel();
@@ -345,26 +330,12 @@ BENCHMARK(BM_NfdriveEvaluateWithGradient)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HandWrittenChapterKernel);
 #endif
 
-// Collects CPU nanoseconds per unit for the summary, and prints the usual table.
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& run : runs) {
-      const auto units = run.counters.find("units_per_iteration");
-      if (units == run.counters.end() || run.iterations == 0) continue;
-      const double ns = run.GetAdjustedCPUTime() * nf::bench::NanosPer(run.time_unit) / units->second.value;
-      Times()[run.report_label] = ns;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  SummaryReporter reporter;
+  nf::bench::SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   const auto& t = Times();

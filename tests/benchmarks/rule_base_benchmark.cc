@@ -4,7 +4,8 @@
 //    first-order consequents (target >= 300x faster than fuzzylite at one point),
 //  - a scatter rule base as clustering produces it: 50 rules x 4 inputs, each rule its own Gaussian set
 //    per input, first-order consequents (target >= 300x),
-//  - both also in batches of 10,000 points (OutputBatch), and Jang's model's output with its gradient
+//  - both also in batches of 10,000 points (OutputBatch beside fuzzylite's engine in a loop over the same
+//    points), and Jang's model's output with its gradient
 //    with respect to every block (consequents, centres, widths, slopes) at one point.
 // The summary printed after the table gives the measured figures, the ratios and whether each target is
 // met. Times are CPU time of the benchmark thread (the machine is shared).
@@ -80,29 +81,12 @@ nf::RowMatrixXd RandomPoints(const nf::RuleBaseModel& model, int n, std::uint64_
 }
 
 std::unique_ptr<fl::Engine> FuzzyliteEngine(const nf::RuleBaseModel& model) {
-  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(nf::test::RuleBaseToFll(model)));
-  std::string status;
-  if (!engine->isReady(&status)) std::fprintf(stderr, "fuzzylite engine not ready: %s\n", status.c_str());
-  return engine;
+  return nf::bench::FuzzyliteEngine(nf::test::RuleBaseToFll(model));
 }
 
-double FuzzyliteEvaluate(fl::Engine* engine, const double* x, int m) {
-  for (int j = 0; j < m; ++j) engine->getInputVariable(j)->setValue(x[j]);
-  engine->process();
-  return engine->getOutputVariable(0)->getValue();
-}
-
-// Nanoseconds per unit of work (point, gradient) of each benchmark, for the summary.
-std::map<std::string, double>& Times() {
-  static std::map<std::string, double> times;
-  return times;
-}
-
-void Record(benchmark::State& state, const std::string& key, double units_per_iteration) {
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * units_per_iteration));
-  state.counters["units_per_iteration"] = units_per_iteration;
-  state.SetLabel(key);
-}
+using nf::bench::FuzzyliteEvaluate;
+using nf::bench::Record;
+using nf::bench::Times;
 
 nf::RuleBaseModel Model(bool scatter) { return scatter ? ScatterModel() : JangModel(); }
 const char* Name(bool scatter) { return scatter ? "scatter" : "jang"; }
@@ -141,6 +125,18 @@ void BM_NfdriveBatch(benchmark::State& state, bool scatter) {
   Record(state, std::string("nfdrive batch ") + Name(scatter), kBatch);
 }
 
+void BM_FuzzyliteBatch(benchmark::State& state, bool scatter) {
+  const nf::RuleBaseModel model = Model(scatter);
+  const nf::RowMatrixXd x = RandomPoints(model, kBatch, 3);
+  auto engine = FuzzyliteEngine(model);
+  Eigen::VectorXd y(kBatch);
+  for (auto _ : state) {
+    for (int k = 0; k < kBatch; ++k) y[k] = FuzzyliteEvaluate(engine.get(), x.row(k).data(), 4);
+    benchmark::DoNotOptimize(y.data());
+  }
+  Record(state, std::string("fuzzylite batch ") + Name(scatter), kBatch);
+}
+
 void BM_NfdriveGradient(benchmark::State& state) {
   const nf::RuleBaseModel model = JangModel();
   const nf::RowMatrixXd x = RandomPoints(model, kPoints, 4);
@@ -161,31 +157,19 @@ void BM_NfdriveGradient(benchmark::State& state) {
 BENCHMARK_CAPTURE(BM_NfdriveSingle, jang, false);
 BENCHMARK_CAPTURE(BM_FuzzyliteSingle, jang, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_NfdriveBatch, jang, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuzzyliteBatch, jang, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_NfdriveSingle, scatter, true);
 BENCHMARK_CAPTURE(BM_FuzzyliteSingle, scatter, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_NfdriveBatch, scatter, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuzzyliteBatch, scatter, true)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NfdriveGradient);
-
-// Collects CPU nanoseconds per unit for the summary, and prints the usual table.
-class SummaryReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& run : runs) {
-      const auto units = run.counters.find("units_per_iteration");
-      if (units == run.counters.end() || run.iterations == 0) continue;
-      const double ns = run.GetAdjustedCPUTime() * nf::bench::NanosPer(run.time_unit) / units->second.value;
-      Times()[run.report_label] = ns;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  SummaryReporter reporter;
+  nf::bench::SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   const auto& t = Times();
@@ -196,19 +180,24 @@ int main(int argc, char** argv) {
     const std::string theirs_key = std::string("fuzzylite single ") + name;
     if (!has(ours_key) || !has(theirs_key)) continue;
     const double ours = t.at(ours_key), theirs = t.at(theirs_key);
-    std::printf("  %s: nfdrive %.1f ns, fuzzylite %.0f ns, ratio %.0fx (target >= 300x: %s)\n",
-                std::string(name) == "jang" ? "Jang's 16-rule grid, 4 inputs x 2 bells"
-                                            : "scatter, 50 rules x 4 Gaussian inputs",
-                ours,
-                theirs,
-                theirs / ours,
-                nf::bench::Verdict(theirs / ours >= 300.0));
+    std::printf(
+        "  %s: nfdrive %.1f ns, fuzzylite %.0f ns, ratio %.0fx (target >= 300x, i.e. <= %.1f ns: %s)\n",
+        std::string(name) == "jang" ? "Jang's 16-rule grid, 4 inputs x 2 bells"
+                                    : "scatter, 50 rules x 4 Gaussian inputs",
+        ours,
+        theirs,
+        theirs / ours,
+        theirs / 300.0,
+        nf::bench::Verdict(theirs / ours >= 300.0));
     const std::string batch_key = std::string("nfdrive batch ") + name;
-    if (has(batch_key)) {
-      std::printf("    batch of %d: nfdrive %.1f ns per point, ratio %.0fx\n",
-                  kBatch,
-                  t.at(batch_key),
-                  theirs / t.at(batch_key));
+    const std::string their_batch_key = std::string("fuzzylite batch ") + name;
+    if (has(batch_key) && has(their_batch_key)) {
+      std::printf(
+          "    batch of %d (OutputBatch): nfdrive %.1f ns per point, fuzzylite %.0f ns, ratio %.0fx\n",
+          kBatch,
+          t.at(batch_key),
+          t.at(their_batch_key),
+          t.at(their_batch_key) / t.at(batch_key));
     }
   }
   if (has("nfdrive gradient jang")) {
