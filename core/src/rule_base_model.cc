@@ -138,13 +138,19 @@ RuleBaseModel::RuleBaseModel(std::vector<RuleBaseInput> inputs, const std::vecto
     NF_THROW_UNLESS(rules[l].size() == inputs_.size(),
                     where << ": rule " << l << " names " << rules[l].size()
                           << " sets, expected one per input (" << num_inputs() << ")");
+    bool any_set = false;
     for (int j = 0; j < num_inputs(); ++j) {
       const int s = rules[l][j];
-      NF_THROW_UNLESS(s >= 0 && s < static_cast<int>(inputs_[j].sets.size()),
+      NF_THROW_UNLESS(s >= kDontCare && s < static_cast<int>(inputs_[j].sets.size()),
                       where << ": rule " << l << " input '" << inputs_[j].name << "': set " << s
-                            << ", expected 0.." << inputs_[j].sets.size() - 1);
+                            << ", expected 0.." << inputs_[j].sets.size() - 1 << " or " << kDontCare
+                            << " (don't care)");
+      any_set |= s != kDontCare;
       rule_sets_.push_back(s);
     }
+    NF_THROW_UNLESS(any_set,
+                    where << ": rule " << l << " is " << kDontCare
+                          << " (don't care) for every input, expected a set of at least one input");
   }
   consequents_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(num_rules_) * consequents_per_rule());
   Rebuild();
@@ -239,6 +245,7 @@ void RuleBaseModel::Rebuild() {
     }
   }
   d->num_sets = d->set_offset[m];
+  d->has_dont_care = std::find(rule_sets_.begin(), rule_sets_.end(), kDontCare) != rule_sets_.end();
   d->gaussian_product = all_gaussian && d->product;
   d->padded_rules = internal::Padded(num_rules_);
   const size_t lanes = static_cast<size_t>(m) * d->padded_rules;
@@ -256,7 +263,9 @@ void RuleBaseModel::Rebuild() {
   for (int k = 0; k < d->num_sets; ++k) all_integer_bells &= d->bell_integer_slope[k] > 0;
   d->bell_product = all_integer_bells && d->num_sets > 0;
   if (d->bell_product) {
-    const int lanes_sets = internal::Padded(d->num_sets);
+    // A don't care's lane (the unit set): centre 0, 1 / width 0, height 1, so membership 1.
+    const int lanes_sets = internal::Padded(d->num_sets + (d->has_dont_care ? 1 : 0));
+    d->bell_lanes = lanes_sets;
     d->lane_center.assign(lanes_sets, 0.0);
     d->lane_inv_width.assign(lanes_sets, 0.0);
     d->lane_height.assign(lanes_sets, 0.0);
@@ -270,7 +279,8 @@ void RuleBaseModel::Rebuild() {
       d->lane_input[k] = d->set_input[k];
       d->max_bell_slope = std::max(d->max_bell_slope, d->bell_integer_slope[k]);
     }
-    if (d->num_sets <= 2 * internal::kLanes) d->rule_lane.assign(lanes, 0);
+    if (d->has_dont_care) d->lane_height[d->num_sets] = 1.0;
+    if (lanes_sets <= 2 * internal::kLanes) d->rule_lane.assign(lanes, 0);
   }
   if (d->bell_product) {
     d->uniform_bell_slope = true;
@@ -285,6 +295,12 @@ void RuleBaseModel::Rebuild() {
   for (int l = 0; l < num_rules_; ++l) {
     for (int j = 0; j < m; ++j) {
       const size_t k = static_cast<size_t>(l) * m + j;
+      if (rule_sets_[k] == kDontCare) {
+        // The unit set: membership 1 (and centre, scale and log2 height 0 in the Gaussian lanes).
+        d->rule_flat[k] = d->num_sets;
+        if (!d->rule_lane.empty()) d->rule_lane[static_cast<size_t>(j) * d->padded_rules + l] = d->num_sets;
+        continue;
+      }
       const int flat = d->set_offset[j] + rule_sets_[k];
       d->rule_flat[k] = flat;
       if (d->gaussian_product) {

@@ -47,7 +47,7 @@ Work& ThreadWork(const Derived& d) {
   thread_local Work work;
   const size_t padded = static_cast<size_t>(internal::Padded(std::max(1, d.num_rules)));
   if (work.w.size() < padded) work.w.resize(padded);
-  if (work.mu.size() < static_cast<size_t>(d.num_sets)) work.mu.resize(d.num_sets);
+  if (work.mu.size() < static_cast<size_t>(d.num_sets) + 1) work.mu.resize(d.num_sets + 1);
   if (work.xc.size() < static_cast<size_t>(d.num_inputs)) work.xc.resize(d.num_inputs);
   if (work.y.size() < static_cast<size_t>(d.num_rules)) work.y.resize(d.num_rules);
   if (!d.product && work.argmin.size() < static_cast<size_t>(d.num_rules)) work.argmin.resize(d.num_rules);
@@ -86,7 +86,8 @@ int NearestRule(const Derived& d, const double* xc) {
   for (int l = 0; l < d.num_rules; ++l) {
     double distance = 0.0;
     for (int j = 0; j < m; ++j) {
-      const double dj = d.sets[d.rule_flat[static_cast<size_t>(l) * m + j]].SupportDistance(xc[j]);
+      const int k = d.rule_flat[static_cast<size_t>(l) * m + j];
+      const double dj = k == d.num_sets ? 0.0 : d.sets[k].SupportDistance(xc[j]);  // the unit set: 0
       distance = d.product ? distance + dj : std::max(distance, dj);
     }
     if (distance < best_distance) {
@@ -113,6 +114,7 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
       mu[k] = internal::GaussianLogMembership(
           xc[d.set_input[k]], d.sets[k].center, d.inv_width[k], d.log_height[k]);
     }
+    mu[d.num_sets] = 0.0;  // the unit set
     double top = -std::numeric_limits<double>::infinity();
     for (int l = 0; l < R; ++l) {
       const int* f = flat + static_cast<size_t>(l) * m;
@@ -130,6 +132,7 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
     return sum;
   }
   for (int k = 0; k < d.num_sets; ++k) mu[k] = SetValue(d, k, xc[d.set_input[k]]);
+  mu[d.num_sets] = 1.0;  // the unit set
   double sum = 0.0;
   for (int l = 0; l < R; ++l) {
     const int* f = flat + static_cast<size_t>(l) * m;
@@ -139,7 +142,8 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
     } else {
       int at = f[0];
       for (int j = 1; j < m; ++j) {
-        if (mu[f[j]] < v) {
+        // A set attaining the minimum of 1 takes the place of the unit set (a don't care).
+        if (mu[f[j]] < v || (at == d.num_sets && mu[f[j]] == v)) {
           v = mu[f[j]];
           at = f[j];
         }
@@ -155,6 +159,7 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
   }
   // Policy 2: the log domain, relative to the largest strength.
   for (int k = 0; k < d.num_sets; ++k) mu[k] = d.sets[k].LogValue(xc[d.set_input[k]]);
+  mu[d.num_sets] = 0.0;  // the unit set
   double top = -std::numeric_limits<double>::infinity();
   for (int l = 0; l < R; ++l) {
     const int* f = flat + static_cast<size_t>(l) * m;
@@ -164,7 +169,8 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
     } else {
       int at = f[0];
       for (int j = 1; j < m; ++j) {
-        if (mu[f[j]] < v) {
+        // A set attaining the minimum of 1 takes the place of the unit set (a don't care).
+        if (mu[f[j]] < v || (at == d.num_sets && mu[f[j]] == v)) {
           v = mu[f[j]];
           at = f[j];
         }
@@ -292,6 +298,7 @@ double RuleBaseModel::FiringStrengths(std::span<const double> x, Eigen::VectorXd
   strengths->resize(d.num_rules);
   const int m = d.num_inputs;
   for (int k = 0; k < d.num_sets; ++k) work.mu[k] = d.sets[k].Value(work.xc[d.set_input[k]]);
+  work.mu[d.num_sets] = 1.0;  // the unit set
   double sum = 0.0;
   for (int l = 0; l < d.num_rules; ++l) {
     double v = work.mu[d.rule_flat[static_cast<size_t>(l) * m]];
@@ -532,9 +539,9 @@ __attribute__((noinline)) bool BellProductOutputArrays(const Derived& d, const d
   using internal::VecD;
   const int P = d.padded_rules;
   const int R = d.num_rules;
-  if (d.num_sets > kStackRules || P > kStackRules) return false;
+  if (d.bell_lanes > kStackRules || P > kStackRules) return false;
   alignas(64) double xs[kStackRules], mu[kStackRules], w[kStackRules];
-  const int sets = internal::Padded(d.num_sets);
+  const int sets = d.bell_lanes;
   for (int k = 0; k < sets; ++k) xs[k] = xc[d.lane_input[k]];
   for (int k = 0; k < sets; k += internal::kLanes)
     internal::StoreV(mu + k, BellLanes(d, internal::LoadV(xs + k), k));
@@ -576,7 +583,7 @@ bool BellProductOutputV(const Derived& d, const double* padded_theta, const doub
       return (VecD)_mm512_permutexvar_pd(input, (__m512d)point);
     };
     const __m512d mu_lo = (__m512d)BellLanes(d, lane_x(0), 0);
-    const __m512d mu_hi = d.num_sets > internal::kLanes
+    const __m512d mu_hi = d.bell_lanes > internal::kLanes
                               ? (__m512d)BellLanes(d, lane_x(internal::kLanes), internal::kLanes)
                               : _mm512_setzero_pd();
     const long long* lanes = d.rule_lane.data();
@@ -655,8 +662,9 @@ double RuleBaseModel::OutputGeneral(std::span<const double> x) const {
       const double sum = GaussianProductStrengthsV(d, xc, w);
       if (sum > 0.0) return WeightedAverageV(d, padded_consequents_.data(), xc, w, sum);
     } else {
-      double mu[kStackRules];
+      double mu[kStackRules + 1];
       for (int k = 0; k < d.num_sets; ++k) mu[k] = SetValue(d, k, xc[d.set_input[k]]);
+      mu[d.num_sets] = 1.0;  // the unit set
       const int m = d.num_inputs;
       const int* flat = d.rule_flat.data();
       double sum = 0.0;
@@ -724,7 +732,7 @@ double RuleBaseModel::BlockGradients(std::span<const double> x, std::span<const 
   std::vector<double>& sensitivity = work.sensitivity;
   if (premises && fallback < 0) {
     PremiseDerivatives(d, xc, work.scaled, any_shapes, &work);
-    sensitivity.assign(d.num_sets, 0.0);
+    sensitivity.assign(d.num_sets + 1, 0.0);  // the last: the unit set's, unused
     double others[kMaxInputs];
     for (int l = 0; l < R; ++l) {
       const double spread = (work.y[l] - y_out) / sum;  // dY / d w_l

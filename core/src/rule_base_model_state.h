@@ -27,7 +27,11 @@ struct RuleBaseModel::Derived {
   bool gaussian_product = false;
   std::vector<int> set_offset;  // input j's sets are flat indices [set_offset[j], set_offset[j + 1])
   std::vector<int> set_input;   // the input of flat set k
-  std::vector<int> rule_flat;   // rule l's set of input j: flat index rule_flat[l * m + j]
+  // Rule l's set of input j: flat index rule_flat[l * m + j]; num_sets (the unit set, membership 1, log
+  // membership 0, no parameters) where the rule does not care about input j (RuleBaseModel::kDontCare).
+  // Per-set scratch arrays hold num_sets + 1 entries, the last the unit set's.
+  std::vector<int> rule_flat;
+  bool has_dont_care = false;
   std::vector<MembershipFunction> sets;
   // Gaussian sets: 1 / width and log(height) (eq. 1 in the log domain).
   std::vector<double> inv_width, log_height;
@@ -53,6 +57,7 @@ struct RuleBaseModel::Derived {
   bool bell_product = false;
   int max_bell_slope = 0;
   bool uniform_bell_slope = false;  // every bell's slope is max_bell_slope
+  int bell_lanes = 0;               // the lanes below: the sets and the unit set, padded
   std::vector<double> lane_center, lane_inv_width, lane_height, lane_slope;
   std::vector<int> lane_input;
   // bell_product with at most 16 sets: the flat set of input j in rule l at j * padded_rules + l (0 in

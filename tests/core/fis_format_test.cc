@@ -147,7 +147,7 @@ TEST(FisFormatTest, RejectsMalformedFilesNamingLineAndExpectation) {
       {"[Output1]",
        "[Output2]",
        {"m.fis:30:", "section [Output2], expected [System], [Input3], [Output1] or [Rules]"}},
-      {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 0, 1 (1) : 1", {"m.fis:42:", "does not use input 2 (index 0)"}},
+      {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 0, 1 (1) : 1", {"m.fis:42:", "does not mention input 'b'", "(a grid)"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 -1, 1 (1) : 1", {"m.fis:42:", "negated MF -1 (NOT)"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 4, 1 (1) : 1", {"m.fis:42:", "MF 4 of input 2, expected 1..3"}},
       {"[Rules]\n1 1, 1 (1) : 1", "[Rules]\n1 1, 7 (1) : 1", {"m.fis:42:", "output MF 7, expected 1..6"}},

@@ -20,6 +20,7 @@
 #include "nf/core/atomic_file.h"
 #include "nf/core/io/fis_format.h"
 #include "nf/core/io/fll_format.h"
+#include "nf/core/io/model_io.h"
 
 #ifdef NFDRIVE_HAVE_FUZZYLITE
 #include <fl/Headers.h>
@@ -188,8 +189,10 @@ class FuzzyliteCommandTest : public ::testing::Test {
 TEST_F(FuzzyliteCommandTest, FllAgreesOnRandomModels) { CompareOnRandomModels("fll", 101); }
 
 // Rule bases through the command, as FLL and as FIS: a first-order grid, a scatter model (zero and first
-// order) and every shape (Bell / gbellmf, Trapezoid / trapmf, Linear / linear), on points inside the universe
-// where every non-zero firing strength is clear of fuzzylite's threshold.
+// order), both with rules that do not care about some inputs (not mentioned in FLL, index 0 in FIS), and
+// every shape (Bell / gbellmf, Trapezoid / trapmf, Linear / linear), on points inside the universe where
+// every non-zero firing strength is clear of fuzzylite's threshold. The files import back to the same
+// model.
 TEST_F(FuzzyliteCommandTest, FllAndFisAgreeOnRuleBases) {
   for (const std::string format : {"fll", "fis"}) {
     std::mt19937_64 rng(404);
@@ -200,13 +203,21 @@ TEST_F(FuzzyliteCommandTest, FllAndFisAgreeOnRuleBases) {
                                   MembershipShape::kTriangular,
                                   MembershipShape::kGbell,
                                   MembershipShape::kTrapezoid}) {
-      for (int layout = 0; layout < 3; ++layout) {  // first-order grid, zero- and first-order scatter
-        const bool scatter = layout > 0;
-        const int order = layout == 1 ? 0 : 1;
+      // First-order grid, zero- and first-order scatter; then first-order scatter and zero-order grid
+      // with don't cares.
+      for (int layout = 0; layout < 5; ++layout) {
+        const bool dont_care = layout >= 3;
+        const bool scatter = layout >= 1 && layout <= 3;
+        const int order = layout == 1 || layout == 4 ? 0 : 1;
         const TNorm t = compared % 2 == 0 ? TNorm::kProduct : TNorm::kMinimum;
-        const RuleBaseModel model = test::InterchangeRuleBase(2 + layout % 2, scatter, order, t, shape, &rng);
+        RuleBaseModel model =
+            test::InterchangeRuleBase(dont_care ? 3 : 2 + layout % 2, scatter, order, t, shape, &rng);
+        if (dont_care) model = test::WithDontCares(model, 0.4, &rng);
         const std::string path = (dir_ / ("m." + format)).string();
         format == "fll" ? ExportAnyFll(model, path) : ExportAnyFis(model, path);
+        const std::unique_ptr<TunableModel> back = format == "fll" ? ImportAnyFll(path) : ImportAnyFis(path);
+        ASSERT_EQ(ModelKindName(*back), "rule_base");
+        EXPECT_TRUE(dynamic_cast<const RuleBaseModel&>(*back) == model) << ReadFile(path).substr(0, 3000);
         std::vector<std::vector<double>> points;
         Eigen::VectorXd d;
         for (int p = 0; p < 60; ++p) {

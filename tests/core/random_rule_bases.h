@@ -70,6 +70,23 @@ inline RuleBaseModel InterchangeRuleBase(int num_inputs, bool scatter, int order
   return model;
 }
 
+// `model` with each of its rules' sets replaced by RuleBaseModel::kDontCare with `probability` (every
+// rule keeps at least one set), the same consequents.
+inline RuleBaseModel WithDontCares(const RuleBaseModel& model, double probability, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<std::vector<int>> rules = model.rules();
+  for (std::vector<int>& rule : rules) {
+    const int keep =
+        static_cast<int>(unit(*rng) * static_cast<double>(rule.size())) % static_cast<int>(rule.size());
+    for (int j = 0; j < static_cast<int>(rule.size()); ++j) {
+      if (j != keep && unit(*rng) < probability) rule[j] = RuleBaseModel::kDontCare;
+    }
+  }
+  RuleBaseModel result(model.inputs(), rules, model.order(), model.output_name(), model.t_norm());
+  result.set_consequents(model.consequents());
+  return result;
+}
+
 }  // namespace nf::test
 
 #endif  // NF_TESTS_CORE_RANDOM_RULE_BASES_H_

@@ -10,6 +10,7 @@
 
 #include "core/random_models.h"
 #include "core/random_rule_base.h"
+#include "core/random_rule_bases.h"
 #include "nf/core/check.h"
 #include "nf/core/fuzzy_system.h"
 
@@ -289,6 +290,7 @@ struct GradientCase {
   bool scatter;
   int order;
   TNorm t_norm;
+  bool dont_care = false;  // rules that do not care about some inputs (test::WithDontCares)
 };
 
 class RuleBaseGradientTest : public ::testing::TestWithParam<GradientCase> {};
@@ -307,7 +309,8 @@ TEST_P(RuleBaseGradientTest, MatchesCentralDifferences) {
     o.order = c.order;
     o.t_norm = c.t_norm;
     o.random_heights = trial % 2 == 1;
-    const RuleBaseModel model = test::RandomRuleBase(o, &rng);
+    RuleBaseModel model = test::RandomRuleBase(o, &rng);
+    if (c.dont_care) model = test::WithDontCares(model, 0.4, &rng);
     for (int p = 0; p < 8; ++p) {
       const std::vector<double> x = RandomPoint(model, 0.0, &rng);
       const ParameterBlock blocks[] = {ParameterBlock::kConsequents,
@@ -364,7 +367,11 @@ INSTANTIATE_TEST_SUITE_P(
                       GradientCase{MembershipShape::kGaussian, true, false, 1, TNorm::kProduct},
                       GradientCase{MembershipShape::kGaussian, true, true, 1, TNorm::kProduct},
                       GradientCase{MembershipShape::kGaussian, true, false, 0, TNorm::kMinimum},
-                      GradientCase{MembershipShape::kGaussian, true, true, 1, TNorm::kMinimum}));
+                      GradientCase{MembershipShape::kGaussian, true, true, 1, TNorm::kMinimum},
+                      GradientCase{MembershipShape::kGaussian, false, true, 1, TNorm::kProduct, true},
+                      GradientCase{MembershipShape::kGbell, false, false, 1, TNorm::kProduct, true},
+                      GradientCase{MembershipShape::kGaussian, true, true, 0, TNorm::kProduct, true},
+                      GradientCase{MembershipShape::kGaussian, true, false, 1, TNorm::kMinimum, true}));
 
 // ---- Blocks, copies, batch.
 

@@ -468,7 +468,12 @@ std::string RuleBaseTables(const CWriter& w, const RuleBaseModel& model) {
     }
   }
   for (int l = 0; l < model.num_rules(); ++l) {
-    for (int j = 0; j < model.num_inputs(); ++j) rule_sets.push_back(offset[j] + model.RuleSet(l, j));
+    for (int j = 0; j < model.num_inputs(); ++j) {
+      NF_THROW_UNLESS(model.RuleSet(l, j) != RuleBaseModel::kDontCare,
+                      "C export: rule " << l << " does not care about input '" << model.input(j).name
+                                        << "', expected a set of every input in every rule");
+      rule_sets.push_back(offset[j] + model.RuleSet(l, j));
+    }
   }
   const Eigen::VectorXd& theta = model.consequents();
   std::ostringstream os;

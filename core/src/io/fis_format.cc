@@ -361,10 +361,8 @@ class FisParser {
     for (int j = 0; j < m; ++j) {
       const int k = Integer(left[j], "an MF index of input " + std::to_string(j + 1), line_);
       const int n = static_cast<int>(model_.inputs[j].terms.size());
-      if (k == 0) {
-        Fail("rule '" + text + "' does not use input " + std::to_string(j + 1) +
-             " (index 0), expected every input in every rule");
-      }
+      // Index 0: the rule does not use input j (membership 1); BuildGridModel refuses such rules,
+      // BuildRuleBaseModel keeps them.
       if (k < 0)
         Fail("rule '" + text + "': negated MF " + left[j] + " (NOT) of input " + std::to_string(j + 1) +
              ", expected 1.." + std::to_string(n));

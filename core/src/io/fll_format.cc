@@ -396,13 +396,8 @@ class FllParser {
                  "supported)");
       }
     }
-    for (int j = 0; j < m; ++j) {
-      if (rule.terms[j] < 0) {
-        Fail(line,
-             "rule '" + text + "' does not mention input '" + model_.inputs[j].name +
-                 "', expected every input in every rule");
-      }
-    }
+    // An input the rule does not mention stays -1: the rule does not care about it (membership 1, as in
+    // fuzzylite); BuildGridModel refuses such rules, BuildRuleBaseModel keeps them.
     return rule;
   }
 
@@ -536,8 +531,12 @@ std::string ModelToFll(const RuleBaseModel& model) {
   WriteRuleBlockHeader(os, model.t_norm());
   for (int l = 0; l < model.num_rules(); ++l) {
     os << "  rule: if ";
-    for (int j = 0; j < m; ++j)
-      os << (j == 0 ? "" : " and ") << model.input(j).name << " is s" << model.RuleSet(l, j);
+    bool first = true;
+    for (int j = 0; j < m; ++j) {
+      if (model.RuleSet(l, j) == RuleBaseModel::kDontCare) continue;  // not mentioned: membership 1
+      os << (first ? "" : " and ") << model.input(j).name << " is s" << model.RuleSet(l, j);
+      first = false;
+    }
     os << " then " << model.output_name() << " is w" << l << "\n";
   }
   return os.str();

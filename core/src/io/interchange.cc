@@ -211,6 +211,11 @@ FuzzySystem BuildGridModel(const ImportedModel& imported) {
   Eigen::VectorXd conclusions = Eigen::VectorXd::Zero(num_rules);
   for (const ImportedRule& rule : imported.rules) {
     NF_DEMAND(rule.terms.size() == imported.inputs.size());
+    for (std::size_t j = 0; j < rule.terms.size(); ++j) {
+      NF_THROW_UNLESS(rule.terms[j] >= 0,
+                      src << ":" << rule.line << ": the rule does not mention input '"
+                          << imported.inputs[j].name << "', expected every input in every rule (a grid)");
+    }
     int l = 0;
     for (std::size_t j = 0; j < rule.terms.size(); ++j) l += position[j][rule.terms[j]] * strides[j];
     NF_THROW_UNLESS(rule_line[l] == 0,
@@ -272,7 +277,9 @@ RuleBaseModel BuildRuleBaseModel(const ImportedModel& imported) {
   for (std::size_t l = 0; l < imported.rules.size(); ++l) {
     const ImportedRule& rule = imported.rules[l];
     NF_DEMAND(static_cast<int>(rule.terms.size()) == m);
-    rules.push_back(rule.terms);
+    NF_THROW_UNLESS(std::any_of(rule.terms.begin(), rule.terms.end(), [](int t) { return t >= 0; }),
+                    src << ":" << rule.line << ": the rule mentions no input, expected at least one");
+    rules.push_back(rule.terms);  // -1 (an input not mentioned) is RuleBaseModel::kDontCare
     const int k = rule.output_term;
     const std::vector<double>& slopes = imported.output_slopes[k];
     const auto bad = [&](double v, const std::string& what) {
@@ -307,6 +314,9 @@ std::unique_ptr<TunableModel> BuildSimplestModel(const ImportedModel& imported) 
     }
   }
   grid = grid && static_cast<double>(imported.rules.size()) == combinations;
+  for (const ImportedRule& rule : imported.rules) {
+    grid = grid && std::all_of(rule.terms.begin(), rule.terms.end(), [](int t) { return t >= 0; });
+  }
   if (grid || imported.t_norm == TNorm::kBoundedDifference) {
     return std::make_unique<FuzzySystem>(BuildGridModel(imported));
   }

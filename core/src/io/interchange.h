@@ -50,8 +50,10 @@ struct ImportedInput {
 };
 
 struct ImportedRule {
-  std::vector<int> terms;  // per input (in input order): index into ImportedInput::terms
-  int output_term = 0;     // index into ImportedModel::output_values
+  // Per input (in input order): index into ImportedInput::terms, or -1 where the rule does not mention
+  // the input (it does not care: membership 1).
+  std::vector<int> terms;
+  int output_term = 0;  // index into ImportedModel::output_values
   int line = 0;
 };
 
@@ -71,13 +73,16 @@ struct ImportedModel {
 };
 
 // Sorts each input's terms by centre (stable), checks every term, name and the universe, and requires
-// exactly one rule per combination of input terms. Throws InputError "source:line: ..." otherwise.
+// exactly one rule per combination of input terms, each mentioning every input. Throws InputError
+// "source:line: ..." otherwise.
 FuzzySystem BuildGridModel(const ImportedModel& imported);
-// The rule base of `imported`: sets in file order, one rule per ImportedRule, first order if any output
-// term is linear. Throws InputError "source:line: ..." for an invalid input, term or rule.
+// The rule base of `imported`: sets in file order, one rule per ImportedRule (an input it does not
+// mention: RuleBaseModel::kDontCare), first order if any output term is linear. Throws InputError
+// "source:line: ..." for an invalid input, term or rule.
 RuleBaseModel BuildRuleBaseModel(const ImportedModel& imported);
-// BuildGridModel where every output term is constant, every set Gaussian or triangular and the rules are
-// as many as the combinations of input terms; BuildRuleBaseModel otherwise.
+// BuildGridModel where every output term is constant, every set Gaussian or triangular, every rule
+// mentions every input and the rules are as many as the combinations of input terms;
+// BuildRuleBaseModel otherwise.
 std::unique_ptr<TunableModel> BuildSimplestModel(const ImportedModel& imported);
 
 }  // namespace nf::internal

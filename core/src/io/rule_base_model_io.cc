@@ -269,10 +269,11 @@ RuleBaseModel RuleBaseModelFromJson(const nlohmann::json& document, const std::s
       for (int j = 0; j < m; ++j) {
         const json& s = list[l][j];
         const long long n = static_cast<long long>(inputs[j].sets.size());
-        if (!s.is_number_integer() || s.get<long long>() < 0 || s.get<long long>() >= n) {
+        if (!s.is_number_integer() || s.get<long long>() < RuleBaseModel::kDontCare ||
+            s.get<long long>() >= n) {
           top.Fail(key + "[" + std::to_string(j) + "]",
                    "found " + ShowJson(s) + ", expected a set index of inputs[" + std::to_string(j) +
-                       "] (0.." + std::to_string(n - 1) + ")");
+                       "] (0.." + std::to_string(n - 1) + ") or -1 (don't care)");
         }
         rule.push_back(static_cast<int>(s.get<long long>()));
       }

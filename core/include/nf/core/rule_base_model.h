@@ -16,7 +16,8 @@
 //  - Scatter(): every input has exactly one set per rule and rule l uses set l of every input (what
 //    clustering produces: MATLAB's genfis2 / genfis3).
 // Any other list of rules (a subset of the grid, sets shared by some rules) is accepted by the
-// constructor.
+// constructor, also rules that do not care about some inputs (set kDontCare: that input's membership is
+// 1 in the rule, as fuzzylite's rules that do not mention an input and FIS rules with index 0).
 //
 // Out-of-universe and underflow policy (as FuzzySystem's; never NaN or Inf for finite input):
 //  1. Every input is clamped to its universe [lo, hi] before fuzzification, in the memberships and in
@@ -92,13 +93,16 @@ class RuleBaseModel final : public TunableModel {
  public:
   static constexpr int kMaxInputs = 64;
   static constexpr int kMaxRules = 1 << 20;
+  // The set index of an input a rule does not care about (membership 1).
+  static constexpr int kDontCare = -1;
 
   // An empty model (no inputs, no rules); usable only as a target of assignment.
   RuleBaseModel();
-  // rules[l][j] is the set of input j used by rule l. Consequents start at 0. Throws InputError if an
-  // input is invalid, names repeat, there are no inputs or more than kMaxInputs, no rules or more than
-  // kMaxRules, a rule does not name one valid set index per input, order is not 0 or 1, the output name
-  // is empty, or the t-norm is not product or minimum.
+  // rules[l][j] is the set of input j used by rule l, or kDontCare. Consequents start at 0. Throws
+  // InputError if an input is invalid, names repeat, there are no inputs or more than kMaxInputs, no
+  // rules or more than kMaxRules, a rule does not name one valid set index (or kDontCare) per input or
+  // is kDontCare for every input, order is not 0 or 1, the output name is empty, or the t-norm is not
+  // product or minimum.
   RuleBaseModel(std::vector<RuleBaseInput> inputs, const std::vector<std::vector<int>>& rules, int order,
                 std::string output_name, TNorm t_norm = TNorm::kProduct);
 
@@ -120,7 +124,7 @@ class RuleBaseModel final : public TunableModel {
   int consequents_per_rule() const { return order_ == 1 ? num_inputs() + 1 : 1; }
   const std::vector<RuleBaseInput>& inputs() const { return inputs_; }
   const RuleBaseInput& input(int j) const { return inputs_[j]; }
-  // The set of input j used by rule l.
+  // The set of input j used by rule l, or kDontCare.
   int RuleSet(int rule, int j) const { return rule_sets_[static_cast<size_t>(rule) * num_inputs() + j]; }
   // rules[l][j], as the constructor takes them.
   std::vector<std::vector<int>> rules() const;

@@ -29,15 +29,16 @@
 // (one coefficient per input), DefuzzMethod='wtaver', AndMethod 'prod', 'min' or 'bounded_difference'
 // (any for one input), any OrMethod / ImpMethod / AggMethod (they do not change a wtaver Sugeno output),
 // inputs with finite ranges and 'gaussmf' [sigma c (height)], 'trimf' [a b c (height)], 'gbellmf'
-// [a b c (height)] (width, slope, centre) or 'trapmf' [a b c d (height)] MFs, rules that use every
-// input (no 0, no negative indices; any MF indices), weight 1 and connection 1 (AND; 2 = OR only with
+// [a b c (height)] (width, slope, centre) or 'trapmf' [a b c d (height)] MFs, rules with an MF index per
+// input (0: the rule does not use the input, a don't care, RuleBaseModel::kDontCare; no negative
+// indices), weight 1 and connection 1 (AND; 2 = OR only with
 // one input). Counts (NumInputs, NumMFs, NumRules) must match the file. Anything else is rejected with
 // InputError "file:line: found ..., expected ...". nfdrive clamps inputs to Range; fuzzylite does not
 // when it reads FIS files.
 //
 // ModelFromFis / ImportFis return a FuzzySystem and accept only a zero-order grid (Gaussian and
 // triangular MFs, sorted by centre on import; constant outputs, or linear ones whose input coefficients
-// are all 0; one rule per combination of input MFs). AnyModelFromFis / ImportAnyFis return the simplest
+// are all 0; one rule per combination of input MFs, none with index 0). AnyModelFromFis / ImportAnyFis return the simplest
 // kind that represents the file exactly: that grid if the file is one, else a RuleBaseModel (MFs in file
 // order, the rules as written, first order if an output MF has a non-zero input coefficient; 'prod' or
 // 'min').
@@ -60,7 +61,7 @@ std::string ModelToFis(const FuzzySystem& model);
 // j's MF l is rule l's), 'gbellmf' [width slope centre] and 'trapmf' [left foot, left shoulder, right
 // shoulder, right foot] for those shapes; one output MF per rule, 'constant' [b_l] (order 0) or
 // 'linear' [a_l1 ... a_lm a_l0] (order 1: the coefficients of the inputs, then the constant); [Rules]
-// with the set index of each input of each rule.
+// with the set index of each input of each rule (0 where the rule does not care about the input).
 std::string ModelToFis(const RuleBaseModel& model);
 // Writes ModelToFis(model) to `path` atomically.
 void ExportFis(const FuzzySystem& model, const std::string& path);

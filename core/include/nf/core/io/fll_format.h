@@ -39,14 +39,16 @@
 // <c_m> <constant> terms (one coefficient per InputVariable, in their order) and defuzzifier
 // WeightedAverage (TakagiSugeno or Automatic); one RuleBlock with conjunction AlgebraicProduct, Minimum
 // or BoundedDifference (or none for one input) and activation General (or none); rules "if x1 is A and
-// ... and xm is B then y is C [with 1.0]" that name every input once. Aggregation must be none or
+// ... and xm is B then y is C [with 1.0]" that name each input at most once (an input a rule does not
+// name is a don't care, membership 1, as in fuzzylite: RuleBaseModel::kDontCare). Aggregation must be none or
 // UnboundedSum unless every output term is used by one rule only (fuzzylite's WeightedAverage
 // aggregates the degrees of rules sharing a term). `description` keys are ignored; lock-range is
 // ignored (nfdrive always clamps inputs to their range). Anything else is rejected with InputError
 // "file:line: found ..., expected ...".
 //
 // ModelFromFll / ImportFll return a FuzzySystem and accept only a zero-order grid: Gaussian and
-// triangular terms (sorted by centre), Constant outputs, one rule per combination of input terms.
+// triangular terms (sorted by centre), Constant outputs, one rule per combination of input terms, every
+// rule naming every input.
 // AnyModelFromFll / ImportAnyFll return the simplest kind that represents the file exactly: that grid
 // if the file is one, else a RuleBaseModel (sets in file order, the rules as written, first order if
 // any output term is Linear; product or minimum conjunction).
@@ -73,7 +75,8 @@ std::string ModelToFll(const FuzzySystem& model);
 // scatter model input j's set l is rule l's); a Bell <center> <width> <slope> or Trapezoid <left foot>
 // <left shoulder> <right shoulder> <right foot> term for those shapes; one output term per rule,
 // Constant <b_l> (order 0) or Linear <a_l1> ... <a_lm> <a_l0> (order 1: fuzzylite's coefficients of the
-// input variables in order, then the constant); one rule per rule of the model.
+// input variables in order, then the constant); one rule per rule of the model, without the inputs it
+// does not care about.
 std::string ModelToFll(const RuleBaseModel& model);
 // Writes ModelToFll(model) to `path` atomically.
 void ExportFll(const FuzzySystem& model, const std::string& path);
