@@ -1,5 +1,6 @@
 #include "nf/identification/arx_learner.h"
 
+#include "learner_util.h"
 #include "nf/core/linear_model.h"
 #include "nf/identification/least_squares_learners.h"
 #include "nf/identification/metrics.h"
@@ -12,6 +13,27 @@ LearnerSpecs ArxLearner::specs() const {
   s.creates_model = true;
   s.iteration_unit = "solves";
   return s;
+}
+
+namespace {
+// The normal equations of `coefficients` coefficients, two copies of the model and vectors per sample.
+MemoryEstimate ArxMemory(double samples, double coefficients) {
+  MemoryEstimate estimate;
+  estimate.bytes = DenseNormalEquationsBytes(coefficients) + 2.0 * internal::ModelBytes(1.0, 0.0) +
+                   internal::Doubles(5.0 * samples + 3.0 * coefficients);
+  estimate.what =
+      "the normal equations of " + std::to_string(static_cast<long long>(coefficients)) + " ARX coefficients";
+  estimate.advice = "use fewer samples or fewer regressors";
+  return estimate;
+}
+}  // namespace
+
+MemoryEstimate ArxLearner::EstimateMemory(const Dataset& data, const TunableModel& model) const {
+  return ArxMemory(data.num_samples(), model.ParameterBlockSize(ParameterBlock::kConsequents));
+}
+
+MemoryEstimate ArxLearner::EstimateCreateMemory(const Dataset& data, int) const {
+  return ArxMemory(data.num_samples(), data.num_inputs() + 1.0);
 }
 
 namespace {

@@ -3,6 +3,8 @@
 #include <string>
 
 #include "cluster_rule_base.h"
+#include "learner_util.h"
+#include "nf/identification/least_squares_learners.h"
 
 namespace nf {
 
@@ -14,6 +16,20 @@ LearnerSpecs FcmLearner::specs() const {
   s.creates_model = true;
   s.iteration_unit = "passes";
   return s;
+}
+
+MemoryEstimate FcmLearner::EstimateCreateMemory(const Dataset& data, int order) const {
+  const double n = data.num_samples(), m = data.num_inputs(), dims = m + 1.0, c = options_.clusters;
+  MemoryEstimate estimate;
+  // joint, unit and a difference per point (n x dims); u, um, d2, a temporary of um and the result's
+  // memberships (c x n); centres and sigmas (c x dims, twice).
+  const double clustering = internal::Doubles(3.0 * n * dims + 5.0 * c * n + 4.0 * c * dims);
+  const double consequents = c * (order == 1 ? m + 1.0 : 1.0);
+  estimate.bytes = clustering + internal::ModelBytes(c, 2.0 * c * m) + DenseNormalEquationsBytes(consequents);
+  estimate.what = "fuzzy c-means of " + std::to_string(data.num_samples()) + " samples into " +
+                  std::to_string(options_.clusters) + " clusters";
+  estimate.advice = "use fewer clusters or fewer samples";
+  return estimate;
 }
 
 void FcmLearner::FitImpl(const Dataset&, TunableModel*, const FitContext&, LearnerSummary* summary) {

@@ -133,6 +133,14 @@ MemoryEstimate Learner::EstimateMemory(const Dataset& data, const TunableModel& 
   return estimate;
 }
 
+MemoryEstimate Learner::EstimateCreateMemory(const Dataset& data, int) const {
+  MemoryEstimate estimate;
+  estimate.bytes = internal::Doubles(4.0 * data.num_samples() * (data.num_inputs() + 1.0));
+  estimate.what = "copies of the data (" + std::to_string(data.num_samples()) + " samples)";
+  estimate.advice = "use fewer samples";
+  return estimate;
+}
+
 LearnerSummary Learner::Fit(const Dataset& data, TunableModel* model,
                             const std::vector<LearnerCallback*>& callbacks) {
   const Context context(&callbacks);
@@ -185,6 +193,8 @@ LearnerSummary Learner::Create(const Dataset& data, int order, std::unique_ptr<T
   } else if (!data.inputs.allFinite() || !data.outputs.allFinite()) {
     summary.message = "data holds a non-finite value";
   } else {
+    const MemoryEstimate memory = EstimateCreateMemory(data, order);
+    RequireMemory(memory.bytes, "learner '" + name() + "': " + memory.what, memory.advice);
     summary.initial_cost = 0.5 * data.outputs.squaredNorm() / data.num_samples();
     std::unique_ptr<TunableModel> created = CreateImpl(data, order, context, &summary);
     if (created == nullptr && summary.termination_type != TerminationType::kFailure) {

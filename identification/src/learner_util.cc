@@ -26,10 +26,12 @@ int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::
 }
 
 double ModelBytes(const TunableModel& model) {
-  const double premises = static_cast<double>(model.ParameterBlockSize(ParameterBlock::kCenters)) +
-                          model.ParameterBlockSize(ParameterBlock::kWidths);
-  return Doubles(2.0 * model.num_rules() + 8.0 * premises) + 4096.0;
+  return ModelBytes(model.num_rules(),
+                    static_cast<double>(model.ParameterBlockSize(ParameterBlock::kCenters)) +
+                        model.ParameterBlockSize(ParameterBlock::kWidths));
 }
+
+double ModelBytes(double rules, double premises) { return Doubles(2.0 * rules + 8.0 * premises) + 4096.0; }
 
 double CeresDenseNormalBytes(double residuals, double parameters, double chunk) {
   return Doubles(residuals * parameters + 2.0 * parameters * parameters +

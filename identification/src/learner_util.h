@@ -35,6 +35,9 @@ int KroneckerProduct(const double* m, const std::vector<int>& sizes, const std::
 
 // What one copy of `model` takes [bytes] (Clone(): the conclusions, their padded copy, the premises).
 double ModelBytes(const TunableModel& model);
+// The same from the sizes of a model not yet built: its rules and its premise parameters (centres and
+// widths).
+double ModelBytes(double rules, double premises);
 
 // What a Ceres solve with DENSE_NORMAL_CHOLESKY takes [bytes] for `residuals` residuals in blocks of
 // `chunk`, over `parameters` parameters: the dense Jacobian (residuals x parameters), the normal matrix

@@ -176,11 +176,19 @@ bool SolveRegularized(Eigen::MatrixXd* gram, Eigen::VectorXd rhs, double lambda,
 }
 }  // namespace
 
+double DenseNormalEquationsBytes(double consequents) {
+  const double rules = consequents;
+  constexpr double kBlock = 256;
+  double doubles = 2.0 * rules * rules + 4.0 * rules;  // gram, its LLT or LDLT factor, rhs
+  const double ints = rules;                           // the fallback sample list (at most one per sample)
+  doubles += kBlock * (rules + 1) + rules;             // the blocks of the samples that are not separable
+  return internal::Doubles(doubles) + 4.0 * ints;
+}
+
 double NormalEquationsBytes(const TunableModel& model, int samples) {
   const double rules = model.ParameterBlockSize(ParameterBlock::kConsequents), n = samples;
   constexpr double kBlock = 256;
-  double doubles = 2.0 * rules * rules + 4.0 * rules;  // gram, its LLT or LDLT factor, rhs
-  double ints = rules;                                 // the fallback sample list (at most one per sample)
+  double doubles = 0.0, ints = 0.0;  // besides DenseNormalEquationsBytes
   const auto* grid = dynamic_cast<const FuzzySystem*>(&model);
   if (grid != nullptr && grid->t_norm() == TNorm::kProduct) {
     double total = 0.0, left = 1.0, right = 1.0;
@@ -197,8 +205,7 @@ double NormalEquationsBytes(const TunableModel& model, int samples) {
     doubles += kBlock * (left + right + rules / first + first);  // the GEMM blocks
     ints += rules * inputs + n;                                  // the set digits of every rule, `factored`
   }
-  doubles += kBlock * (rules + 1) + rules;  // the blocks of the samples that are not separable
-  return internal::Doubles(doubles) + 4.0 * ints;
+  return DenseNormalEquationsBytes(rules) + internal::Doubles(doubles) + 4.0 * ints;
 }
 
 bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& data,

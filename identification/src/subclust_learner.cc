@@ -3,6 +3,7 @@
 #include <string>
 
 #include "cluster_rule_base.h"
+#include "learner_util.h"
 
 namespace nf {
 
@@ -14,6 +15,17 @@ LearnerSpecs SubclustLearner::specs() const {
   s.creates_model = true;
   s.iteration_unit = "passes";
   return s;
+}
+
+MemoryEstimate SubclustLearner::EstimateCreateMemory(const Dataset& data, int) const {
+  const double n = data.num_samples(), dims = data.num_inputs() + 1.0;
+  MemoryEstimate estimate;
+  // joint, unit, by_ra, by_rb and one row difference per point (n x dims each); potentials twice.
+  estimate.bytes = internal::Doubles(5.0 * n * dims + 3.0 * n) + 4096.0;
+  estimate.what = "subtractive clustering of " + std::to_string(data.num_samples()) + " samples in " +
+                  std::to_string(data.num_inputs() + 1) + " dimensions";
+  estimate.advice = "use fewer samples (subsample the data for the clustering)";
+  return estimate;
 }
 
 void SubclustLearner::FitImpl(const Dataset&, TunableModel*, const FitContext&, LearnerSummary* summary) {

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -19,6 +20,7 @@
 #include "identification/test_problems.h"
 #include "nf/core/check.h"
 #include "nf/core/memory_budget.h"
+#include "nf/core/yaml_reader.h"
 #include "nf/identification/learner_registry.h"
 #include "nf/identification/least_squares_learners.h"
 
@@ -28,6 +30,15 @@ namespace {
 std::vector<std::string> AllNames() {
   std::vector<std::string> names;
   for (const auto& e : AvailableLearners()) names.push_back(e.name);
+  return names;
+}
+
+// The learners that create their model (LearnerSpecs::creates_model).
+std::vector<std::string> CreatorNames() {
+  std::vector<std::string> names;
+  for (const std::string& name : AllNames()) {
+    if (CreateLearner(name)->specs().creates_model) names.push_back(name);
+  }
   return names;
 }
 
@@ -101,6 +112,7 @@ TEST_P(LearnerMemory, AFitWithinItsEstimateRuns) {
   if (learner->specs().creates_model) {
     // A learner that builds its own model starts a chain (Create); it is given no model to estimate from.
     std::unique_ptr<TunableModel> created;
+    const ScopedMemoryLimit limit(learner->EstimateCreateMemory(data, 0).bytes);
     const LearnerSummary summary = learner->Create(data, 0, &created);
     EXPECT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
     EXPECT_NE(created, nullptr);
@@ -129,6 +141,75 @@ TEST_P(LearnerMemory, AModelFarTooLargeFailsFastWithoutAllocating) {
 
 INSTANTIATE_TEST_SUITE_P(AllLearners, LearnerMemory, ::testing::ValuesIn(AllNames()),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+// The learners that create their model estimate Create() from the data and their options: positive,
+// growing with the samples, and a Create() beyond the limit stops first with the size, creating nothing.
+class CreatorMemory : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CreatorMemory, EstimateIsPositiveAndGrowsWithTheData) {
+  const auto learner = CreateLearner(GetParam());
+  const Problem small = GridProblem(2, 2, 100), large = GridProblem(2, 2, 5000);
+  for (int order : {0, 1}) {
+    const MemoryEstimate a = learner->EstimateCreateMemory(small.data, order);
+    const MemoryEstimate b = learner->EstimateCreateMemory(large.data, order);
+    EXPECT_GT(a.bytes, 8.0 * 3 * small.data.num_samples()) << "order " << order;  // at least the joint data
+    EXPECT_GT(b.bytes, a.bytes) << "order " << order;
+    EXPECT_FALSE(b.what.empty());
+    EXPECT_FALSE(b.advice.empty());
+  }
+}
+
+TEST_P(CreatorMemory, ACreateBeyondTheLimitStopsFirstWithTheSizeAndCreatesNothing) {
+  const auto learner = CreateLearner(GetParam());
+  const Problem p = GridProblem(2, 2, 400);
+  const MemoryEstimate estimate = learner->EstimateCreateMemory(p.data, 1);
+  const ScopedMemoryLimit limit(0.5 * estimate.bytes);
+  std::unique_ptr<TunableModel> created;
+  try {
+    learner->Create(p.data, 1, &created);
+    FAIL() << GetParam() << " created beyond the limit";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("learner '" + GetParam() + "': " + estimate.what), std::string::npos) << message;
+    EXPECT_NE(message.find(" would take " + FormatBytes(estimate.bytes)), std::string::npos) << message;
+    EXPECT_NE(message.find(estimate.advice), std::string::npos) << message;
+  }
+  EXPECT_EQ(created, nullptr);
+}
+
+// Within its estimate, a first-order Create() on more data runs (the normal equations that subclust
+// checks after the clustering included).
+TEST_P(CreatorMemory, AFirstOrderCreateWithinItsEstimateRuns) {
+  const auto learner = CreateLearner(GetParam());
+  const Problem p = GridProblem(3, 2, 2000);
+  const ScopedMemoryLimit limit(learner->EstimateCreateMemory(p.data, 1).bytes);
+  std::unique_ptr<TunableModel> created;
+  const LearnerSummary summary = learner->Create(p.data, 1, &created);
+  EXPECT_TRUE(summary.IsSolutionUsable()) << summary.FullReport();
+  EXPECT_NE(created, nullptr);
+}
+
+INSTANTIATE_TEST_SUITE_P(Creators, CreatorMemory, ::testing::ValuesIn(CreatorNames()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+TEST(CreatorMemory, EveryCreatorIsCovered) {
+  const std::vector<std::string> creators = CreatorNames();
+  for (const char* name : {"arx", "fcm", "subclust"}) {
+    EXPECT_NE(std::find(creators.begin(), creators.end(), name), creators.end()) << name;
+  }
+}
+
+// fcm's estimate grows with its clusters (its matrices are clusters x samples).
+TEST(CreatorMemory, FcmEstimateGrowsWithTheClusters) {
+  const Problem p = GridProblem(2, 2, 1000);
+  std::vector<double> bytes;
+  for (const char* clusters : {"2", "20"}) {
+    YamlReader options(YAML::Load(std::string("{clusters: ") + clusters + "}"), "--set");
+    const auto learner = CreateLearner("fcm", &options);
+    bytes.push_back(learner->EstimateCreateMemory(p.data, 1).bytes);
+  }
+  EXPECT_GT(bytes[1], bytes[0] + 8.0 * 18 * 1000 * 3);
+}
 
 double VirtualMemoryBytes() {
   std::ifstream status("/proc/self/status");

@@ -36,6 +36,10 @@ class ArxLearner : public Learner {
   explicit ArxLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "arx"; }
   LearnerSpecs specs() const override;
+  // Fit() (re-estimating a linear model) and Create(): the normal equations of the m + 1 coefficients
+  // and vectors per sample.
+  MemoryEstimate EstimateMemory(const Dataset& data, const TunableModel& model) const override;
+  MemoryEstimate EstimateCreateMemory(const Dataset& data, int order) const override;
 
  protected:
   bool OptionsAreValid(std::string* error) const override { return options_.IsValid(error); }

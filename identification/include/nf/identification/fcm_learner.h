@@ -38,6 +38,10 @@ class FcmLearner : public Learner {
   explicit FcmLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "fcm"; }
   LearnerSpecs specs() const override;
+  // Create(): the joint data and its normalised copy, the membership, distance and powered-membership
+  // matrices (clusters x samples) and the consequents' normal equations of the rule base (one rule per
+  // cluster).
+  MemoryEstimate EstimateCreateMemory(const Dataset& data, int order) const override;
 
  protected:
   bool OptionsAreValid(std::string* error) const override { return options_.IsValid(error); }

@@ -140,7 +140,8 @@ class Learner {
   // ignores it). Checks the options and the data as Fit() does (sizes, at least one sample, all finite;
   // the model's inputs are data.input_names) and `order`; `initial_cost` is that of the zero model
   // (0.5 mean y^2), `final_cost` that of the model built. On kFailure (also from a learner that does not
-  // create models) *model is left as it was.
+  // create models) *model is left as it was. Throws InputError, before allocating, if
+  // EstimateCreateMemory() exceeds the memory budget (RequireMemory).
   LearnerSummary Create(const Dataset& data, int order, std::unique_ptr<TunableModel>* model,
                         const std::vector<LearnerCallback*>& callbacks = {});
 
@@ -148,6 +149,10 @@ class Learner {
   // The default: two copies of the model and four vectors per sample. Fit() throws InputError (via
   // RequireMemory) if it exceeds the memory budget, before FitImpl() runs.
   virtual MemoryEstimate EstimateMemory(const Dataset& data, const TunableModel& model) const;
+  // What Create() on `data` with consequents of `order` would allocate, from the data's size and the
+  // options, without allocating. The default: four copies of the data. Create() throws InputError (via
+  // RequireMemory) if it exceeds the memory budget, before CreateImpl() runs.
+  virtual MemoryEstimate EstimateCreateMemory(const Dataset& data, int order) const;
 
   // What FitImpl() gets besides the data: the fit's clock and its callbacks.
   class FitContext {

@@ -155,6 +155,9 @@ bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& d
 // sizes: the Gram matrix and its factor (2 R^2 doubles for R consequents), the regressor factors and,
 // for a separable model, the distinct products of each input's factors and their GEMM blocks.
 double NormalEquationsBytes(const TunableModel& model, int samples);
+// The part of NormalEquationsBytes every model has (all of it for a model whose regressors are not
+// separable: a rule base, a linear model), from the number of consequent parameters alone.
+double DenseNormalEquationsBytes(double consequents);
 
 }  // namespace nf
 

@@ -39,6 +39,10 @@ class SubclustLearner : public Learner {
   explicit SubclustLearner(Options options) : options_(std::move(options)) {}
   std::string name() const override { return "subclust"; }
   LearnerSpecs specs() const override;
+  // Create(): the joint data and its three scaled copies, the potentials and a row of differences
+  // (subtractive clustering needs O(samples) memory per dimension); the consequents' normal equations
+  // are checked once the clustering has found the rules (their number depends on the data).
+  MemoryEstimate EstimateCreateMemory(const Dataset& data, int order) const override;
 
  protected:
   bool OptionsAreValid(std::string* error) const override { return options_.IsValid(error); }
