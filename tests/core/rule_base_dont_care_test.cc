@@ -16,6 +16,7 @@
 
 #include "core/random_rule_bases.h"
 #include "nf/core/check.h"
+#include "nf/core/io/c_export.h"
 #include "nf/core/io/fis_format.h"
 #include "nf/core/io/fll_format.h"
 #include "nf/core/io/model_io.h"
@@ -242,6 +243,17 @@ TEST(RuleBaseDontCareTest, FllImportOfARuleThatDoesNotMentionAnInput) {
     FAIL() << "the grid reader accepted a rule with index 0";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("does not mention input 'x2'"));
+  }
+}
+
+// The generated C has no unit set: C export refuses a rule that does not care about an input, naming it.
+TEST(RuleBaseDontCareTest, CExportRefusesDontCareNamingTheRuleAndInput) {
+  const std::unique_ptr<TunableModel> any = AnyModelFromFll(kFll, "m.fll");
+  try {
+    GenerateAnyCCode(*any, CExportOptions{});
+    FAIL() << "C export accepted a don't care";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("rule 0 does not care about input 'x2'"));
   }
 }
 
