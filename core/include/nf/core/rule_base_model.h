@@ -155,9 +155,10 @@ class RuleBaseModel final : public TunableModel {
   // TunableModel. Output is eq. (5) as above (product t-norm: 8 rules per vector operation, in base 2
   // for Gaussian models; with at most 8 inputs, every set Gaussian or every set a bell with an integer
   // slope, in one pass over the rules by a kernel chosen at construction); OutputBatch is Output row
-  // by row (the same values, bit for bit); Regressor phi (order 0) or phi (x) (1, xc) (order 1, xc the clamped point); RegressorFactors keeps the
-  // default (false); BlockGradient(s) and Regressor return Output's value. ConsequentGradientStep/Epoch
-  // and ConsequentControlStep keep TunableModel's generic defaults.
+  // by row (the same values, bit for bit); Regressor phi (order 0) or phi (x) (1, xc) (order 1, xc the
+  // clamped point); RegressorFactors keeps the default (false); BlockGradient(s) and Regressor return
+  // Output's value. ConsequentGradientStep/Epoch and ConsequentControlStep keep TunableModel's generic
+  // defaults.
   double Output(std::span<const double> x) const override;
   void OutputBatch(const Eigen::Ref<const RowMatrixXd>& x, Eigen::Ref<Eigen::VectorXd> y) const override;
   double Regressor(std::span<const double> x, Eigen::VectorXd* r) const override;
