@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "kernels/gaussian_membership.h"
@@ -46,7 +47,7 @@ Work& ThreadWork(const Derived& d) {
   thread_local Work work;
   const size_t padded = static_cast<size_t>(internal::Padded(std::max(1, d.num_rules)));
   if (work.w.size() < padded) work.w.resize(padded);
-  if (work.mu.size() < static_cast<size_t>(d.num_sets)) work.mu.resize(d.num_sets);
+  if (work.mu.size() < static_cast<size_t>(d.num_sets) + 1) work.mu.resize(d.num_sets + 1);
   if (work.xc.size() < static_cast<size_t>(d.num_inputs)) work.xc.resize(d.num_inputs);
   if (work.y.size() < static_cast<size_t>(d.num_rules)) work.y.resize(d.num_rules);
   if (!d.product && work.argmin.size() < static_cast<size_t>(d.num_rules)) work.argmin.resize(d.num_rules);
@@ -85,7 +86,8 @@ int NearestRule(const Derived& d, const double* xc) {
   for (int l = 0; l < d.num_rules; ++l) {
     double distance = 0.0;
     for (int j = 0; j < m; ++j) {
-      const double dj = d.sets[d.rule_flat[static_cast<size_t>(l) * m + j]].SupportDistance(xc[j]);
+      const int k = d.rule_flat[static_cast<size_t>(l) * m + j];
+      const double dj = k == d.num_sets ? 0.0 : d.sets[k].SupportDistance(xc[j]);  // the unit set: 0
       distance = d.product ? distance + dj : std::max(distance, dj);
     }
     if (distance < best_distance) {
@@ -112,6 +114,7 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
       mu[k] = internal::GaussianLogMembership(
           xc[d.set_input[k]], d.sets[k].center, d.inv_width[k], d.log_height[k]);
     }
+    mu[d.num_sets] = 0.0;  // the unit set
     double top = -std::numeric_limits<double>::infinity();
     for (int l = 0; l < R; ++l) {
       const int* f = flat + static_cast<size_t>(l) * m;
@@ -129,6 +132,7 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
     return sum;
   }
   for (int k = 0; k < d.num_sets; ++k) mu[k] = SetValue(d, k, xc[d.set_input[k]]);
+  mu[d.num_sets] = 1.0;  // the unit set
   double sum = 0.0;
   for (int l = 0; l < R; ++l) {
     const int* f = flat + static_cast<size_t>(l) * m;
@@ -138,7 +142,8 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
     } else {
       int at = f[0];
       for (int j = 1; j < m; ++j) {
-        if (mu[f[j]] < v) {
+        // A set attaining the minimum of 1 takes the place of the unit set (a don't care).
+        if (mu[f[j]] < v || (at == d.num_sets && mu[f[j]] == v)) {
           v = mu[f[j]];
           at = f[j];
         }
@@ -154,6 +159,7 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
   }
   // Policy 2: the log domain, relative to the largest strength.
   for (int k = 0; k < d.num_sets; ++k) mu[k] = d.sets[k].LogValue(xc[d.set_input[k]]);
+  mu[d.num_sets] = 0.0;  // the unit set
   double top = -std::numeric_limits<double>::infinity();
   for (int l = 0; l < R; ++l) {
     const int* f = flat + static_cast<size_t>(l) * m;
@@ -163,7 +169,8 @@ double Strengths(const Derived& d, const double* xc, Work* work, int* fallback) 
     } else {
       int at = f[0];
       for (int j = 1; j < m; ++j) {
-        if (mu[f[j]] < v) {
+        // A set attaining the minimum of 1 takes the place of the unit set (a don't care).
+        if (mu[f[j]] < v || (at == d.num_sets && mu[f[j]] == v)) {
           v = mu[f[j]];
           at = f[j];
         }
@@ -291,6 +298,7 @@ double RuleBaseModel::FiringStrengths(std::span<const double> x, Eigen::VectorXd
   strengths->resize(d.num_rules);
   const int m = d.num_inputs;
   for (int k = 0; k < d.num_sets; ++k) work.mu[k] = d.sets[k].Value(work.xc[d.set_input[k]]);
+  work.mu[d.num_sets] = 1.0;  // the unit set
   double sum = 0.0;
   for (int l = 0; l < d.num_rules; ++l) {
     double v = work.mu[d.rule_flat[static_cast<size_t>(l) * m]];
@@ -400,9 +408,251 @@ double WeightedAverageV(const Derived& d, const double* padded_theta, const doub
   return internal::HorizontalSum(acc) / sum;
 }
 
+#if defined(__AVX512F__)
+// GCC 12 reports the _mm512_undefined_pd() inside _mm512_scalef_pd (Exp2N8) and
+// the undefined sources of other masked intrinsics as uninitialized. as uninitialized.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// The clamped point x (M <= kLanes inputs) broadcast input by input (xv[j] = xc_j in every lane) and,
+// on AVX-512, returned in one vector (lanes from M on 0), otherwise stored in xc: one vector clamp (NaN
+// stays NaN, as with std::clamp) and a permute per input on AVX-512.
+template <int M>
+__attribute__((always_inline)) inline internal::VecD ClampBroadcast(const Derived& d, const double* x,
+                                                                    internal::VecD* xv, double* xc) {
+#if defined(__AVX512F__)
+  constexpr __mmask8 kMask = static_cast<__mmask8>((1u << M) - 1);
+  const __m512d v = _mm512_maskz_mov_pd(
+      kMask,
+      _mm512_min_pd(_mm512_loadu_pd(d.hi_lanes),
+                    _mm512_max_pd(_mm512_loadu_pd(d.lo_lanes), _mm512_maskz_loadu_pd(kMask, x))));
+  for (int j = 0; j < M; ++j) xv[j] = (internal::VecD)_mm512_permutexvar_pd(_mm512_set1_epi64(j), v);
+  (void)xc;
+  return (internal::VecD)v;
+#else
+  for (int j = 0; j < M; ++j) {
+    xc[j] = std::clamp(x[j], d.lo[j], d.hi[j]);
+    xv[j] = internal::Broadcast(xc[j]);
+  }
+  return internal::VecD{};
+#endif
+}
+
+// eq. (5) from the lane sums of sum_l w_l y_l (num) and sum_l w_l (den): false where the latter is below
+// kUnderflowSum or not a number. Both horizontal sums in one shuffle tree on AVX-512.
+__attribute__((always_inline)) inline bool Quotient(internal::VecD num, internal::VecD den, double* y) {
+#if defined(__AVX512F__)
+  const __m256d n4 =
+      _mm256_add_pd(_mm512_castpd512_pd256((__m512d)num), _mm512_extractf64x4_pd((__m512d)num, 1));
+  const __m256d d4 =
+      _mm256_add_pd(_mm512_castpd512_pd256((__m512d)den), _mm512_extractf64x4_pd((__m512d)den, 1));
+  const __m256d pairs = _mm256_hadd_pd(n4, d4);  // n0+n1, d0+d1, n2+n3, d2+d3
+  const __m128d both = _mm_add_pd(_mm256_castpd256_pd128(pairs), _mm256_extractf128_pd(pairs, 1));
+  const double sum = _mm_cvtsd_f64(_mm_unpackhi_pd(both, both));
+  if (!(sum >= kUnderflowSum)) return false;
+  *y = _mm_cvtsd_f64(both) / sum;
+#else
+  const double sum = internal::HorizontalSum(den);
+  if (!(sum >= kUnderflowSum)) return false;
+  *y = internal::HorizontalSum(num) / sum;
+#endif
+  return true;
+}
+
+// y_l = a_l0 + sum_j a_lj xc_j (first order) or b_l for the 8 rules of the block at b (padded_theta
+// coefficient by coefficient).
+template <int M, bool kFirstOrder>
+__attribute__((always_inline)) inline internal::VecD BlockConsequents(const double* padded_theta, int P,
+                                                                      int b, const internal::VecD* xv) {
+  internal::VecD y = internal::LoadV(padded_theta + b);
+  if (kFirstOrder) {
+    for (int j = 0; j < M; ++j)
+      y += internal::LoadV(padded_theta + static_cast<size_t>(j + 1) * P + b) * xv[j];
+  }
+  return y;
+}
+
+// Every set Gaussian, product t-norm, M <= kLanes inputs: eq. (5) in one pass over the rules, 8 per
+// vector operation, with the strengths 2^(t_l), t_l = offset_l - sum_j (s (xc_j - b))^2 (the product
+// of eq. (1)'s memberships as one power of two per rule), without the rescaling by the largest one.
+// Returns false (and leaves *y alone) where their sum is below kUnderflowSum or not a number.
+template <int M, bool kFirstOrder>
+bool GaussianProductOutputV(const Derived& d, const double* padded_theta, const double* x, double* y) {
+  using internal::VecD;
+  using internal::VecU;
+  const int P = d.padded_rules;
+  VecD xv[M];
+  double xc[internal::kLanes];
+  ClampBroadcast<M>(d, x, xv, xc);
+  const VecD floor = internal::Broadcast(internal::kMinExponent2);
+  const double* center = d.rule_center.data();
+  const double* scale = d.rule_scale2.data();
+  VecD num{}, den{};
+  for (int b = 0; b < P; b += internal::kLanes) {
+    VecD t = internal::LoadV(&d.rule_log2_offset[b]);
+    for (int j = 0; j < M; ++j) {
+      const size_t at = static_cast<size_t>(j) * P + b;
+      const VecD z = (xv[j] - internal::LoadV(center + at)) * internal::LoadV(scale + at);
+      t -= z * z;
+    }
+    // max(t, kMinExponent2), Exp2N8's range (2^-2100 = 0); NaN stays NaN.
+#if defined(__AVX512F__)
+    t = (VecD)_mm512_max_pd((__m512d)floor, (__m512d)t);
+#else
+    t = internal::Select(t < floor, floor, t);
+#endif
+    internal::Exp2N8<VecD, VecU, 1>(&t);
+    num += t * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
+    den += t;
+  }
+  return Quotient(num, den, y);
+}
+
+// The memberships of the 8 flat sets from k (bell_product) at the points x: h / (1 + (z^2)^s),
+// z = (x - b) / c, the power by the same successive products as BellPower (so the same values, bit for
+// bit).
+__attribute__((always_inline)) inline internal::VecD BellLanes(const Derived& d, internal::VecD x, int k) {
+  using internal::VecD;
+  const VecD z = (x - internal::LoadV(&d.lane_center[k])) * internal::LoadV(&d.lane_inv_width[k]);
+  const VecD q = z * z;
+  VecD t = q;
+  if (d.uniform_bell_slope) {
+    for (int i = 1; i < d.max_bell_slope; ++i) t *= q;
+  } else {
+    const VecD slope = internal::LoadV(&d.lane_slope[k]);
+    for (int i = 1; i < d.max_bell_slope; ++i) t = internal::Select(internal::Broadcast(i) < slope, t * q, t);
+  }
+  return internal::LoadV(&d.lane_height[k]) / (1.0 + t);
+}
+
+// Every set a bell with an integer slope, product t-norm, M <= kLanes inputs: eq. (5) with the
+// memberships of 8 sets per vector operation and, for at most 16 sets on AVX-512, each rule's product
+// of memberships gathered from the two membership vectors by permutes, 8 rules per operation, in the
+// same pass as the weighted sum. Returns false where the sum of the strengths is below kUnderflowSum or
+// not a number.
+// BellProductOutputV's general form: the memberships into an array, the products rule by rule.
+template <int M, bool kFirstOrder>
+__attribute__((noinline)) bool BellProductOutputArrays(const Derived& d, const double* padded_theta,
+                                                       const double* xc, const internal::VecD* xv,
+                                                       double* y) {
+  using internal::VecD;
+  const int P = d.padded_rules;
+  const int R = d.num_rules;
+  if (d.bell_lanes > kStackRules || P > kStackRules) return false;
+  alignas(64) double xs[kStackRules], mu[kStackRules], w[kStackRules];
+  const int sets = d.bell_lanes;
+  for (int k = 0; k < sets; ++k) xs[k] = xc[d.lane_input[k]];
+  for (int k = 0; k < sets; k += internal::kLanes)
+    internal::StoreV(mu + k, BellLanes(d, internal::LoadV(xs + k), k));
+  const int* flat = d.rule_flat.data();
+  for (int l = 0; l < R; ++l, flat += M) {
+    double v = mu[flat[0]];
+    for (int j = 1; j < M; ++j) v *= mu[flat[j]];
+    w[l] = v;
+  }
+  for (int l = R; l < P; ++l) w[l] = 0.0;
+  VecD num{}, den{};
+  for (int b = 0; b < P; b += internal::kLanes) {
+    const VecD wb = internal::LoadV(w + b);
+    num += wb * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
+    den += wb;
+  }
+  return Quotient(num, den, y);
+}
+
+// Every set a bell with an integer slope, product t-norm, M <= kLanes inputs: eq. (5) with the
+// memberships of 8 sets per vector operation and, for at most 16 sets on AVX-512, each rule's product
+// of memberships gathered from the two membership vectors by permutes, 8 rules per operation, in the
+// same pass as the weighted sum. Returns false where the sum of the strengths is below kUnderflowSum or
+// not a number.
+template <int M, bool kFirstOrder>
+bool BellProductOutputV(const Derived& d, const double* padded_theta, const double* x, double* y) {
+  using internal::VecD;
+  VecD xv[M];
+  double xc[internal::kLanes];
+  const VecD point = ClampBroadcast<M>(d, x, xv, xc);
+#if defined(__AVX512F__)
+  if (!d.rule_lane.empty()) {
+    const int P = d.padded_rules;
+    const int R = d.num_rules;
+    // The input of every set's lane, from the clamped point by a permute.
+    auto lane_x = [&](int k) {
+      const __m512i input =
+          _mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&d.lane_input[k])));
+      return (VecD)_mm512_permutexvar_pd(input, (__m512d)point);
+    };
+    const __m512d mu_lo = (__m512d)BellLanes(d, lane_x(0), 0);
+    const __m512d mu_hi = d.bell_lanes > internal::kLanes
+                              ? (__m512d)BellLanes(d, lane_x(internal::kLanes), internal::kLanes)
+                              : _mm512_setzero_pd();
+    const long long* lanes = d.rule_lane.data();
+    VecD num{}, den{};
+    for (int b = 0; b < P; b += internal::kLanes) {
+      VecD w = (VecD)_mm512_permutex2var_pd(mu_lo, _mm512_loadu_si512(lanes + b), mu_hi);
+      for (int j = 1; j < M; ++j) {
+        w *= (VecD)_mm512_permutex2var_pd(
+            mu_lo, _mm512_loadu_si512(lanes + static_cast<size_t>(j) * P + b), mu_hi);
+      }
+      if (b + internal::kLanes > R) w = internal::FirstLanes(w, R - b);
+      num += w * BlockConsequents<M, kFirstOrder>(padded_theta, P, b, xv);
+      den += w;
+    }
+    return Quotient(num, den, y);
+  }
+  internal::StoreV(xc, point);
+#else
+  (void)point;
+#endif
+  return BellProductOutputArrays<M, kFirstOrder>(d, padded_theta, xc, xv, y);
+}
+
+// The kernels by number of inputs (1 .. kLanes) and order.
+template <template <int, bool> class Kernel, int... kM>
+OutputKernel KernelFor(int m, bool first_order, std::integer_sequence<int, kM...>) {
+  OutputKernel result = nullptr;
+  ((m == kM + 1 ? (result = first_order ? &Kernel<kM + 1, true>::Run : &Kernel<kM + 1, false>::Run) : result),
+   ...);
+  return result;
+}
+template <int M, bool kFirstOrder>
+struct GaussianKernel {
+  static bool Run(const Derived& d, const double* t, const double* x, double* y) {
+    return GaussianProductOutputV<M, kFirstOrder>(d, t, x, y);
+  }
+};
+template <int M, bool kFirstOrder>
+struct BellKernel {
+  static bool Run(const Derived& d, const double* t, const double* x, double* y) {
+    return BellProductOutputV<M, kFirstOrder>(d, t, x, y);
+  }
+};
+
+#if defined(__AVX512F__)
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace
 
+OutputKernel SelectOutputKernel(const Derived& d) {
+  if (d.num_inputs < 1 || d.num_inputs > internal::kLanes) return nullptr;
+  const bool first_order = d.consequents_per_rule > 1;
+  const auto inputs = std::make_integer_sequence<int, internal::kLanes>();
+  if (d.gaussian_product) return KernelFor<GaussianKernel>(d.num_inputs, first_order, inputs);
+  if (d.bell_product) return KernelFor<BellKernel>(d.num_inputs, first_order, inputs);
+  return nullptr;
+}
+
 double RuleBaseModel::Output(std::span<const double> x) const {
+  const Derived& d = *derived_;
+  NF_DEMAND(static_cast<int>(x.size()) == d.num_inputs);
+  double y;
+  if (d.output_kernel != nullptr && d.output_kernel(d, padded_consequents_.data(), x.data(), &y)) return y;
+  return OutputGeneral(x);
+}
+
+// Output where no vector kernel applies or its strengths underflow.
+double RuleBaseModel::OutputGeneral(std::span<const double> x) const {
   const Derived& d = *derived_;
   double xc[kMaxInputs];
   Clamp(d, x, xc);
@@ -412,8 +662,9 @@ double RuleBaseModel::Output(std::span<const double> x) const {
       const double sum = GaussianProductStrengthsV(d, xc, w);
       if (sum > 0.0) return WeightedAverageV(d, padded_consequents_.data(), xc, w, sum);
     } else {
-      double mu[kStackRules];
+      double mu[kStackRules + 1];
       for (int k = 0; k < d.num_sets; ++k) mu[k] = SetValue(d, k, xc[d.set_input[k]]);
+      mu[d.num_sets] = 1.0;  // the unit set
       const int m = d.num_inputs;
       const int* flat = d.rule_flat.data();
       double sum = 0.0;
@@ -481,7 +732,7 @@ double RuleBaseModel::BlockGradients(std::span<const double> x, std::span<const 
   std::vector<double>& sensitivity = work.sensitivity;
   if (premises && fallback < 0) {
     PremiseDerivatives(d, xc, work.scaled, any_shapes, &work);
-    sensitivity.assign(d.num_sets, 0.0);
+    sensitivity.assign(d.num_sets + 1, 0.0);  // the last: the unit set's, unused
     double others[kMaxInputs];
     for (int l = 0; l < R; ++l) {
       const double spread = (work.y[l] - y_out) / sum;  // dY / d w_l

@@ -171,6 +171,9 @@ inline constexpr int kNormalEquationsChunk = 1024;
 // separable model, the distinct products of each input's factors, and per worker the regressor factors
 // of one chunk, its partial sums and their GEMM blocks.
 double NormalEquationsBytes(const TunableModel& model, int samples, int workers = 1);
+// The part of NormalEquationsBytes every model has (all of it for a model whose regressors are not
+// separable: a rule base, a linear model), from the number of consequent parameters alone.
+double DenseNormalEquationsBytes(double consequents);
 
 }  // namespace nf
 
