@@ -70,8 +70,8 @@ bool TunableModelResiduals::Evaluate(double const* const* parameters, double* re
 }
 
 CompressedResiduals::CompressedResiduals(TunableModel* model, const Dataset* data,
-                                         std::vector<ParameterBlock> blocks)
-    : model_(model), data_(data), blocks_(std::move(blocks)) {
+                                         std::vector<ParameterBlock> blocks, int threads)
+    : model_(model), data_(data), blocks_(std::move(blocks)), threads_(threads) {
   NF_DEMAND(!blocks_.empty() && blocks_[0] == ParameterBlock::kConsequents);
   for (ParameterBlock b : blocks_) {
     mutable_parameter_block_sizes()->push_back(model_->ParameterBlockSize(b));
@@ -128,7 +128,7 @@ bool CompressedResiduals::EvaluateSquareRoot(Eigen::VectorXd* residuals, Eigen::
   {
     Eigen::MatrixXd gram;
     Eigen::VectorXd rhs;
-    ConclusionsNormalEquations(*model_, *data_, Eigen::VectorXd(), &gram, &rhs);
+    ConclusionsNormalEquations(*model_, *data_, Eigen::VectorXd(), &gram, &rhs, threads_);
     h.topLeftCorner(rules, rules).triangularView<Eigen::Lower>() = gram.triangularView<Eigen::Lower>();
   }
   // Per block of samples, A = the Jacobian rows side by side (p x samples: the basis over the premise

@@ -296,8 +296,9 @@ double MeanBasisEnergy(const TunableModel& model, const Dataset& data) {
 }
 
 void ConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
-                                const Eigen::VectorXd& weights, Eigen::MatrixXd* gram, Eigen::VectorXd* rhs) {
-  BuildNormalEquations(model, data, weights, gram, rhs);
+                                const Eigen::VectorXd& weights, Eigen::MatrixXd* gram, Eigen::VectorXd* rhs,
+                                int threads) {
+  BuildNormalEquations(model, data, weights, gram, rhs, threads);
 }
 
 namespace {
@@ -479,7 +480,7 @@ void LsWidthsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, const Fi
           new TunableModelResiduals(work.get(), &data, k, k + 1, parameter_blocks), loss, blocks);
     }
   } else {
-    problem.AddResidualBlock(new CompressedResiduals(work.get(), &data, parameter_blocks), nullptr, blocks);
+    problem.AddResidualBlock(new CompressedResiduals(work.get(), &data, parameter_blocks, context.threads()), nullptr, blocks);
   }
   if (options_.regularization > 0.0) {
     const Eigen::VectorXd reference =

@@ -59,7 +59,7 @@ void LmLearner::FitImpl(const Dataset& data, TunableModel* model, const FitConte
   // Evaluated by the residuals / shown to the callbacks.
   const std::unique_ptr<TunableModel> work = model->Clone(), view = model->Clone();
   ceres::Problem problem;
-  problem.AddResidualBlock(new CompressedResiduals(work.get(), &data, blocks), nullptr, pointers);
+  problem.AddResidualBlock(new CompressedResiduals(work.get(), &data, blocks, context.threads()), nullptr, pointers);
   if (options_.regularization > 0.0) {  // 0.5 lambda |theta - theta_0|^2 on the consequents
     const int size = static_cast<int>(values[0].size());
     const double root = std::sqrt(options_.regularization * MeanBasisEnergy(*model, data));

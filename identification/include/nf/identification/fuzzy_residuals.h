@@ -58,10 +58,12 @@ bool WriteParameterBlocks(double const* const* parameters, const std::vector<Par
 //    over blocks of samples.
 // A cost-only evaluation (jacobians null) is one OutputBatch: r~ = [0; sqrt(c)]. Evaluate() writes the
 // parameters into `model` as TunableModelResiduals does (same ownership and threading). A Jacobian
-// evaluation at the parameters of the previous one returns that one's result.
+// evaluation at the parameters of the previous one returns that one's result. The normal equations'
+// assembly runs on `threads` threads (ConclusionsNormalEquations; the same bits for every count).
 class CompressedResiduals : public ceres::CostFunction {
  public:
-  CompressedResiduals(TunableModel* model, const Dataset* data, std::vector<ParameterBlock> blocks);
+  CompressedResiduals(TunableModel* model, const Dataset* data, std::vector<ParameterBlock> blocks,
+                      int threads = 1);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
@@ -72,6 +74,7 @@ class CompressedResiduals : public ceres::CostFunction {
   bool EvaluateSquareRoot(Eigen::VectorXd* residuals, Eigen::MatrixXd* root) const;
 
   std::vector<ParameterBlock> blocks_;
+  int threads_ = 1;
   int num_parameters_ = 0;
   // The last Jacobian evaluation: its parameters (all blocks in order; empty: none), r~ and J~.
   mutable Eigen::VectorXd cached_point_, cached_residuals_;

@@ -148,7 +148,8 @@ double MeanBasisEnergy(const TunableModel& model, const Dataset& data);
 // The unregularised normal equations that SolveConclusionsNormalEquations solves: gram = Phi' W Phi / N
 // (lower triangle; the upper one is unspecified) and rhs = Phi' W y / N, `weights` empty: W = I.
 void ConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
-                                const Eigen::VectorXd& weights, Eigen::MatrixXd* gram, Eigen::VectorXd* rhs);
+                                const Eigen::VectorXd& weights, Eigen::MatrixXd* gram, Eigen::VectorXd* rhs,
+                                int threads = 1);
 
 // Solves the regularised (weighted) normal equations (lambda absolute)
 //   (Phi' W Phi / N + lambda I) omega = Phi' W y / N + lambda omega_ref
