@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "benchmarks/benchmark_util.h"
-#include "nf/core/io/fll_format.h"
+#include "benchmarks/fuzzylite_peer.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/vector_exp.h"
 
@@ -35,6 +35,9 @@
 #endif
 
 namespace {
+
+using nf::bench::FuzzyliteEngine;
+using nf::bench::FuzzyliteEvaluate;
 
 constexpr int kPoints = 4096;         // distinct points cycled through by the single-point benchmarks
 constexpr int kBatch = 10000;         // points per batched evaluation
@@ -67,19 +70,6 @@ nf::RowMatrixXd RandomPoints(const nf::FuzzySystem& model, int n, std::uint64_t 
 
 // Targets of a sample: a smooth function of the inputs, in rpm.
 double Target(const double* x) { return 1e4 * (x[0] - x[1]) + 500.0 * x[2]; }
-
-std::unique_ptr<fl::Engine> FuzzyliteEngine(const nf::FuzzySystem& model) {
-  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(nf::ModelToFll(model)));
-  std::string status;
-  if (!engine->isReady(&status)) std::fprintf(stderr, "fuzzylite engine not ready: %s\n", status.c_str());
-  return engine;
-}
-
-double FuzzyliteEvaluate(fl::Engine* engine, const double* x) {
-  for (int j = 0; j < 3; ++j) engine->getInputVariable(j)->setValue(x[j]);
-  engine->process();
-  return engine->getOutputVariable(0)->getValue();
-}
 
 // Nanoseconds per unit of work (point, epoch, ...) of each benchmark, for the summary.
 std::map<std::string, double>& Times() {

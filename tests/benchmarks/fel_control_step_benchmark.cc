@@ -27,9 +27,9 @@
 #include <vector>
 
 #include "benchmarks/benchmark_util.h"
+#include "benchmarks/fuzzylite_peer.h"
 #include "nf/control/closed_loop.h"
 #include "nf/control/feedback_error_learning_controller.h"
-#include "nf/core/io/fll_format.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/yaml_reader.h"
 #include "nf/identification/learner_registry.h"
@@ -105,7 +105,7 @@ void BM_FelStepRls(benchmark::State& state) {
 // fuzzylite: the update with the previous step's activation degrees, then inference at the new input.
 void BM_FuzzyliteStep(benchmark::State& state) {
   const std::vector<nf::ControllerInput> in = Inputs();
-  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(nf::ModelToFll(ChapterModel())));
+  std::unique_ptr<fl::Engine> engine = nf::bench::FuzzyliteEngine(ChapterModel());
   fl::RuleBlock* block = engine->getRuleBlock(0);
   const int rules = static_cast<int>(block->numberOfRules());
   std::vector<fl::Constant*> constants(rules);

@@ -27,7 +27,7 @@
 #include <string>
 
 #include "benchmarks/benchmark_util.h"
-#include "nf/core/io/fll_format.h"
+#include "benchmarks/fuzzylite_peer.h"
 #include "nf/identification/cluster_learner.h"
 #include "nf/identification/gradient_descent_learner.h"
 #include "nf/identification/least_squares_learners.h"
@@ -137,7 +137,7 @@ void BM_GdEpochNaive(benchmark::State& state) {
 void BM_FuzzyliteEvaluateDataset(benchmark::State& state) {
   const double saved = fl::fuzzylite::macheps();
   fl::fuzzylite::setMachEps(0.0);
-  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(nf::ModelToFll(Model())));
+  std::unique_ptr<fl::Engine> engine = nf::bench::FuzzyliteEngine(Model());
   const nf::Dataset& d = Data();
   Timed(state, "fuzzylite_dataset", [&] {
     double sum = 0.0;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "benchmarks/benchmark_util.h"
+#include "benchmarks/fuzzylite_peer.h"
 #include "core/random_rule_base.h"
 #include "nf/core/partition.h"
 #include "nf/core/rule_base_model.h"
@@ -79,19 +80,6 @@ nf::RowMatrixXd RandomPoints(const nf::RuleBaseModel& model, int n, std::uint64_
   return x;
 }
 
-std::unique_ptr<fl::Engine> FuzzyliteEngine(const nf::RuleBaseModel& model) {
-  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(nf::test::RuleBaseToFll(model)));
-  std::string status;
-  if (!engine->isReady(&status)) std::fprintf(stderr, "fuzzylite engine not ready: %s\n", status.c_str());
-  return engine;
-}
-
-double FuzzyliteEvaluate(fl::Engine* engine, const double* x, int m) {
-  for (int j = 0; j < m; ++j) engine->getInputVariable(j)->setValue(x[j]);
-  engine->process();
-  return engine->getOutputVariable(0)->getValue();
-}
-
 // Nanoseconds per unit of work (point, gradient) of each benchmark, for the summary.
 std::map<std::string, double>& Times() {
   static std::map<std::string, double> times;
@@ -121,10 +109,10 @@ void BM_NfdriveSingle(benchmark::State& state, bool scatter) {
 void BM_FuzzyliteSingle(benchmark::State& state, bool scatter) {
   const nf::RuleBaseModel model = Model(scatter);
   const nf::RowMatrixXd x = RandomPoints(model, kPoints, 2);
-  auto engine = FuzzyliteEngine(model);
+  auto engine = nf::bench::FuzzyliteEngine(nf::test::RuleBaseToFll(model));
   int k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(FuzzyliteEvaluate(engine.get(), x.row(k).data(), 4));
+    benchmark::DoNotOptimize(nf::bench::FuzzyliteEvaluate(engine.get(), x.row(k).data()));
     k = (k + 1) & (kPoints - 1);
   }
   Record(state, std::string("fuzzylite single ") + Name(scatter), 1);
