@@ -14,8 +14,9 @@ rules) to PLOT.png. Run it with an interpreter that has matplotlib (Debian's /us
 
 Every case is read from its benchmark name, <family>/<m>x<n>[/samples:<N>][/<variant>:<value>], so cases
 skipped with an error (a fit refused for memory) keep their place: their cell says `skipped` with a
-numbered note quoting the benchmark's message. Times are the benchmark's CPU time per iteration (its real
-time for a case run with UseRealTime, whose name ends in /real_time). A cell of a case that was not run
+numbered note quoting the benchmark's message. Times are the benchmark's CPU time per iteration, but the
+wall time for a case run with UseRealTime (name ending in /real_time: the thread-count variants, whose
+other threads the CPU time of the benchmark thread would not count). A cell of a case that was not run
 (above the run's caps) is `—`.
 
 Bad input (a file that is not the benchmark's JSON, an output path that is the input) ends with
@@ -45,7 +46,7 @@ class Case:
         self.name = name
         parts = name.split("/")
         self.real_time = parts[-1] == "real_time"
-        if self.real_time:
+        while parts[-1] in ("real_time", "process_time"):  # Google Benchmark's suffixes of the timing
             parts = parts[:-1]
         if len(parts) < 2 or parts[0] not in FAMILIES or "x" not in parts[1]:
             raise BadInput("%s: benchmark '%s': expected <family>/<inputs>x<sets>[/samples:N]..., family one of %s"
@@ -96,7 +97,17 @@ def load(path):
     cases = [Case(b, path) for b in doc["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
     if not cases:
         raise BadInput("%s: no benchmark runs" % path)
-    return cases
+    return cases, doc.get("context", {})
+
+
+def context_line(context):
+    """Where and when the run was measured, from the JSON's context."""
+    load_avg = context.get("load_avg") or []
+    return "Measured %s on %s: %s CPUs at %s MHz, load average %s%s." % (
+        str(context.get("date", "?"))[:16].replace("T", " "), context.get("host_name", "?"),
+        context.get("num_cpus", "?"), context.get("mhz_per_cpu", "?"),
+        " / ".join("%.1f" % v for v in load_avg) or "?",
+        " (1, 5, 15 min) when it started" if load_avg else "")
 
 
 def fmt_time(seconds):
@@ -126,7 +137,7 @@ def variant_label(variant):
     words = []
     for key, value in variant:
         if key == "threads":
-            words.append("%s thread%s" % (value, "" if value == "1" else "s"))
+            words.append("%s thread%s, wall time" % (value, "" if value == "1" else "s"))
         else:
             words.append("%s %s" % (key, value))
     return ", ".join(words)
@@ -237,9 +248,9 @@ def goal_lines(cases):
     return lines
 
 
-def markdown(cases):
+def markdown(cases, contexts=()):
     notes = Notes()
-    out = []
+    out = [context_line(c) for c in contexts] + ([""] if contexts else [])
     if any(c.family in ("single", "fuzzylite", "batch") for c in cases):
         out += ["Evaluation (eq. 5), CPU time per point:", ""] + evaluation_table(cases, notes) + [""]
     if any(c.family == "gd_epoch" for c in cases):
@@ -338,13 +349,15 @@ def main(argv):
         for out in (args.table, args.plot):
             if out and any(same_file(results, out) for results in args.results):
                 raise BadInput("%s: is an input; an output never replaces it" % out)
-        by_name = {}
+        by_name, contexts = {}, []
         for results in args.results:
-            for case in load(results):
+            cases, context = load(results)
+            contexts.append(context)
+            for case in cases:
                 by_name.pop(case.name, None)
                 by_name[case.name] = case
         cases = list(by_name.values())
-        text = markdown(cases)
+        text = markdown(cases, contexts)
     except BadInput as e:
         print("scaling_plot.py: error: %s" % e, file=sys.stderr)
         return 2

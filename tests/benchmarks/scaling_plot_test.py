@@ -65,7 +65,9 @@ def test_tables_and_plot(results, tmp_path):
 def test_later_file_replaces_the_same_case(results):
     once, twice = script(results), script(results, results)
     assert once.returncode == 0 and twice.returncode == 0
-    assert once.stdout == twice.stdout
+    measured = [line for line in twice.stdout.splitlines() if line.startswith("Measured ")]
+    assert len(measured) == 2  # one context line per file
+    assert once.stdout.replace(measured[0] + "\n", "") == twice.stdout.replace(measured[0] + "\n", "")
 
 
 def test_bad_input_writes_nothing(results, tmp_path):
