@@ -14,7 +14,10 @@
 //    A fit whose estimate exceeds the memory budget (nf/core/memory_budget.h: what the system has
 //    available and --max-memory) is not attempted: it is reported as skipped with RequireMemory's
 //    message, which states the size.
-// Besides the grid, the cases of the goals, on 20,000 samples (kGoalSamples).
+// Besides the grid, the cases of the goals, on 20,000 samples (kGoalSamples), and variants:
+//  - threads:1 and threads:2: batch by ParallelOutputBatch, and ls_conclusions with Learner::Fit's
+//    thread count (its assembly on the threads), in wall time (UseRealTime: the CPU time of the
+//    benchmark thread would not count the other thread).
 // Batch and gd cases stop at rules x N <= the run's cap, ls cases (other than those skipped for memory)
 // at the cost of their solve, N prod_j n_j (n_j + 1) / 2 + R^3 / 3 <= the ls cap (the assembly's GEMM
 // and the Cholesky factor); cases above a cap are not registered, so the table shows them as not run.
@@ -48,6 +51,8 @@
 #include "nf/core/check.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/memory_budget.h"
+#include "nf/core/parallel.h"
+#include "nf/core/tunable_model.h"
 #include "nf/identification/least_squares_learners.h"
 
 namespace {
@@ -78,6 +83,8 @@ constexpr Shape kShapes[] = {{1, 2},
                              {8, 5},
                              {6, 10}};
 constexpr int kSamples[] = {1000, 10000, 100000, 1000000};
+// The shapes of the thread-count variants (batch on 10^5 samples, or 10^4 where that is over the cap).
+constexpr Shape kThreadShapes[] = {{3, 7}, {5, 5}, {6, 5}, {8, 5}};
 constexpr int kLsSamples[] = {1000, 3162, 10000, 31623};
 
 struct Caps {
@@ -231,6 +238,20 @@ void BM_Batch(benchmark::State& state, Shape shape, int samples) {
   SetShapeCounters(state, shape, samples);
 }
 
+// The thread-count variant of batch: ParallelOutputBatch (nf/core/parallel.h) on `threads` threads.
+void BM_BatchThreads(benchmark::State& state, Shape shape, int samples, int threads) {
+  const nf::FuzzySystem model = Model(shape);
+  const nf::RowMatrixXd x = Data(shape, samples, 3).inputs;
+  Eigen::VectorXd y(samples);
+  for (auto _ : state) {
+    nf::ParallelOutputBatch(model, x, y, threads);
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  SetShapeCounters(state, shape, samples);
+  state.counters["threads"] = threads;
+}
+
 void BM_GdEpoch(benchmark::State& state, Shape shape, int samples) {
   nf::FuzzySystem model = Model(shape);
   nf::TunableModel& tunable = model;
@@ -242,8 +263,10 @@ void BM_GdEpoch(benchmark::State& state, Shape shape, int samples) {
   SetShapeCounters(state, shape, samples);
 }
 
-void BM_LsConclusions(benchmark::State& state, Shape shape, int samples) {
+// `threads`: Learner::Fit's thread count (the assembly of the normal equations runs on them).
+void BM_LsConclusions(benchmark::State& state, Shape shape, int samples, int threads) {
   SetShapeCounters(state, shape, samples);
+  state.counters["threads"] = threads;
   nf::FuzzySystem model = Model(shape);
   const nf::Dataset data = Data(shape, samples, 5);
   nf::LsConclusionsLearner learner;
@@ -259,7 +282,7 @@ void BM_LsConclusions(benchmark::State& state, Shape shape, int samples) {
   bool first = true;
   for (auto _ : state) {
     if (first) peak.Start();
-    const nf::LearnerSummary summary = learner.Fit(data, &model);
+    const nf::LearnerSummary summary = learner.Fit(data, &model, {}, threads);
     if (first) {
       state.PauseTiming();
       state.counters["peak_bytes"] = peak.Bytes();
@@ -306,8 +329,33 @@ void RegisterCases(const Caps& caps) {
         ->Unit(benchmark::kMillisecond);
     for (const Shape& shape : {Shape{6, 5}, Shape{7, 5}}) {
       benchmark::RegisterBenchmark(
-          ("ls_conclusions/" + shape.label() + samples).c_str(), BM_LsConclusions, shape, kGoalSamples)
+          ("ls_conclusions/" + shape.label() + samples).c_str(), BM_LsConclusions, shape, kGoalSamples, 1)
           ->Unit(benchmark::kMillisecond);
+    }
+  }
+  // One and two threads of a case one after the other, in wall time (the benchmark thread's CPU time
+  // would not count the other thread).
+  auto variant = [](int threads) { return "/threads:" + std::to_string(threads); };
+  for (const Shape& shape : kThreadShapes) {
+    const int samples = shape.rules() * 1e5 <= caps.rule_samples ? 100000 : 10000;
+    if (shape.rules() * samples > caps.rule_samples) continue;
+    for (int threads : {1, 2}) {
+      const std::string name =
+          "batch/" + shape.label() + "/samples:" + std::to_string(samples) + variant(threads);
+      benchmark::RegisterBenchmark(name.c_str(), BM_BatchThreads, shape, samples, threads)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+  }
+  for (const Shape& shape : {Shape{3, 11}, Shape{5, 5}}) {
+    const int samples = kLsSamples[std::size(kLsSamples) - 1];
+    if (LsFlops(shape, samples) > caps.ls_flops) continue;
+    for (int threads : {1, 2}) {
+      const std::string name =
+          "ls_conclusions/" + shape.label() + "/samples:" + std::to_string(samples) + variant(threads);
+      benchmark::RegisterBenchmark(name.c_str(), BM_LsConclusions, shape, samples, threads)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
     }
   }
   for (const Shape& shape : kShapes) {
@@ -319,7 +367,7 @@ void RegisterCases(const Caps& caps) {
       const bool refused = nf::LsConclusionsLearner().EstimateMemory(sizes, Model(shape)).bytes > budget;
       if (!refused && LsFlops(shape, samples) > caps.ls_flops) continue;
       const std::string suffix = shape.label() + "/samples:" + std::to_string(samples);
-      benchmark::RegisterBenchmark(("ls_conclusions/" + suffix).c_str(), BM_LsConclusions, shape, samples)
+      benchmark::RegisterBenchmark(("ls_conclusions/" + suffix).c_str(), BM_LsConclusions, shape, samples, 1)
           ->Unit(benchmark::kMillisecond);
     }
   }
