@@ -8,6 +8,8 @@
 #include <numeric>
 #include <random>
 
+#include "nf/core/basis_truncation.h"
+#include "nf/core/fuzzy_system.h"
 #include "nf/core/options.h"
 #include "learner_util.h"
 #include "nf/identification/metrics.h"
@@ -27,7 +29,8 @@ MemoryEstimate GradientDescentLearner::EstimateMemory(const Dataset& data, const
   // The start, phi and the gradient; the shuffled mode's copy of the data.
   estimate.bytes =
       internal::Doubles(4.0 * rules + 3.0 * n) + 4.0 * n + 2.0 * internal::ModelBytes(model) +
-      (options_.mode == GdMode::kShuffled ? internal::Doubles(n * (data.inputs.cols() + 1)) : 0.0);
+      (options_.mode == GdMode::kShuffled ? internal::Doubles(n * (data.inputs.cols() + 1)) : 0.0) +
+      (options_.basis_truncation > 0.0 ? 12.0 * rules : 0.0);  // a truncated row (at most every rule)
   estimate.what =
       "the conclusions, regressor and gradient of " + std::to_string(model.num_rules()) + " rules";
   estimate.advice = "use fewer sets per input or fewer inputs";
@@ -41,6 +44,19 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
   summary->num_parameters_tuned = rules;
   const Eigen::VectorXd start = model.Consequents();
   const bool batch = options_.mode == GdMode::kBatch, shuffled = options_.mode == GdMode::kShuffled;
+  const double tau = options_.basis_truncation;
+  auto* grid = dynamic_cast<FuzzySystem*>(fuzzy);
+  if (tau > 0.0 && grid == nullptr) {
+    summary->termination_type = TerminationType::kFailure;
+    summary->message = "basis_truncation needs the zero-order grid model (FuzzySystem)";
+    return;
+  }
+  // One pass of eq. (35) over the rows of x: exact, or on the truncated basis.
+  auto epoch_pass = [&](const RowMatrixXd& x, const Eigen::VectorXd& y) {
+    return tau > 0.0 ? grid->TruncatedGradientEpoch(x, y, options_.alpha, tau)
+                     : model.ConsequentGradientEpoch(x, y, options_.alpha);  // eq. (35)
+  };
+  SparseBasisRow row;
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(options_.seed);
@@ -55,10 +71,14 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
       // One step with the mean gradient: omega_l <- omega_l + alpha mean_k (y - Y) phi_l(k).
       gradient.setZero();
       for (int k = 0; k < n; ++k) {
-        const double e =
-            data.outputs[k] -
-            model.Regressor(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &phi);
-        gradient.noalias() += e * phi;
+        const std::span<const double> x(data.inputs.row(k).data(), data.inputs.cols());
+        if (tau > 0.0) {
+          const double e = data.outputs[k] - grid->TruncatedBasis(x, tau, &row);
+          for (std::size_t i = 0; i < row.rules.size(); ++i) gradient[row.rules[i]] += e * row.phi[i];
+        } else {
+          const double e = data.outputs[k] - model.Regressor(x, &phi);
+          gradient.noalias() += e * phi;
+        }
       }
       gradient = model.Consequents() + (options_.alpha / n) * gradient;
       if (gradient.allFinite()) {
@@ -74,9 +94,9 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
         epoch_inputs.row(i) = data.inputs.row(order[i]);
         epoch_outputs[i] = data.outputs[order[i]];
       }
-      sse = model.ConsequentGradientEpoch(epoch_inputs, epoch_outputs, options_.alpha);  // eq. (35)
+      sse = epoch_pass(epoch_inputs, epoch_outputs);
     } else {
-      sse = model.ConsequentGradientEpoch(data.inputs, data.outputs, options_.alpha);  // eq. (35)
+      sse = epoch_pass(data.inputs, data.outputs);
     }
     if (!std::isfinite(sse) || !model.Consequents().allFinite()) {
       summary->termination_type = TerminationType::kFailure;

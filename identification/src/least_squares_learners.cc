@@ -5,13 +5,17 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <vector>
 
 #include "learner_util.h"
+#include "nf/core/basis_truncation.h"
 #include "nf/core/memory_budget.h"
+#include "sparse_normal_equations.h"
 #include "nf/identification/fuzzy_residuals.h"
 #include "nf/identification/metrics.h"
 
@@ -210,6 +214,100 @@ bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& d
   return SolveRegularized(&gram, std::move(rhs), lambda, omega_ref, omega);
 }
 
+namespace {
+// The solver `options` choose for `rules` rules (never kAuto).
+NormalEquationsSolver ChosenSolver(const NormalEquationsOptions& options, int rules) {
+  if (options.solver != NormalEquationsSolver::kAuto) return options.solver;
+  if (options.basis_truncation == 0.0) return NormalEquationsSolver::kDense;
+  return rules <= kSparseCholeskyMaxRules ? NormalEquationsSolver::kSparseCholesky
+                                          : NormalEquationsSolver::kConjugateGradient;
+}
+
+// Whether the solve goes through the sparse rows of the truncated basis (every solver but the dense
+// Kronecker assembly of tau = 0).
+bool UsesSparseRows(const NormalEquationsOptions& options, int rules) {
+  return options.basis_truncation > 0.0 || ChosenSolver(options, rules) != NormalEquationsSolver::kDense;
+}
+
+// Solves the regularised system of the sparse rows `phi` with `solver` (not kAuto); omega holds the start
+// of cg on entry.
+bool SolveSparseRows(const internal::SparseRegressors& phi, const Eigen::VectorXd& y,
+                     const Eigen::VectorXd& weights, double lambda, const Eigen::VectorXd& omega_ref,
+                     const NormalEquationsOptions& options, NormalEquationsSolver solver,
+                     Eigen::VectorXd* omega, NormalEquationsSummary* summary) {
+  summary->solver = solver;
+  summary->nonzeros = phi.nonzeros();
+  summary->max_dropped_fraction = phi.max_dropped_fraction;
+  if (solver == NormalEquationsSolver::kConjugateGradient) {
+    const internal::ConjugateGradientResult cg = internal::SolveByConjugateGradients(
+        phi, weights, y, lambda, omega_ref, options.cg_tolerance, options.cg_max_iterations, omega);
+    summary->cg_iterations = cg.iterations;
+    summary->cg_relative_residual = cg.relative_residual;
+    summary->cg_converged = cg.converged;
+    return omega->allFinite();
+  }
+  Eigen::SparseMatrix<double> gram = internal::SparseGram(phi, weights);
+  const Eigen::VectorXd rhs = internal::SparseRightHandSide(phi, weights, y);
+  if (solver == NormalEquationsSolver::kDense) {
+    Eigen::MatrixXd dense(gram);
+    return SolveRegularized(&dense, rhs, lambda, omega_ref, omega);
+  }
+  Eigen::SparseMatrix<double> identity(phi.num_rules, phi.num_rules);
+  identity.setIdentity();
+  gram += lambda * identity;
+  const Eigen::VectorXd b = rhs + lambda * omega_ref;
+  {
+    const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(gram);
+    if (llt.info() == Eigen::Success) {
+      *omega = llt.solve(b);
+      return omega->allFinite();
+    }
+  }
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(gram);
+  if (ldlt.info() != Eigen::Success) return false;
+  *omega = ldlt.solve(b);
+  return omega->allFinite();
+}
+
+// What the sparse rows and the chosen sparse solver allocate [bytes], `entries` the entries of Phi.
+double SparseRowsBytes(double entries, double samples, double rules, NormalEquationsSolver solver) {
+  double bytes = 12.0 * entries + 8.0 * (samples + 1);  // Phi: rule, phi~ and the row starts
+  if (solver == NormalEquationsSolver::kConjugateGradient) {
+    bytes += internal::Doubles(8.0 * rules);  // b, the diagonal and its inverse, r, z, p, q, omega
+  } else {
+    // The triplets and Phi copy of the Gram product, the Gram matrix and its factor, at most dense.
+    bytes += 2.0 * 16.0 * entries + 2.0 * 12.0 * rules * rules + internal::Doubles(4.0 * rules);
+    if (solver == NormalEquationsSolver::kDense) bytes += internal::Doubles(2.0 * rules * rules);
+  }
+  return bytes;
+}
+}  // namespace
+
+bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
+                                     const Eigen::VectorXd& weights, double lambda,
+                                     const Eigen::VectorXd& omega_ref, const NormalEquationsOptions& options,
+                                     Eigen::VectorXd* omega, NormalEquationsSummary* summary) {
+  NormalEquationsSummary local;
+  if (summary == nullptr) summary = &local;
+  *summary = NormalEquationsSummary();
+  const int rules = model.ParameterBlockSize(ParameterBlock::kConsequents);
+  if (!UsesSparseRows(options, rules)) {
+    summary->solver = NormalEquationsSolver::kDense;
+    return SolveConclusionsNormalEquations(model, data, weights, lambda, omega_ref, omega);
+  }
+  const auto* grid = dynamic_cast<const FuzzySystem*>(&model);
+  if (grid == nullptr) {
+    summary->solver = NormalEquationsSolver::kAuto;
+    return false;
+  }
+  internal::SparseRegressors phi;
+  internal::BuildSparseRegressors(*grid, data, options.basis_truncation, &phi);
+  *omega = model.Consequents();
+  return SolveSparseRows(phi, data.outputs, weights, lambda, omega_ref, options, ChosenSolver(options, rules),
+                         omega, summary) &&
+         summary->cg_converged;
+}
+
 double MeanBasisEnergy(const TunableModel& model, const Dataset& data) {
   const int size = model.ParameterBlockSize(ParameterBlock::kConsequents);
   Eigen::VectorXd phi(size);
@@ -244,10 +342,26 @@ LearnerSpecs LsConclusionsLearner::specs() const {
 MemoryEstimate LsConclusionsLearner::EstimateMemory(const Dataset& data, const TunableModel& model) const {
   const int rules = model.ParameterBlockSize(ParameterBlock::kConsequents);
   MemoryEstimate estimate;
-  estimate.bytes = NormalEquationsBytes(model, data.num_samples()) + 2.0 * internal::ModelBytes(model) +
-                   internal::Doubles(5.0 * data.num_samples() + 3.0 * rules);
-  estimate.what = "the normal equations of " + std::to_string(rules) + " conclusions";
-  estimate.advice = kNormalEquationsAdvice;
+  const double common = 2.0 * internal::ModelBytes(model) + internal::Doubles(5.0 * data.num_samples() + 3.0 * rules);
+  const auto* grid = dynamic_cast<const FuzzySystem*>(&model);
+  if (grid != nullptr && UsesSparseRows(options_, rules)) {
+    const NormalEquationsSolver solver = ChosenSolver(options_, rules);
+    const double entries =
+        static_cast<double>(internal::CountSparseRegressors(*grid, data, options_.basis_truncation));
+    estimate.bytes = SparseRowsBytes(entries, data.num_samples(), rules, solver) + common;
+    estimate.what = "the sparse normal equations (" + std::string(ToString(solver)) + ", " +
+                    std::to_string(static_cast<long long>(entries)) + " regressor entries) of " +
+                    std::to_string(rules) + " conclusions";
+    estimate.advice = "raise ls_conclusions.basis_truncation, or use solver cg, fewer sets per input or gd";
+    return estimate;
+  }
+  estimate.bytes = NormalEquationsBytes(model, data.num_samples()) + common;
+  estimate.what = "the dense normal equations of " + std::to_string(rules) + " conclusions";
+  estimate.advice = std::string(kNormalEquationsAdvice) +
+                    (grid != nullptr ? ", or sparse normal equations of a truncated basis "
+                                       "(ls_conclusions.basis_truncation=1e-3, see nfdrive learners --describe "
+                                       "ls_conclusions)"
+                                     : "");
   return estimate;
 }
 
@@ -264,13 +378,35 @@ void LsConclusionsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, con
   double lambda = 0.0;  // regularization * MeanBasisEnergy = the mean diagonal of the unweighted gram
   const std::unique_ptr<TunableModel> trial = model.Clone();
   Eigen::VectorXd predictions(data.num_samples());
+  // The sparse path: the rows of the truncated basis, built once (the premises do not change).
+  const bool sparse = UsesSparseRows(options_, size);
+  const NormalEquationsSolver solver = ChosenSolver(options_, size);
+  internal::SparseRegressors rows;
+  NormalEquationsSummary solve;
+  if (sparse) {
+    const auto* grid = dynamic_cast<const FuzzySystem*>(trial.get());
+    if (grid == nullptr) {
+      summary->termination_type = TerminationType::kFailure;
+      summary->message = "basis_truncation and the sparse solvers need the zero-order grid model (FuzzySystem)";
+      return;
+    }
+    internal::BuildSparseRegressors(*grid, data, options_.basis_truncation, &rows);
+  }
   summary->termination_type =
       iterations == 1 ? TerminationType::kConvergence : TerminationType::kNoConvergence;
   summary->message = iterations == 1 ? "normal equations solved" : "IRLS iteration budget reached";
   for (int it = 1; it <= iterations; ++it) {
-    BuildNormalEquations(*trial, data, weights, &gram, &rhs);
-    if (it == 1) lambda = options_.regularization * gram.diagonal().mean();
-    if (!SolveRegularized(&gram, std::move(rhs), lambda, reference, &omega)) {
+    bool solved = false;
+    if (sparse) {
+      if (it == 1) lambda = options_.regularization * internal::SparseMeanDiagonal(rows);
+      omega = trial->Consequents();  // cg's start
+      solved = SolveSparseRows(rows, data.outputs, weights, lambda, reference, options_, solver, &omega, &solve);
+    } else {
+      BuildNormalEquations(*trial, data, weights, &gram, &rhs);
+      if (it == 1) lambda = options_.regularization * gram.diagonal().mean();
+      solved = SolveRegularized(&gram, std::move(rhs), lambda, reference, &omega);
+    }
+    if (!solved) {
       summary->termination_type = TerminationType::kFailure;
       summary->message = "singular normal equations (rules without data and regularization = 0)";
       return;
@@ -296,6 +432,22 @@ void LsConclusionsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, con
       weights.resize(data.num_samples());
       for (int k = 0; k < data.num_samples(); ++k) {
         weights[k] = RobustWeight(options_.loss, options_.loss_scale, residuals[k]);
+      }
+    }
+  }
+  if (sparse) {
+    char detail[256];
+    std::snprintf(detail, sizeof(detail), "; %s, %lld regressor entries (%.3g per sample), max row eps %.3g",
+                  ToString(solve.solver).c_str(), solve.nonzeros,
+                  static_cast<double>(solve.nonzeros) / data.num_samples(), solve.max_dropped_fraction);
+    summary->message += detail;
+    if (solve.solver == NormalEquationsSolver::kConjugateGradient) {
+      std::snprintf(detail, sizeof(detail), "; cg %d iterations, relative residual %.3g", solve.cg_iterations,
+                    solve.cg_relative_residual);
+      summary->message += detail;
+      if (!solve.cg_converged) {
+        summary->termination_type = TerminationType::kNoConvergence;
+        summary->message += " (cg_max_iterations reached before cg_tolerance)";
       }
     }
   }

@@ -142,7 +142,7 @@ TEST(LearnerOptions, UnknownKeyNamesFileLineKeyAndTheValidKeys) {
   EXPECT_THAT(
       e,
       MatchesRegex("o\\.yaml:2:1: key 'learners\\[1\\]\\.options\\.beta': unknown key; valid keys here: "
-                   ".*K, alpha, max_epochs, mode, seed, tolerance.*"))
+                   ".*K, alpha, basis_truncation, max_epochs, mode, seed, tolerance.*"))
       << e;
 }
 
@@ -225,7 +225,7 @@ TEST(LearnerOptions, EveryRegisteredOptionHasADocAndAUnit) {
 
 TEST(LearnerOptions, DescriptionGivesRangesDefaultsAndChoices) {
   const OptionDescriber gd = DescribeOptions<GradientDescentLearner::Options>();
-  ASSERT_EQ(gd.docs().size(), 5u);
+  ASSERT_EQ(gd.docs().size(), 6u);
   EXPECT_EQ(gd.docs()[0].name, "alpha");
   EXPECT_EQ(gd.docs()[0].range, "(0, inf)");
   EXPECT_EQ(gd.docs()[0].default_value, "0.8");

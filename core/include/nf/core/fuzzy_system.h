@@ -44,6 +44,8 @@
 
 namespace nf {
 
+struct SparseBasisRow;  // basis_truncation.h
+
 namespace internal {
 struct FuzzySystemState;  // fuzzy_system_state.h (the model's derived data)
 }  // namespace internal
@@ -158,6 +160,21 @@ class FuzzySystem final : public TunableModel {
   double NormalizedBasis(std::span<const double> x, Eigen::VectorXd* phi,
                          EvaluationStats* stats = nullptr) const;
 
+  // The truncated normalised basis of nf/core/basis_truncation.h at threshold tau (0 <= tau < 1): the
+  // kept rules and phi~ into *row (and its eps); returns Y~(x) = phi~ . omega. Inputs are clamped and
+  // memberships rescaled as in NormalizedBasis; where every firing strength is 0 (minimum / bounded
+  // difference, triangles) the row is the fallback rule with phi~ = 1 and eps = 0.
+  double TruncatedBasis(std::span<const double> x, double tau, SparseBasisRow* row,
+                        EvaluationStats* stats = nullptr) const;
+  // OnlineGradientEpoch on the truncated basis: for every row of x in turn (eq. 35)
+  //   omega_l <- omega_l + alpha (target - Y~(x)) phi~_l(x)   for the kept rules l only,
+  // so a step costs the kept rules, not all of them. tau = 0 is OnlineGradientEpoch (bit for bit).
+  // Returns the sum of squared a-priori errors (target - Y~(x))^2. A step whose alpha (target - Y~) is
+  // not finite leaves the conclusions unchanged.
+  double TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
+                                const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha, double tau,
+                                EvaluationStats* stats = nullptr);
+
   // Y(x) and its derivatives with respect to every parameter. For the product t-norm derivatives are
   // exact; for min and bounded difference they are the (almost everywhere valid) subgradients.
   double EvaluateWithGradient(std::span<const double> x, ModelGradient* gradient,
@@ -265,6 +282,8 @@ class FuzzySystem final : public TunableModel {
   double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats) const;
   // EvaluateKernel without the register kernel (where it has already declined the point).
   double EvaluateGeneral(const double* x, double* mu, double* work, EvaluationStats* stats) const;
+  // TruncatedBasis without bringing the conclusions up to date (they are not read).
+  void TruncatedRow(std::span<const double> x, double tau, SparseBasisRow* row, EvaluationStats* stats) const;
   // The rule used when every firing strength is 0: per input the set with the largest membership
   // (log domain; for triangles outside their support the nearest one, in half-widths).
   int FallbackRule(const double* x_clamped) const;

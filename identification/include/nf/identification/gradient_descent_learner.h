@@ -7,6 +7,10 @@
 // Online (OnlineLearner::Update, used inside the feedback-error-learning loop, eq. 37): one eq. (35) step
 // with the given error e = desired - predicted:  omega_l <- omega_l + alpha e d_l / sum d.
 // Stops early (kConvergence) when an epoch lowers the cost by less than `tolerance` (relative).
+// basis_truncation = tau > 0 (the zero-order grid model, FuzzySystem, only): the epochs run on the
+// truncated basis of nf/core/basis_truncation.h, each step touching only the rules whose firing strength
+// is not below tau times the sample's largest (FuzzySystem::TruncatedGradientEpoch; batch mode: the mean
+// gradient of the truncated basis). 0 (the default, the paper configs): exact.
 //
 // The control step (UpdateThenPredict) is the model's TunableModel::ConsequentControlStep with this
 // learner's OnlineGradientControlStep as its cache: for FuzzySystem core's fused kernel
@@ -43,6 +47,7 @@ class GradientDescentLearner final : public Learner, public OnlineLearner {
     GdMode mode = GdMode::kSequential;
     std::uint64_t seed = 1;
     double tolerance = 0.0;
+    double basis_truncation = 0.0;
 
     // Per-sample updates are stable for alpha < 2: each step moves Y(x) by alpha sum_l phi_l^2 e <= alpha e.
     template <class Archive>
@@ -56,6 +61,8 @@ class GradientDescentLearner final : public Learner, public OnlineLearner {
       a->Visit(Field("seed", &seed).Unit("-").Doc("seed of the shuffled mode's permutations"));
       a->Visit(Field("tolerance", &tolerance).Unit("1").AtLeast(0).Doc(
           "stop (convergence) when an epoch lowers the cost by less than this, relative; 0: never"));
+      a->Visit(Field("basis_truncation", &basis_truncation).Unit("1").AtLeast(0).Less(1).Doc(
+          "tau: epochs on the truncated basis (nf/core/basis_truncation.h), grid models only; 0: exact"));
     }
     bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
   };

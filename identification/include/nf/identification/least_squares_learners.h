@@ -20,6 +20,19 @@
 // Where the model gives its regressors as Kronecker products (TunableModel::RegressorFactors, e.g.
 // phi = m_0 (x) m_1 (x) ... for the product t-norm) Phi' W Phi is assembled from the distinct products
 // of each factor's entries by one GEMM per block of samples.
+// Sparse normal equations (the zero-order grid, FuzzySystem): with basis_truncation = tau > 0 the
+// regressor rows are the truncated basis phi~ of nf/core/basis_truncation.h (each row keeps the rules
+// whose firing strength is not below tau times the row's largest; |Y~ - Y| <= eps (max omega - min omega)
+// with eps the row's dropped firing mass, bounded by TruncationMassBound), Phi is stored in compressed
+// rows, and the fit is the least-squares fit of the truncated model. `solver` chooses the solve:
+//   dense            the dense Gram matrix and Cholesky (tau = 0: the Kronecker assembly above);
+//   sparse_cholesky  the sparse Gram matrix Phi' W Phi and Eigen's simplicial Cholesky (AMD ordering);
+//   cg               conjugate gradients preconditioned by the diagonal, matrix-free (two passes over the
+//                    rows of Phi per iteration), from the current conclusions, to cg_tolerance;
+//   auto             dense for tau = 0 (exact, the paper configs); for tau > 0 sparse_cholesky up to
+//                    kSparseCholeskyMaxRules rules (its factor fills in towards dense on a grid whose
+//                    rows overlap in every input) and cg above.
+// The Tikhonov term and the IRLS weights of a robust loss apply on every path alike.
 // `ls_widths`: conclusions and every set's width (and centres with tune_centers), by Ceres
 // (Levenberg-Marquardt, dense normal Cholesky) with the analytic Jacobians of TunableModel::
 // BlockGradients; widths bounded below by min_width_fraction x PremiseScale::spacing; centres bounded to
@@ -53,6 +66,50 @@ inline std::span<const EnumName<RegularizationTarget>> EnumNames(RegularizationT
   return kRegularizationTargetNames;
 }
 
+// How the normal equations are solved (see above).
+enum class NormalEquationsSolver { kAuto, kDense, kSparseCholesky, kConjugateGradient };
+inline constexpr EnumName<NormalEquationsSolver> kNormalEquationsSolverNames[] = {
+    {NormalEquationsSolver::kAuto, "auto"},
+    {NormalEquationsSolver::kDense, "dense"},
+    {NormalEquationsSolver::kSparseCholesky, "sparse_cholesky"},
+    {NormalEquationsSolver::kConjugateGradient, "cg"}};
+inline std::span<const EnumName<NormalEquationsSolver>> EnumNames(NormalEquationsSolver) {
+  return kNormalEquationsSolverNames;
+}
+
+// auto's choice for tau > 0: the sparse Cholesky up to this many rules, conjugate gradients above.
+inline constexpr int kSparseCholeskyMaxRules = 4096;
+
+struct NormalEquationsOptions {
+  double basis_truncation = 0.0;
+  NormalEquationsSolver solver = NormalEquationsSolver::kAuto;
+  double cg_tolerance = 1e-10;
+  int cg_max_iterations = 5000;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit(Field("basis_truncation", &basis_truncation).Unit("1").AtLeast(0).Less(1).Doc(
+        "tau: drop firing strengths below tau x the row's largest (nf/core/basis_truncation.h); 0: exact"));
+    a->Visit(Field("solver", &solver).Unit("-").Doc(
+        "normal equations: auto, dense, sparse_cholesky or cg (matrix-free conjugate gradients)"));
+    a->Visit(Field("cg_tolerance", &cg_tolerance).Unit("1").Greater(0).Less(1).Doc(
+        "cg: stop when the residual is below this fraction of the right-hand side's norm"));
+    a->Visit(Field("cg_max_iterations", &cg_max_iterations).Unit("iterations").AtLeast(1).Doc(
+        "cg: iteration budget"));
+  }
+  bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
+};
+
+// What a solve did.
+struct NormalEquationsSummary {
+  NormalEquationsSolver solver = NormalEquationsSolver::kDense;  // the one used (never kAuto)
+  long long nonzeros = 0;             // entries of the sparse Phi (sparse paths)
+  double max_dropped_fraction = 0.0;  // the largest eps of a row (sparse paths)
+  int cg_iterations = 0;
+  double cg_relative_residual = 0.0;
+  bool cg_converged = true;
+};
+
 struct RegularizedLossOptions {
   double regularization = 1e-3;
   RegularizationTarget regularize_to = RegularizationTarget::kInitial;
@@ -74,7 +131,7 @@ struct RegularizedLossOptions {
 
 class LsConclusionsLearner : public Learner {
  public:
-  struct Options : RegularizedLossOptions {
+  struct Options : RegularizedLossOptions, NormalEquationsOptions {
     int max_iterations = 20;
 
     template <class Archive>
@@ -82,6 +139,7 @@ class LsConclusionsLearner : public Learner {
       RegularizedLossOptions::Serialize(a);
       a->Visit(Field("max_iterations", &max_iterations).Unit("iterations").AtLeast(1).Doc(
           "IRLS iterations of a robust loss (loss none solves once)"));
+      NormalEquationsOptions::Serialize(a);
     }
     bool IsValid(std::string* error) const { return ValidateOptions(*this, error); }
   };
@@ -150,6 +208,14 @@ double MeanBasisEnergy(const TunableModel& model, const Dataset& data);
 bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
                                      const Eigen::VectorXd& weights, double lambda,
                                      const Eigen::VectorXd& omega_ref, Eigen::VectorXd* omega);
+
+// The same with the solver and truncation of `options` (see above; the sparse paths need a FuzzySystem,
+// else returns false with summary->solver kAuto). cg starts from the model's conclusions. Fills *summary
+// if not null; returns false also if cg did not converge to its tolerance.
+bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& data,
+                                     const Eigen::VectorXd& weights, double lambda,
+                                     const Eigen::VectorXd& omega_ref, const NormalEquationsOptions& options,
+                                     Eigen::VectorXd* omega, NormalEquationsSummary* summary = nullptr);
 
 // What SolveConclusionsNormalEquations allocates for `model` and `samples` samples [bytes], from their
 // sizes: the Gram matrix and its factor (2 R^2 doubles for R consequents), the regressor factors and,

@@ -1,0 +1,194 @@
+// The truncated normalised basis (nf/core/basis_truncation.h): FuzzySystem::TruncatedBasis and the eq. (35)
+// epoch over the kept rules, FuzzySystem::TruncatedGradientEpoch.
+#include "nf/core/basis_truncation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "evaluation_policy.h"
+#include "fuzzy_system_state.h"
+#include "nf/core/check.h"
+#include "nf/core/fuzzy_system.h"
+
+namespace nf {
+
+using internal::Scratch;
+using internal::ThreadScratch;
+
+bool IsValidTruncation(double tau) { return std::isfinite(tau) && tau >= 0.0 && tau < 1.0; }
+
+double TruncationMassBound(const FuzzySystem& model, double tau) {
+  if (tau == 0.0) return 0.0;
+  if (model.t_norm() != TNorm::kProduct) return std::min(1.0, (model.num_rules() - 1.0) * tau);
+  double kept = 1.0;
+  for (const Partition& p : model.inputs()) kept *= std::max(0.0, 1.0 - (p.size() - 1) * tau);
+  return 1.0 - kept;
+}
+
+namespace {
+// In place, last input fastest: the sub-grid of the sets `sets` (ascending, count k) of an input with
+// rule stride `stride` and values `values` (one per set) appended to the `size` rules of `rules`/`d`,
+// d combined with `combine`. Returns the new size (size * k).
+template <typename Combine>
+int ExpandRow(const int* sets, const double* values, int k, int stride, int size, int* rules, double* d,
+              Combine combine) {
+  for (int a = size - 1; a >= 0; --a) {
+    const int ra = rules[a];
+    const double da = d[a];
+    for (int t = k - 1; t >= 0; --t) {
+      rules[a * k + t] = ra + sets[t] * stride;
+      d[a * k + t] = combine(da, values[t]);
+    }
+  }
+  return size * k;
+}
+}  // namespace
+
+void FuzzySystem::TruncatedRow(std::span<const double> x, double tau, SparseBasisRow* row,
+                               EvaluationStats* stats) const {
+  NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
+  NF_DEMAND(IsValidTruncation(tau));
+  const int m = num_inputs();
+  const int total_sets = state_->set_offsets.back();
+  Scratch& s = ThreadScratch(total_sets, state_->contraction_size);
+  thread_local std::vector<int> kept_sets;
+  thread_local std::vector<double> kept_values, xc;
+  kept_sets.resize(total_sets);
+  kept_values.resize(total_sets);
+  xc.resize(m);
+  const bool product = t_norm_ == TNorm::kProduct;
+  std::int64_t clamped = 0, rescaled = 0;
+  int counts[kMaxInputs];
+  long long size = 1;
+  double kept_fraction = 1.0;  // product: prod_j (kept mass / mass) of input j
+  for (int j = 0; j < m; ++j) {
+    const Partition& p = inputs_[j];
+    xc[j] = std::clamp(x[j], p.lo, p.hi);
+    clamped += xc[j] != x[j];
+    double* mu_j = s.mu.data() + state_->set_offsets[j];
+    rescaled += InputMemberships(j, xc[j], product, mu_j);
+    double largest = 0.0, sum = 0.0;
+    for (int i = 0; i < p.size(); ++i) {
+      largest = std::max(largest, mu_j[i]);
+      sum += mu_j[i];
+    }
+    // Product: the per-input rule; other t-norms: every nonzero membership (the rule on d_l follows).
+    const double floor = product ? tau * largest : 0.0;
+    int* sets_j = kept_sets.data() + state_->set_offsets[j];
+    double* values_j = kept_values.data() + state_->set_offsets[j];
+    int k = 0;
+    double kept = 0.0;
+    for (int i = 0; i < p.size(); ++i) {
+      if (mu_j[i] > 0.0 && mu_j[i] >= floor) {
+        sets_j[k] = i;
+        values_j[k++] = mu_j[i];
+        kept += mu_j[i];
+      }
+    }
+    counts[j] = k;
+    size *= k;
+    if (product && kept > 0.0) {
+      // Normalised over the kept sets, each factor at most 1 (no product of small sums underflows).
+      for (int t = 0; t < k; ++t) values_j[t] /= kept;
+      kept_fraction *= kept / sum;
+    }
+  }
+  bool empty = size == 0;
+  row->dropped_fraction = 0.0;
+  if (!empty) {
+    row->rules.resize(size);
+    row->phi.resize(size);
+    row->rules[0] = 0;
+    row->phi[0] = 1.0;
+    int n = 1;
+    for (int j = 0; j < m; ++j) {
+      const int o = state_->set_offsets[j];
+      if (product) {
+        n = ExpandRow(kept_sets.data() + o, kept_values.data() + o, counts[j], state_->strides[j], n,
+                      row->rules.data(), row->phi.data(), [](double a, double b) { return a * b; });
+      } else {
+        const TNorm t_norm = t_norm_;
+        n = ExpandRow(kept_sets.data() + o, kept_values.data() + o, counts[j], state_->strides[j], n,
+                      row->rules.data(), row->phi.data(),
+                      [t_norm](double a, double b) { return ApplyTNorm(t_norm, a, b); });  // T(1, b) = b
+      }
+    }
+    if (product) {
+      row->dropped_fraction = std::max(0.0, 1.0 - kept_fraction);
+    } else {
+      // d_l of the sub-grid of nonzero memberships; keep those >= tau max d.
+      double largest = 0.0, total = 0.0;
+      for (int e = 0; e < n; ++e) {
+        largest = std::max(largest, row->phi[e]);
+        total += row->phi[e];
+      }
+      const double floor = tau * largest;
+      int kept = 0;
+      double kept_mass = 0.0;
+      for (int e = 0; e < n; ++e) {
+        const double d = row->phi[e];
+        if (d > 0.0 && d >= floor) {
+          row->rules[kept] = row->rules[e];
+          row->phi[kept++] = d;
+          kept_mass += d;
+        }
+      }
+      if (kept == 0) {
+        empty = true;
+      } else {
+        row->rules.resize(kept);
+        row->phi.resize(kept);
+        for (double& v : row->phi) v /= kept_mass;
+        row->dropped_fraction = std::max(0.0, 1.0 - kept_mass / total);
+      }
+    }
+  }
+  if (empty) {
+    row->rules.assign(1, FallbackRule(xc.data()));
+    row->phi.assign(1, 1.0);
+  }
+  if (stats != nullptr) stats->Count(clamped, rescaled, empty);
+}
+
+double FuzzySystem::TruncatedBasis(std::span<const double> x, double tau, SparseBasisRow* row,
+                                   EvaluationStats* stats) const {
+  const Eigen::VectorXd& omega = conclusions();  // up to date
+  TruncatedRow(x, tau, row, stats);
+  double y = 0.0;
+  for (std::size_t e = 0; e < row->rules.size(); ++e) y += row->phi[e] * omega[row->rules[e]];
+  return y;
+}
+
+double FuzzySystem::TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
+                                           const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
+                                           double tau, EvaluationStats* stats) {
+  if (tau == 0.0) return OnlineGradientEpoch(x, targets, alpha, stats);
+  NF_DEMAND(x.cols() == num_inputs());
+  NF_DEMAND(targets.size() == x.rows());
+  conclusions();  // up to date
+  thread_local SparseBasisRow row;
+  EvaluationStats local;
+  double* w = conclusions_.data();
+  double sse = 0.0;
+  for (Eigen::Index k = 0; k < x.rows(); ++k) {
+    TruncatedRow(std::span<const double>(x.data() + k * x.outerStride(), x.cols()), tau, &row, &local);
+    const int* rules = row.rules.data();
+    const double* phi = row.phi.data();
+    const int n = static_cast<int>(row.rules.size());
+    double y = 0.0;
+    for (int e = 0; e < n; ++e) y += phi[e] * w[rules[e]];
+    const double error = targets[k] - y;
+    sse += error * error;
+    const double step = alpha * error;  // eq. (35)
+    if (!std::isfinite(step)) continue;
+    for (int e = 0; e < n; ++e) w[rules[e]] += step * phi[e];
+  }
+  MarkPaddedBehind();
+  if (stats != nullptr) stats->Merge(local);
+  return sse;
+}
+
+}  // namespace nf
