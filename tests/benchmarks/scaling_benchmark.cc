@@ -17,13 +17,18 @@
 // Besides the grid, the cases of the goals, on 20,000 samples (kGoalSamples), and variants:
 //  - threads:1 and threads:2: batch by ParallelOutputBatch, and ls_conclusions with Learner::Fit's
 //    thread count (its assembly on the threads), in wall time (UseRealTime: the CPU time of the
-//    benchmark thread would not count the other thread).
+//    benchmark thread would not count the other thread);
+//  - truncation:1e-06, for models of 625 rules or more: gd_epoch by FuzzySystem::TruncatedGradientEpoch
+//    and ls_conclusions with basis_truncation = 1e-6 (sparse normal equations, the solver chosen by
+//    `auto`), nf/core/basis_truncation.h, beside the exact basis of the same case.
 // Batch and gd cases stop at rules x N <= the run's cap, ls cases (other than those skipped for memory)
 // at the cost of their solve, N prod_j n_j (n_j + 1) / 2 + R^3 / 3 <= the ls cap (the assembly's GEMM
-// and the Cholesky factor); cases above a cap are not registered, so the table shows them as not run.
+// and the Cholesky factor), truncated ls cases at rules x N <= 2e10; cases above a cap are not
+// registered, so the table shows them as not run.
 //
 // Flags besides Google Benchmark's (which select and time the cases, e.g. --benchmark_filter):
-//   --quick             the caps of a short run: rules x N <= 1e8, ls solve <= 1e10, no goal cases
+//   --quick             the caps of a short run: rules x N <= 1e8 (also truncated ls), ls solve <= 1e10,
+//                       no goal cases
 //   --max-memory=SIZE   the memory budget's process-wide limit (ParseMemorySize: "4G", "512M"); 8G
 //                       unless given, to leave room for the other work on a shared machine
 // Times are CPU time of the benchmark thread (the machine is shared). tests/benchmarks/scaling_plot.py
@@ -44,6 +49,7 @@
 #include <random>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "benchmarks/benchmark_util.h"
@@ -88,10 +94,17 @@ constexpr Shape kThreadShapes[] = {{3, 7}, {5, 5}, {6, 5}, {8, 5}};
 constexpr int kLsSamples[] = {1000, 3162, 10000, 31623};
 
 struct Caps {
-  double rule_samples = 2e10;  // batch and gd: rules x N
-  double ls_flops = 1.3e12;    // ls_conclusions: N prod_j n_j (n_j + 1) / 2 + R^3 / 3
-  bool goals = true;           // register the cases of the goals (kGoalSamples)
+  double rule_samples = 2e10;         // batch and gd: rules x N
+  double ls_flops = 1.3e12;           // ls_conclusions: N prod_j n_j (n_j + 1) / 2 + R^3 / 3
+  double sparse_rule_samples = 2e10;  // ls_conclusions with truncation: rules x N
+  bool goals = true;                  // register the cases of the goals (kGoalSamples)
 };
+
+// The truncation variants: basis_truncation = kTruncation (nf/core/basis_truncation.h) beside the exact
+// basis, for models of at least kTruncationMinRules rules.
+constexpr double kTruncation = 1e-6;
+constexpr char kTruncationSuffix[] = "/truncation:1e-06";
+constexpr double kTruncationMinRules = 625;
 
 // The goals are stated on 20,000 samples: 8 x 5 gd epoch, 6 x 5 and 7 x 5 ls_conclusions.
 constexpr int kGoalSamples = 20000;
@@ -252,24 +265,35 @@ void BM_BatchThreads(benchmark::State& state, Shape shape, int samples, int thre
   state.counters["threads"] = threads;
 }
 
-void BM_GdEpoch(benchmark::State& state, Shape shape, int samples) {
+// `tau` > 0: the epoch on the truncated basis, FuzzySystem::TruncatedGradientEpoch (basis_truncation.h).
+void BM_GdEpoch(benchmark::State& state, Shape shape, int samples, double tau) {
   nf::FuzzySystem model = Model(shape);
   nf::TunableModel& tunable = model;
   const nf::Dataset data = Data(shape, samples, 4);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(tunable.ConsequentGradientEpoch(data.inputs, data.outputs, kAlpha));
+    benchmark::DoNotOptimize(tau > 0.0 ? model.TruncatedGradientEpoch(data.inputs, data.outputs, kAlpha, tau)
+                                       : tunable.ConsequentGradientEpoch(data.inputs, data.outputs, kAlpha));
     benchmark::ClobberMemory();
   }
   SetShapeCounters(state, shape, samples);
+  state.counters["truncation"] = tau;
 }
 
-// `threads`: Learner::Fit's thread count (the assembly of the normal equations runs on them).
-void BM_LsConclusions(benchmark::State& state, Shape shape, int samples, int threads) {
+// `threads`: Learner::Fit's thread count (the assembly of the normal equations runs on them); `tau`:
+// the option basis_truncation (sparse normal equations, the solver chosen by `auto`).
+nf::LsConclusionsLearner::Options LsOptions(double tau) {
+  nf::LsConclusionsLearner::Options options;
+  options.basis_truncation = tau;
+  return options;
+}
+
+void BM_LsConclusions(benchmark::State& state, Shape shape, int samples, int threads, double tau) {
   SetShapeCounters(state, shape, samples);
   state.counters["threads"] = threads;
+  state.counters["truncation"] = tau;
   nf::FuzzySystem model = Model(shape);
   const nf::Dataset data = Data(shape, samples, 5);
-  nf::LsConclusionsLearner learner;
+  nf::LsConclusionsLearner learner(LsOptions(tau));
   const nf::MemoryEstimate estimate = learner.EstimateMemory(data, model);
   state.counters["estimate_bytes"] = estimate.bytes;
   try {
@@ -304,45 +328,78 @@ double LsFlops(const Shape& shape, int samples) {
          rules * rules * rules / 3.0;
 }
 
+// Registers `name` (Google Benchmark copies it).
+template <typename... Args>
+benchmark::internal::Benchmark* Register(const std::string& name, Args&&... args) {
+  return benchmark::RegisterBenchmark(name.c_str(), std::forward<Args>(args)...);
+}
+
+std::string SamplesSuffix(int samples) { return "/samples:" + std::to_string(samples); }
+
+// True if an ls_conclusions fit of `shape` on `samples` samples with truncation `tau` would be refused
+// for memory (such cases are registered whatever they cost, to show the refusal).
+bool LsRefused(const Shape& shape, int samples, double tau) {
+  nf::Dataset sizes;
+  sizes.inputs.resize(samples, shape.inputs);
+  sizes.outputs.resize(samples);
+  const double budget = std::min(nf::AvailableMemoryBytes(), nf::MemoryLimitBytes());
+  return nf::LsConclusionsLearner(LsOptions(tau)).EstimateMemory(sizes, Model(shape)).bytes > budget;
+}
+
+void RegisterLs(const Shape& shape, int samples, double tau) {
+  Register("ls_conclusions/" + shape.label() + SamplesSuffix(samples) + (tau > 0.0 ? kTruncationSuffix : ""),
+           BM_LsConclusions,
+           shape,
+           samples,
+           1,
+           tau)
+      ->Unit(benchmark::kMillisecond);
+}
+
+void RegisterGd(const Shape& shape, int samples, double tau) {
+  Register("gd_epoch/" + shape.label() + SamplesSuffix(samples) + (tau > 0.0 ? kTruncationSuffix : ""),
+           BM_GdEpoch,
+           shape,
+           samples,
+           tau)
+      ->Unit(benchmark::kMillisecond);
+}
+
 void RegisterCases(const Caps& caps) {
   for (const Shape& shape : kShapes) {
-    const std::string label = shape.label();
-    benchmark::RegisterBenchmark(("single/" + label).c_str(), BM_Single, shape);
+    Register("single/" + shape.label(), BM_Single, shape);
     if (shape.rules() <= kFuzzyliteMaxRules) {
-      benchmark::RegisterBenchmark(("fuzzylite/" + label).c_str(), BM_Fuzzylite, shape)
-          ->Unit(benchmark::kMicrosecond);
+      Register("fuzzylite/" + shape.label(), BM_Fuzzylite, shape)->Unit(benchmark::kMicrosecond);
     }
   }
   for (const Shape& shape : kShapes) {
     for (int samples : kSamples) {
       if (shape.rules() * samples > caps.rule_samples) continue;
-      const std::string suffix = shape.label() + "/samples:" + std::to_string(samples);
-      benchmark::RegisterBenchmark(("batch/" + suffix).c_str(), BM_Batch, shape, samples)
+      Register("batch/" + shape.label() + SamplesSuffix(samples), BM_Batch, shape, samples)
           ->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("gd_epoch/" + suffix).c_str(), BM_GdEpoch, shape, samples)
-          ->Unit(benchmark::kMillisecond);
+      RegisterGd(shape, samples, 0.0);
+      if (shape.rules() >= kTruncationMinRules) RegisterGd(shape, samples, kTruncation);
     }
   }
   if (caps.goals) {
-    const std::string samples = "/samples:" + std::to_string(kGoalSamples);
-    benchmark::RegisterBenchmark(("gd_epoch/8x5" + samples).c_str(), BM_GdEpoch, Shape{8, 5}, kGoalSamples)
-        ->Unit(benchmark::kMillisecond);
-    for (const Shape& shape : {Shape{6, 5}, Shape{7, 5}}) {
-      benchmark::RegisterBenchmark(
-          ("ls_conclusions/" + shape.label() + samples).c_str(), BM_LsConclusions, shape, kGoalSamples, 1)
-          ->Unit(benchmark::kMillisecond);
+    for (double tau : {0.0, kTruncation}) {
+      RegisterGd(Shape{8, 5}, kGoalSamples, tau);
+      RegisterLs(Shape{6, 5}, kGoalSamples, tau);
+      RegisterLs(Shape{7, 5}, kGoalSamples, tau);
     }
   }
   // One and two threads of a case one after the other, in wall time (the benchmark thread's CPU time
   // would not count the other thread).
-  auto variant = [](int threads) { return "/threads:" + std::to_string(threads); };
+  auto threads_suffix = [](int threads) { return "/threads:" + std::to_string(threads); };
   for (const Shape& shape : kThreadShapes) {
     const int samples = shape.rules() * 1e5 <= caps.rule_samples ? 100000 : 10000;
     if (shape.rules() * samples > caps.rule_samples) continue;
     for (int threads : {1, 2}) {
-      const std::string name =
-          "batch/" + shape.label() + "/samples:" + std::to_string(samples) + variant(threads);
-      benchmark::RegisterBenchmark(name.c_str(), BM_BatchThreads, shape, samples, threads)
+      Register("batch/" + shape.label() + SamplesSuffix(samples) + threads_suffix(threads),
+               BM_BatchThreads,
+               shape,
+               samples,
+               threads)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
@@ -351,24 +408,25 @@ void RegisterCases(const Caps& caps) {
     const int samples = kLsSamples[std::size(kLsSamples) - 1];
     if (LsFlops(shape, samples) > caps.ls_flops) continue;
     for (int threads : {1, 2}) {
-      const std::string name =
-          "ls_conclusions/" + shape.label() + "/samples:" + std::to_string(samples) + variant(threads);
-      benchmark::RegisterBenchmark(name.c_str(), BM_LsConclusions, shape, samples, threads)
+      Register("ls_conclusions/" + shape.label() + SamplesSuffix(samples) + threads_suffix(threads),
+               BM_LsConclusions,
+               shape,
+               samples,
+               threads,
+               0.0)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
   }
   for (const Shape& shape : kShapes) {
     for (int samples : kLsSamples) {
-      nf::Dataset sizes;
-      sizes.inputs.resize(samples, shape.inputs);
-      sizes.outputs.resize(samples);
-      const double budget = std::min(nf::AvailableMemoryBytes(), nf::MemoryLimitBytes());
-      const bool refused = nf::LsConclusionsLearner().EstimateMemory(sizes, Model(shape)).bytes > budget;
-      if (!refused && LsFlops(shape, samples) > caps.ls_flops) continue;
-      const std::string suffix = shape.label() + "/samples:" + std::to_string(samples);
-      benchmark::RegisterBenchmark(("ls_conclusions/" + suffix).c_str(), BM_LsConclusions, shape, samples, 1)
-          ->Unit(benchmark::kMillisecond);
+      if (LsRefused(shape, samples, 0.0) || LsFlops(shape, samples) <= caps.ls_flops) {
+        RegisterLs(shape, samples, 0.0);
+      }
+      if (shape.rules() >= kTruncationMinRules &&
+          (LsRefused(shape, samples, kTruncation) || shape.rules() * samples <= caps.sparse_rule_samples)) {
+        RegisterLs(shape, samples, kTruncation);
+      }
     }
   }
 }
@@ -384,6 +442,7 @@ int main(int argc, char** argv) {
     if (arg == "--quick") {
       caps.rule_samples = 1e8;
       caps.ls_flops = 1e10;
+      caps.sparse_rule_samples = 1e8;
       caps.goals = false;
     } else if (arg.rfind("--max-memory=", 0) == 0) {
       try {
