@@ -336,14 +336,16 @@ benchmark::internal::Benchmark* Register(const std::string& name, Args&&... args
 
 std::string SamplesSuffix(int samples) { return "/samples:" + std::to_string(samples); }
 
-// True if an ls_conclusions fit of `shape` on `samples` samples with truncation `tau` would be refused
-// for memory (such cases are registered whatever they cost, to show the refusal).
-bool LsRefused(const Shape& shape, int samples, double tau) {
+// True if an exact ls_conclusions fit of `shape` on `samples` samples would be refused for memory (such
+// cases are registered whatever they cost, to show the refusal). The estimate of a truncated fit counts
+// the kept entries of the data's rows, so those cases are registered by their cap alone and skipped, if
+// need be, when they run.
+bool LsRefused(const Shape& shape, int samples) {
   nf::Dataset sizes;
-  sizes.inputs.resize(samples, shape.inputs);
-  sizes.outputs.resize(samples);
+  sizes.inputs.setZero(samples, shape.inputs);
+  sizes.outputs.setZero(samples);
   const double budget = std::min(nf::AvailableMemoryBytes(), nf::MemoryLimitBytes());
-  return nf::LsConclusionsLearner(LsOptions(tau)).EstimateMemory(sizes, Model(shape)).bytes > budget;
+  return nf::LsConclusionsLearner().EstimateMemory(sizes, Model(shape)).bytes > budget;
 }
 
 void RegisterLs(const Shape& shape, int samples, double tau) {
@@ -420,11 +422,10 @@ void RegisterCases(const Caps& caps) {
   }
   for (const Shape& shape : kShapes) {
     for (int samples : kLsSamples) {
-      if (LsRefused(shape, samples, 0.0) || LsFlops(shape, samples) <= caps.ls_flops) {
+      if (LsRefused(shape, samples) || LsFlops(shape, samples) <= caps.ls_flops) {
         RegisterLs(shape, samples, 0.0);
       }
-      if (shape.rules() >= kTruncationMinRules &&
-          (LsRefused(shape, samples, kTruncation) || shape.rules() * samples <= caps.sparse_rule_samples)) {
+      if (shape.rules() >= kTruncationMinRules && shape.rules() * samples <= caps.sparse_rule_samples) {
         RegisterLs(shape, samples, kTruncation);
       }
     }
