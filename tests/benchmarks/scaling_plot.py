@@ -325,8 +325,9 @@ def plot(cases, path):
     ax.set(xlabel="rules", ylabel="bytes", title="ls_conclusions memory against the rules (every N)")
 
     for ax in fig.axes:
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7)
+        handles = ax.get_legend_handles_labels()[0]
+        if handles:
+            ax.legend(fontsize=6, ncol=2 if len(handles) > 8 else 1)
         ax.grid(True, which="major", alpha=0.3)
     fig.tight_layout()
     tmp = path + ".tmp.png"
