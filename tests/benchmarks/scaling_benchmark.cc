@@ -23,11 +23,11 @@
 //    `auto`), nf/core/basis_truncation.h, beside the exact basis of the same case.
 // Batch and gd cases stop at rules x N <= the run's cap, ls cases (other than those skipped for memory)
 // at the cost of their solve, N prod_j n_j (n_j + 1) / 2 + R^3 / 3 <= the ls cap (the assembly's GEMM
-// and the Cholesky factor), truncated ls cases at rules x N <= 2e10; cases above a cap are not
+// and the Cholesky factor), truncated ls cases at rules x N <= 1e8; cases above a cap are not
 // registered, so the table shows them as not run.
 //
 // Flags besides Google Benchmark's (which select and time the cases, e.g. --benchmark_filter):
-//   --quick             the caps of a short run: rules x N <= 1e8 (also truncated ls), ls solve <= 1e10,
+//   --quick             the caps of a short run: rules x N <= 1e8 (truncated ls 1e6), ls solve <= 1e10,
 //                       no goal cases
 //   --max-memory=SIZE   the memory budget's process-wide limit (ParseMemorySize: "4G", "512M"); 8G
 //                       unless given, to leave room for the other work on a shared machine
@@ -94,10 +94,10 @@ constexpr Shape kThreadShapes[] = {{3, 7}, {5, 5}, {6, 5}, {8, 5}};
 constexpr int kLsSamples[] = {1000, 3162, 10000, 31623};
 
 struct Caps {
-  double rule_samples = 2e10;         // batch and gd: rules x N
-  double ls_flops = 1.3e12;           // ls_conclusions: N prod_j n_j (n_j + 1) / 2 + R^3 / 3
-  double sparse_rule_samples = 2e10;  // ls_conclusions with truncation: rules x N
-  bool goals = true;                  // register the cases of the goals (kGoalSamples)
+  double rule_samples = 2e10;        // batch and gd: rules x N
+  double ls_flops = 1.3e12;          // ls_conclusions: N prod_j n_j (n_j + 1) / 2 + R^3 / 3
+  double sparse_rule_samples = 1e8;  // ls_conclusions with truncation: rules x N
+  bool goals = true;                 // register the cases of the goals (kGoalSamples)
 };
 
 // The truncation variants: basis_truncation = kTruncation (nf/core/basis_truncation.h) beside the exact
@@ -443,7 +443,7 @@ int main(int argc, char** argv) {
     if (arg == "--quick") {
       caps.rule_samples = 1e8;
       caps.ls_flops = 1e10;
-      caps.sparse_rule_samples = 1e8;
+      caps.sparse_rule_samples = 1e6;
       caps.goals = false;
     } else if (arg.rfind("--max-memory=", 0) == 0) {
       try {

@@ -97,17 +97,18 @@ def load(path):
     cases = [Case(b, path) for b in doc["benchmarks"] if b.get("run_type", "iteration") == "iteration"]
     if not cases:
         raise BadInput("%s: no benchmark runs" % path)
-    return cases, doc.get("context", {})
+    return cases, context_line(doc.get("context", {}), cases)
 
 
-def context_line(context):
-    """Where and when the run was measured, from the JSON's context."""
+def context_line(context, cases):
+    """Where and when the run was measured (the JSON's context), and how long its cases took."""
     load_avg = context.get("load_avg") or []
-    return "Measured %s on %s: %s CPUs at %s MHz, load average %s%s." % (
+    loops = sum(c.seconds * c.counters.get("iterations", 1) for c in cases if c.error is None)
+    return "Measured %s on %s: %s CPUs at %s MHz, load average %s%s; %d cases, %s in their timed loops." % (
         str(context.get("date", "?"))[:16].replace("T", " "), context.get("host_name", "?"),
         context.get("num_cpus", "?"), context.get("mhz_per_cpu", "?"),
         " / ".join("%.1f" % v for v in load_avg) or "?",
-        " (1, 5, 15 min) when it started" if load_avg else "")
+        " (1, 5, 15 min) when it started" if load_avg else "", len(cases), fmt_time(loops))
 
 
 def fmt_time(seconds):
@@ -250,7 +251,7 @@ def goal_lines(cases):
 
 def markdown(cases, contexts=()):
     notes = Notes()
-    out = [context_line(c) for c in contexts] + ([""] if contexts else [])
+    out = list(contexts) + ([""] if contexts else [])
     if any(c.family in ("single", "fuzzylite", "batch") for c in cases):
         out += ["Evaluation (eq. 5), CPU time per point:", ""] + evaluation_table(cases, notes) + [""]
     if any(c.family == "gd_epoch" for c in cases):
