@@ -9,9 +9,11 @@
 #include <random>
 #include <vector>
 
-#include "learner_util.h"
+#include "nf/core/basis_truncation.h"
+#include "nf/core/fuzzy_system.h"
 #include "nf/core/options.h"
 #include "nf/core/parallel.h"
+#include "learner_util.h"
 #include "nf/identification/metrics.h"
 
 namespace nf {
@@ -31,7 +33,8 @@ MemoryEstimate GradientDescentLearner::EstimateMemory(const Dataset& data, const
   estimate.bytes =
       internal::Doubles(4.0 * rules + 3.0 * n) + 4.0 * n + 2.0 * internal::ModelBytes(model) +
       (options_.mode == GdMode::kShuffled ? internal::Doubles(n * (data.inputs.cols() + 1)) : 0.0) +
-      (options_.mode == GdMode::kBatch ? internal::Doubles(2.0 * rules * ResolveJobs(0)) : 0.0);
+      (options_.mode == GdMode::kBatch ? internal::Doubles(2.0 * rules * ResolveJobs(0)) : 0.0) +
+      (options_.basis_truncation > 0.0 ? 12.0 * rules : 0.0);  // a truncated row (at most every rule)
   estimate.what =
       "the conclusions, regressor and gradient of " + std::to_string(model.num_rules()) + " rules";
   estimate.advice = "use fewer sets per input or fewer inputs";
@@ -45,6 +48,18 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
   summary->num_parameters_tuned = rules;
   const Eigen::VectorXd start = model.Consequents();
   const bool batch = options_.mode == GdMode::kBatch, shuffled = options_.mode == GdMode::kShuffled;
+  const double tau = options_.basis_truncation;
+  auto* grid = dynamic_cast<FuzzySystem*>(fuzzy);
+  if (tau > 0.0 && grid == nullptr) {
+    summary->termination_type = TerminationType::kFailure;
+    summary->message = "basis_truncation needs the zero-order grid model (FuzzySystem)";
+    return;
+  }
+  // One pass of eq. (35) over the rows of x: exact, or on the truncated basis.
+  auto epoch_pass = [&](const RowMatrixXd& x, const Eigen::VectorXd& y) {
+    return tau > 0.0 ? grid->TruncatedGradientEpoch(x, y, options_.alpha, tau)
+                     : model.ConsequentGradientEpoch(x, y, options_.alpha);  // eq. (35)
+  };
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::mt19937_64 rng(options_.seed);
@@ -55,6 +70,7 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
   const int workers = WorkerCount(chunks, context.threads());
   std::vector<Eigen::VectorXd> partial(batch ? workers : 0, Eigen::VectorXd(rules)),
       worker_phi(batch ? workers : 0, Eigen::VectorXd(rules));
+  std::vector<SparseBasisRow> worker_rows(batch ? workers : 0);
   double previous = summary->initial_cost;
   summary->termination_type = TerminationType::kNoConvergence;
   summary->message = "epoch budget reached";
@@ -66,18 +82,24 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
       // so that it is the same for every thread count.
       gradient.setZero();
       ParallelForInOrder(
-          chunks,
-          workers,
+          chunks, workers,
           [&](int c, int worker) {
             Eigen::VectorXd& sum = partial[worker];
-            Eigen::VectorXd& r = worker_phi[worker];
             sum.setZero();
             const int end = std::min(n, (c + 1) * kBatchGradientChunk);
             for (int k = c * kBatchGradientChunk; k < end; ++k) {
-              const double e =
-                  data.outputs[k] -
-                  model.Regressor(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), &r);
-              sum.noalias() += e * r;
+              const std::span<const double> x(data.inputs.row(k).data(), data.inputs.cols());
+              if (tau > 0.0) {
+                SparseBasisRow& truncated = worker_rows[worker];
+                const double e = data.outputs[k] - grid->TruncatedBasis(x, tau, &truncated);
+                for (std::size_t i = 0; i < truncated.rules.size(); ++i) {
+                  sum[truncated.rules[i]] += e * truncated.phi[i];
+                }
+              } else {
+                Eigen::VectorXd& r = worker_phi[worker];
+                const double e = data.outputs[k] - model.Regressor(x, &r);
+                sum.noalias() += e * r;
+              }
             }
           },
           [&](int, int worker) { gradient += partial[worker]; });
@@ -95,9 +117,9 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
         epoch_inputs.row(i) = data.inputs.row(order[i]);
         epoch_outputs[i] = data.outputs[order[i]];
       }
-      sse = model.ConsequentGradientEpoch(epoch_inputs, epoch_outputs, options_.alpha);  // eq. (35)
+      sse = epoch_pass(epoch_inputs, epoch_outputs);
     } else {
-      sse = model.ConsequentGradientEpoch(data.inputs, data.outputs, options_.alpha);  // eq. (35)
+      sse = epoch_pass(data.inputs, data.outputs);
     }
     if (!std::isfinite(sse) || !model.Consequents().allFinite()) {
       summary->termination_type = TerminationType::kFailure;

@@ -3,7 +3,6 @@
 #define NF_TESTS_BENCHMARKS_BENCHMARK_UTIL_H_
 
 #include <benchmark/benchmark.h>
-#include <fl/Headers.h>
 #include <time.h>
 
 #include <cstdint>
@@ -67,22 +66,6 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
   }
 };
-
-// The peer: fuzzylite's engine imported from FLL text (its default settings); a message on stderr if it
-// is not ready.
-inline std::unique_ptr<fl::Engine> FuzzyliteEngine(const std::string& fll) {
-  std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(fll));
-  std::string status;
-  if (!engine->isReady(&status)) std::fprintf(stderr, "fuzzylite engine not ready: %s\n", status.c_str());
-  return engine;
-}
-
-// One evaluation by the peer: its m inputs set to x[0 .. m), process(), the first output's value.
-inline double FuzzyliteEvaluate(fl::Engine* engine, const double* x, int m) {
-  for (int j = 0; j < m; ++j) engine->getInputVariable(j)->setValue(x[j]);
-  engine->process();
-  return engine->getOutputVariable(0)->getValue();
-}
 
 }  // namespace nf::bench
 

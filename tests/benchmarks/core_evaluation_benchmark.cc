@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "benchmarks/benchmark_util.h"
+#include "benchmarks/fuzzylite_peer.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/io/fll_format.h"
 #include "nf/core/vector_exp.h"
@@ -68,14 +69,8 @@ nf::RowMatrixXd RandomPoints(const nf::FuzzySystem& model, int n, std::uint64_t 
 // Targets of a sample: a smooth function of the inputs, in rpm.
 double Target(const double* x) { return 1e4 * (x[0] - x[1]) + 500.0 * x[2]; }
 
-std::unique_ptr<fl::Engine> FuzzyliteEngine(const nf::FuzzySystem& model) {
-  return nf::bench::FuzzyliteEngine(nf::ModelToFll(model));
-}
-
-double FuzzyliteEvaluate(fl::Engine* engine, const double* x) {
-  return nf::bench::FuzzyliteEvaluate(engine, x, 3);
-}
-
+using nf::bench::FuzzyliteEngine;
+using nf::bench::FuzzyliteEvaluate;
 using nf::bench::Record;
 using nf::bench::Times;
 

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "benchmarks/benchmark_util.h"
+#include "benchmarks/fuzzylite_peer.h"
 #include "core/random_rule_base.h"
 #include "nf/core/partition.h"
 #include "nf/core/rule_base_model.h"
@@ -108,7 +109,7 @@ void BM_FuzzyliteSingle(benchmark::State& state, bool scatter) {
   auto engine = FuzzyliteEngine(model);
   int k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(FuzzyliteEvaluate(engine.get(), x.row(k).data(), 4));
+    benchmark::DoNotOptimize(FuzzyliteEvaluate(engine.get(), x.row(k).data()));
     k = (k + 1) & (kPoints - 1);
   }
   Record(state, std::string("fuzzylite single ") + Name(scatter), 1);
@@ -131,7 +132,7 @@ void BM_FuzzyliteBatch(benchmark::State& state, bool scatter) {
   auto engine = FuzzyliteEngine(model);
   Eigen::VectorXd y(kBatch);
   for (auto _ : state) {
-    for (int k = 0; k < kBatch; ++k) y[k] = FuzzyliteEvaluate(engine.get(), x.row(k).data(), 4);
+    for (int k = 0; k < kBatch; ++k) y[k] = FuzzyliteEvaluate(engine.get(), x.row(k).data());
     benchmark::DoNotOptimize(y.data());
   }
   Record(state, std::string("fuzzylite batch ") + Name(scatter), kBatch);
