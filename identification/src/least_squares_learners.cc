@@ -229,9 +229,10 @@ bool UsesSparseRows(const NormalEquationsOptions& options, int rules) {
   return options.basis_truncation > 0.0 || ChosenSolver(options, rules) != NormalEquationsSolver::kDense;
 }
 
-// Solves the regularised system of the sparse rows `phi` with `solver` (not kAuto); omega holds the start
-// of cg on entry.
-bool SolveSparseRows(const internal::SparseRegressors& phi, const Eigen::VectorXd& y,
+// Solves the regularised system of the sparse rows `phi` (of `model` at data.inputs) with `solver` (not
+// kAuto); omega holds the start of cg on entry. cg is preconditioned by the Kronecker product of the
+// per-input Gram matrices where the model is separable, else by the diagonal.
+bool SolveSparseRows(const internal::SparseRegressors& phi, const TunableModel& model, const Dataset& data,
                      const Eigen::VectorXd& weights, double lambda, const Eigen::VectorXd& omega_ref,
                      const NormalEquationsOptions& options, NormalEquationsSolver solver,
                      Eigen::VectorXd* omega, NormalEquationsSummary* summary) {
@@ -239,15 +240,18 @@ bool SolveSparseRows(const internal::SparseRegressors& phi, const Eigen::VectorX
   summary->nonzeros = phi.nonzeros();
   summary->max_dropped_fraction = phi.max_dropped_fraction;
   if (solver == NormalEquationsSolver::kConjugateGradient) {
+    internal::KroneckerPreconditioner kronecker;
+    const bool separable = kronecker.Build(model, data, weights, lambda);
     const internal::ConjugateGradientResult cg = internal::SolveByConjugateGradients(
-        phi, weights, y, lambda, omega_ref, options.cg_tolerance, options.cg_max_iterations, omega);
+        phi, weights, data.outputs, lambda, omega_ref, options.cg_tolerance, options.cg_max_iterations,
+        separable ? &kronecker : nullptr, omega);
     summary->cg_iterations = cg.iterations;
     summary->cg_relative_residual = cg.relative_residual;
     summary->cg_converged = cg.converged;
     return omega->allFinite();
   }
   Eigen::SparseMatrix<double> gram = internal::SparseGram(phi, weights);
-  const Eigen::VectorXd rhs = internal::SparseRightHandSide(phi, weights, y);
+  const Eigen::VectorXd rhs = internal::SparseRightHandSide(phi, weights, data.outputs);
   if (solver == NormalEquationsSolver::kDense) {
     Eigen::MatrixXd dense(gram);
     return SolveRegularized(&dense, rhs, lambda, omega_ref, omega);
@@ -270,10 +274,12 @@ bool SolveSparseRows(const internal::SparseRegressors& phi, const Eigen::VectorX
 }
 
 // What the sparse rows and the chosen sparse solver allocate [bytes], `entries` the entries of Phi.
-double SparseRowsBytes(double entries, double samples, double rules, NormalEquationsSolver solver) {
+// `sets` the sets of all inputs.
+double SparseRowsBytes(double entries, double samples, double rules, double sets, NormalEquationsSolver solver) {
   double bytes = 12.0 * entries + 8.0 * (samples + 1);  // Phi: rule, phi~ and the row starts
   if (solver == NormalEquationsSolver::kConjugateGradient) {
-    bytes += internal::Doubles(8.0 * rules);  // b, the diagonal and its inverse, r, z, p, q, omega
+    // b, the diagonal and its inverse, r, z, p, q, omega; the preconditioner's factors, eigenvalues, work.
+    bytes += internal::Doubles(10.0 * rules + samples * sets);
   } else {
     // The triplets and Phi copy of the Gram product, the Gram matrix and its factor, at most dense.
     bytes += 2.0 * 16.0 * entries + 2.0 * 12.0 * rules * rules + internal::Doubles(4.0 * rules);
@@ -303,7 +309,7 @@ bool SolveConclusionsNormalEquations(const TunableModel& model, const Dataset& d
   internal::SparseRegressors phi;
   internal::BuildSparseRegressors(*grid, data, options.basis_truncation, &phi);
   *omega = model.Consequents();
-  return SolveSparseRows(phi, data.outputs, weights, lambda, omega_ref, options, ChosenSolver(options, rules),
+  return SolveSparseRows(phi, model, data, weights, lambda, omega_ref, options, ChosenSolver(options, rules),
                          omega, summary) &&
          summary->cg_converged;
 }
@@ -348,7 +354,9 @@ MemoryEstimate LsConclusionsLearner::EstimateMemory(const Dataset& data, const T
     const NormalEquationsSolver solver = ChosenSolver(options_, rules);
     const double entries =
         static_cast<double>(internal::CountSparseRegressors(*grid, data, options_.basis_truncation));
-    estimate.bytes = SparseRowsBytes(entries, data.num_samples(), rules, solver) + common;
+    double sets = 0.0;
+    for (const Partition& p : grid->inputs()) sets += p.size();
+    estimate.bytes = SparseRowsBytes(entries, data.num_samples(), rules, sets, solver) + common;
     estimate.what = "the sparse normal equations (" + std::string(ToString(solver)) + ", " +
                     std::to_string(static_cast<long long>(entries)) + " regressor entries) of " +
                     std::to_string(rules) + " conclusions";
@@ -400,7 +408,7 @@ void LsConclusionsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, con
     if (sparse) {
       if (it == 1) lambda = options_.regularization * internal::SparseMeanDiagonal(rows);
       omega = trial->Consequents();  // cg's start
-      solved = SolveSparseRows(rows, data.outputs, weights, lambda, reference, options_, solver, &omega, &solve);
+      solved = SolveSparseRows(rows, *trial, data, weights, lambda, reference, options_, solver, &omega, &solve);
     } else {
       BuildNormalEquations(*trial, data, weights, &gram, &rhs);
       if (it == 1) lambda = options_.regularization * gram.diagonal().mean();

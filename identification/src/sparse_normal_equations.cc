@@ -2,6 +2,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "sparse_normal_equations.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <span>
 
@@ -92,10 +93,71 @@ void ApplyNormalMatrix(const SparseRegressors& phi, const Eigen::VectorXd& weigh
 }
 }  // namespace
 
+bool KroneckerPreconditioner::Build(const TunableModel& model, const Dataset& data,
+                                    const Eigen::VectorXd& weights, double lambda) {
+  FactoredRegressors f;
+  if (!model.RegressorFactors(data.inputs, &f)) return false;
+  const int inputs = static_cast<int>(f.sizes.size());
+  std::vector<Eigen::MatrixXd> grams(inputs);
+  for (int j = 0; j < inputs; ++j) grams[j].setZero(f.sizes[j], f.sizes[j]);
+  double weight_sum = 0.0;
+  for (int k = 0; k < data.num_samples(); ++k) {
+    if (!f.factored[k]) continue;
+    const double w = weights.size() ? weights[k] : 1.0;
+    weight_sum += w;
+    for (int j = 0; j < inputs; ++j) {
+      const auto m = f.factors.row(k).segment(f.offsets[j], f.sizes[j]);
+      grams[j].noalias() += w * m.transpose() * m;
+    }
+  }
+  if (!(weight_sum > 0.0)) return false;
+  eigenvectors_.resize(inputs);
+  Eigen::VectorXd scaled = Eigen::VectorXd::Constant(1, weight_sum / data.num_samples());  // c
+  for (int j = 0; j < inputs; ++j) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(grams[j] / weight_sum);
+    eigenvectors_[j] = eigen.eigenvectors();
+    const Eigen::VectorXd values = eigen.eigenvalues().cwiseMax(0.0);
+    Eigen::VectorXd next(scaled.size() * values.size());  // Kronecker product, last input fastest
+    for (Eigen::Index a = 0; a < scaled.size(); ++a) next.segment(a * values.size(), values.size()) = scaled[a] * values;
+    scaled = std::move(next);
+  }
+  inverse_eigenvalues_ = (scaled.array() + lambda).inverse().matrix();
+  return inverse_eigenvalues_.allFinite();
+}
+
+void KroneckerPreconditioner::ModeProducts(bool transpose, Eigen::VectorXd* v) const {
+  const Eigen::Index total = v->size();
+  work_.resize(total);
+  Eigen::Index before = 1;
+  for (std::size_t j = 0; j < eigenvectors_.size(); ++j) {
+    const Eigen::Index n = eigenvectors_[j].rows(), after = total / (before * n);
+    for (Eigen::Index b = 0; b < before; ++b) {
+      // The block of one index of the inputs before j: n rows (input j's sets) of `after` rules.
+      using Block = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+      Block in(v->data() + b * n * after, n, after), out(work_.data() + b * n * after, n, after);
+      if (transpose) {
+        out.noalias() = eigenvectors_[j].transpose() * in;
+      } else {
+        out.noalias() = eigenvectors_[j] * in;
+      }
+    }
+    v->swap(work_);
+    before *= n;
+  }
+}
+
+void KroneckerPreconditioner::Apply(const Eigen::VectorXd& r, Eigen::VectorXd* z) const {
+  *z = r;
+  ModeProducts(true, z);
+  z->array() *= inverse_eigenvalues_.array();
+  ModeProducts(false, z);
+}
+
 ConjugateGradientResult SolveByConjugateGradients(const SparseRegressors& phi, const Eigen::VectorXd& weights,
                                                   const Eigen::VectorXd& y, double lambda,
                                                   const Eigen::VectorXd& omega_ref, double tolerance,
-                                                  int max_iterations, Eigen::VectorXd* omega) {
+                                                  int max_iterations, const KroneckerPreconditioner* kronecker,
+                                                  Eigen::VectorXd* omega) {
   const int n = static_cast<int>(phi.row_start.size()) - 1;
   const Eigen::VectorXd b = SparseRightHandSide(phi, weights, y) + lambda * omega_ref;
   // The Jacobi preconditioner: the diagonal of the normal matrix.
@@ -118,7 +180,15 @@ ConjugateGradientResult SolveByConjugateGradients(const SparseRegressors& phi, c
   Eigen::VectorXd q(phi.num_rules);
   ApplyNormalMatrix(phi, weights, lambda, *omega, &q);
   Eigen::VectorXd r = b - q;
-  Eigen::VectorXd z = r.cwiseProduct(inverse_diagonal);
+  Eigen::VectorXd z;
+  auto precondition = [&] {
+    if (kronecker != nullptr) {
+      kronecker->Apply(r, &z);
+    } else {
+      z = r.cwiseProduct(inverse_diagonal);
+    }
+  };
+  precondition();
   Eigen::VectorXd p = z;
   double rz = r.dot(z);
   const double goal = tolerance * b_norm;
@@ -132,7 +202,7 @@ ConjugateGradientResult SolveByConjugateGradients(const SparseRegressors& phi, c
     r -= step * q;
     r_norm = r.norm();
     ++result.iterations;
-    z = r.cwiseProduct(inverse_diagonal);
+    precondition();
     const double rz_next = r.dot(z);
     p = z + (rz_next / rz) * p;
     rz = rz_next;

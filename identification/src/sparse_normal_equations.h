@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "nf/core/fuzzy_system.h"
+#include "nf/core/tunable_model.h"
 #include "nf/identification/dataset.h"
 
 namespace nf::internal {
@@ -41,6 +42,29 @@ Eigen::VectorXd SparseRightHandSide(const SparseRegressors& phi, const Eigen::Ve
 // mean_l (Phi' Phi / N)_ll: the scale of ls_conclusions' regularization.
 double SparseMeanDiagonal(const SparseRegressors& phi);
 
+// The preconditioner of the conjugate gradients for a separable model (TunableModel::RegressorFactors,
+// the product t-norm): P = c (G_0 (x) G_1 (x) ... (x) G_last) + lambda I, G_j the (weighted) mean of
+// m_j m_j' over the samples, m_j input j's normalised memberships, c the mean weight. For inputs drawn
+// independently E[phi phi'] is exactly the Kronecker product of the per-input E[m_j m_j'], so P captures
+// the ill-conditioning of overlapping Gaussian sets that a diagonal one leaves to the iterations.
+// P^-1 v is applied through the eigenvectors Q_j of each G_j: (x)Q_j diag(1 / (c prod lambda_j + lambda))
+// (x)Q_j' v, one product per input along its mode of the rule tensor (R sum_j n_j multiply-adds each way).
+class KroneckerPreconditioner {
+ public:
+  // False (and unusable) if the model gives no factored regressors.
+  bool Build(const TunableModel& model, const Dataset& data, const Eigen::VectorXd& weights, double lambda);
+  // z = P^-1 r.
+  void Apply(const Eigen::VectorXd& r, Eigen::VectorXd* z) const;
+
+ private:
+  // v <- (x)_j A_j v (A_j = Q_j or Q_j'), mode by mode.
+  void ModeProducts(bool transpose, Eigen::VectorXd* v) const;
+
+  std::vector<Eigen::MatrixXd> eigenvectors_;
+  Eigen::VectorXd inverse_eigenvalues_;  // 1 / (c prod_j lambda_{j, i_j} + lambda), rule order
+  mutable Eigen::VectorXd work_;
+};
+
 struct ConjugateGradientResult {
   int iterations = 0;
   double relative_residual = 0.0;  // |b - M omega| / |b|
@@ -48,12 +72,14 @@ struct ConjugateGradientResult {
 };
 
 // Solves (Phi' W Phi / N + lambda I) omega = Phi' W y / N + lambda omega_ref by conjugate gradients
-// preconditioned with the diagonal, from omega's value on entry (size R), until the residual is at most
-// `tolerance` |b| or after `max_iterations`. Each iteration is one product Phi v and one Phi' t.
+// preconditioned with `kronecker` (or, if null, the diagonal), from omega's value on entry (size R),
+// until the residual is at most `tolerance` |b| or after `max_iterations`. Each iteration is one product
+// Phi v and one Phi' t.
 ConjugateGradientResult SolveByConjugateGradients(const SparseRegressors& phi, const Eigen::VectorXd& weights,
                                                   const Eigen::VectorXd& y, double lambda,
                                                   const Eigen::VectorXd& omega_ref, double tolerance,
-                                                  int max_iterations, Eigen::VectorXd* omega);
+                                                  int max_iterations, const KroneckerPreconditioner* kronecker,
+                                                  Eigen::VectorXd* omega);
 
 }  // namespace nf::internal
 

@@ -27,8 +27,14 @@
 // rows, and the fit is the least-squares fit of the truncated model. `solver` chooses the solve:
 //   dense            the dense Gram matrix and Cholesky (tau = 0: the Kronecker assembly above);
 //   sparse_cholesky  the sparse Gram matrix Phi' W Phi and Eigen's simplicial Cholesky (AMD ordering);
-//   cg               conjugate gradients preconditioned by the diagonal, matrix-free (two passes over the
-//                    rows of Phi per iteration), from the current conclusions, to cg_tolerance;
+//   cg               conjugate gradients, matrix-free (one pass over the rows of Phi per iteration), from
+//                    the current conclusions, to a residual of cg_tolerance x |rhs| (the default 1e-6
+//                    leaves the training RMSE of sparse_benchmark's 6 x 5 fit unchanged to 6 digits
+//                    against 1e-10, in half the iterations); preconditioned by the Kronecker product of
+//                    the per-input Gram matrices (exact in expectation for independent inputs; see
+//                    sparse_normal_equations.h), or by the diagonal where the model is not separable.
+//                    Its iterations grow when there are more rules than samples (the Gram matrix is then
+//                    rank deficient and only the Tikhonov term bounds its condition number);
 //   auto             dense for tau = 0 (exact, the paper configs); for tau > 0 sparse_cholesky up to
 //                    kSparseCholeskyMaxRules rules (its factor fills in towards dense on a grid whose
 //                    rows overlap in every input) and cg above.
@@ -83,7 +89,7 @@ inline constexpr int kSparseCholeskyMaxRules = 4096;
 struct NormalEquationsOptions {
   double basis_truncation = 0.0;
   NormalEquationsSolver solver = NormalEquationsSolver::kAuto;
-  double cg_tolerance = 1e-10;
+  double cg_tolerance = 1e-6;
   int cg_max_iterations = 5000;
 
   template <class Archive>
