@@ -45,12 +45,7 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
   const Eigen::VectorXd start = model.Consequents();
   const bool batch = options_.mode == GdMode::kBatch, shuffled = options_.mode == GdMode::kShuffled;
   const double tau = options_.basis_truncation;
-  auto* grid = dynamic_cast<FuzzySystem*>(fuzzy);
-  if (tau > 0.0 && grid == nullptr) {
-    summary->termination_type = TerminationType::kFailure;
-    summary->message = "basis_truncation needs the zero-order grid model (FuzzySystem)";
-    return;
-  }
+  FuzzySystem* grid = tau > 0.0 ? &RequireGridModel(fuzzy, name()) : nullptr;
   // One pass of eq. (35) over the rows of x: exact, or on the truncated basis.
   auto epoch_pass = [&](const RowMatrixXd& x, const Eigen::VectorXd& y) {
     return tau > 0.0 ? grid->TruncatedGradientEpoch(x, y, options_.alpha, tau)

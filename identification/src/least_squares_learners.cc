@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "learner_util.h"
+#include "sparse_normal_equations.h"
 #include "nf/core/basis_truncation.h"
 #include "nf/core/memory_budget.h"
-#include "sparse_normal_equations.h"
 #include "nf/identification/fuzzy_residuals.h"
 #include "nf/identification/metrics.h"
 
@@ -367,7 +367,7 @@ MemoryEstimate LsConclusionsLearner::EstimateMemory(const Dataset& data, const T
   estimate.what = "the dense normal equations of " + std::to_string(rules) + " conclusions";
   estimate.advice = std::string(kNormalEquationsAdvice) +
                     (grid != nullptr ? ", or sparse normal equations of a truncated basis "
-                                       "(ls_conclusions.basis_truncation=1e-3, see nfdrive learners --describe "
+                                       "(ls_conclusions.basis_truncation=1e-2, see nfdrive learners --describe "
                                        "ls_conclusions)"
                                      : "");
   return estimate;
@@ -392,13 +392,7 @@ void LsConclusionsLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, con
   internal::SparseRegressors rows;
   NormalEquationsSummary solve;
   if (sparse) {
-    const auto* grid = dynamic_cast<const FuzzySystem*>(trial.get());
-    if (grid == nullptr) {
-      summary->termination_type = TerminationType::kFailure;
-      summary->message = "basis_truncation and the sparse solvers need the zero-order grid model (FuzzySystem)";
-      return;
-    }
-    internal::BuildSparseRegressors(*grid, data, options_.basis_truncation, &rows);
+    internal::BuildSparseRegressors(RequireGridModel(trial.get(), name()), data, options_.basis_truncation, &rows);
   }
   summary->termination_type =
       iterations == 1 ? TerminationType::kConvergence : TerminationType::kNoConvergence;

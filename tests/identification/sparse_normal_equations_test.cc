@@ -12,6 +12,7 @@
 
 #include "nf/core/basis_truncation.h"
 #include "nf/core/check.h"
+#include "nf/core/linear_model.h"
 #include "nf/core/memory_budget.h"
 #include "nf/identification/gradient_descent_learner.h"
 #include "nf/identification/least_squares_learners.h"
@@ -209,6 +210,19 @@ TEST(LsConclusionsSparse, MemoryEstimateAdmitsTheTruncated7x5GridAndRefusesTheDe
     EXPECT_NE(std::string(e.what()).find("basis_truncation"), std::string::npos) << e.what();
   }
   EXPECT_EQ(model.conclusions(), p.model.conclusions());  // unchanged
+}
+
+TEST(LsConclusionsSparse, OtherModelsAreRefusedByTheSparsePaths) {
+  const Problem p = GridProblem({3, 3}, 50);
+  LinearModel linear(p.data.input_names, "y");
+  EXPECT_THROW(LsConclusionsLearner(LsOptions(1e-2, NormalEquationsSolver::kAuto, RobustLoss::kNone))
+                   .Fit(p.data, &linear),
+               InputError);
+  GradientDescentLearner::Options o;
+  o.basis_truncation = 1e-2;
+  EXPECT_THROW(GradientDescentLearner(o).Fit(p.data, &linear), InputError);
+  // Without truncation both fit it.
+  EXPECT_NE(LsConclusionsLearner().Fit(p.data, &linear).termination_type, TerminationType::kFailure);
 }
 
 TEST(GdSparse, TruncatedEpochsLearnAndZeroIsExact) {

@@ -10,7 +10,8 @@
 // basis_truncation = tau > 0 (the zero-order grid model, FuzzySystem, only): the epochs run on the
 // truncated basis of nf/core/basis_truncation.h, each step touching only the rules whose firing strength
 // is not below tau times the sample's largest (FuzzySystem::TruncatedGradientEpoch; batch mode: the mean
-// gradient of the truncated basis). 0 (the default, the paper configs): exact.
+// gradient of the truncated basis); other models are refused (InputError, RequireGridModel). 0 (the
+// default, the paper configs): exact.
 //
 // The control step (UpdateThenPredict) is the model's TunableModel::ConsequentControlStep with this
 // learner's OnlineGradientControlStep as its cache: for FuzzySystem core's fused kernel

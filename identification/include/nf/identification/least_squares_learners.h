@@ -38,7 +38,8 @@
 //   auto             dense for tau = 0 (exact, the paper configs); for tau > 0 sparse_cholesky up to
 //                    kSparseCholeskyMaxRules rules (its factor fills in towards dense on a grid whose
 //                    rows overlap in every input) and cg above.
-// The Tikhonov term and the IRLS weights of a robust loss apply on every path alike.
+// The Tikhonov term and the IRLS weights of a robust loss apply on every path alike. The sparse paths
+// refuse other models (InputError, RequireGridModel).
 // `ls_widths`: conclusions and every set's width (and centres with tune_centers), by Ceres
 // (Levenberg-Marquardt, dense normal Cholesky) with the analytic Jacobians of TunableModel::
 // BlockGradients; widths bounded below by min_width_fraction x PremiseScale::spacing; centres bounded to
