@@ -1,4 +1,5 @@
-// Small pieces every benchmark program's summary uses, and the fuzzylite peer they run beside nfdrive.
+// Small pieces the benchmark programs share: the chapter-sized model and its random points, the timing
+// summary. The fuzzylite peer is in fuzzylite_peer.h.
 #ifndef NF_TESTS_BENCHMARKS_BENCHMARK_UTIL_H_
 #define NF_TESTS_BENCHMARKS_BENCHMARK_UTIL_H_
 
@@ -9,10 +10,42 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "nf/core/fuzzy_system.h"
+
 namespace nf::bench {
+
+// The chapter's inverse-model grid (7 x 11 x 7 Gaussian sets over y_ref, y, v in [-v_max, v_max]) with
+// conclusions drawn uniformly from +-2000 rpm (seed 1).
+inline nf::FuzzySystem ChapterModel(double v_max = 0.5) {
+  nf::FuzzySystem model({nf::Partition::Uniform("y_ref", 0.0, 0.2, 7),
+                         nf::Partition::Uniform("y", 0.0, 0.2, 11),
+                         nf::Partition::Uniform("v", -v_max, v_max, 7)},
+                        "omega");
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
+  model.EditConclusions([&](auto& w) {
+    for (int l = 0; l < model.num_rules(); ++l) w[l] = omega(rng);
+  });
+  return model;
+}
+
+// n points drawn uniformly over the model's universes (any model kind with input(j).lo / hi).
+template <class Model>
+nf::RowMatrixXd RandomPoints(const Model& model, int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  nf::RowMatrixXd x(n, model.num_inputs());
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j < model.num_inputs(); ++j) {
+      x(k, j) = model.input(j).lo + (model.input(j).hi - model.input(j).lo) * unit(rng);
+    }
+  }
+  return x;
+}
 
 // Nanoseconds in one `unit` of Google Benchmark's reported times.
 inline double NanosPer(benchmark::TimeUnit unit) {

@@ -40,18 +40,7 @@ constexpr int kPoints = 4096;  // distinct controller inputs cycled through
 constexpr double kAlpha = 0.02;
 constexpr double kGain = 7.0e4;
 
-nf::FuzzySystem ChapterModel() {
-  nf::FuzzySystem model({nf::Partition::Uniform("y_ref", 0.0, 0.2, 7),
-                         nf::Partition::Uniform("y", 0.0, 0.2, 11),
-                         nf::Partition::Uniform("v", -0.25, 0.25, 7)},
-                        "omega");
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
-  model.EditConclusions([&](auto& w) {
-    for (int l = 0; l < model.num_rules(); ++l) w[l] = omega(rng);
-  });
-  return model;
-}
+nf::FuzzySystem ChapterModel() { return nf::bench::ChapterModel(0.25); }
 
 // Controller inputs near a tracking loop: y close to y_ref (small omega_p, so the model stays bounded).
 std::vector<nf::ControllerInput> Inputs() {

@@ -69,17 +69,7 @@ nf::RuleBaseModel ScatterModel() {
   return model;
 }
 
-nf::RowMatrixXd RandomPoints(const nf::RuleBaseModel& model, int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  nf::RowMatrixXd x(n, model.num_inputs());
-  for (int k = 0; k < n; ++k) {
-    for (int j = 0; j < model.num_inputs(); ++j) {
-      x(k, j) = model.input(j).lo + (model.input(j).hi - model.input(j).lo) * unit(rng);
-    }
-  }
-  return x;
-}
+using nf::bench::RandomPoints;
 
 std::unique_ptr<fl::Engine> FuzzyliteEngine(const nf::RuleBaseModel& model) {
   return nf::bench::FuzzyliteEngine(nf::test::RuleBaseToFll(model));

@@ -34,30 +34,8 @@ namespace {
 constexpr int kSmallBatch = 10000, kLargeBatch = 100000;
 constexpr int kLsSamples = 20000;
 
-nf::FuzzySystem ChapterModel() {
-  nf::FuzzySystem model({nf::Partition::Uniform("y_ref", 0.0, 0.2, 7),
-                         nf::Partition::Uniform("y", 0.0, 0.2, 11),
-                         nf::Partition::Uniform("v", -0.5, 0.5, 7)},
-                        "omega");
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> omega(-2000.0, 2000.0);
-  model.EditConclusions([&](auto& w) {
-    for (int l = 0; l < model.num_rules(); ++l) w[l] = omega(rng);
-  });
-  return model;
-}
-
-nf::RowMatrixXd RandomPoints(const nf::FuzzySystem& model, int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  nf::RowMatrixXd x(n, model.num_inputs());
-  for (int k = 0; k < n; ++k) {
-    for (int j = 0; j < model.num_inputs(); ++j) {
-      x(k, j) = model.input(j).lo + (model.input(j).hi - model.input(j).lo) * unit(rng);
-    }
-  }
-  return x;
-}
+using nf::bench::ChapterModel;
+using nf::bench::RandomPoints;
 
 nf::Dataset ChapterData(const nf::FuzzySystem& model, int n) {
   nf::Dataset data;
