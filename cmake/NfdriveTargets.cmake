@@ -35,12 +35,6 @@ function(nf_add_test_suite)
   target_link_libraries(${ARG_NAME}_tests PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock
                                                   nfdrive_flags)
   target_include_directories(${ARG_NAME}_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests")
-  # The test code itself is compiled for compile time (-O1 in Release; most of its time is spent in
-  # GoogleTest's and the libraries' templates); the libraries it tests keep the build type's -O3.
-  # At -O1 GCC 12 reports the AVX-512 intrinsics' own _mm512_undefined_pd() as uninitialised (the
-  # PR105593 false positive that the project flags already silence for -Wmaybe-uninitialized).
-  target_compile_options(${ARG_NAME}_tests PRIVATE $<$<CONFIG:Release>:-O1>
-                         $<$<AND:$<CONFIG:Release>,$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-uninitialized>)
   target_compile_definitions(${ARG_NAME}_tests PRIVATE NFDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        NFDRIVE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   include(GoogleTest)
