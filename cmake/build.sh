@@ -90,13 +90,13 @@ case "$mode" in
     cmake --build "$here/build/asan" -j"$jobs"
     (cd "$here/build/asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       NFDRIVE_UNDER_SANITIZER=1 ctest --output-on-failure --no-tests=error -j"$jobs" --timeout 900)
-    # 3. The core tests for AVX2 + FMA without AVX-512 (x86-64-v3), where the host can run them: the third
-    #    kind of vector target, on which the batch and single-point kernels must agree bit for bit too.
+    # 3. The core kernel tests for AVX2 + FMA without AVX-512 (x86-64-v3), where the host can run them: the
+    #    third kind of vector target, on which the batch and single-point kernels must agree bit for bit too.
     if grep -qw avx2 /proc/cpuinfo && grep -qw fma /proc/cpuinfo; then
       configure_and_build "$here/build/avx2" -DNFDRIVE_BUILD_TESTS=ON -DNFDRIVE_BUILD_BENCHMARKS=OFF \
         -DNFDRIVE_NATIVE_ARCH=OFF -DCMAKE_CXX_FLAGS=-march=x86-64-v3
-      cmake --build "$here/build/avx2" -j"$jobs" --target core_tests
-      "$here/build/avx2/tests/core/core_tests" --gtest_brief=1
+      cmake --build "$here/build/avx2" -j"$jobs" --target core_kernel_tests
+      "$here/build/avx2/tests/core/core_kernel_tests" --gtest_brief=1
     fi
     # 4. Every reader of user files under libFuzzer (clang, ASan + UBSan), each for a bounded time from its
     #    seed corpus, and the inputs that once broke one replayed (tests/fuzz/README.md).

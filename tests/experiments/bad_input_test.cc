@@ -132,7 +132,7 @@ const std::vector<Case>& Cases() {
        "--train-fraction 0: expected in (0, 1)"},
       {"FitTooLargeForMemory",
        "fit --data data.csv --inputs a,b --output y --mfs 1000,300 --learner ls_conclusions --out w.json",
-       "the normal equations of 300000 conclusions would take"},
+       "the dense normal equations of 300000 conclusions would take"},
       {"FitOrderTwo", "fit --data data.csv --inputs a,b --output y --mfs 3,3 --order 2 --learner anfis --out w.json",
        "--order 2: expected 0 (constant consequents) or 1 (linear consequents)"},
       {"FitUnknownShape", "fit --data data.csv --inputs a,b --output y --mfs 3,3 --shape bell --learner anfis --out w.json",

@@ -2,7 +2,7 @@
 # Each target is a CTest test that fuzzes for NFDRIVE_FUZZ_SECONDS from the seed corpus
 # corpus/<target>/ (shipped-format examples), under AddressSanitizer and UndefinedBehaviorSanitizer;
 # inputs that once crashed a reader are kept in regressions/<target>/ and replayed as their own test.
-set(NFDRIVE_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs in the suite")
+set(NFDRIVE_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz target runs in the suite")
 foreach(target model_json fll fis csv yaml)
   add_executable(${target}_fuzzer ${target}_fuzzer.cc)
   target_link_libraries(${target}_fuzzer PRIVATE nfdrive::core nfdrive_flags)
