@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/random_models.h"
 #include "nf/core/basis_truncation.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/partition.h"
@@ -19,17 +20,7 @@ namespace {
 
 FuzzySystem Grid(const std::vector<int>& sets, MembershipShape shape, TNorm t_norm, double width,
                  unsigned seed) {
-  std::vector<Partition> inputs;
-  for (std::size_t j = 0; j < sets.size(); ++j) {
-    inputs.push_back(Partition::Uniform("x" + std::to_string(j), -1.0, 1.0, sets[j], shape, width));
-  }
-  FuzzySystem model(inputs, "y", t_norm);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, 2.0);
-  Eigen::VectorXd omega(model.num_rules());
-  for (Eigen::Index l = 0; l < omega.size(); ++l) omega[l] = n(rng);
-  model.set_conclusions(omega);
-  return model;
+  return test::RandomGrid(sets, shape, t_norm, seed, width);
 }
 
 RowMatrixXd Points(int inputs, int count, unsigned seed) {

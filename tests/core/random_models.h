@@ -54,6 +54,22 @@ inline FuzzySystem RandomModel(const RandomModelOptions& o, std::mt19937_64* rng
   return model;
 }
 
+// A grid of `sets[j]` uniform sets of `shape` on [-1, 1] per input, conclusions drawn from N(0, 2^2).
+inline FuzzySystem RandomGrid(const std::vector<int>& sets, MembershipShape shape, TNorm t_norm,
+                              unsigned seed, double width_fraction = 0.6) {
+  std::vector<Partition> inputs;
+  for (std::size_t j = 0; j < sets.size(); ++j) {
+    inputs.push_back(Partition::Uniform("x" + std::to_string(j), -1.0, 1.0, sets[j], shape, width_fraction));
+  }
+  FuzzySystem model(inputs, "y", t_norm);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 2.0);
+  Eigen::VectorXd omega(model.num_rules());
+  for (Eigen::Index l = 0; l < omega.size(); ++l) omega[l] = n(rng);
+  model.set_conclusions(omega);
+  return model;
+}
+
 }  // namespace nf::test
 
 #endif  // NF_TESTS_CORE_RANDOM_MODELS_H_
