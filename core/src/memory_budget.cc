@@ -1,11 +1,16 @@
 #include "nf/core/memory_budget.h"
 
+#include <malloc.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include "nf/core/check.h"
 
@@ -88,6 +93,31 @@ void RequireMemory(double bytes, const std::string& what, const std::string& adv
     throw InputError(what + " would take " + FormatBytes(bytes) + ", more than the " +
                      FormatBytes(available) + " available; " + advice);
   }
+}
+
+namespace {
+// A field of /proc/self/status in kB ("VmHWM:"), NaN if absent.
+double StatusKb(const char* key) {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind(key, 0) == 0) return std::atof(line.c_str() + std::strlen(key));
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace
+
+void PeakResidentBytes::Start() {
+  malloc_trim(0);
+  std::ofstream clear("/proc/self/clear_refs");
+  clear << "5";
+  clear.close();
+  reset_ = static_cast<bool>(clear);
+  before_ = StatusKb("VmRSS:");
+}
+
+double PeakResidentBytes::Bytes() const {
+  if (!reset_) return std::numeric_limits<double>::quiet_NaN();
+  return 1024.0 * (StatusKb("VmHWM:") - before_);
 }
 
 }  // namespace nf

@@ -326,15 +326,12 @@ bool SolveSparseRows(const internal::SparseRegressors& phi, const TunableModel& 
     summary->cg_converged = cg.converged;
     return omega->allFinite();
   }
-  Eigen::SparseMatrix<double> gram = internal::SparseGram(phi, weights);
   const Eigen::VectorXd rhs = internal::SparseRightHandSide(phi, weights, data.outputs);
   if (solver == NormalEquationsSolver::kDense) {
-    Eigen::MatrixXd dense(gram);
+    Eigen::MatrixXd dense(internal::SparseGram(phi, weights, 0.0));
     return SolveRegularized(&dense, rhs, lambda, omega_ref, omega);
   }
-  Eigen::SparseMatrix<double> identity(phi.num_rules, phi.num_rules);
-  identity.setIdentity();
-  gram += lambda * identity;
+  const Eigen::SparseMatrix<double> gram = internal::SparseGram(phi, weights, lambda);
   const Eigen::VectorXd b = rhs + lambda * omega_ref;
   {
     const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt(gram);
@@ -349,22 +346,30 @@ bool SolveSparseRows(const internal::SparseRegressors& phi, const TunableModel& 
   return omega->allFinite();
 }
 
-// What the sparse rows (`rows`, MeasureSparseRegressors) and the chosen sparse solver allocate [bytes].
-// `sets` the sets of all inputs, `workers` the threads of cg's products.
+// What the sparse rows (`rows`, MeasureSparseRegressors) and the chosen sparse solver allocate at their
+// peak [bytes]. `sets` the sets of all inputs, `workers` the threads of cg's products. E entries of Phi,
+// G <= min(R^2, rows.pairs) nonzeros of the Gram matrix, L <= R (R + 1) / 2 of its Cholesky factor, 12
+// bytes per entry (value and index). The rows and what their build allocated (which the allocator may
+// keep) are counted throughout; besides them, the larger of the phases:
+//  - SparseGram: A's values and column starts (8 E + 4 N), its copy by rows (12 E), the product and
+//    its copy (24 G);
+//  - the dense solve: the Gram matrix and its dense copy, twice (SolveRegularized);
+//  - the sparse Cholesky (Eigen's SimplicialLLT, AMD ordering): the Gram matrix, and besides it at most
+//    52 G + 12 L (its symmetric copies for the ordering and AMD's pattern, then the permuted upper
+//    triangle and the factor; measured on banded and dense patterns);
+//  - cg: b, the diagonal, r, z, p, q, omega, a partial sum per worker; the preconditioner's factors,
+//    eigenvalues, scales and work.
 double SparseRowsBytes(const internal::SparseRegressorsSize& rows, double samples, double rules, double sets,
                        NormalEquationsSolver solver, int workers) {
-  double bytes = rows.bytes;
+  if (solver == NormalEquationsSolver::kConjugateGradient)
+    return rows.bytes + rows.build_bytes + internal::Doubles((10.0 + workers) * rules + samples * sets);
   const double entries = static_cast<double>(rows.entries);
-  if (solver == NormalEquationsSolver::kConjugateGradient) {
-    // b, the diagonal, r, z, p, q, omega, a partial sum per worker; the preconditioner's factors,
-    // eigenvalues, scales and work.
-    bytes += internal::Doubles((10.0 + workers) * rules + samples * sets);
-  } else {
-    // The triplets and Phi copy of the Gram product, the Gram matrix and its factor, at most dense.
-    bytes += 2.0 * 16.0 * entries + 2.0 * 12.0 * rules * rules + internal::Doubles(4.0 * rules);
-    if (solver == NormalEquationsSolver::kDense) bytes += internal::Doubles(2.0 * rules * rules);
-  }
-  return bytes;
+  const double gram = std::min(rules * rules, rows.pairs), factor = rules * (rules + 1.0) / 2.0;
+  const double product = 20.0 * entries + 4.0 * samples + 24.0 * gram;
+  const double solve = solver == NormalEquationsSolver::kDense
+                           ? 12.0 * gram + internal::Doubles(2.0 * rules * rules)
+                           : 64.0 * gram + 12.0 * factor;
+  return rows.bytes + rows.build_bytes + std::max(product, solve) + internal::Doubles(4.0 * rules);
 }
 }  // namespace
 

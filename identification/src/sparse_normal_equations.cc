@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -81,21 +82,46 @@ int BlockSize(const FuzzySystem& model, int lead) {
 }
 
 // Per row the kept sets of each input (num_inputs per row, 0 for a fallback row) and whether it falls back.
+// `pairs` (if not null): per input j the pairs (a, b) of its sets kept in one row, n_j x n_j flags with
+// the diagonal set, whose Kronecker product holds the Gram matrix's pattern.
 void KeptCounts(const FuzzySystem& model, const Dataset& data, double tau, int threads,
-                std::vector<int>* counts, std::vector<char>* fallback) {
+                std::vector<int>* counts, std::vector<char>* fallback,
+                std::vector<std::vector<char>>* pairs = nullptr) {
   const int n = data.num_samples(), m = model.num_inputs();
   counts->assign(static_cast<std::size_t>(n) * m, 0);
   fallback->assign(n, 0);
+  std::vector<std::vector<std::vector<char>>> chunk_pairs(pairs != nullptr ? Chunks(n) : 0);
   ParallelFor(Chunks(n), threads, [&](int c) {
     FactoredBasisRow row;
+    std::vector<std::vector<char>>* seen = pairs != nullptr ? &chunk_pairs[c] : nullptr;
+    if (seen != nullptr) {
+      for (int j = 0; j < m; ++j) seen->emplace_back(model.input(j).size() * model.input(j).size(), 0);
+    }
     for (int k = ChunkBegin(c); k < ChunkEnd(c, n); ++k) {
       model.TruncatedFactors(
           std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), tau, &row);
       (*fallback)[k] = row.fallback_rule >= 0;
       if ((*fallback)[k]) continue;
-      for (int j = 0; j < m; ++j) (*counts)[static_cast<std::size_t>(k) * m + j] = row.counts[j];
+      for (int j = 0, o = 0; j < m; o += row.counts[j], ++j) {
+        (*counts)[static_cast<std::size_t>(k) * m + j] = row.counts[j];
+        if (seen == nullptr) continue;
+        const int sets = model.input(j).size();
+        for (int a = 0; a < row.counts[j]; ++a) {
+          for (int b = 0; b < row.counts[j]; ++b) (*seen)[j][row.sets[o + a] * sets + row.sets[o + b]] = 1;
+        }
+      }
     }
   });
+  if (pairs == nullptr) return;
+  pairs->assign(m, {});
+  for (int j = 0; j < m; ++j) {
+    const int sets = model.input(j).size();
+    (*pairs)[j].assign(sets * sets, 0);
+    for (int a = 0; a < sets; ++a) (*pairs)[j][a * sets + a] = 1;  // a fallback rule's own pair
+    for (const auto& chunk : chunk_pairs) {
+      for (int e = 0; e < sets * sets; ++e) (*pairs)[j][e] |= chunk[j][e];
+    }
+  }
 }
 }  // namespace
 
@@ -123,6 +149,10 @@ void BuildSparseRegressors(const FuzzySystem& model, const Dataset& data, double
     out->max_dropped_fraction = std::max(out->max_dropped_fraction, chunk.max_dropped_fraction);
   };
   if (!blocked) {
+    // The arrays are reserved at their size (MeasureSparseRegressors counts what it keeps).
+    const std::int64_t entries = MeasureSparseRegressors(model, data, tau, false, threads).entries;
+    out->rules.reserve(entries);
+    out->phi.reserve(entries);
     ParallelForInOrder(
         chunks,
         threads,
@@ -146,8 +176,12 @@ void BuildSparseRegressors(const FuzzySystem& model, const Dataset& data, double
   std::vector<int> counts;
   std::vector<char> fallback;
   KeptCounts(model, data, tau, threads, &counts, &fallback);
-  const int lead = ChooseLeadingInputs(model, counts, fallback).leading;
+  const Split split = ChooseLeadingInputs(model, counts, fallback);
+  const int lead = split.leading;
   const int block = BlockSize(model, lead);
+  out->base.reserve(static_cast<std::size_t>(split.groups));
+  out->weight.reserve(static_cast<std::size_t>(split.groups));
+  out->suffix.reserve(static_cast<std::size_t>(block) * n);
   std::vector<int> strides(m);  // rule strides, last input fastest
   for (int j = m - 1, stride = 1; j >= 0; stride *= model.input(j).size(), --j) strides[j] = stride;
   out->block_size = block;
@@ -218,32 +252,69 @@ void BuildSparseRegressors(const FuzzySystem& model, const Dataset& data, double
 SparseRegressorsSize MeasureSparseRegressors(const FuzzySystem& model, const Dataset& data, double tau,
                                              bool blocks, int threads) {
   const int n = data.num_samples(), m = model.num_inputs();
+  const double chunk_rows = std::min(n, kSparseRowChunk);
+  const double workers = WorkerCount(Chunks(n), threads);
   SparseRegressorsSize size;
-  if (blocks && model.t_norm() == TNorm::kProduct) {
+  // A chunk's buffers grow by doubling: the old and the new one, at most 3 times the largest chunk.
+  const auto chunk_buffers = [&](double per_row) { return 3.0 * workers * chunk_rows * per_row; };
+  if (model.t_norm() == TNorm::kProduct) {
     std::vector<int> counts;
     std::vector<char> fallback;
-    KeptCounts(model, data, tau, threads, &counts, &fallback);
+    std::vector<std::vector<char>> input_pairs;
+    KeptCounts(model, data, tau, threads, &counts, &fallback, &input_pairs);
+    double kronecker_pairs = 1.0;
+    for (const auto& flags : input_pairs) kronecker_pairs *= std::count(flags.begin(), flags.end(), 1);
+    double largest = 1.0;
     for (int k = 0; k < n; ++k) {
       std::int64_t entries = 1;
       if (!fallback[k]) {
         for (int j = 0; j < m; ++j) entries *= counts[static_cast<std::size_t>(k) * m + j];
       }
       size.entries += entries;
+      size.pairs += static_cast<double>(entries) * static_cast<double>(entries);
+      largest = std::max(largest, static_cast<double>(entries));
     }
-    const Split split = ChooseLeadingInputs(model, counts, fallback);
-    size.bytes =
-        12.0 * split.groups + 8.0 * BlockSize(model, split.leading) * static_cast<double>(n) + 8.0 * (n + 1);
+    size.pairs = std::min(size.pairs, kronecker_pairs);
+    const double kept_counts = 4.0 * n * m + n;
+    if (blocks) {
+      const Split split = ChooseLeadingInputs(model, counts, fallback);
+      const double block = BlockSize(model, split.leading);
+      double most_groups = 1.0;
+      for (int k = 0; k < n; ++k) {
+        double g = 1.0;
+        if (!fallback[k]) {
+          for (int j = 0; j < split.leading; ++j) g *= counts[static_cast<std::size_t>(k) * m + j];
+        }
+        most_groups = std::max(most_groups, g);
+      }
+      size.bytes = 12.0 * split.groups + 8.0 * block * n + 8.0 * (n + 1);
+      size.build_bytes = kept_counts + chunk_buffers(12.0 * most_groups + 8.0 * block + 8.0);
+      return size;
+    }
+    size.bytes = 12.0 * static_cast<double>(size.entries) + 8.0 * (n + 1);
+    size.build_bytes = kept_counts + chunk_buffers(12.0 * largest + 8.0);
     return size;
   }
-  std::vector<std::int64_t> chunk_entries(Chunks(n), 0);
+  std::vector<std::int64_t> chunk_entries(Chunks(n), 0), chunk_largest(Chunks(n), 1);
+  std::vector<double> chunk_pairs(Chunks(n), 0.0);
   ParallelFor(Chunks(n), threads, [&](int c) {
     for (int k = ChunkBegin(c); k < ChunkEnd(c, n); ++k) {
-      chunk_entries[c] +=
+      const std::int64_t entries =
           model.TruncatedRowSize(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), tau);
+      chunk_entries[c] += entries;
+      chunk_pairs[c] += static_cast<double>(entries) * static_cast<double>(entries);
+      chunk_largest[c] = std::max(chunk_largest[c], entries);
     }
   });
-  for (std::int64_t e : chunk_entries) size.entries += e;
+  double largest = 1.0;
+  for (int c = 0; c < Chunks(n); ++c) {
+    size.entries += chunk_entries[c];
+    size.pairs += chunk_pairs[c];
+    largest = std::max(largest, static_cast<double>(chunk_largest[c]));
+  }
   size.bytes = 12.0 * static_cast<double>(size.entries) + 8.0 * (n + 1);
+  // The rows' rules and phi~ of one row (TruncatedBasis' SparseBasisRow) per worker besides its chunk.
+  size.build_bytes = chunk_buffers(12.0 * largest + 8.0) + 2.0 * workers * 12.0 * largest;
   return size;
 }
 
@@ -359,21 +430,47 @@ double RowSquaredNorm(const SparseRegressors& phi, int k) {
 }
 }  // namespace
 
-Eigen::SparseMatrix<double> SparseGram(const SparseRegressors& phi, const Eigen::VectorXd& weights) {
+Eigen::SparseMatrix<double> SparseGram(const SparseRegressors& phi, const Eigen::VectorXd& weights,
+                                       double lambda) {
   NF_DEMAND(!phi.blocked());
-  const int n = static_cast<int>(phi.row_start.size()) - 1;
-  // sqrt(w_k / N) Phi in compressed rows, then its Gram matrix by Eigen's sparse product.
-  Eigen::SparseMatrix<double, Eigen::RowMajor> a(n, phi.num_rules);
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(phi.rules.size());
+  NF_DEMAND(phi.entries <= std::numeric_limits<int>::max());
+  const int n = Rows(phi);
+  // A = Phi' (W / N)^(1/2), R x N in compressed columns: column k is row k of Phi (its rules as they are,
+  // increasing), scaled. Gram = A A' by Eigen's sparse product (which copies A by rows first).
+  std::vector<int> outer(n + 1);
+  for (int k = 0; k <= n; ++k) outer[k] = static_cast<int>(phi.row_start[k]);
+  std::vector<double> values(phi.phi.size());
   for (int k = 0; k < n; ++k) {
     const double root = std::sqrt((weights.size() ? weights[k] : 1.0) / n);
-    for (std::int64_t e = phi.row_start[k]; e < phi.row_start[k + 1]; ++e) {
-      entries.emplace_back(k, phi.rules[e], root * phi.phi[e]);
-    }
+    for (std::int64_t e = phi.row_start[k]; e < phi.row_start[k + 1]; ++e) values[e] = root * phi.phi[e];
   }
-  a.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SparseMatrix<double> gram = Eigen::SparseMatrix<double>(a.transpose()) * a;
+  Eigen::SparseMatrix<double> gram;
+  {
+    const Eigen::Map<const Eigen::SparseMatrix<double>> a(
+        phi.num_rules, n, static_cast<Eigen::Index>(values.size()), outer.data(), phi.rules.data(),
+        values.data());
+    gram = a * a.transpose();
+  }
+  std::vector<double>().swap(values);
+  if (lambda == 0.0) return gram;
+  // + lambda I in place where every diagonal entry is stored (every rule in some row), else by a sum.
+  const auto diagonal = [&](int l) {
+    Eigen::SparseMatrix<double>::InnerIterator it(gram, l);
+    while (it && it.index() < l) ++it;
+    return it;
+  };
+  bool full_diagonal = true;
+  for (int l = 0; l < gram.outerSize() && full_diagonal; ++l) {
+    const auto it = diagonal(l);
+    full_diagonal = it && it.index() == l;
+  }
+  if (full_diagonal) {
+    for (int l = 0; l < gram.outerSize(); ++l) diagonal(l).valueRef() += lambda;
+    return gram;
+  }
+  Eigen::SparseMatrix<double> identity(phi.num_rules, phi.num_rules);
+  identity.setIdentity();
+  gram += lambda * identity;
   return gram;
 }
 

@@ -55,17 +55,22 @@ inline constexpr int kMaxRegressorBlock = 64;
 void BuildSparseRegressors(const FuzzySystem& model, const Dataset& data, double tau, SparseRegressors* out,
                            int threads = 1, bool blocks = false);
 
-// What BuildSparseRegressors(model, data, tau, ., threads, blocks) would keep: the entries of Phi (the
-// kept rules of all rows) and the bytes of the layout, found from the kept set counts alone.
+// What BuildSparseRegressors(model, data, tau, ., threads, blocks) keeps and allocates, found from the
+// kept set counts alone (product t-norm) or the rows' sizes (TruncatedRowSize).
 struct SparseRegressorsSize {
-  std::int64_t entries = 0;
-  double bytes = 0.0;
+  std::int64_t entries = 0;   // the kept rules of all rows (Phi's entries)
+  double pairs = 0.0;         // at least the Gram matrix's nonzeros: the sum over the rows of entries^2
+                              // and (product t-norm) the Kronecker product of each input's co-kept sets
+  double bytes = 0.0;         // the layout's arrays, as kept
+  double build_bytes = 0.0;   // what the build allocates besides, at most (kept counts, chunk buffers)
 };
 SparseRegressorsSize MeasureSparseRegressors(const FuzzySystem& model, const Dataset& data, double tau,
                                              bool blocks, int threads = 1);
 
-// Phi' W Phi / N (both triangles), `weights` empty: W = I. Compressed rows only.
-Eigen::SparseMatrix<double> SparseGram(const SparseRegressors& phi, const Eigen::VectorXd& weights);
+// Phi' W Phi / N + lambda I (both triangles), `weights` empty: W = I. Compressed rows only. Besides the
+// result it allocates 20 bytes per entry of Phi and two more copies of the result while it runs.
+Eigen::SparseMatrix<double> SparseGram(const SparseRegressors& phi, const Eigen::VectorXd& weights,
+                                       double lambda);
 
 // Phi' W y / N.
 Eigen::VectorXd SparseRightHandSide(const SparseRegressors& phi, const Eigen::VectorXd& weights,

@@ -37,7 +37,6 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // GCC 12 false positive in Eigen's AVX-512 code
 #include <benchmark/benchmark.h>
 #include <fl/Headers.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
@@ -149,39 +148,6 @@ void SetShapeCounters(benchmark::State& state, const Shape& shape, int samples) 
   state.counters["rules"] = shape.rules();
   state.counters["samples"] = samples;
 }
-
-// Peak resident memory of a piece of work [bytes]: Start() returns freed heap memory to the system
-// (malloc_trim) and resets the kernel's high-water mark of the resident set (writing 5 to
-// /proc/self/clear_refs); Bytes() is VmHWM of /proc/self/status less VmRSS at Start(). So it counts the
-// pages the work touched beyond what was resident before, at their peak; NaN where /proc does not
-// allow the reset.
-class PeakResidentBytes {
- public:
-  void Start() {
-    malloc_trim(0);
-    std::ofstream clear("/proc/self/clear_refs");
-    clear << "5";
-    clear.close();
-    reset_ = static_cast<bool>(clear);
-    before_ = StatusKb("VmRSS:");
-  }
-  double Bytes() const {
-    if (!reset_) return std::numeric_limits<double>::quiet_NaN();
-    return 1024.0 * (StatusKb("VmHWM:") - before_);
-  }
-
- private:
-  static double StatusKb(const char* key) {
-    std::ifstream status("/proc/self/status");
-    std::string line;
-    while (std::getline(status, line)) {
-      if (line.rfind(key, 0) == 0) return std::atof(line.c_str() + std::strlen(key));
-    }
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-  bool reset_ = false;
-  double before_ = 0.0;
-};
 
 void BM_Single(benchmark::State& state, Shape shape) {
   const nf::FuzzySystem model = Model(shape);
@@ -302,7 +268,7 @@ void BM_LsConclusions(benchmark::State& state, Shape shape, int samples, int thr
     state.SkipWithError(error.what());
     return;
   }
-  PeakResidentBytes peak;
+  nf::PeakResidentBytes peak;
   bool first = true;
   for (auto _ : state) {
     if (first) peak.Start();

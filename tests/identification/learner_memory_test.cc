@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -256,6 +257,56 @@ TEST(LsConclusionsMemory, EstimateBoundsTheAddressSpaceTheFitNeeds) {
   EXPECT_EQ(FitUnderAddressLimit(&p, estimate + 64e6), 0);
   EXPECT_EQ(FitUnderAddressLimit(&p, estimate / 3.0), 3);
 }
+
+// The sparse paths of a truncated basis: the resident memory a fit touches at its peak (the rows of
+// Phi, the Gram matrix and its factor, or cg's blocks and vectors) stays within EstimateMemory, and
+// above a third of it, on the sparse Cholesky (compressed rows; nearly dense rows at tau = 1e-6, sparse
+// ones at 1e-2) and on cg (blocks for the product t-norm, compressed rows for the minimum).
+struct SparseCase {
+  int inputs, sets, samples;
+  double tau;
+  NormalEquationsSolver solver;
+  TNorm t_norm;
+};
+
+class LsConclusionsSparseMemory : public ::testing::TestWithParam<SparseCase> {};
+
+TEST_P(LsConclusionsSparseMemory, EstimateBoundsTheResidentPeak) {
+  // Under AddressSanitizer the resident set holds shadow memory and redzones besides what the fit
+  // allocates; the Release build runs it.
+  const char* sanitizer = std::getenv("NFDRIVE_UNDER_SANITIZER");
+  if (sanitizer != nullptr && std::string(sanitizer) == "1")
+    GTEST_SKIP() << "the resident set of a sanitized process holds shadow memory; run in the Release build";
+  const SparseCase c = GetParam();
+  Problem p = GridProblem(c.inputs, c.sets, c.samples);
+  p.model.set_t_norm(c.t_norm);
+  LsConclusionsLearner::Options options;
+  options.basis_truncation = c.tau;
+  options.solver = c.solver;
+  LsConclusionsLearner learner(options);
+  const double estimate = learner.EstimateMemory(p.data, p.model).bytes;
+  PeakResidentBytes peak;
+  peak.Start();
+  const LearnerSummary summary = learner.Fit(p.data, &p.model);
+  const double bytes = peak.Bytes();
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
+  if (std::isnan(bytes)) GTEST_SKIP() << "/proc/self/clear_refs cannot reset the resident high-water mark";
+  EXPECT_LE(bytes, estimate) << FormatBytes(bytes) << " touched, estimate " << FormatBytes(estimate);
+  EXPECT_GE(bytes, estimate / 3.0) << FormatBytes(bytes) << " touched, estimate " << FormatBytes(estimate);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Solvers, LsConclusionsSparseMemory,
+    ::testing::Values(
+        SparseCase{4, 5, 6000, 1e-6, NormalEquationsSolver::kSparseCholesky, TNorm::kProduct},
+        SparseCase{3, 11, 20000, 1e-2, NormalEquationsSolver::kSparseCholesky, TNorm::kProduct},
+        SparseCase{5, 5, 20000, 1e-2, NormalEquationsSolver::kConjugateGradient, TNorm::kProduct},
+        SparseCase{4, 5, 20000, 1e-2, NormalEquationsSolver::kConjugateGradient, TNorm::kMinimum}),
+    [](const ::testing::TestParamInfo<SparseCase>& info) {
+      const SparseCase& c = info.param;
+      return std::to_string(c.inputs) + "x" + std::to_string(c.sets) + "_" + ToString(c.solver) + "_" +
+             (c.t_norm == TNorm::kProduct ? "product" : "minimum") + "_" + std::to_string(info.index);
+    });
 
 }  // namespace
 }  // namespace nf

@@ -44,6 +44,21 @@ std::string FormatBytes(double bytes);
 // 8.1 GB available; `advice`" (or "more than the --max-memory limit of 1 GB").
 void RequireMemory(double bytes, const std::string& what, const std::string& advice);
 
+// Peak resident memory of a piece of work [bytes], to set beside an estimate (benchmarks, tests):
+// Start() returns freed heap memory to the system (malloc_trim) and resets the kernel's high-water mark
+// of the resident set (writing 5 to /proc/self/clear_refs); Bytes() is VmHWM of /proc/self/status less
+// VmRSS at Start(). So it counts the pages the work touched beyond what was resident before, at their
+// peak; NaN where /proc does not allow the reset.
+class PeakResidentBytes {
+ public:
+  void Start();
+  double Bytes() const;
+
+ private:
+  bool reset_ = false;
+  double before_ = 0.0;
+};
+
 }  // namespace nf
 
 #endif  // NF_CORE_MEMORY_BUDGET_H_
