@@ -12,6 +12,7 @@
 #include "fuzzy_system_state.h"
 #include "nf/core/check.h"
 #include "nf/core/fuzzy_system.h"
+#include "nf/core/parallel.h"
 
 namespace nf {
 
@@ -196,29 +197,91 @@ double FuzzySystem::TruncatedBasis(std::span<const double> x, double tau, Sparse
   return y;
 }
 
+namespace {
+// A chunk of consecutive samples' truncated rows, laid out one after the other: sample begin + i has
+// the kept rules rules[starts[i], starts[i + 1]) and their phi~ alike.
+struct TruncatedChunk {
+  Eigen::Index begin = 0, end = 0;
+  std::vector<int> rules;
+  std::vector<double> phi;
+  std::vector<std::size_t> starts;
+};
+}  // namespace
+
 double FuzzySystem::TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                            const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
-                                           double tau, EvaluationStats* stats) {
+                                           double tau, EvaluationStats* stats, int threads) {
   if (tau == 0.0) return OnlineGradientEpoch(x, targets, alpha, stats);
   NF_DEMAND(x.cols() == num_inputs());
   NF_DEMAND(targets.size() == x.rows());
   conclusions();  // up to date
-  thread_local SparseBasisRow row;
   EvaluationStats local;
   double* w = conclusions_.data();
   double sse = 0.0;
-  for (Eigen::Index k = 0; k < x.rows(); ++k) {
-    TruncatedRow(std::span<const double>(x.data() + k * x.outerStride(), x.cols()), tau, &row, &local);
-    const int* rules = row.rules.data();
-    const double* phi = row.phi.data();
-    const int n = static_cast<int>(row.rules.size());
+  auto sample = [&](Eigen::Index k) {
+    return std::span<const double>(x.data() + k * x.outerStride(), x.cols());
+  };
+  // The eq. (35) step of sample k on its kept rules.
+  auto update = [&](Eigen::Index k, const int* rules, const double* phi, int n) {
     double y = 0.0;
     for (int e = 0; e < n; ++e) y += phi[e] * w[rules[e]];
     const double error = targets[k] - y;
     sse += error * error;
     const double step = alpha * error;  // eq. (35)
-    if (!std::isfinite(step)) continue;
+    if (!std::isfinite(step)) return;
     for (int e = 0; e < n; ++e) w[rules[e]] += step * phi[e];
+  };
+  if (WorkerCount(2, threads) == 1) {
+    thread_local SparseBasisRow row;
+    for (Eigen::Index k = 0; k < x.rows(); ++k) {
+      TruncatedRow(sample(k), tau, &row, &local);
+      update(k, row.rules.data(), row.phi.data(), static_cast<int>(row.rules.size()));
+    }
+  } else {
+    // The rows of a chunk from sample `begin` on: up to kTruncatedEpochChunkSamples samples, ending
+    // early after the row that brings it to kTruncatedEpochChunkEntries kept rules.
+    auto build = [&](Eigen::Index begin, TruncatedChunk* chunk) {
+      thread_local SparseBasisRow row;
+      chunk->begin = begin;
+      chunk->rules.clear();
+      chunk->phi.clear();
+      chunk->starts.assign(1, 0);
+      Eigen::Index k = begin;
+      while (k < x.rows() && k - begin < kTruncatedEpochChunkSamples &&
+             chunk->rules.size() < static_cast<std::size_t>(kTruncatedEpochChunkEntries)) {
+        TruncatedRow(sample(k++), tau, &row, &local);
+        chunk->rules.insert(chunk->rules.end(), row.rules.begin(), row.rules.end());
+        chunk->phi.insert(chunk->phi.end(), row.phi.begin(), row.phi.end());
+        chunk->starts.push_back(chunk->rules.size());
+      }
+      chunk->end = k;
+    };
+    auto apply = [&](const TruncatedChunk& chunk) {
+      for (Eigen::Index k = chunk.begin; k < chunk.end; ++k) {
+        const std::size_t first = chunk.starts[k - chunk.begin];
+        update(k,
+               chunk.rules.data() + first,
+               chunk.phi.data() + first,
+               static_cast<int>(chunk.starts[k - chunk.begin + 1] - first));
+      }
+    };
+    // Two stages: while one thread applies the steps of a chunk, another forms the rows of the next.
+    TruncatedChunk chunks[2];
+    build(0, &chunks[0]);
+    for (int c = 0;; ++c) {
+      const TruncatedChunk& current = chunks[c % 2];
+      if (current.end == x.rows()) {
+        apply(current);
+        break;
+      }
+      ParallelFor(2, threads, [&](int stage) {
+        if (stage == 0) {
+          apply(current);
+        } else {
+          build(current.end, &chunks[(c + 1) % 2]);
+        }
+      });
+    }
   }
   MarkPaddedBehind();
   if (stats != nullptr) stats->Merge(local);

@@ -34,7 +34,10 @@ MemoryEstimate GradientDescentLearner::EstimateMemory(const Dataset& data, const
       internal::Doubles(4.0 * rules + 3.0 * n) + 4.0 * n + 2.0 * internal::ModelBytes(model) +
       (options_.mode == GdMode::kShuffled ? internal::Doubles(n * (data.inputs.cols() + 1)) : 0.0) +
       (options_.mode == GdMode::kBatch ? internal::Doubles(2.0 * rules * ResolveJobs(0)) : 0.0) +
-      (options_.basis_truncation > 0.0 ? 12.0 * rules : 0.0);  // a truncated row (at most every rule)
+      // A truncated row (at most every rule); on more than one thread the epoch's two chunks of rows.
+      (options_.basis_truncation > 0.0 ? 12.0 * rules + 2.0 * (12.0 * (kTruncatedEpochChunkEntries + rules) +
+                                                               8.0 * (kTruncatedEpochChunkSamples + 1))
+                                       : 0.0);
   estimate.what =
       "the conclusions, regressor and gradient of " + std::to_string(model.num_rules()) + " rules";
   estimate.advice = "use fewer sets per input or fewer inputs";
@@ -52,7 +55,7 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
   FuzzySystem* grid = tau > 0.0 ? &RequireGridModel(fuzzy, name()) : nullptr;
   // One pass of eq. (35) over the rows of x: exact, or on the truncated basis.
   auto epoch_pass = [&](const RowMatrixXd& x, const Eigen::VectorXd& y) {
-    return tau > 0.0 ? grid->TruncatedGradientEpoch(x, y, options_.alpha, tau)
+    return tau > 0.0 ? grid->TruncatedGradientEpoch(x, y, options_.alpha, tau, nullptr, context.threads())
                      : model.ConsequentGradientEpoch(x, y, options_.alpha);  // eq. (35)
   };
   std::vector<int> order(n);

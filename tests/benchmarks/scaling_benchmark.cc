@@ -15,12 +15,15 @@
 //    available and --max-memory) is not attempted: it is reported as skipped with RequireMemory's
 //    message, which states the size.
 // Besides the grid, the cases of the goals, on 20,000 samples (kGoalSamples), and variants:
-//  - threads:1 and threads:2: batch by ParallelOutputBatch, and ls_conclusions with Learner::Fit's
-//    thread count (its assembly on the threads), in wall time (UseRealTime: the CPU time of the
+//  - threads:1 and threads:2: batch by ParallelOutputBatch, ls_conclusions with Learner::Fit's
+//    thread count (its assembly on the threads), and the truncated 8 x 5 gd_epoch on 20,000 samples
+//    (truncation:1e-02 and 1e-06; FuzzySystem::TruncatedGradientEpoch's pipeline, the rows of the next
+//    chunk formed while the steps of one are applied), in wall time (UseRealTime: the CPU time of the
 //    benchmark thread would not count the other thread);
 //  - truncation:1e-06, for models of 625 rules or more: gd_epoch by FuzzySystem::TruncatedGradientEpoch
 //    and ls_conclusions with basis_truncation = 1e-6 (sparse normal equations, the solver chosen by
-//    `auto`), nf/core/basis_truncation.h, beside the exact basis of the same case.
+//    `auto`), nf/core/basis_truncation.h, beside the exact basis of the same case; truncation:1e-02
+//    also for the 8 x 5 gd_epoch on 20,000 samples.
 // Batch and gd cases stop at rules x N <= the run's cap, ls cases (other than those skipped for memory)
 // at the cost of their solve, N prod_j n_j (n_j + 1) / 2 + R^3 / 3 <= the ls cap (the assembly's GEMM
 // and the Cholesky factor), truncated ls cases at rules x N <= 1e8; cases above a cap are not
@@ -103,8 +106,17 @@ struct Caps {
 // The truncation variants: basis_truncation = kTruncation (nf/core/basis_truncation.h) beside the exact
 // basis, for models of at least kTruncationMinRules rules.
 constexpr double kTruncation = 1e-6;
-constexpr char kTruncationSuffix[] = "/truncation:1e-06";
 constexpr double kTruncationMinRules = 625;
+// The coarser threshold of the 8 x 5 gd epoch's variants.
+constexpr double kCoarseTruncation = 1e-2;
+
+// "/truncation:1e-06" for tau = 1e-6; "" for 0.
+std::string TruncationSuffix(double tau) {
+  if (tau == 0.0) return "";
+  char text[32];
+  std::snprintf(text, sizeof text, "/truncation:%.0e", tau);
+  return text;
+}
 
 // The goals are stated on 20,000 samples: 8 x 5 gd epoch, 6 x 5 and 7 x 5 ls_conclusions.
 constexpr int kGoalSamples = 20000;
@@ -265,18 +277,21 @@ void BM_BatchThreads(benchmark::State& state, Shape shape, int samples, int thre
   state.counters["threads"] = threads;
 }
 
-// `tau` > 0: the epoch on the truncated basis, FuzzySystem::TruncatedGradientEpoch (basis_truncation.h).
-void BM_GdEpoch(benchmark::State& state, Shape shape, int samples, double tau) {
+// `tau` > 0: the epoch on the truncated basis, FuzzySystem::TruncatedGradientEpoch (basis_truncation.h),
+// on `threads` threads.
+void BM_GdEpoch(benchmark::State& state, Shape shape, int samples, double tau, int threads) {
   nf::FuzzySystem model = Model(shape);
   nf::TunableModel& tunable = model;
   const nf::Dataset data = Data(shape, samples, 4);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(tau > 0.0 ? model.TruncatedGradientEpoch(data.inputs, data.outputs, kAlpha, tau)
-                                       : tunable.ConsequentGradientEpoch(data.inputs, data.outputs, kAlpha));
+    benchmark::DoNotOptimize(
+        tau > 0.0 ? model.TruncatedGradientEpoch(data.inputs, data.outputs, kAlpha, tau, nullptr, threads)
+                  : tunable.ConsequentGradientEpoch(data.inputs, data.outputs, kAlpha));
     benchmark::ClobberMemory();
   }
   SetShapeCounters(state, shape, samples);
   state.counters["truncation"] = tau;
+  state.counters["threads"] = threads;
 }
 
 // `threads`: Learner::Fit's thread count (the assembly of the normal equations runs on them); `tau`:
@@ -349,7 +364,7 @@ bool LsRefused(const Shape& shape, int samples) {
 }
 
 void RegisterLs(const Shape& shape, int samples, double tau) {
-  Register("ls_conclusions/" + shape.label() + SamplesSuffix(samples) + (tau > 0.0 ? kTruncationSuffix : ""),
+  Register("ls_conclusions/" + shape.label() + SamplesSuffix(samples) + TruncationSuffix(tau),
            BM_LsConclusions,
            shape,
            samples,
@@ -359,11 +374,12 @@ void RegisterLs(const Shape& shape, int samples, double tau) {
 }
 
 void RegisterGd(const Shape& shape, int samples, double tau) {
-  Register("gd_epoch/" + shape.label() + SamplesSuffix(samples) + (tau > 0.0 ? kTruncationSuffix : ""),
+  Register("gd_epoch/" + shape.label() + SamplesSuffix(samples) + TruncationSuffix(tau),
            BM_GdEpoch,
            shape,
            samples,
-           tau)
+           tau,
+           1)
       ->Unit(benchmark::kMillisecond);
 }
 
@@ -389,10 +405,27 @@ void RegisterCases(const Caps& caps) {
       RegisterLs(Shape{6, 5}, kGoalSamples, tau);
       RegisterLs(Shape{7, 5}, kGoalSamples, tau);
     }
+    RegisterGd(Shape{8, 5}, kGoalSamples, kCoarseTruncation);
   }
   // One and two threads of a case one after the other, in wall time (the benchmark thread's CPU time
   // would not count the other thread).
   auto threads_suffix = [](int threads) { return "/threads:" + std::to_string(threads); };
+  if (caps.goals) {
+    const Shape shape{8, 5};
+    for (double tau : {kCoarseTruncation, kTruncation}) {
+      for (int threads : {1, 2}) {
+        Register("gd_epoch/" + shape.label() + SamplesSuffix(kGoalSamples) + TruncationSuffix(tau) +
+                     threads_suffix(threads),
+                 BM_GdEpoch,
+                 shape,
+                 kGoalSamples,
+                 tau,
+                 threads)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+      }
+    }
+  }
   for (const Shape& shape : kThreadShapes) {
     const int samples = shape.rules() * 1e5 <= caps.rule_samples ? 100000 : 10000;
     if (shape.rules() * samples > caps.rule_samples) continue;

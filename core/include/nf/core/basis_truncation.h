@@ -75,6 +75,13 @@ int ExpandSubGrid(const int* sets, const double* values, int count, int stride, 
   return size * count;
 }
 
+// The chunks of FuzzySystem::TruncatedGradientEpoch on more than one thread: at most this many samples,
+// and a chunk ends after the row that brings its kept rules to kTruncatedEpochChunkEntries or more. So
+// each of its two chunk buffers holds fewer than kTruncatedEpochChunkEntries + num_rules() kept rules
+// (12 bytes each) however wide the rows are.
+inline constexpr int kTruncatedEpochChunkSamples = 64;
+inline constexpr int kTruncatedEpochChunkEntries = 1 << 19;
+
 // The a priori bound on a row's eps for threshold tau (see above): 1 - prod_j max(0, 1 - (n_j - 1) tau)
 // for the product t-norm, min(1, (R - 1) tau) otherwise. 0 for tau = 0.
 double TruncationMassBound(const FuzzySystem& model, double tau);

@@ -179,10 +179,15 @@ class FuzzySystem final : public TunableModel {
   //   omega_l <- omega_l + alpha (target - Y~(x)) phi~_l(x)   for the kept rules l only,
   // so a step costs the kept rules, not all of them. tau = 0 is OnlineGradientEpoch (bit for bit).
   // Returns the sum of squared a-priori errors (target - Y~(x))^2. A step whose alpha (target - Y~) is
-  // not finite leaves the conclusions unchanged.
+  // not finite leaves the conclusions unchanged. The rows do not depend on the conclusions, so on
+  // `threads` threads (<= 0: every core; nf/core/parallel.h) other than 1 the epoch is a pipeline of two
+  // stages on two of them: one thread forms the rows of a chunk of samples (kTruncatedEpochChunkSamples
+  // samples, fewer where their kept rules reach kTruncatedEpochChunkEntries; basis_truncation.h) while
+  // another applies the steps of the previous chunk in sample order. The conclusions, the sum and the
+  // stats are the same, bit for bit, for every thread count.
   double TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                 const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha, double tau,
-                                EvaluationStats* stats = nullptr);
+                                EvaluationStats* stats = nullptr, int threads = 1);
 
   // Y(x) and its derivatives with respect to every parameter. For the product t-norm derivatives are
   // exact; for min and bounded difference they are the (almost everywhere valid) subgradients.
