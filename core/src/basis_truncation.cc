@@ -198,15 +198,20 @@ double FuzzySystem::TruncatedBasis(std::span<const double> x, double tau, Sparse
 }
 
 namespace {
-// A chunk of consecutive samples' truncated rows, laid out one after the other: sample begin + i has
-// the kept rules rules[starts[i], starts[i + 1]) and their phi~ alike.
+// The truncated rows of a chunk of consecutive samples, one after the other: sample begin + i has the
+// kept rules rules[starts[i], starts[i + 1]) and their phi~ alike.
 struct TruncatedChunk {
-  Eigen::Index begin = 0, end = 0;
+  std::vector<std::size_t> starts;
   std::vector<int> rules;
   std::vector<double> phi;
-  std::vector<std::size_t> starts;
+  EvaluationStats stats;
 };
 }  // namespace
+
+int TruncatedEpochChunkSamples(const FuzzySystem& model) {
+  return static_cast<int>(
+      std::clamp<long long>(kTruncatedEpochChunkEntries / model.num_rules(), 1, kTruncatedEpochChunkSamples));
+}
 
 double FuzzySystem::TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                            const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
@@ -218,6 +223,7 @@ double FuzzySystem::TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& 
   EvaluationStats local;
   double* w = conclusions_.data();
   double sse = 0.0;
+  const Eigen::Index samples = x.rows();
   auto sample = [&](Eigen::Index k) {
     return std::span<const double>(x.data() + k * x.outerStride(), x.cols());
   };
@@ -231,57 +237,48 @@ double FuzzySystem::TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& 
     if (!std::isfinite(step)) return;
     for (int e = 0; e < n; ++e) w[rules[e]] += step * phi[e];
   };
-  if (WorkerCount(2, threads) == 1) {
+  const int length = TruncatedEpochChunkSamples(*this);
+  const int chunks = static_cast<int>((samples + length - 1) / length);
+  const int workers = WorkerCount(chunks, threads);
+  if (workers == 1) {
     thread_local SparseBasisRow row;
-    for (Eigen::Index k = 0; k < x.rows(); ++k) {
+    for (Eigen::Index k = 0; k < samples; ++k) {
       TruncatedRow(sample(k), tau, &row, &local);
       update(k, row.rules.data(), row.phi.data(), static_cast<int>(row.rules.size()));
     }
   } else {
-    // The rows of a chunk from sample `begin` on: up to kTruncatedEpochChunkSamples samples, ending
-    // early after the row that brings it to kTruncatedEpochChunkEntries kept rules.
-    auto build = [&](Eigen::Index begin, TruncatedChunk* chunk) {
-      thread_local SparseBasisRow row;
-      chunk->begin = begin;
-      chunk->rules.clear();
-      chunk->phi.clear();
-      chunk->starts.assign(1, 0);
-      Eigen::Index k = begin;
-      while (k < x.rows() && k - begin < kTruncatedEpochChunkSamples &&
-             chunk->rules.size() < static_cast<std::size_t>(kTruncatedEpochChunkEntries)) {
-        TruncatedRow(sample(k++), tau, &row, &local);
-        chunk->rules.insert(chunk->rules.end(), row.rules.begin(), row.rules.end());
-        chunk->phi.insert(chunk->phi.end(), row.phi.begin(), row.phi.end());
-        chunk->starts.push_back(chunk->rules.size());
-      }
-      chunk->end = k;
-    };
-    auto apply = [&](const TruncatedChunk& chunk) {
-      for (Eigen::Index k = chunk.begin; k < chunk.end; ++k) {
-        const std::size_t first = chunk.starts[k - chunk.begin];
-        update(k,
-               chunk.rules.data() + first,
-               chunk.phi.data() + first,
-               static_cast<int>(chunk.starts[k - chunk.begin + 1] - first));
-      }
-    };
-    // Two stages: while one thread applies the steps of a chunk, another forms the rows of the next.
-    TruncatedChunk chunks[2];
-    build(0, &chunks[0]);
-    for (int c = 0;; ++c) {
-      const TruncatedChunk& current = chunks[c % 2];
-      if (current.end == x.rows()) {
-        apply(current);
-        break;
-      }
-      ParallelFor(2, threads, [&](int stage) {
-        if (stage == 0) {
-          apply(current);
-        } else {
-          build(current.end, &chunks[(c + 1) % 2]);
-        }
-      });
-    }
+    // Each worker forms the rows of a chunk into its buffer; the chunks' steps are applied one chunk at a
+    // time in chunk order (ParallelForInOrder), so in sample order, while the other workers form theirs.
+    std::vector<TruncatedChunk> buffers(workers);
+    ParallelForInOrder(
+        chunks,
+        workers,
+        [&](int c, int worker) {
+          thread_local SparseBasisRow row;
+          TruncatedChunk& chunk = buffers[worker];
+          chunk.starts.assign(1, 0);
+          chunk.rules.clear();
+          chunk.phi.clear();
+          const Eigen::Index end =
+              std::min<Eigen::Index>(samples, (c + 1) * static_cast<Eigen::Index>(length));
+          for (Eigen::Index k = c * static_cast<Eigen::Index>(length); k < end; ++k) {
+            TruncatedRow(sample(k), tau, &row, &chunk.stats);
+            chunk.rules.insert(chunk.rules.end(), row.rules.begin(), row.rules.end());
+            chunk.phi.insert(chunk.phi.end(), row.phi.begin(), row.phi.end());
+            chunk.starts.push_back(chunk.rules.size());
+          }
+        },
+        [&](int c, int worker) {
+          const TruncatedChunk& chunk = buffers[worker];
+          const Eigen::Index begin = c * static_cast<Eigen::Index>(length);
+          for (std::size_t i = 0; i + 1 < chunk.starts.size(); ++i) {
+            update(begin + static_cast<Eigen::Index>(i),
+                   chunk.rules.data() + chunk.starts[i],
+                   chunk.phi.data() + chunk.starts[i],
+                   static_cast<int>(chunk.starts[i + 1] - chunk.starts[i]));
+          }
+        });
+    for (const TruncatedChunk& chunk : buffers) local.Merge(chunk.stats);
   }
   MarkPaddedBehind();
   if (stats != nullptr) stats->Merge(local);

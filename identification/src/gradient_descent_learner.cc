@@ -18,6 +18,17 @@
 
 namespace nf {
 
+namespace {
+// A chunk of FuzzySystem::TruncatedGradientEpoch's rows: TruncatedEpochChunkSamples rows of at most every
+// rule (a rule index and phi~ each) and their starts.
+double TruncatedChunkBytes(const TunableModel& model) {
+  const auto* grid = dynamic_cast<const FuzzySystem*>(&model);
+  if (grid == nullptr) return 0.0;  // refused by FitImpl
+  const double length = TruncatedEpochChunkSamples(*grid);
+  return length * (12.0 * grid->num_rules() + 8.0) + 8.0;
+}
+}  // namespace
+
 LearnerSpecs GradientDescentLearner::specs() const {
   LearnerSpecs s;
   s.tunes_conclusions = true;
@@ -34,10 +45,9 @@ MemoryEstimate GradientDescentLearner::EstimateMemory(const Dataset& data, const
       internal::Doubles(4.0 * rules + 3.0 * n) + 4.0 * n + 2.0 * internal::ModelBytes(model) +
       (options_.mode == GdMode::kShuffled ? internal::Doubles(n * (data.inputs.cols() + 1)) : 0.0) +
       (options_.mode == GdMode::kBatch ? internal::Doubles(2.0 * rules * ResolveJobs(0)) : 0.0) +
-      // A truncated row (at most every rule); on more than one thread the epoch's two chunks of rows.
-      (options_.basis_truncation > 0.0 ? 12.0 * rules + 2.0 * (12.0 * (kTruncatedEpochChunkEntries + rules) +
-                                                               8.0 * (kTruncatedEpochChunkSamples + 1))
-                                       : 0.0);
+      // A truncated row (at most every rule), and the epoch's chunk of rows per worker (at most one
+      // worker per core).
+      (options_.basis_truncation > 0.0 ? 12.0 * rules + TruncatedChunkBytes(model) * ResolveJobs(0) : 0.0);
   estimate.what =
       "the conclusions, regressor and gradient of " + std::to_string(model.num_rules()) + " rules";
   estimate.advice = "use fewer sets per input or fewer inputs";

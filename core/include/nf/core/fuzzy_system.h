@@ -180,11 +180,11 @@ class FuzzySystem final : public TunableModel {
   // so a step costs the kept rules, not all of them. tau = 0 is OnlineGradientEpoch (bit for bit).
   // Returns the sum of squared a-priori errors (target - Y~(x))^2. A step whose alpha (target - Y~) is
   // not finite leaves the conclusions unchanged. The rows do not depend on the conclusions, so on
-  // `threads` threads (<= 0: every core; nf/core/parallel.h) other than 1 the epoch is a pipeline of two
-  // stages on two of them: one thread forms the rows of a chunk of samples (kTruncatedEpochChunkSamples
-  // samples, fewer where their kept rules reach kTruncatedEpochChunkEntries; basis_truncation.h) while
-  // another applies the steps of the previous chunk in sample order. The conclusions, the sum and the
-  // stats are the same, bit for bit, for every thread count.
+  // `threads` threads (<= 0: every core; nf/core/parallel.h) the samples are split into chunks of
+  // TruncatedEpochChunkSamples(*this) (basis_truncation.h), each thread forms the rows of one chunk at a
+  // time into its buffer, and the chunks' steps are applied one chunk after the other in sample order
+  // (ParallelForInOrder) while the other threads form the rows of the next chunks. The conclusions, the
+  // sum and the stats are the same, bit for bit, for every thread count.
   double TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                 const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha, double tau,
                                 EvaluationStats* stats = nullptr, int threads = 1);
