@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "evaluation_policy.h"
@@ -198,12 +199,9 @@ double FuzzySystem::TruncatedBasis(std::span<const double> x, double tau, Sparse
 }
 
 namespace {
-// The truncated rows of a chunk of consecutive samples, one after the other: sample begin + i has the
-// kept rules rules[starts[i], starts[i + 1]) and their phi~ alike.
+// The truncated rows of a chunk of consecutive samples (rows[i] that of its sample i) and their counts.
 struct TruncatedChunk {
-  std::vector<std::size_t> starts;
-  std::vector<int> rules;
-  std::vector<double> phi;
+  std::vector<SparseBasisRow> rows;
   EvaluationStats stats;
 };
 }  // namespace
@@ -250,32 +248,27 @@ double FuzzySystem::TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& 
     // Each worker forms the rows of a chunk into its buffer; the chunks' steps are applied one chunk at a
     // time in chunk order (ParallelForInOrder), so in sample order, while the other workers form theirs.
     std::vector<TruncatedChunk> buffers(workers);
+    for (TruncatedChunk& chunk : buffers) chunk.rows.resize(length);
+    auto bounds = [&](int c) {
+      const Eigen::Index begin = c * static_cast<Eigen::Index>(length);
+      return std::pair(begin, std::min<Eigen::Index>(samples, begin + length));
+    };
     ParallelForInOrder(
         chunks,
         workers,
         [&](int c, int worker) {
-          thread_local SparseBasisRow row;
           TruncatedChunk& chunk = buffers[worker];
-          chunk.starts.assign(1, 0);
-          chunk.rules.clear();
-          chunk.phi.clear();
-          const Eigen::Index end =
-              std::min<Eigen::Index>(samples, (c + 1) * static_cast<Eigen::Index>(length));
-          for (Eigen::Index k = c * static_cast<Eigen::Index>(length); k < end; ++k) {
-            TruncatedRow(sample(k), tau, &row, &chunk.stats);
-            chunk.rules.insert(chunk.rules.end(), row.rules.begin(), row.rules.end());
-            chunk.phi.insert(chunk.phi.end(), row.phi.begin(), row.phi.end());
-            chunk.starts.push_back(chunk.rules.size());
+          const auto [begin, end] = bounds(c);
+          for (Eigen::Index k = begin; k < end; ++k) {
+            TruncatedRow(sample(k), tau, &chunk.rows[k - begin], &chunk.stats);
           }
         },
         [&](int c, int worker) {
           const TruncatedChunk& chunk = buffers[worker];
-          const Eigen::Index begin = c * static_cast<Eigen::Index>(length);
-          for (std::size_t i = 0; i + 1 < chunk.starts.size(); ++i) {
-            update(begin + static_cast<Eigen::Index>(i),
-                   chunk.rules.data() + chunk.starts[i],
-                   chunk.phi.data() + chunk.starts[i],
-                   static_cast<int>(chunk.starts[i + 1] - chunk.starts[i]));
+          const auto [begin, end] = bounds(c);
+          for (Eigen::Index k = begin; k < end; ++k) {
+            const SparseBasisRow& row = chunk.rows[k - begin];
+            update(k, row.rules.data(), row.phi.data(), static_cast<int>(row.rules.size()));
           }
         });
     for (const TruncatedChunk& chunk : buffers) local.Merge(chunk.stats);
