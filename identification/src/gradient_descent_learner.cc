@@ -20,12 +20,12 @@ namespace nf {
 
 namespace {
 // A chunk of FuzzySystem::TruncatedGradientEpoch's rows: TruncatedEpochChunkSamples rows of at most every
-// rule (a rule index and phi~ each) and their starts.
+// rule (a rule index and phi~ each).
 double TruncatedChunkBytes(const TunableModel& model) {
   const auto* grid = dynamic_cast<const FuzzySystem*>(&model);
   if (grid == nullptr) return 0.0;  // refused by FitImpl
   const double length = TruncatedEpochChunkSamples(*grid);
-  return length * (12.0 * grid->num_rules() + 8.0) + 8.0;
+  return length * (12.0 * grid->num_rules() + sizeof(SparseBasisRow));
 }
 }  // namespace
 
