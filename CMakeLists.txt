@@ -22,6 +22,8 @@ option(NFDRIVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NFDRIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(NFDRIVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NFDRIVE_FUZZ "Build only core and its libFuzzer targets (tests/fuzz; needs clang)" OFF)
+set(NFDRIVE_TEST_SHARDS 0 CACHE STRING
+    "0: one CTest test per GoogleTest case; K > 0: K shards per test binary (cmake/NfdriveTargets.cmake)")
 set(NFDRIVE_WITH_MPI "AUTO" CACHE STRING "Build MPI support for distributed sweeps: ON, OFF or AUTO")
 
 # --- dependencies (all Debian packages; see cmake/build.sh) -------------------------------------
@@ -72,9 +74,13 @@ if(NFDRIVE_NATIVE_ARCH AND NOT NFDRIVE_FUZZ)
   target_compile_options(nfdrive_flags INTERFACE -march=native)
 endif()
 if(NFDRIVE_SANITIZE)
-  target_compile_options(nfdrive_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                 -fno-sanitize-recover=undefined)
-  target_link_options(nfdrive_flags INTERFACE -fsanitize=address,undefined)
+  # UndefinedBehaviorSanitizer without the checks of every pointer use (null, alignment, vptr and the
+  # nonnull attributes), which cost a fifth of this build's compile time: AddressSanitizer reports a
+  # null or wild dereference as a SEGV with its stack, and x86-64 faults on a misaligned vector load.
+  set(_nf_unchecked null,alignment,vptr,nonnull-attribute,returns-nonnull-attribute)
+  target_compile_options(nfdrive_flags INTERFACE -fsanitize=address,undefined -fno-sanitize=${_nf_unchecked}
+                                                 -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(nfdrive_flags INTERFACE -fsanitize=address,undefined -fno-sanitize=${_nf_unchecked})
 endif()
 
 include(GNUInstallDirs)

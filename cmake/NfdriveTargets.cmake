@@ -6,8 +6,11 @@
 #
 # nf_add_test_suite(NAME <name> DEPS <targets...>)
 #   Builds one GoogleTest binary <name>_tests from tests/<name>/*_test.cc and registers every test case
-#   with CTest (gtest_discover_tests). Tests run with the source root as working directory, and the
-#   environment variable NFDRIVE_SOURCE_DIR / NFDRIVE_BINARY_DIR set.
+#   with CTest (gtest_discover_tests), or, with NFDRIVE_TEST_SHARDS = K > 0, K CTest tests
+#   <name>_tests.shard<i> that each run one gtest shard of the binary (GTEST_TOTAL_SHARDS /
+#   GTEST_SHARD_INDEX): one process per shard instead of per case, for builds whose processes are slow to
+#   start (the sanitizers'). Tests run with the source root as working directory, and the environment
+#   variable NFDRIVE_SOURCE_DIR / NFDRIVE_BINARY_DIR set.
 #
 # nf_add_benchmark(NAME <name> SOURCES <files> DEPS <targets...>)
 #   Builds a Google Benchmark program (not run by CTest: performance lives in benchmarks).
@@ -37,10 +40,20 @@ function(nf_add_test_suite)
   target_include_directories(${ARG_NAME}_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests")
   target_compile_definitions(${ARG_NAME}_tests PRIVATE NFDRIVE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        NFDRIVE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(_env "NFDRIVE_SOURCE_DIR=${PROJECT_SOURCE_DIR};NFDRIVE_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  if(NFDRIVE_TEST_SHARDS GREATER 0)
+    math(EXPR _last "${NFDRIVE_TEST_SHARDS} - 1")
+    foreach(_shard RANGE ${_last})
+      add_test(NAME ${ARG_NAME}_tests.shard${_shard} COMMAND ${ARG_NAME}_tests --gtest_brief=1
+               WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+      set_tests_properties(${ARG_NAME}_tests.shard${_shard} PROPERTIES ENVIRONMENT
+        "${_env};GTEST_TOTAL_SHARDS=${NFDRIVE_TEST_SHARDS};GTEST_SHARD_INDEX=${_shard}")
+    endforeach()
+    return()
+  endif()
   include(GoogleTest)
   gtest_discover_tests(${ARG_NAME}_tests WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT
-                       "NFDRIVE_SOURCE_DIR=${PROJECT_SOURCE_DIR};NFDRIVE_BINARY_DIR=${PROJECT_BINARY_DIR}")
+                       PROPERTIES ENVIRONMENT "${_env}")
 endfunction()
 
 function(nf_add_benchmark)

@@ -84,9 +84,11 @@ case "$mode" in
     cmake --build "$here/build/release" -j"$jobs"
     if [ -d "$here/build/release/python/nfdrive" ]; then install_python_path "$here/build/release/python"; fi
     (cd "$here/build/release" && ctest --output-on-failure --no-tests=error -j"$jobs" --timeout 600)
-    # 2. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+    # 2. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer, each test binary in 6 shards
+    #    (a sanitized process is slow to start: one per shard rather than one per test case).
     configure_and_build "$here/build/asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-      -DNFDRIVE_SANITIZE=ON -DNFDRIVE_BUILD_TESTS=ON -DNFDRIVE_BUILD_BENCHMARKS=OFF -DNFDRIVE_NATIVE_ARCH=OFF
+      -DNFDRIVE_SANITIZE=ON -DNFDRIVE_BUILD_TESTS=ON -DNFDRIVE_BUILD_BENCHMARKS=OFF -DNFDRIVE_NATIVE_ARCH=OFF \
+      -DNFDRIVE_TEST_SHARDS=6
     cmake --build "$here/build/asan" -j"$jobs"
     (cd "$here/build/asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       NFDRIVE_UNDER_SANITIZER=1 ctest --output-on-failure --no-tests=error -j"$jobs" --timeout 900)

@@ -214,7 +214,7 @@ int TruncatedEpochChunkSamples(const FuzzySystem& model) {
 double FuzzySystem::TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                            const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
                                            double tau, EvaluationStats* stats, int threads) {
-  if (tau == 0.0) return OnlineGradientEpoch(x, targets, alpha, stats);
+  if (tau == 0.0) return OnlineGradientEpoch(x, targets, alpha, stats, threads);
   NF_DEMAND(x.cols() == num_inputs());
   NF_DEMAND(targets.size() == x.rows());
   conclusions();  // up to date

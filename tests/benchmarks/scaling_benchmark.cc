@@ -16,14 +16,15 @@
 //    message, which states the size.
 // Besides the grid, the cases of the goals, on 20,000 samples (kGoalSamples), and variants:
 //  - threads:1 and threads:2: batch by ParallelOutputBatch, ls_conclusions with Learner::Fit's
-//    thread count (its assembly on the threads), and the truncated 8 x 5 gd_epoch on 20,000 samples
-//    (truncation:1e-02 and 1e-06; FuzzySystem::TruncatedGradientEpoch's pipeline, the rows of the next
-//    chunk formed while the steps of one are applied), in wall time (UseRealTime: the CPU time of the
-//    benchmark thread would not count the other thread);
+//    thread count (its assembly on the threads; and the 6 x 5 and 7 x 5 goal fits at truncation 1e-2,
+//    cg's products on them), and the 8 x 5 gd_epoch on 20,000 samples, exact (each step's contraction
+//    and update over ranges of the rules) and truncated (1e-02 and 1e-06; TruncatedGradientEpoch's
+//    chunks of rows formed on the threads while the steps are applied in order), in wall time
+//    (UseRealTime: the CPU time of the benchmark thread would not count the other thread);
 //  - truncation:1e-06, for models of 625 rules or more: gd_epoch by FuzzySystem::TruncatedGradientEpoch
 //    and ls_conclusions with basis_truncation = 1e-6 (sparse normal equations, the solver chosen by
 //    `auto`), nf/core/basis_truncation.h, beside the exact basis of the same case; truncation:1e-02
-//    also for the 8 x 5 gd_epoch on 20,000 samples.
+//    also for the goal cases (the 8 x 5 gd_epoch, the 6 x 5 and 7 x 5 ls_conclusions fits).
 // Batch and gd cases stop at rules x N <= the run's cap, ls cases (other than those skipped for memory)
 // at the cost of their solve, N prod_j n_j (n_j + 1) / 2 + R^3 / 3 <= the ls cap (the assembly's GEMM
 // and the Cholesky factor), truncated ls cases at rules x N <= 1e8; cases above a cap are not
@@ -244,7 +245,7 @@ void BM_BatchThreads(benchmark::State& state, Shape shape, int samples, int thre
 }
 
 // `tau` > 0: the epoch on the truncated basis, FuzzySystem::TruncatedGradientEpoch (basis_truncation.h),
-// on `threads` threads.
+// else the exact one (ConsequentGradientEpoch), on `threads` threads.
 void BM_GdEpoch(benchmark::State& state, Shape shape, int samples, double tau, int threads) {
   nf::FuzzySystem model = Model(shape);
   nf::TunableModel& tunable = model;
@@ -252,7 +253,7 @@ void BM_GdEpoch(benchmark::State& state, Shape shape, int samples, double tau, i
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         tau > 0.0 ? model.TruncatedGradientEpoch(data.inputs, data.outputs, kAlpha, tau, nullptr, threads)
-                  : tunable.ConsequentGradientEpoch(data.inputs, data.outputs, kAlpha));
+                  : tunable.ConsequentGradientEpoch(data.inputs, data.outputs, kAlpha, threads));
     benchmark::ClobberMemory();
   }
   SetShapeCounters(state, shape, samples);
@@ -372,13 +373,15 @@ void RegisterCases(const Caps& caps) {
       RegisterLs(Shape{7, 5}, kGoalSamples, tau);
     }
     RegisterGd(Shape{8, 5}, kGoalSamples, kCoarseTruncation);
+    RegisterLs(Shape{6, 5}, kGoalSamples, kCoarseTruncation);
+    RegisterLs(Shape{7, 5}, kGoalSamples, kCoarseTruncation);
   }
   // One and two threads of a case one after the other, in wall time (the benchmark thread's CPU time
   // would not count the other thread).
   auto threads_suffix = [](int threads) { return "/threads:" + std::to_string(threads); };
   if (caps.goals) {
     const Shape shape{8, 5};
-    for (double tau : {kCoarseTruncation, kTruncation}) {
+    for (double tau : {0.0, kCoarseTruncation, kTruncation}) {
       for (int threads : {1, 2}) {
         Register("gd_epoch/" + shape.label() + SamplesSuffix(kGoalSamples) + TruncationSuffix(tau) +
                      threads_suffix(threads),
@@ -387,6 +390,21 @@ void RegisterCases(const Caps& caps) {
                  kGoalSamples,
                  tau,
                  threads)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+      }
+    }
+  }
+  if (caps.goals) {
+    for (const Shape& shape : {Shape{6, 5}, Shape{7, 5}}) {
+      for (int threads : {1, 2}) {
+        Register("ls_conclusions/" + shape.label() + SamplesSuffix(kGoalSamples) +
+                     TruncationSuffix(kCoarseTruncation) + threads_suffix(threads),
+                 BM_LsConclusions,
+                 shape,
+                 kGoalSamples,
+                 threads,
+                 kCoarseTruncation)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
       }

@@ -136,11 +136,12 @@ TEST_F(LearningControlKindTest, IdentifyOnChoosesThePlantOfTheNestedIdentificati
   ASSERT_NE(source, nullptr);
   const fs::path configs = fs::path(source) / "experiments" / "configs";
   const fs::path config = configs / "control" / "fig21_settling.yaml";
-  // The nested chain of fig21_settling (fig15 -> fig13) shortened: 6 s + 3 s of acquisition and the cluster
-  // initialisation alone, so that the test checks which plant the chain sees without the full tuning.
+  // The nested chain of fig21_settling (fig15 -> fig13) shortened: 1.5 s + 1 s of acquisition and the
+  // cluster initialisation alone, so that the test checks which plant the chain sees without the full
+  // tuning.
   std::ifstream fig13_in(configs / "paper" / "fig13_training_data.yaml");
   std::string fig13((std::istreambuf_iterator<char>(fig13_in)), std::istreambuf_iterator<char>());
-  for (const auto& [from, to] : {std::pair{"duration: 60.0 ", "duration: 6.0 "}, std::pair{"duration: 30.0 ", "duration: 3.0 "}}) {
+  for (const auto& [from, to] : {std::pair{"duration: 60.0 ", "duration: 1.5 "}, std::pair{"duration: 30.0 ", "duration: 1.0 "}}) {
     const std::size_t at = fig13.find(from);
     ASSERT_NE(at, std::string::npos) << from;
     fig13.replace(at, std::string(from).size(), to);

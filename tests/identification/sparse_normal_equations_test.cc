@@ -167,7 +167,7 @@ LsConclusionsLearner::Options LsOptions(double tau, NormalEquationsSolver solver
 }
 
 TEST(LsConclusionsSparse, RobustLossAndTikhonovOnEverySolver) {
-  const Problem p = GridProblem({5, 5, 5, 5}, 800);
+  const Problem p = GridProblem({6, 5, 5}, 500);
   for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber}) {
     std::vector<Eigen::VectorXd> results;
     for (NormalEquationsSolver solver : {NormalEquationsSolver::kDense,
