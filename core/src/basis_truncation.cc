@@ -6,14 +6,12 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "evaluation_policy.h"
 #include "fuzzy_system_state.h"
 #include "nf/core/check.h"
 #include "nf/core/fuzzy_system.h"
-#include "nf/core/parallel.h"
 
 namespace nf {
 
@@ -198,80 +196,29 @@ double FuzzySystem::TruncatedBasis(std::span<const double> x, double tau, Sparse
   return y;
 }
 
-namespace {
-// The truncated rows of a chunk of consecutive samples (rows[i] that of its sample i) and their counts.
-struct TruncatedChunk {
-  std::vector<SparseBasisRow> rows;
-  EvaluationStats stats;
-};
-}  // namespace
-
-int TruncatedEpochChunkSamples(const FuzzySystem& model) {
-  return static_cast<int>(
-      std::clamp<long long>(kTruncatedEpochChunkEntries / model.num_rules(), 1, kTruncatedEpochChunkSamples));
-}
-
 double FuzzySystem::TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                            const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
-                                           double tau, EvaluationStats* stats, int threads) {
-  if (tau == 0.0) return OnlineGradientEpoch(x, targets, alpha, stats, threads);
+                                           double tau, EvaluationStats* stats) {
+  if (tau == 0.0) return OnlineGradientEpoch(x, targets, alpha, stats);
   NF_DEMAND(x.cols() == num_inputs());
   NF_DEMAND(targets.size() == x.rows());
   conclusions();  // up to date
+  thread_local SparseBasisRow row;
   EvaluationStats local;
   double* w = conclusions_.data();
   double sse = 0.0;
-  const Eigen::Index samples = x.rows();
-  auto sample = [&](Eigen::Index k) {
-    return std::span<const double>(x.data() + k * x.outerStride(), x.cols());
-  };
-  // The eq. (35) step of sample k on its kept rules.
-  auto update = [&](Eigen::Index k, const int* rules, const double* phi, int n) {
+  for (Eigen::Index k = 0; k < x.rows(); ++k) {
+    TruncatedRow(std::span<const double>(x.data() + k * x.outerStride(), x.cols()), tau, &row, &local);
+    const int* rules = row.rules.data();
+    const double* phi = row.phi.data();
+    const int n = static_cast<int>(row.rules.size());
     double y = 0.0;
     for (int e = 0; e < n; ++e) y += phi[e] * w[rules[e]];
     const double error = targets[k] - y;
     sse += error * error;
     const double step = alpha * error;  // eq. (35)
-    if (!std::isfinite(step)) return;
+    if (!std::isfinite(step)) continue;
     for (int e = 0; e < n; ++e) w[rules[e]] += step * phi[e];
-  };
-  const int length = TruncatedEpochChunkSamples(*this);
-  const int chunks = static_cast<int>((samples + length - 1) / length);
-  const int workers = WorkerCount(chunks, threads);
-  if (workers == 1) {
-    thread_local SparseBasisRow row;
-    for (Eigen::Index k = 0; k < samples; ++k) {
-      TruncatedRow(sample(k), tau, &row, &local);
-      update(k, row.rules.data(), row.phi.data(), static_cast<int>(row.rules.size()));
-    }
-  } else {
-    // Each worker forms the rows of a chunk into its buffer; the chunks' steps are applied one chunk at a
-    // time in chunk order (ParallelForInOrder), so in sample order, while the other workers form theirs.
-    std::vector<TruncatedChunk> buffers(workers);
-    for (TruncatedChunk& chunk : buffers) chunk.rows.resize(length);
-    auto bounds = [&](int c) {
-      const Eigen::Index begin = c * static_cast<Eigen::Index>(length);
-      return std::pair(begin, std::min<Eigen::Index>(samples, begin + length));
-    };
-    ParallelForInOrder(
-        chunks,
-        workers,
-        [&](int c, int worker) {
-          TruncatedChunk& chunk = buffers[worker];
-          const auto [begin, end] = bounds(c);
-          for (Eigen::Index k = begin; k < end; ++k) {
-            TruncatedRow(sample(k), tau, &chunk.rows[k - begin], &chunk.stats);
-          }
-        },
-        [&](int c, int worker) {
-          const TruncatedChunk& chunk = buffers[worker];
-          const auto [begin, end] = bounds(c);
-          for (Eigen::Index k = begin; k < end; ++k) {
-            const SparseBasisRow& row = chunk.rows[k - begin];
-            update(k, row.rules.data(), row.phi.data(), static_cast<int>(row.rules.size()));
-          }
-        });
-    for (const TruncatedChunk& chunk : buffers) local.Merge(chunk.stats);
   }
   MarkPaddedBehind();
   if (stats != nullptr) stats->Merge(local);

@@ -18,17 +18,6 @@
 
 namespace nf {
 
-namespace {
-// A chunk of FuzzySystem::TruncatedGradientEpoch's rows: TruncatedEpochChunkSamples rows of at most every
-// rule (a rule index and phi~ each).
-double TruncatedChunkBytes(const TunableModel& model) {
-  const auto* grid = dynamic_cast<const FuzzySystem*>(&model);
-  if (grid == nullptr) return 0.0;  // refused by FitImpl
-  const double length = TruncatedEpochChunkSamples(*grid);
-  return length * (12.0 * grid->num_rules() + sizeof(SparseBasisRow));
-}
-}  // namespace
-
 LearnerSpecs GradientDescentLearner::specs() const {
   LearnerSpecs s;
   s.tunes_conclusions = true;
@@ -45,9 +34,7 @@ MemoryEstimate GradientDescentLearner::EstimateMemory(const Dataset& data, const
       internal::Doubles(4.0 * rules + 3.0 * n) + 4.0 * n + 2.0 * internal::ModelBytes(model) +
       (options_.mode == GdMode::kShuffled ? internal::Doubles(n * (data.inputs.cols() + 1)) : 0.0) +
       (options_.mode == GdMode::kBatch ? internal::Doubles(2.0 * rules * ResolveJobs(0)) : 0.0) +
-      // A truncated row (at most every rule), and the epoch's chunk of rows per worker (at most one
-      // worker per core).
-      (options_.basis_truncation > 0.0 ? 12.0 * rules + TruncatedChunkBytes(model) * ResolveJobs(0) : 0.0);
+      (options_.basis_truncation > 0.0 ? 12.0 * rules : 0.0);  // a truncated row (at most every rule)
   estimate.what =
       "the conclusions, regressor and gradient of " + std::to_string(model.num_rules()) + " rules";
   estimate.advice = "use fewer sets per input or fewer inputs";
@@ -65,7 +52,7 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
   FuzzySystem* grid = tau > 0.0 ? &RequireGridModel(fuzzy, name()) : nullptr;
   // One pass of eq. (35) over the rows of x: exact, or on the truncated basis.
   auto epoch_pass = [&](const RowMatrixXd& x, const Eigen::VectorXd& y) {
-    return tau > 0.0 ? grid->TruncatedGradientEpoch(x, y, options_.alpha, tau, nullptr, context.threads())
+    return tau > 0.0 ? grid->TruncatedGradientEpoch(x, y, options_.alpha, tau)
                      : model.ConsequentGradientEpoch(x, y, options_.alpha, context.threads());  // eq. (35)
   };
   std::vector<int> order(n);

@@ -15,12 +15,10 @@
 //    available and --max-memory) is not attempted: it is reported as skipped with RequireMemory's
 //    message, which states the size.
 // Besides the grid, the cases of the goals, on 20,000 samples (kGoalSamples), and variants:
-//  - threads:1 and threads:2: batch by ParallelOutputBatch, ls_conclusions with Learner::Fit's
+//  - threads:1 and threads:2: batch by ParallelOutputBatch, and ls_conclusions with Learner::Fit's
 //    thread count (its assembly on the threads; and the 6 x 5 and 7 x 5 goal fits at truncation 1e-2,
-//    cg's products on them), and the 8 x 5 gd_epoch on 20,000 samples, exact (each step's contraction
-//    and update over ranges of the rules) and truncated (1e-02 and 1e-06; TruncatedGradientEpoch's
-//    chunks of rows formed on the threads while the steps are applied in order), in wall time
-//    (UseRealTime: the CPU time of the benchmark thread would not count the other thread);
+//    cg's products on them), in wall time (UseRealTime: the CPU time of the benchmark thread would not
+//    count the other thread);
 //  - truncation:1e-06, for models of 625 rules or more: gd_epoch by FuzzySystem::TruncatedGradientEpoch
 //    and ls_conclusions with basis_truncation = 1e-6 (sparse normal equations, the solver chosen by
 //    `auto`), nf/core/basis_truncation.h, beside the exact basis of the same case; truncation:1e-02
@@ -244,21 +242,18 @@ void BM_BatchThreads(benchmark::State& state, Shape shape, int samples, int thre
   state.counters["threads"] = threads;
 }
 
-// `tau` > 0: the epoch on the truncated basis, FuzzySystem::TruncatedGradientEpoch (basis_truncation.h),
-// else the exact one (ConsequentGradientEpoch), on `threads` threads.
-void BM_GdEpoch(benchmark::State& state, Shape shape, int samples, double tau, int threads) {
+// `tau` > 0: the epoch on the truncated basis, FuzzySystem::TruncatedGradientEpoch (basis_truncation.h).
+void BM_GdEpoch(benchmark::State& state, Shape shape, int samples, double tau) {
   nf::FuzzySystem model = Model(shape);
   nf::TunableModel& tunable = model;
   const nf::Dataset data = Data(shape, samples, 4);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        tau > 0.0 ? model.TruncatedGradientEpoch(data.inputs, data.outputs, kAlpha, tau, nullptr, threads)
-                  : tunable.ConsequentGradientEpoch(data.inputs, data.outputs, kAlpha, threads));
+    benchmark::DoNotOptimize(tau > 0.0 ? model.TruncatedGradientEpoch(data.inputs, data.outputs, kAlpha, tau)
+                                       : tunable.ConsequentGradientEpoch(data.inputs, data.outputs, kAlpha));
     benchmark::ClobberMemory();
   }
   SetShapeCounters(state, shape, samples);
   state.counters["truncation"] = tau;
-  state.counters["threads"] = threads;
 }
 
 // `threads`: Learner::Fit's thread count (the assembly of the normal equations runs on them); `tau`:
@@ -345,8 +340,7 @@ void RegisterGd(const Shape& shape, int samples, double tau) {
            BM_GdEpoch,
            shape,
            samples,
-           tau,
-           1)
+           tau)
       ->Unit(benchmark::kMillisecond);
 }
 
@@ -379,22 +373,6 @@ void RegisterCases(const Caps& caps) {
   // One and two threads of a case one after the other, in wall time (the benchmark thread's CPU time
   // would not count the other thread).
   auto threads_suffix = [](int threads) { return "/threads:" + std::to_string(threads); };
-  if (caps.goals) {
-    const Shape shape{8, 5};
-    for (double tau : {0.0, kCoarseTruncation, kTruncation}) {
-      for (int threads : {1, 2}) {
-        Register("gd_epoch/" + shape.label() + SamplesSuffix(kGoalSamples) + TruncationSuffix(tau) +
-                     threads_suffix(threads),
-                 BM_GdEpoch,
-                 shape,
-                 kGoalSamples,
-                 tau,
-                 threads)
-            ->Unit(benchmark::kMillisecond)
-            ->UseRealTime();
-      }
-    }
-  }
   if (caps.goals) {
     for (const Shape& shape : {Shape{6, 5}, Shape{7, 5}}) {
       for (int threads : {1, 2}) {

@@ -9,8 +9,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
-#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -254,69 +252,6 @@ TEST(TruncatedGradientEpoch, IsTheStepByStepUpdateOfTheKeptRulesWithinTheBound) 
   }
   // And it learns: a second epoch has a smaller a-priori error.
   EXPECT_LT(model.TruncatedGradientEpoch(x, targets, alpha, tau), sse);
-}
-
-// On threads, each forming the rows of one chunk at a time while the chunks' steps are applied in
-// order, the epoch is the one-thread epoch bit for bit: on six inputs, input 0 narrow triangles with
-// gaps between them (rows that fall back to one rule), the others Gaussian; chunks shorter than
-// kTruncatedEpochChunkSamples (this many rules) and a sample count that is not a multiple of them; a
-// target that makes a step non-finite.
-TEST(TruncatedGradientEpoch, IsTheSameOnEveryThreadCount) {
-  const FuzzySystem grid = Grid({5, 7, 7, 6, 7, 7}, MembershipShape::kGaussian, TNorm::kProduct, 1.3, 9);
-  std::vector<Partition> inputs = grid.inputs();
-  {
-    Partition& p = inputs[0];
-    const double spacing = (p.hi - p.lo) / (p.size() - 1);
-    for (int i = 0; i < p.size(); ++i) {
-      const double center = p.lo + i * spacing;
-      p.sets[i] = MembershipFunction::Triangular(center - 0.3 * spacing, center, center + 0.3 * spacing);
-    }
-  }
-  FuzzySystem start(inputs, "y", TNorm::kProduct);
-  start.set_conclusions(grid.conclusions());
-  const int length = TruncatedEpochChunkSamples(start);
-  ASSERT_LT(length, kTruncatedEpochChunkSamples);
-  ASSERT_LE(static_cast<double>(length) * start.num_rules(), kTruncatedEpochChunkEntries);
-  EXPECT_EQ(TruncatedEpochChunkSamples(Grid({5, 5}, MembershipShape::kGaussian, TNorm::kProduct, 0.6, 1)),
-            kTruncatedEpochChunkSamples);
-  const int samples = 7 * length + 11;
-  const RowMatrixXd x = Points(start.num_inputs(), samples, 10);
-  Eigen::VectorXd targets(x.rows());
-  for (Eigen::Index k = 0; k < x.rows(); ++k) targets[k] = std::sin(2.0 * x(k, 0)) + x(k, 1) * x(k, 4);
-  // The first epoch's targets: one makes a step non-finite (and the sum infinite); the second's are finite.
-  std::vector<Eigen::VectorXd> epoch_targets{targets, targets};
-  epoch_targets[0][length + 5] = std::numeric_limits<double>::infinity();
-  for (double tau : {1e-2, 1e-6}) {
-    SCOPED_TRACE("tau " + std::to_string(tau));
-    FuzzySystem one = start;
-    EvaluationStats one_stats;
-    std::vector<double> one_sse;
-    for (int epoch = 0; epoch < 2; ++epoch) {
-      one_sse.push_back(one.TruncatedGradientEpoch(x, epoch_targets[epoch], 0.7, tau, &one_stats, 1));
-    }
-    EXPECT_EQ(one_sse[0], std::numeric_limits<double>::infinity());
-    EXPECT_TRUE(std::isfinite(one_sse[1]));
-    EXPECT_GT(one_stats.empty_firing, 0);  // the fallback row was exercised
-    EXPECT_GT(one_stats.clamped_inputs, 0);
-    EXPECT_EQ(one_stats.evaluations, 2 * samples);
-    EXPECT_NE(one.conclusions(), start.conclusions());
-    for (int threads : {2, 3}) {
-      SCOPED_TRACE("threads " + std::to_string(threads));
-      FuzzySystem many = start;
-      EvaluationStats stats;
-      for (int epoch = 0; epoch < 2; ++epoch) {
-        EXPECT_EQ(many.TruncatedGradientEpoch(x, epoch_targets[epoch], 0.7, tau, &stats, threads),
-                  one_sse[epoch]);
-      }
-      EXPECT_EQ(stats.evaluations, one_stats.evaluations);
-      EXPECT_EQ(stats.clamped_inputs, one_stats.clamped_inputs);
-      EXPECT_EQ(stats.rescaled_inputs, one_stats.rescaled_inputs);
-      EXPECT_EQ(stats.empty_firing, one_stats.empty_firing);
-      for (int l = 0; l < start.num_rules(); ++l) {
-        ASSERT_EQ(many.conclusions()[l], one.conclusions()[l]) << "rule " << l;
-      }
-    }
-  }
 }
 
 }  // namespace

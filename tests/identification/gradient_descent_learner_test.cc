@@ -4,11 +4,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <random>
-#include <string>
-#include <vector>
-
 #include "identification/test_problems.h"
 #include "nf/identification/learner_registry.h"
 #include "nf/identification/metrics.h"
@@ -79,42 +74,6 @@ TEST(GradientDescentLearner, ShuffledSeedChangesTheOrder) {
   EXPECT_FALSE(fit(1) == fit(2));
 }
 
-// With basis_truncation > 0 the per-sample epochs form their rows on Fit's threads
-// (FuzzySystem::TruncatedGradientEpoch's pipeline): the same conclusions and costs, bit for bit.
-TEST(GradientDescentLearner, TruncatedEpochsAreTheSameOnTwoThreads) {
-  std::vector<Partition> inputs;
-  for (int j = 0; j < 5; ++j) inputs.push_back(Partition::Uniform("x" + std::to_string(j), 0.0, 1.0, 5));
-  const FuzzySystem start(inputs, "y");
-  Dataset data;
-  for (const Partition& p : inputs) data.input_names.push_back(p.name);
-  data.output_name = "y";
-  data.inputs.resize(333, 5);
-  data.outputs.resize(333);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int k = 0; k < 333; ++k) {
-    for (int j = 0; j < 5; ++j) data.inputs(k, j) = unit(rng);
-    data.outputs[k] = std::sin(3.0 * data.inputs(k, 0)) + data.inputs(k, 2) * data.inputs(k, 4);
-  }
-  for (GdMode mode : {GdMode::kSequential, GdMode::kShuffled}) {
-    for (double tau : {1e-2, 1e-6}) {
-      SCOPED_TRACE(std::string(ToString(mode)) + " tau " + std::to_string(tau));
-      GradientDescentLearner::Options options;
-      options.mode = mode;
-      options.max_epochs = 3;
-      options.basis_truncation = tau;
-      FuzzySystem one = start, two = start;
-      const LearnerSummary one_summary = GradientDescentLearner(options).Fit(data, &one, {}, 1);
-      const LearnerSummary two_summary = GradientDescentLearner(options).Fit(data, &two, {}, 2);
-      ASSERT_TRUE(one_summary.IsSolutionUsable()) << one_summary.message;
-      EXPECT_LT(one_summary.final_cost, one_summary.initial_cost);
-      EXPECT_EQ(two_summary.cost_history, one_summary.cost_history);
-      EXPECT_EQ(two_summary.final_cost, one_summary.final_cost);
-      EXPECT_TRUE(two == one);
-    }
-  }
-}
-
 TEST(GradientDescentLearner, DivergenceFailsAndLeavesTheModel) {
   const Dataset data = testing::TargetData(50);
   FuzzySystem model = testing::StartSystem();
@@ -145,9 +104,8 @@ TEST(GradientDescentLearner, InvalidModeIsRejected) {
     CreateLearner("gd", &options);
     FAIL() << "mode random accepted";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(),
-                ::testing::MatchesRegex(
-                    "gd\\.yaml:1:8: key 'mode' = 'random': expected one of: sequential, shuffled, batch"))
+    EXPECT_THAT(e.what(), ::testing::MatchesRegex(
+                              "gd\\.yaml:1:8: key 'mode' = 'random': expected one of: sequential, shuffled, batch"))
         << e.what();
   }
 }

@@ -75,16 +75,6 @@ int ExpandSubGrid(const int* sets, const double* values, int count, int stride, 
   return size * count;
 }
 
-// The chunks of FuzzySystem::TruncatedGradientEpoch on more than one thread: consecutive samples, as many
-// as TruncatedEpochChunkSamples(model), which depends on the model alone: kTruncatedEpochChunkSamples,
-// fewer for models of more than kTruncatedEpochChunkEntries / kTruncatedEpochChunkSamples rules, so
-// that a chunk's rows (at most every rule each, 12 bytes a kept rule) hold at most
-// max(kTruncatedEpochChunkEntries, num_rules()) kept rules.
-inline constexpr int kTruncatedEpochChunkSamples = 64;
-inline constexpr int kTruncatedEpochChunkEntries = 1 << 21;
-// clamp(kTruncatedEpochChunkEntries / num_rules(), 1, kTruncatedEpochChunkSamples).
-int TruncatedEpochChunkSamples(const FuzzySystem& model);
-
 // The a priori bound on a row's eps for threshold tau (see above): 1 - prod_j max(0, 1 - (n_j - 1) tau)
 // for the product t-norm, min(1, (R - 1) tau) otherwise. 0 for tau = 0.
 double TruncationMassBound(const FuzzySystem& model, double tau);

@@ -179,15 +179,10 @@ class FuzzySystem final : public TunableModel {
   //   omega_l <- omega_l + alpha (target - Y~(x)) phi~_l(x)   for the kept rules l only,
   // so a step costs the kept rules, not all of them. tau = 0 is OnlineGradientEpoch (bit for bit).
   // Returns the sum of squared a-priori errors (target - Y~(x))^2. A step whose alpha (target - Y~) is
-  // not finite leaves the conclusions unchanged. The rows do not depend on the conclusions, so on
-  // `threads` threads (<= 0: every core; nf/core/parallel.h) the samples are split into chunks of
-  // TruncatedEpochChunkSamples(*this) (basis_truncation.h), each thread forms the rows of one chunk at a
-  // time into its buffer, and the chunks' steps are applied one chunk after the other in sample order
-  // (ParallelForInOrder) while the other threads form the rows of the next chunks. The conclusions, the
-  // sum and the stats are the same, bit for bit, for every thread count.
+  // not finite leaves the conclusions unchanged.
   double TruncatedGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                 const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha, double tau,
-                                EvaluationStats* stats = nullptr, int threads = 1);
+                                EvaluationStats* stats = nullptr);
 
   // Y(x) and its derivatives with respect to every parameter. For the product t-norm derivatives are
   // exact; for min and bounded difference they are the (almost everywhere valid) subgradients.

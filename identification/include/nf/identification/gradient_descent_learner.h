@@ -8,9 +8,7 @@
 // kBatchGradientChunk samples whose sums are added in chunk order (the same conclusions, bit for bit,
 // for every thread count). The per-sample modes are sequential by nature (each step starts from the
 // conclusions the previous one left, and the epoch's cost is the a-priori errors of those steps); only
-// the costs Fit() measures before and after run on the threads, and, with basis_truncation > 0, the
-// forming of the truncated rows, which overlaps the steps (FuzzySystem::TruncatedGradientEpoch's
-// pipeline; the same conclusions, bit for bit, for every thread count).
+// the costs Fit() measures before and after run on the threads.
 // Online (OnlineLearner::Update, used inside the feedback-error-learning loop, eq. 37): one eq. (35) step
 // with the given error e = desired - predicted:  omega_l <- omega_l + alpha e d_l / sum d.
 // Stops early (kConvergence) when an epoch lowers the cost by less than `tolerance` (relative).
