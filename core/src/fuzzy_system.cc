@@ -22,21 +22,16 @@
 #include "kernels/lanes.h"
 #include "kernels/membership_lanes.h"
 #include "nf/core/check.h"
-#include "nf/core/parallel.h"
 
 namespace nf {
 
-using internal::ColumnRange;
-using internal::ColumnRanges;
 using internal::ContractLeadingAxis;
-using internal::ContractLeadingAxisColumns;
 using internal::Dot;
 using internal::kLanes;
 using internal::kMinExponent2;
 using internal::kMinNormal;
 using internal::KroneckerModel;
 using internal::Padded;
-using internal::RangeOfColumns;
 using internal::Scratch;
 using internal::ThreadScratch;
 using internal::UniformGaussianCache;
@@ -306,7 +301,7 @@ void FuzzySystem::RebuildCache() {
   }
 }
 
-double FuzzySystem::ProductNumerator(const double* mu, double* work, int threads) const {
+double FuzzySystem::ProductNumerator(const double* mu, double* work) const {
   if (state_->kronecker != nullptr) {
 #if defined(__AVX512F__)
     if (state_->kronecker->registers)
@@ -338,45 +333,31 @@ double FuzzySystem::ProductNumerator(const double* mu, double* work, int threads
     double* dst = bufs[which];
     const int from = lo & ~1;
     const std::ptrdiff_t stride = state_->strides[j];
-    const int ranges = j == 0 ? ColumnRanges(state_->strides[0], threads) : 1;
-    if (ranges > 1) {
-      ParallelFor(ranges, threads, [&](int c) {
-        const ColumnRange range = RangeOfColumns(state_->strides[0], ranges, c);
-        ContractLeadingAxisColumns(mu_j + from,
-                                   hi - from + 1,
-                                   src + from * stride + range.begin,
-                                   state_->strides[0],
-                                   range.end - range.begin,
-                                   dst + range.begin,
-                                   /*may_overread=*/false);
-      });
-    } else {
-      ContractLeadingAxis(mu_j + from,
-                          hi - from + 1,
-                          src + from * stride,
-                          state_->strides[j],
-                          dst,
-                          /*may_overread=*/j > 0);
-    }
+    ContractLeadingAxis(mu_j + from,
+                        hi - from + 1,
+                        src + from * stride,
+                        state_->strides[j],
+                        dst,
+                        /*may_overread=*/j > 0);
     src = dst;
     which ^= 1;
   }
   return 0.0;
 }
 
-double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work, EvaluationStats* stats,
-                                   int threads) const {
+double FuzzySystem::EvaluateKernel(const double* x_in, double* mu, double* work,
+                                   EvaluationStats* stats) const {
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(state_->strides[0]) * inputs_[0].size());
   if (state_->kronecker != nullptr && state_->kronecker->evaluate != nullptr && t_norm_ == TNorm::kProduct) {
     bool general = false;
     const double y = EvaluateKronecker(*state_->kronecker, x_in, PaddedConclusions(), mu, stats, &general);
     if (!general) return y;
   }
-  return EvaluateGeneral(x_in, mu, work, stats, threads);
+  return EvaluateGeneral(x_in, mu, work, stats);
 }
 
-double FuzzySystem::EvaluateGeneral(const double* x_in, double* mu, double* work, EvaluationStats* stats,
-                                    int threads) const {
+double FuzzySystem::EvaluateGeneral(const double* x_in, double* mu, double* work,
+                                    EvaluationStats* stats) const {
   conclusions();  // up to date (the register kernels read the padded rows only)
   const int m = num_inputs();
   const bool product = t_norm_ == TNorm::kProduct;
@@ -407,7 +388,7 @@ double FuzzySystem::EvaluateGeneral(const double* x_in, double* mu, double* work
     den = RescaleEveryInput(xc, mu, &rescaled);
   }
   if (product) {
-    const double num = ProductNumerator(mu, work, threads);
+    const double num = ProductNumerator(mu, work);
     if (den > 0.0 && std::isfinite(den)) {
       y = num / den;
     } else {

@@ -16,7 +16,6 @@
 
 #include "evaluation_policy.h"
 #include "fuzzy_system_state.h"
-#include "kernels/contraction.h"
 #include "kernels/kronecker.h"
 #include "kernels/kronecker_update.h"
 #include "kernels/lanes.h"
@@ -24,19 +23,15 @@
 #include "nf/core/check.h"
 #include "nf/core/fuzzy_system.h"
 #include "nf/core/online_gradient.h"
-#include "nf/core/parallel.h"
 #include "nf/core/uniform_gaussian_grid.h"
 
 namespace nf {
 
 using internal::Broadcast;
-using internal::ColumnRange;
-using internal::ColumnRanges;
 using internal::kLanes;
 using internal::KroneckerModel;
 using internal::LoadV;
 using internal::NormalizeMemberships;
-using internal::RangeOfColumns;
 using internal::Scratch;
 using internal::StoreV;
 using internal::ThreadScratch;
@@ -48,16 +43,11 @@ using internal::UpdateKernel;
 
 double FuzzySystem::OnlineGradientStep(std::span<const double> x, double target, double alpha,
                                        EvaluationStats* stats) {
-  return OnlineGradientStepOn(x, target, alpha, stats, 1);
-}
-
-double FuzzySystem::OnlineGradientStepOn(std::span<const double> x, double target, double alpha,
-                                         EvaluationStats* stats, int threads) {
   NF_DEMAND(static_cast<int>(x.size()) == num_inputs());
   const int m = num_inputs();
   Scratch& s = ThreadScratch(state_->set_offsets.back(), state_->contraction_size);
   EvaluationStats local;
-  const double y = EvaluateKernel(x.data(), s.mu.data(), s.work.data(), &local, threads);
+  const double y = EvaluateKernel(x.data(), s.mu.data(), s.work.data(), &local);
   if (stats != nullptr) stats->Merge(local);
   const double step = alpha * (target - y);
   if (!std::isfinite(step)) return y;
@@ -113,34 +103,22 @@ double FuzzySystem::OnlineGradientStepOn(std::span<const double> x, double targe
     tail = next;
     size *= n;
   }
-  // Columns [begin, end) of every block (begin a multiple of kLanes: the same vectors as the whole).
   double* w = conclusions_.data();
-  const auto update = [&, tail, size](int begin, int end) {
-    const int full = begin + (end - begin) / kLanes * kLanes;
-    for (int i = 0; i < inputs_[0].size(); ++i) {
-      const double f = step * nu[i];
-      const VecD fv = Broadcast(f);
-      double* block = w + static_cast<std::ptrdiff_t>(i) * size;
-      int t = begin;
-      for (; t < full; t += kLanes) StoreV(block + t, LoadV(block + t) + fv * LoadV(tail + t));
-      for (; t < end; ++t) block[t] += f * tail[t];
-    }
-  };
-  const int ranges = ColumnRanges(size, threads);
-  if (ranges == 1) {
-    update(0, size);
-  } else {
-    ParallelFor(ranges, threads, [&](int c) {
-      const ColumnRange range = RangeOfColumns(size, ranges, c);
-      update(range.begin, range.end);
-    });
+  const int full = size / kLanes * kLanes;
+  for (int i = 0; i < inputs_[0].size(); ++i) {
+    const double f = step * nu[i];
+    const VecD fv = Broadcast(f);
+    double* block = w + static_cast<std::ptrdiff_t>(i) * size;
+    int t = 0;
+    for (; t < full; t += kLanes) StoreV(block + t, LoadV(block + t) + fv * LoadV(tail + t));
+    for (; t < size; ++t) block[t] += f * tail[t];
   }
   return y;
 }
 
 double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                                         const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
-                                        EvaluationStats* stats, int threads) {
+                                        EvaluationStats* stats) {
   NF_DEMAND(x.cols() == num_inputs());
   NF_DEMAND(targets.size() == x.rows());
   NF_DEMAND(conclusions_.size() == static_cast<Eigen::Index>(state_->strides[0]) * inputs_[0].size());
@@ -181,8 +159,8 @@ double FuzzySystem::OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
   }
 #endif
   for (Eigen::Index k = 0; k < x.rows(); ++k) {
-    const double y = OnlineGradientStepOn(
-        std::span<const double>(x.data() + k * x.outerStride(), x.cols()), targets[k], alpha, &local, threads);
+    const double y = OnlineGradientStep(
+        std::span<const double>(x.data() + k * x.outerStride(), x.cols()), targets[k], alpha, &local);
     sse += (targets[k] - y) * (targets[k] - y);
   }
   if (stats != nullptr) stats->Merge(local);

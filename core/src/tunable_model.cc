@@ -68,8 +68,7 @@ double TunableModel::ConsequentGradientStep(std::span<const double> x, double ta
 }
 
 double TunableModel::ConsequentGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
-                                             const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
-                                             int /*threads*/) {
+                                             const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha) {
   NF_DEMAND(targets.size() == x.rows());
   double sse = 0.0;
   for (Eigen::Index k = 0; k < x.rows(); ++k) {

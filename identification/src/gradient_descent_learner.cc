@@ -53,7 +53,7 @@ void GradientDescentLearner::FitImpl(const Dataset& data, TunableModel* fuzzy, c
   // One pass of eq. (35) over the rows of x: exact, or on the truncated basis.
   auto epoch_pass = [&](const RowMatrixXd& x, const Eigen::VectorXd& y) {
     return tau > 0.0 ? grid->TruncatedGradientEpoch(x, y, options_.alpha, tau)
-                     : model.ConsequentGradientEpoch(x, y, options_.alpha, context.threads());  // eq. (35)
+                     : model.ConsequentGradientEpoch(x, y, options_.alpha);  // eq. (35)
   };
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);

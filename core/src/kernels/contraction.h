@@ -4,13 +4,11 @@
 #ifndef NF_CORE_SRC_KERNELS_CONTRACTION_H_
 #define NF_CORE_SRC_KERNELS_CONTRACTION_H_
 
-#include <algorithm>
 #include <bit>
 #include <cstddef>
 #include <type_traits>
 
 #include "kernels/lanes.h"
-#include "nf/core/parallel.h"
 
 namespace nf::internal {
 
@@ -79,12 +77,11 @@ inline void ContractBlockV(const double* mu, int n, const double* src, std::ptrd
   for (int b = 0; b < kBlocks; ++b) StoreV(dst + b * kLanes, even[b] + odd[b]);
 }
 
-// ContractLeadingAxis over `columns` columns of rows `r` apart (src and dst at the first one): a range of
-// columns of a wider contraction, each with the same arithmetic as in the whole (columns are
-// independent), so that ranges may be formed on different threads.
-inline void ContractLeadingAxisColumns(const double* mu, int n, const double* src, int r, int columns,
-                                       double* dst, bool may_overread) {
-  const int end = may_overread ? Padded(columns) : columns;
+// The whole contraction of one axis, r outputs. If `may_overread`, src and dst may be read and written
+// up to the next multiple of kLanes past r (scratch buffers with room for it).
+inline void ContractLeadingAxis(const double* mu, int n, const double* src, int r, double* dst,
+                                bool may_overread) {
+  const int end = may_overread ? Padded(r) : r;
   int k = 0;
   for (; k + 4 * kLanes <= end; k += 4 * kLanes) ContractBlockV<4>(mu, n, src + k, r, dst + k);
   for (; k + kLanes <= end; k += kLanes) ContractBlockV<1>(mu, n, src + k, r, dst + k);
@@ -96,30 +93,6 @@ inline void ContractLeadingAxisColumns(const double* mu, int n, const double* sr
   }
   for (; k + 4 <= end; k += 4) ContractBlock<4>(mu, n, src + k, r, dst + k);
   for (; k < end; ++k) ContractBlock<1>(mu, n, src + k, r, dst + k);
-}
-
-// The column ranges of the first input's contraction and of the rank-1 update of eq. (35) on threads:
-// one per thread, each of whole 4 kLanes blocks but the last (so that every column gets the arithmetic
-// it gets in the whole), at least kMinThreadedColumns columns each; 1 where there are fewer columns
-// (a step too short to share). The values do not depend on the ranges.
-inline constexpr int kMinThreadedColumns = 4096;
-struct ColumnRange {
-  int begin = 0, end = 0;
-};
-inline int ColumnRanges(int columns, int threads) {
-  return std::max(1, std::min(ResolveJobs(threads), columns / kMinThreadedColumns));
-}
-inline ColumnRange RangeOfColumns(int columns, int ranges, int c) {
-  const int block = 4 * kLanes;
-  const int per = (columns / ranges) / block * block;
-  return {c * per, c == ranges - 1 ? columns : (c + 1) * per};
-}
-
-// The whole contraction of one axis, r outputs. If `may_overread`, src and dst may be read and written
-// up to the next multiple of kLanes past r (scratch buffers with room for it).
-inline void ContractLeadingAxis(const double* mu, int n, const double* src, int r, double* dst,
-                                bool may_overread) {
-  ContractLeadingAxisColumns(mu, n, src, r, r, dst, may_overread);
 }
 
 // ProductNumerator for kLanes points at once, one point per lane: set i of input j of the points at

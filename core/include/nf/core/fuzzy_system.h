@@ -202,14 +202,10 @@ class FuzzySystem final : public TunableModel {
   // bit for bit, as calling it row by row. Where the register kernel applies (AVX-512, three inputs,
   // every set Gaussian, product t-norm) the steps run on the padded copy of EditConclusions.
   // Returns the sum of squared errors (target - Y(x))^2 before each step. Requires targets.size() ==
-  // x.rows() and x.cols() == num_inputs(). The steps are sequential; with threads > 1 (<= 0: every core)
-  // each step's contraction with the first input's memberships (its evaluation's largest part) and its
-  // rank-1 update run on that many threads, over ranges of the rules, where a model with the product
-  // t-norm has many rules to share (internal::kMinThreadedColumns per thread after the first input):
-  // the same bits on any thread count.
+  // x.rows() and x.cols() == num_inputs().
   double OnlineGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
                              const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
-                             EvaluationStats* stats = nullptr, int threads = 1);
+                             EvaluationStats* stats = nullptr);
 
   // The reference implementation: loops over rules one by one with no separability tricks. For tests.
   double EvaluateNaive(std::span<const double> x) const;
@@ -246,9 +242,8 @@ class FuzzySystem final : public TunableModel {
     return OnlineGradientStep(x, target, alpha);
   }
   double ConsequentGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
-                                 const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
-                                 int threads = 1) override {
-    return OnlineGradientEpoch(x, targets, alpha, nullptr, threads);
+                                 const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha) override {
+    return OnlineGradientEpoch(x, targets, alpha);
   }
   int ParameterBlockSize(ParameterBlock block) const override;
   Eigen::VectorXd GetParameterBlock(ParameterBlock block) const override;
@@ -298,20 +293,12 @@ class FuzzySystem final : public TunableModel {
   // in *rescaled; returns the new product of the sums.
   double RescaleEveryInput(const double* xc, double* mu, std::int64_t* rescaled) const;
   // Product t-norm: sum_l d_l omega_l from the memberships, by contraction (`work`: contraction_size_).
-  // With threads > 1 the first input's contraction (the largest) runs on that many threads, over ranges
-  // of its columns (the same bits: columns are independent); the register kernels ignore `threads`.
-  double ProductNumerator(const double* mu, double* work, int threads = 1) const;
+  double ProductNumerator(const double* mu, double* work) const;
   // Y at one point; `mu` has set_offsets_.back() doubles, `work` contraction_size_ doubles. Leaves the
-  // (possibly rescaled) memberships in mu. `threads` as ProductNumerator's.
-  double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats,
-                        int threads = 1) const;
+  // (possibly rescaled) memberships in mu.
+  double EvaluateKernel(const double* x, double* mu, double* work, EvaluationStats* stats) const;
   // EvaluateKernel without the register kernel (where it has already declined the point).
-  double EvaluateGeneral(const double* x, double* mu, double* work, EvaluationStats* stats,
-                         int threads = 1) const;
-  // OnlineGradientStep with the contraction and the rank-1 update on `threads` threads (over ranges of
-  // rules that do not depend on the thread count: the same bits as one thread).
-  double OnlineGradientStepOn(std::span<const double> x, double target, double alpha, EvaluationStats* stats,
-                              int threads);
+  double EvaluateGeneral(const double* x, double* mu, double* work, EvaluationStats* stats) const;
   // TruncatedBasis without bringing the conclusions up to date (they are not read).
   void TruncatedRow(std::span<const double> x, double tau, SparseBasisRow* row, EvaluationStats* stats) const;
   // The kept sets of every input (the rule of nf/core/basis_truncation.h) into row->counts, sets and

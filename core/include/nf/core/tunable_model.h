@@ -116,11 +116,9 @@ class TunableModel {
   // default forms r by Regressor.
   virtual double ConsequentGradientStep(std::span<const double> x, double target, double alpha);
   // ConsequentGradientStep for every row of x in turn (targets[k] that of row k). Returns the sum of
-  // the squared errors (target - Y(x))^2 before each step. `threads`: what a step may share among
-  // threads (<= 0: every core) with the same result on any count; the default runs on one.
+  // the squared errors (target - Y(x))^2 before each step.
   virtual double ConsequentGradientEpoch(const Eigen::Ref<const RowMatrixXd>& x,
-                                         const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha,
-                                         int threads = 1);
+                                         const Eigen::Ref<const Eigen::VectorXd>& targets, double alpha);
   // The control step of the feedback-error loop (OnlineStep, eq. 37) with the learning rate alpha: if
   // step.update, eq. (35) at step.x with the error step.error, kept only within step.max_abs_conclusion;
   // then Y(step.x_next). `cache` is what a fused kernel keeps between the steps of one learner (the
