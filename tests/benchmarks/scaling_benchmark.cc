@@ -105,7 +105,7 @@ struct Caps {
 // basis, for models of at least kTruncationMinRules rules.
 constexpr double kTruncation = 1e-6;
 constexpr double kTruncationMinRules = 625;
-// The coarser threshold of the 8 x 5 gd epoch's variants.
+// The coarser threshold of the goal cases' variants (the 8 x 5 gd epoch, the 6 x 5 and 7 x 5 fits).
 constexpr double kCoarseTruncation = 1e-2;
 
 // "/truncation:1e-06" for tau = 1e-6; "" for 0.
