@@ -41,6 +41,17 @@ struct ChunkRows {
   }
 };
 
+// The product of row k's kept set counts over its first `inputs` inputs (1 for a fallback row): its
+// kept rules (inputs = num_inputs) or its groups in the block layout (the leading inputs).
+double KeptProduct(const std::vector<int>& counts, const std::vector<char>& fallback, int m, int k,
+                   int inputs) {
+  double product = 1.0;
+  if (!fallback[k]) {
+    for (int j = 0; j < inputs; ++j) product *= counts[static_cast<std::size_t>(k) * m + j];
+  }
+  return product;
+}
+
 // The split of the block layout: the number of leading inputs whose trailing inputs' sets make a block
 // of at most kMaxRegressorBlock rules, with the fewest vector operations (8 doubles each, plus 2 per
 // group) over the rows' kept set counts `counts` (num_inputs per row; a fallback row is one group).
@@ -58,13 +69,7 @@ Split ChooseLeadingInputs(const FuzzySystem& model, const std::vector<int>& coun
     if (lead < m) block *= model.input(lead).size();
     if (block > kMaxRegressorBlock) break;
     double groups = 0.0;
-    for (int k = 0; k < n; ++k) {
-      double g = 1.0;
-      if (!fallback[k]) {
-        for (int j = 0; j < lead; ++j) g *= counts[static_cast<std::size_t>(k) * m + j];
-      }
-      groups += g;
-    }
+    for (int k = 0; k < n; ++k) groups += KeptProduct(counts, fallback, m, k, lead);
     const double cost = groups * (static_cast<double>((block + 7) / 8) + 2.0);
     if (cost < best_cost) {
       best_cost = cost;
@@ -257,6 +262,7 @@ SparseRegressorsSize MeasureSparseRegressors(const FuzzySystem& model, const Dat
   SparseRegressorsSize size;
   // A chunk's buffers grow by doubling: the old and the new one, at most 3 times the largest chunk.
   const auto chunk_buffers = [&](double per_row) { return 3.0 * workers * chunk_rows * per_row; };
+  double largest = 1.0;  // the kept rules of the largest row
   if (model.t_norm() == TNorm::kProduct) {
     std::vector<int> counts;
     std::vector<char> fallback;
@@ -264,57 +270,46 @@ SparseRegressorsSize MeasureSparseRegressors(const FuzzySystem& model, const Dat
     KeptCounts(model, data, tau, threads, &counts, &fallback, &input_pairs);
     double kronecker_pairs = 1.0;
     for (const auto& flags : input_pairs) kronecker_pairs *= std::count(flags.begin(), flags.end(), 1);
-    double largest = 1.0;
     for (int k = 0; k < n; ++k) {
-      std::int64_t entries = 1;
-      if (!fallback[k]) {
-        for (int j = 0; j < m; ++j) entries *= counts[static_cast<std::size_t>(k) * m + j];
-      }
-      size.entries += entries;
-      size.pairs += static_cast<double>(entries) * static_cast<double>(entries);
-      largest = std::max(largest, static_cast<double>(entries));
+      const double entries = KeptProduct(counts, fallback, m, k, m);
+      size.entries += static_cast<std::int64_t>(entries);
+      size.pairs += entries * entries;
+      largest = std::max(largest, entries);
     }
     size.pairs = std::min(size.pairs, kronecker_pairs);
-    const double kept_counts = 4.0 * n * m + n;
+    size.build_bytes = 4.0 * n * m + n;  // the kept counts
     if (blocks) {
       const Split split = ChooseLeadingInputs(model, counts, fallback);
       const double block = BlockSize(model, split.leading);
       double most_groups = 1.0;
-      for (int k = 0; k < n; ++k) {
-        double g = 1.0;
-        if (!fallback[k]) {
-          for (int j = 0; j < split.leading; ++j) g *= counts[static_cast<std::size_t>(k) * m + j];
-        }
-        most_groups = std::max(most_groups, g);
-      }
+      for (int k = 0; k < n; ++k)
+        most_groups = std::max(most_groups, KeptProduct(counts, fallback, m, k, split.leading));
       size.bytes = 12.0 * split.groups + 8.0 * block * n + 8.0 * (n + 1);
-      size.build_bytes = kept_counts + chunk_buffers(12.0 * most_groups + 8.0 * block + 8.0);
+      size.build_bytes += chunk_buffers(12.0 * most_groups + 8.0 * block + 8.0);
       return size;
     }
-    size.bytes = 12.0 * static_cast<double>(size.entries) + 8.0 * (n + 1);
-    size.build_bytes = kept_counts + chunk_buffers(12.0 * largest + 8.0);
-    return size;
-  }
-  std::vector<std::int64_t> chunk_entries(Chunks(n), 0), chunk_largest(Chunks(n), 1);
-  std::vector<double> chunk_pairs(Chunks(n), 0.0);
-  ParallelFor(Chunks(n), threads, [&](int c) {
-    for (int k = ChunkBegin(c); k < ChunkEnd(c, n); ++k) {
-      const std::int64_t entries =
-          model.TruncatedRowSize(std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), tau);
-      chunk_entries[c] += entries;
-      chunk_pairs[c] += static_cast<double>(entries) * static_cast<double>(entries);
-      chunk_largest[c] = std::max(chunk_largest[c], entries);
+  } else {
+    std::vector<std::int64_t> chunk_entries(Chunks(n), 0), chunk_largest(Chunks(n), 1);
+    std::vector<double> chunk_pairs(Chunks(n), 0.0);
+    ParallelFor(Chunks(n), threads, [&](int c) {
+      for (int k = ChunkBegin(c); k < ChunkEnd(c, n); ++k) {
+        const std::int64_t entries = model.TruncatedRowSize(
+            std::span<const double>(data.inputs.row(k).data(), data.inputs.cols()), tau);
+        chunk_entries[c] += entries;
+        chunk_pairs[c] += static_cast<double>(entries) * static_cast<double>(entries);
+        chunk_largest[c] = std::max(chunk_largest[c], entries);
+      }
+    });
+    for (int c = 0; c < Chunks(n); ++c) {
+      size.entries += chunk_entries[c];
+      size.pairs += chunk_pairs[c];
+      largest = std::max(largest, static_cast<double>(chunk_largest[c]));
     }
-  });
-  double largest = 1.0;
-  for (int c = 0; c < Chunks(n); ++c) {
-    size.entries += chunk_entries[c];
-    size.pairs += chunk_pairs[c];
-    largest = std::max(largest, static_cast<double>(chunk_largest[c]));
   }
+  // Compressed rows; besides the chunks, the rules and phi~ of one row (TruncatedBasis' SparseBasisRow)
+  // per worker.
   size.bytes = 12.0 * static_cast<double>(size.entries) + 8.0 * (n + 1);
-  // The rows' rules and phi~ of one row (TruncatedBasis' SparseBasisRow) per worker besides its chunk.
-  size.build_bytes = chunk_buffers(12.0 * largest + 8.0) + 2.0 * workers * 12.0 * largest;
+  size.build_bytes += chunk_buffers(12.0 * largest + 8.0) + 2.0 * workers * 12.0 * largest;
   return size;
 }
 
@@ -446,9 +441,12 @@ Eigen::SparseMatrix<double> SparseGram(const SparseRegressors& phi, const Eigen:
   }
   Eigen::SparseMatrix<double> gram;
   {
-    const Eigen::Map<const Eigen::SparseMatrix<double>> a(
-        phi.num_rules, n, static_cast<Eigen::Index>(values.size()), outer.data(), phi.rules.data(),
-        values.data());
+    const Eigen::Map<const Eigen::SparseMatrix<double>> a(phi.num_rules,
+                                                          n,
+                                                          static_cast<Eigen::Index>(values.size()),
+                                                          outer.data(),
+                                                          phi.rules.data(),
+                                                          values.data());
     gram = a * a.transpose();
   }
   std::vector<double>().swap(values);
