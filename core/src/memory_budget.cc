@@ -5,7 +5,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -21,17 +20,24 @@ std::atomic<double>& Limit() {
   static std::atomic<double> limit{std::numeric_limits<double>::infinity()};
   return limit;
 }
+
+// The number after `key` on the first line of the /proc file `path` that starts with it and has one
+// ("MemAvailable:" of /proc/meminfo, "VmHWM:" of /proc/self/status: kB), NaN if none.
+double ProcFieldKb(const char* path, const char* key) {
+  std::ifstream file(path);
+  for (std::string line; std::getline(file, line);) {
+    if (line.rfind(key, 0) != 0) continue;
+    std::istringstream fields(line.substr(std::strlen(key)));
+    double kib = 0.0;
+    if (fields >> kib) return kib;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
 }  // namespace
 
 double AvailableMemoryBytes() {
-  std::ifstream meminfo("/proc/meminfo");
-  for (std::string line; std::getline(meminfo, line);) {
-    if (line.rfind("MemAvailable:", 0) != 0) continue;
-    std::istringstream fields(line.substr(13));
-    double kib = 0.0;
-    if (fields >> kib) return kib * 1024.0;
-  }
-  return std::numeric_limits<double>::infinity();
+  const double kib = ProcFieldKb("/proc/meminfo", "MemAvailable:");
+  return std::isnan(kib) ? std::numeric_limits<double>::infinity() : kib * 1024.0;
 }
 
 void SetMemoryLimitBytes(double bytes) {
@@ -95,29 +101,18 @@ void RequireMemory(double bytes, const std::string& what, const std::string& adv
   }
 }
 
-namespace {
-// A field of /proc/self/status in kB ("VmHWM:"), NaN if absent.
-double StatusKb(const char* key) {
-  std::ifstream status("/proc/self/status");
-  for (std::string line; std::getline(status, line);) {
-    if (line.rfind(key, 0) == 0) return std::atof(line.c_str() + std::strlen(key));
-  }
-  return std::numeric_limits<double>::quiet_NaN();
-}
-}  // namespace
-
 void PeakResidentBytes::Start() {
   malloc_trim(0);
   std::ofstream clear("/proc/self/clear_refs");
   clear << "5";
   clear.close();
   reset_ = static_cast<bool>(clear);
-  before_ = StatusKb("VmRSS:");
+  before_ = ProcFieldKb("/proc/self/status", "VmRSS:");
 }
 
 double PeakResidentBytes::Bytes() const {
   if (!reset_) return std::numeric_limits<double>::quiet_NaN();
-  return 1024.0 * (StatusKb("VmHWM:") - before_);
+  return 1024.0 * (ProcFieldKb("/proc/self/status", "VmHWM:") - before_);
 }
 
 }  // namespace nf
