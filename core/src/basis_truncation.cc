@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -128,7 +129,7 @@ void FuzzySystem::TruncatedRow(std::span<const double> x, double tau, SparseBasi
     for (int j = 0; j < m; ++j) {
       const int* sets = factors.sets.data() + o;
       const double* values = factors.values.data() + o;
-      if (product) {
+      const auto expand = [&](auto combine) {
         n = ExpandSubGrid(sets,
                           values,
                           factors.counts[j],
@@ -136,17 +137,13 @@ void FuzzySystem::TruncatedRow(std::span<const double> x, double tau, SparseBasi
                           n,
                           row->rules.data(),
                           row->phi.data(),
-                          [](double a, double b) { return a * b; });
+                          combine);
+      };
+      if (product) {
+        expand(std::multiplies<double>());
       } else {
         const TNorm t_norm = t_norm_;
-        n = ExpandSubGrid(sets,
-                          values,
-                          factors.counts[j],
-                          state_->strides[j],
-                          n,
-                          row->rules.data(),
-                          row->phi.data(),
-                          [t_norm](double a, double b) { return ApplyTNorm(t_norm, a, b); });  // T(1, b) = b
+        expand([t_norm](double a, double b) { return ApplyTNorm(t_norm, a, b); });  // T(1, b) = b
       }
       o += factors.counts[j];
     }

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nf/core/basis_truncation.h"
@@ -72,27 +73,14 @@ void ExpectSameSolutions(const Problem& p, double tau, double lambda) {
   for (const Eigen::VectorXd& w : {Eigen::VectorXd(), weights}) {
     Eigen::VectorXd dense, cholesky, cg;
     NormalEquationsSummary summary;
-    ASSERT_TRUE(SolveConclusionsNormalEquations(
-        p.model, p.data, w, lambda, reference, Solver(NormalEquationsSolver::kDense, tau), &dense, &summary));
-    EXPECT_EQ(summary.solver, NormalEquationsSolver::kDense);
-    ASSERT_TRUE(SolveConclusionsNormalEquations(p.model,
-                                                p.data,
-                                                w,
-                                                lambda,
-                                                reference,
-                                                Solver(NormalEquationsSolver::kSparseCholesky, tau),
-                                                &cholesky,
-                                                &summary));
-    EXPECT_EQ(summary.solver, NormalEquationsSolver::kSparseCholesky);
-    ASSERT_TRUE(SolveConclusionsNormalEquations(p.model,
-                                                p.data,
-                                                w,
-                                                lambda,
-                                                reference,
-                                                Solver(NormalEquationsSolver::kConjugateGradient, tau),
-                                                &cg,
-                                                &summary));
-    EXPECT_EQ(summary.solver, NormalEquationsSolver::kConjugateGradient);
+    // Each solver in turn, the summary naming the one used; cg's summary stays for the checks below.
+    for (const auto& [solver, omega] : {std::pair{NormalEquationsSolver::kDense, &dense},
+                                        std::pair{NormalEquationsSolver::kSparseCholesky, &cholesky},
+                                        std::pair{NormalEquationsSolver::kConjugateGradient, &cg}}) {
+      ASSERT_TRUE(SolveConclusionsNormalEquations(
+          p.model, p.data, w, lambda, reference, Solver(solver, tau), omega, &summary));
+      EXPECT_EQ(summary.solver, solver);
+    }
     EXPECT_TRUE(summary.cg_converged);
     EXPECT_GT(summary.cg_iterations, 0);
     const double scale = 1.0 + dense.lpNorm<Eigen::Infinity>();
